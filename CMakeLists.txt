@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.20)
+project(modyn VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(MODYN_BUILD_TESTS "Build the unit tests" ON)
+option(MODYN_BUILD_BENCH "Build the benchmarks (needs KDL and MuJoCo)" ON)
+option(MODYN_BUILD_TOOLS "Build the modyn command-line tool" ON)
+option(MODYN_BUILD_EXAMPLES "Build the examples" ON)
+option(MODYN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MODYN_NATIVE "Benchmarks only: compile for this machine's CPU (-march=native)" OFF)
+
+if(MODYN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+find_package(yaml-cpp REQUIRED)
+
+set(MODYN_WARNINGS -Wall -Wextra -Wpedantic)
+
+# The library: one target, sources grouped by pipeline stage.
+file(GLOB_RECURSE MODYN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(modyn SHARED ${MODYN_SOURCES})
+add_library(modyn::modyn ALIAS modyn)
+target_include_directories(modyn PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(modyn PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TINYXML2 yaml-cpp)
+target_compile_options(modyn PRIVATE ${MODYN_WARNINGS} -fno-semantic-interposition)
+set_target_properties(modyn PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS modyn EXPORT modynTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/modyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT modynTargets NAMESPACE modyn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/modyn)
+configure_package_config_file(cmake/modynConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/modynConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/modyn)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/modynConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/modynConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/modynConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/modyn)
+
+if(MODYN_BUILD_TOOLS)
+  add_subdirectory(tools/modyn)
+endif()
+if(MODYN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(MODYN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MODYN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

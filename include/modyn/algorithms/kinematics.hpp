@@ -1,0 +1,49 @@
+#pragma once
+// Forward kinematics: poses, velocities and accelerations of bodies and frames.
+// Free functions over (const Model&, Data&, inputs); nothing allocates.
+#include "modyn/compile/data.hpp"
+
+namespace modyn {
+
+using ConstVectorRef = const Eigen::Ref<const VectorX>&;
+
+// How a frame's velocity, acceleration or Jacobian is expressed.
+enum class ReferenceFrame {
+  WorldAligned,  // at the frame origin, in world axes (the default)
+  Local,         // at the frame origin, in the frame's own axes
+  World          // spatial: at the world origin, in world axes
+};
+
+// Poses of all bodies. Reads q; fills data.liMi, data.oMi.
+void forwardKinematics(const Model& model, Data& data, ConstVectorRef q);
+// ... and body twists. Also fills data.v.
+void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v);
+// ... and body spatial accelerations (without gravity). Also fills data.a.
+void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                       ConstVectorRef a);
+
+// World poses of all frames from data.oMi. Fills data.oMf.
+void updateFramePlacements(const Model& model, Data& data);
+// World pose of one frame from data.oMi. Fills data.oMf[frame].
+const Transform& updateFramePlacement(const Model& model, Data& data, int frame);
+
+// Partial forward kinematics: the pose of one frame, touching only the bodies
+// on its path from the base (their data.liMi, data.oMi, and data.oMf[frame]).
+const Transform& framePlacement(const Model& model, Data& data, ConstVectorRef q, int frame);
+
+// Velocity of a frame (after forwardKinematics with q, v).
+Motion frameVelocity(const Model& model, const Data& data, int frame,
+                     ReferenceFrame rf = ReferenceFrame::WorldAligned);
+// Spatial acceleration of a frame (after forwardKinematics with q, v, a).
+Motion frameAcceleration(const Model& model, const Data& data, int frame,
+                         ReferenceFrame rf = ReferenceFrame::WorldAligned);
+// Classical acceleration: second derivative of the frame origin's position and
+// the angular acceleration. WorldAligned or Local only.
+Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
+                                  ReferenceFrame rf = ReferenceFrame::WorldAligned);
+
+// Size checks shared by the algorithms; throw ArgumentError naming the input.
+void checkConfiguration(const Model& model, ConstVectorRef q);
+void checkVelocity(const Model& model, ConstVectorRef v, const char* what = "v");
+
+}  // namespace modyn

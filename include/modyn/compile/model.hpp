@@ -1,0 +1,100 @@
+#pragma once
+// The compiled, flat model: arrays indexed by body (body 0 is the world), laid
+// out for the algorithms. Built by compile(); immutable afterwards.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "modyn/math/inertia.hpp"
+#include "modyn/model/joints.hpp"
+
+namespace modyn {
+
+// Joint motion of each body, dispatched by switch in the algorithms. The
+// axis-aligned revolute and prismatic kinds carry the axis sign in `axis`.
+enum class JointType : std::uint8_t {
+  Root,  // body 0, the world
+  RevoluteX,
+  RevoluteY,
+  RevoluteZ,
+  Revolute,  // general unit axis
+  PrismaticX,
+  PrismaticY,
+  PrismaticZ,
+  Prismatic,  // general unit axis
+  Screw,
+  FreeFlyer
+};
+const char* toString(JointType t);
+inline bool isRevolute(JointType t) {
+  return t == JointType::RevoluteX || t == JointType::RevoluteY || t == JointType::RevoluteZ ||
+         t == JointType::Revolute;
+}
+inline bool isPrismatic(JointType t) {
+  return t == JointType::PrismaticX || t == JointType::PrismaticY || t == JointType::PrismaticZ ||
+         t == JointType::Prismatic;
+}
+
+enum class FrameKind { Base, Joint, Link, Body, Port, Other };
+const char* toString(FrameKind k);
+
+// A named frame fixed to a body.
+struct Frame {
+  std::string name;
+  int body = 0;            // body the frame is fixed to
+  Transform placement;     // body_T_frame
+  FrameKind kind = FrameKind::Other;
+};
+
+// URDF <mimic>: q[joint] = multiplier * q[mimicked] + offset (recorded only).
+struct MimicRecord {
+  std::string joint;
+  std::string mimicked;
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+
+struct Model {
+  std::string name;
+  int nbodies = 1;  // bodies including the world (body 0)
+  int nq = 0;       // configuration size
+  int nv = 0;       // velocity size (degrees of freedom)
+  Vector3 gravity{0.0, 0.0, -9.81};
+
+  // --- per body (nbodies); index 0 is the world and has no joint ---
+  std::vector<int> parent;                // parent body, -1 for the world
+  std::vector<JointType> joint_type;      // motion of the joint into the body
+  std::vector<Vector3> axis;              // unit joint axis in the joint frame
+  std::vector<double> pitch;              // screw pitch, m/rad
+  std::vector<Transform> placement;       // parent_T_joint: joint frame in the parent body
+  std::vector<Inertia> inertia;           // all mass rigidly attached to the body, body frame
+  std::vector<int> idx_q;                 // first index of the joint in q
+  std::vector<int> idx_v;                 // first index of the joint in v
+  std::vector<int> nq_joint;              // q entries of the joint
+  std::vector<int> nv_joint;              // v entries of the joint
+  std::vector<std::string> joint_names;   // name of the joint into each body ("" for world)
+  std::vector<std::string> body_names;    // name of each body (first link after the joint)
+  std::vector<JointLimits> limits;        // of the joint into each body
+  // Supporting bodies of body i, root first, ending with i (world excluded):
+  // support[support_begin[i] .. support_begin[i+1]).
+  std::vector<int> support_begin;  // (nbodies + 1)
+  std::vector<int> support;
+
+  // --- frames ---
+  std::vector<Frame> frames;
+  // --- records kept for later stages ---
+  std::vector<MimicRecord> mimics;
+  std::vector<std::string> warnings;  // non-fatal findings of compile (e.g. lenient inertia)
+
+  int njoints() const { return nbodies - 1; }
+  // Index of the frame called `name`; throws ArgumentError listing the frames.
+  int frameId(const std::string& name) const;
+  bool hasFrame(const std::string& name) const;
+  // Body whose joint is called `name`; throws ArgumentError.
+  int jointId(const std::string& name) const;
+  // Names of the joints in q order (one per joint, free-flyers included).
+  std::vector<std::string> jointNamesInOrder() const { return {joint_names.begin() + 1, joint_names.end()}; }
+  double totalMass() const;
+};
+
+}  // namespace modyn

@@ -1,0 +1,116 @@
+#pragma once
+// Rigid parts: the Base, massless FixedJoint offsets, Links and payload Bodies.
+#include <memory>
+
+#include "modyn/math/inertia.hpp"
+#include "modyn/model/component.hpp"
+
+namespace modyn {
+
+// The root of a robot; frame_b is placed in the world by `placement`.
+class Base : public Component {
+ public:
+  explicit Base(std::string name = "base", const Transform& placement = Transform::Identity())
+      : Component(ComponentKind::Base, std::move(name)), placement_(placement) {}
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+  const Transform& placement() const { return placement_; }
+  void setPlacement(const Transform& t) { placement_ = t; }
+  std::vector<Connector*> connectors() override { return {&frame_b}; }
+
+ private:
+  Transform placement_;
+};
+
+// A massless rigid offset: frame_b = frame_a * placement.
+class FixedJoint : public Component {
+ public:
+  explicit FixedJoint(const Transform& placement = Transform::Identity(), std::string name = "")
+      : Component(ComponentKind::FixedJoint, std::move(name)), placement_(placement) {}
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+  const Transform& placement() const { return placement_; }
+  void setPlacement(const Transform& t) { placement_ = t; }
+  std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
+
+ private:
+  Transform placement_;
+};
+
+// Mass properties given in a component's frame_a: mass, centre of mass, and
+// the inertia tensor about the centre of mass in frame_a axes.
+struct MassProperties {
+  double mass = 0.0;
+  Vector3 com = Vector3::Zero();
+  Matrix3 inertia = Matrix3::Zero();
+};
+
+// A rigid link: frame_b = frame_a * placement, with mass properties (in frame_a)
+// and any number of extra B ports, each placed relative to frame_a.
+class Link : public Component {
+ public:
+  explicit Link(const Transform& placement = Transform::Identity(), const MassProperties& mp = {},
+                std::string name = "")
+      : Component(ComponentKind::Link, std::move(name)), placement_(placement), mass_(mp) {}
+  Link(const Transform& placement, double mass, const Vector3& com, const Matrix3& inertia,
+       std::string name = "")
+      : Link(placement, MassProperties{mass, com, inertia}, std::move(name)) {}
+
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+
+  const Transform& placement() const { return placement_; }
+  void setPlacement(const Transform& t) { placement_ = t; }
+  const MassProperties& massProperties() const { return mass_; }
+  void setMassProperties(const MassProperties& mp) { mass_ = mp; }
+
+  // Add a B connector named `name`, placed at frame_a * placement.
+  Connector& addPort(const std::string& name, const Transform& placement);
+  Connector& port(const std::string& name);
+  struct Port {
+    std::unique_ptr<Connector> connector;
+    Transform placement;
+  };
+  const std::vector<Port>& ports() const { return ports_; }
+  std::vector<Connector*> connectors() override;
+
+ private:
+  Transform placement_;
+  MassProperties mass_;
+  std::vector<Port> ports_;
+};
+
+// A payload (tool, load): mass properties at its frame_a.
+class Body : public Component {
+ public:
+  explicit Body(const MassProperties& mp = {}, std::string name = "")
+      : Component(ComponentKind::Body, std::move(name)), mass_(mp) {}
+  Body(double mass, const Vector3& com, const Matrix3& inertia, std::string name = "")
+      : Body(MassProperties{mass, com, inertia}, std::move(name)) {}
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  const MassProperties& massProperties() const { return mass_; }
+  void setMassProperties(const MassProperties& mp) { mass_ = mp; }
+  std::vector<Connector*> connectors() override { return {&frame_a}; }
+
+ private:
+  MassProperties mass_;
+};
+
+// A rigid rod with a spherical joint at each end. Both ends are A connectors,
+// so the rod ties two branches of the tree together and closes a loop. Its
+// length is given, or taken from the initial configuration when <= 0.
+class ConnectingRod : public Component {
+ public:
+  explicit ConnectingRod(double length = 0.0, double mass = 0.0, std::string name = "")
+      : Component(ComponentKind::ConnectingRod, std::move(name)), length_(length), mass_(mass) {}
+  Connector frame_a1{this, "frame_a1", ConnectorSide::A};
+  Connector frame_a2{this, "frame_a2", ConnectorSide::A};
+  double length() const { return length_; }
+  double mass() const { return mass_; }
+  std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
+
+ private:
+  double length_;
+  double mass_;
+};
+
+}  // namespace modyn

@@ -1,0 +1,102 @@
+#pragma once
+// Joints: one-coordinate revolute, prismatic and screw joints, and the
+// six-coordinate free-flyer of a floating base. At q = 0 frame_b coincides with
+// frame_a; the axis is given in frame_a.
+#include <limits>
+
+#include "modyn/math/types.hpp"
+#include "modyn/model/component.hpp"
+
+namespace modyn {
+
+enum class Axis { X, Y, Z };
+Vector3 unitAxis(Axis a);
+
+// A driven joint has its coordinate in q; a dependent one is solved by a loop closure.
+enum class JointMode { Driven, Dependent };
+inline constexpr JointMode DRIVEN = JointMode::Driven;
+inline constexpr JointMode DEPENDENT = JointMode::Dependent;
+
+enum class JointKind { Revolute, Prismatic, Screw };
+const char* toString(JointKind kind);
+
+struct JointLimits {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  double velocity = std::numeric_limits<double>::infinity();
+  double effort = std::numeric_limits<double>::infinity();
+};
+
+class Joint : public Component {
+ public:
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+
+  JointKind jointKind() const { return joint_kind_; }
+  const Vector3& axis() const { return axis_; }
+  double pitch() const { return pitch_; }  // m per rad (screw joints)
+  JointMode mode() const { return mode_; }
+  const JointLimits& limits() const { return limits_; }
+  Joint& setLimits(const JointLimits& l) {
+    limits_ = l;
+    return *this;
+  }
+  std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
+
+ protected:
+  Joint(JointKind k, const Vector3& axis, double pitch, JointMode mode, std::string name)
+      : Component(ComponentKind::Joint, std::move(name)),
+        joint_kind_(k),
+        axis_(axis),
+        pitch_(pitch),
+        mode_(mode) {}
+
+ private:
+  JointKind joint_kind_;
+  Vector3 axis_;
+  double pitch_;
+  JointMode mode_;
+  JointLimits limits_;
+};
+
+class RevoluteJoint : public Joint {
+ public:
+  explicit RevoluteJoint(Axis a, JointMode mode = DRIVEN, std::string name = "")
+      : RevoluteJoint(unitAxis(a), mode, std::move(name)) {}
+  RevoluteJoint(Axis a, std::string name) : RevoluteJoint(unitAxis(a), DRIVEN, std::move(name)) {}
+  explicit RevoluteJoint(const Vector3& axis, JointMode mode = DRIVEN, std::string name = "")
+      : Joint(JointKind::Revolute, axis, 0.0, mode, std::move(name)) {}
+};
+
+class PrismaticJoint : public Joint {
+ public:
+  explicit PrismaticJoint(Axis a, JointMode mode = DRIVEN, std::string name = "")
+      : PrismaticJoint(unitAxis(a), mode, std::move(name)) {}
+  PrismaticJoint(Axis a, std::string name)
+      : PrismaticJoint(unitAxis(a), DRIVEN, std::move(name)) {}
+  explicit PrismaticJoint(const Vector3& axis, JointMode mode = DRIVEN, std::string name = "")
+      : Joint(JointKind::Prismatic, axis, 0.0, mode, std::move(name)) {}
+};
+
+// Rotation q about the axis with translation pitch * q along it.
+class ScrewJoint : public Joint {
+ public:
+  ScrewJoint(Axis a, double pitch, JointMode mode = DRIVEN, std::string name = "")
+      : ScrewJoint(unitAxis(a), pitch, mode, std::move(name)) {}
+  ScrewJoint(Axis a, double pitch, std::string name)
+      : ScrewJoint(unitAxis(a), pitch, DRIVEN, std::move(name)) {}
+  ScrewJoint(const Vector3& axis, double pitch, JointMode mode = DRIVEN, std::string name = "")
+      : Joint(JointKind::Screw, axis, pitch, mode, std::move(name)) {}
+};
+
+// Floating base: q = [x y z qx qy qz qw] (position, unit quaternion of frame_b
+// in frame_a), v = [linear; angular] velocity of frame_b in frame_b axes.
+class FreeFlyerJoint : public Component {
+ public:
+  explicit FreeFlyerJoint(std::string name = "") : Component(ComponentKind::FreeFlyer, std::move(name)) {}
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+  std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
+};
+
+}  // namespace modyn

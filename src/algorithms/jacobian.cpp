@@ -1,0 +1,57 @@
+#include "modyn/algorithms/jacobian.hpp"
+
+#include "joint_kernels.hpp"
+
+namespace modyn {
+
+const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, ReferenceFrame rf) {
+  const Frame& f = model.frames[frame];
+  const Transform& oMf = updateFramePlacement(model, data, frame);
+  Matrix6X& J = data.J;
+  J.setZero();
+  // Column of joint dof k of body i: its unit motion in world axes, taken to
+  // the frame origin (WorldAligned), the world origin (World) or frame axes (Local).
+  for (int s = model.support_begin[f.body]; s < model.support_begin[f.body + 1]; ++s) {
+    const int i = model.support[s];
+    const Transform& oMi = data.oMi[i];
+    for (int k = 0; k < model.nv_joint[i]; ++k) {
+      const Motion S = detail::jointAxisMotion(model, i, k);
+      const Vector3 w = oMi.R * S.w;
+      Vector3 v = oMi.R * S.v + w.cross(oMf.p - oMi.p);
+      const int col = model.idx_v[i] + k;
+      switch (rf) {
+        case ReferenceFrame::WorldAligned:
+          J.col(col) << v, w;
+          break;
+        case ReferenceFrame::Local:
+          J.col(col) << oMf.R.transpose() * v, oMf.R.transpose() * w;
+          break;
+        case ReferenceFrame::World:
+          v += oMf.p.cross(w);
+          J.col(col) << v, w;
+          break;
+      }
+    }
+  }
+  return J;
+}
+
+const Matrix6X& computeFrameJacobian(const Model& model, Data& data, ConstVectorRef q, int frame,
+                                     ReferenceFrame rf) {
+  framePlacement(model, data, q, frame);
+  return frameJacobian(model, data, frame, rf);
+}
+
+Motion frameAccelerationBias(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                             int frame, ReferenceFrame rf) {
+  checkVelocity(model, v);
+  forwardKinematics(model, data, q, v);
+  data.a[0] = Motion::Zero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    const Motion vj = detail::jointMotion(model, i, v.data() + model.idx_v[i]);
+    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + data.v[i].cross(vj);
+  }
+  return frameClassicalAcceleration(model, data, frame, rf);
+}
+
+}  // namespace modyn

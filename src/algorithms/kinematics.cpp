@@ -1,0 +1,114 @@
+#include "modyn/algorithms/kinematics.hpp"
+
+#include "joint_kernels.hpp"
+
+namespace modyn {
+
+void checkConfiguration(const Model& model, ConstVectorRef q) {
+  if (q.size() != model.nq)
+    throw ArgumentError("q has " + std::to_string(q.size()) + " entries; model '" + model.name +
+                        "' takes " + std::to_string(model.nq));
+}
+void checkVelocity(const Model& model, ConstVectorRef v, const char* what) {
+  if (v.size() != model.nv)
+    throw ArgumentError(std::string(what) + " has " + std::to_string(v.size()) + " entries; model '" +
+                        model.name + "' takes " + std::to_string(model.nv));
+}
+
+void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
+  checkConfiguration(model, q);
+  data.oMi[0] = Transform::Identity();
+  for (int i = 1; i < model.nbodies; ++i) {
+    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    const Transform& P = data.oMi[model.parent[i]];
+    data.oMi[i].R.noalias() = P.R * data.liMi[i].R;
+    data.oMi[i].p.noalias() = P.R * data.liMi[i].p;
+    data.oMi[i].p += P.p;
+  }
+}
+
+void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
+  checkVelocity(model, v);
+  forwardKinematics(model, data, q);
+  data.v[0] = Motion::Zero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) +
+                detail::jointMotion(model, i, v.data() + model.idx_v[i]);
+  }
+}
+
+void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                       ConstVectorRef a) {
+  checkVelocity(model, a, "a");
+  forwardKinematics(model, data, q, v);
+  data.a[0] = Motion::Zero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    const Motion vj = detail::jointMotion(model, i, v.data() + model.idx_v[i]);
+    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) +
+                detail::jointMotion(model, i, a.data() + model.idx_v[i]) + data.v[i].cross(vj);
+  }
+}
+
+void updateFramePlacements(const Model& model, Data& data) {
+  for (size_t f = 0; f < model.frames.size(); ++f)
+    data.oMf[f] = data.oMi[model.frames[f].body] * model.frames[f].placement;
+}
+
+const Transform& updateFramePlacement(const Model& model, Data& data, int frame) {
+  const Frame& f = model.frames[frame];
+  data.oMf[frame] = data.oMi[f.body] * f.placement;
+  return data.oMf[frame];
+}
+
+const Transform& framePlacement(const Model& model, Data& data, ConstVectorRef q, int frame) {
+  checkConfiguration(model, q);
+  const int body = model.frames[frame].body;
+  data.oMi[0] = Transform::Identity();
+  for (int k = model.support_begin[body]; k < model.support_begin[body + 1]; ++k) {
+    const int i = model.support[k];
+    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    const Transform& P = data.oMi[model.parent[i]];
+    data.oMi[i].R.noalias() = P.R * data.liMi[i].R;
+    data.oMi[i].p.noalias() = P.R * data.liMi[i].p;
+    data.oMi[i].p += P.p;
+  }
+  return updateFramePlacement(model, data, frame);
+}
+
+namespace {
+// Express a frame-local motion (at the frame origin, frame axes) as asked.
+Motion express(const Transform& oMf, const Motion& local, ReferenceFrame rf) {
+  switch (rf) {
+    case ReferenceFrame::Local: return local;
+    case ReferenceFrame::WorldAligned: return Motion(oMf.R * local.v, oMf.R * local.w);
+    case ReferenceFrame::World: return act(oMf, local);
+  }
+  return local;
+}
+}  // namespace
+
+Motion frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  const Frame& f = model.frames[frame];
+  const Transform oMf = data.oMi[f.body] * f.placement;
+  return express(oMf, actInv(f.placement, data.v[f.body]), rf);
+}
+
+Motion frameAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  const Frame& f = model.frames[frame];
+  const Transform oMf = data.oMi[f.body] * f.placement;
+  return express(oMf, actInv(f.placement, data.a[f.body]), rf);
+}
+
+Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  if (rf == ReferenceFrame::World)
+    throw ArgumentError("frameClassicalAcceleration: the classical acceleration is defined at the "
+                        "frame origin; use WorldAligned or Local");
+  const Frame& f = model.frames[frame];
+  const Transform oMf = data.oMi[f.body] * f.placement;
+  const Motion vf = actInv(f.placement, data.v[f.body]);
+  Motion af = actInv(f.placement, data.a[f.body]);
+  af.v += vf.w.cross(vf.v);
+  return express(oMf, af, rf);
+}
+
+}  // namespace modyn

@@ -1,0 +1,213 @@
+#include <unordered_map>
+#include <unordered_set>
+
+#include "modyn/errors.hpp"
+#include "modyn/model/assembly.hpp"
+#include "phases.hpp"
+
+namespace modyn::detail {
+
+namespace {
+
+JointType classify(JointKind kind, const Vector3& axis) {
+  if (kind == JointKind::Screw) return JointType::Screw;
+  const bool rev = kind == JointKind::Revolute;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(axis(k)) == 1.0 && axis((k + 1) % 3) == 0.0 && axis((k + 2) % 3) == 0.0) {
+      const int base = rev ? static_cast<int>(JointType::RevoluteX) : static_cast<int>(JointType::PrismaticX);
+      return static_cast<JointType>(base + k);
+    }
+  }
+  return rev ? JointType::Revolute : JointType::Prismatic;
+}
+
+class TreeBuilder {
+ public:
+  TreeBuilder(const CompileOptions& o, Model& m) : options_(o), model_(m) {}
+
+  void addWorld(Base& base) {
+    model_.parent.push_back(-1);
+    model_.joint_type.push_back(JointType::Root);
+    model_.axis.push_back(Vector3::Zero());
+    model_.pitch.push_back(0.0);
+    model_.placement.push_back(Transform::Identity());
+    model_.inertia.push_back(Inertia::Zero());
+    model_.nq_joint.push_back(0);
+    model_.nv_joint.push_back(0);
+    model_.joint_names.push_back("");
+    model_.body_names.push_back(base.fullName());
+    model_.limits.push_back({});
+    visited_.insert(&base);
+    addFrame(base, 0, base.placement(), FrameKind::Base);
+    walk(base.frame_b, 0, base.placement());
+  }
+
+  bool visited(const Component* c) const { return visited_.count(c) != 0; }
+
+ private:
+  void walk(Connector& out, int body, const Transform& bodyTout) {
+    for (Connector* child : out.resolve().peers()) visit(*child, body, bodyTout);
+  }
+
+  void visit(Connector& in, int body, const Transform& bodyTin) {
+    Component& c = in.owner();
+    visited_.insert(&c);
+    switch (c.kind()) {
+      case ComponentKind::Joint: {
+        auto& j = static_cast<Joint&>(c);
+        const double n = j.axis().norm();
+        if (!(n > 1e-9) || !j.axis().allFinite())
+          throw ModelError(j.describe() + ": axis (" + vec(j.axis()) +
+                           ") has zero length; give a non-zero direction");
+        if (j.mode() == JointMode::Dependent)
+          throw ModelError(j.describe() +
+                           " is DEPENDENT but is closed by no connecting rod loop; dependent joints "
+                           "are solved by loop closures, which this model has none of");
+        if (j.limits().lower > j.limits().upper)
+          throw ModelError(j.describe() + ": lower limit " + std::to_string(j.limits().lower) +
+                           " is above upper limit " + std::to_string(j.limits().upper));
+        const Vector3 axis = j.axis() / n;
+        const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), 1, 1);
+        model_.limits.back() = j.limits();
+        walk(j.frame_b, b, Transform::Identity());
+        break;
+      }
+      case ComponentKind::FreeFlyer: {
+        auto& f = static_cast<FreeFlyerJoint&>(c);
+        const int b = addBody(c, body, bodyTin, JointType::FreeFlyer, Vector3::Zero(), 0.0, 7, 6);
+        walk(f.frame_b, b, Transform::Identity());
+        break;
+      }
+      case ComponentKind::FixedJoint: {
+        auto& f = static_cast<FixedJoint&>(c);
+        const Transform T = bodyTin * f.placement();
+        addFrame(c, body, T, FrameKind::Other);
+        walk(f.frame_b, body, T);
+        break;
+      }
+      case ComponentKind::Link: {
+        auto& l = static_cast<Link&>(c);
+        addMass(c, l.massProperties(), body, bodyTin);
+        nameBody(c, body);
+        const Transform T = bodyTin * l.placement();
+        addFrame(c, body, T, FrameKind::Link);
+        walk(l.frame_b, body, T);
+        for (const auto& p : l.ports()) {
+          const Transform Tp = bodyTin * p.placement;
+          if (!c.name().empty()) addNamedFrame(c.fullName() + "." + p.connector->name(), body, Tp, FrameKind::Port);
+          walk(*p.connector, body, Tp);
+        }
+        break;
+      }
+      case ComponentKind::Body: {
+        auto& bd = static_cast<Body&>(c);
+        addMass(c, bd.massProperties(), body, bodyTin);
+        nameBody(c, body);
+        addFrame(c, body, bodyTin, FrameKind::Body);
+        break;
+      }
+      case ComponentKind::ConnectingRod:
+        throw ModelError(c.describe() +
+                         ": closed loops through connecting rods are not compiled yet by this "
+                         "version of modyn (tracked in the closed-loop issue)");
+      case ComponentKind::Base:
+      case ComponentKind::Assembly:
+        throw ModelError(c.describe() + " cannot be a child of another component");
+    }
+  }
+
+  int addBody(Component& c, int parent, const Transform& placement, JointType type, const Vector3& axis,
+              double pitch, int nq, int nv) {
+    const int b = static_cast<int>(model_.parent.size());
+    model_.parent.push_back(parent);
+    model_.joint_type.push_back(type);
+    model_.axis.push_back(axis);
+    model_.pitch.push_back(pitch);
+    model_.placement.push_back(placement);
+    model_.inertia.push_back(Inertia::Zero());
+    model_.nq_joint.push_back(nq);
+    model_.nv_joint.push_back(nv);
+    model_.joint_names.push_back(c.fullName());
+    model_.body_names.push_back(c.fullName());
+    model_.limits.push_back({});
+    body_named_.push_back(false);
+    addFrame(c, b, Transform::Identity(), FrameKind::Joint);
+    return b;
+  }
+
+  void nameBody(const Component& c, int body) {
+    if (body == 0 || c.name().empty()) return;
+    if (!body_named_[body - 1]) {
+      model_.body_names[body] = c.fullName();
+      body_named_[body - 1] = true;
+    }
+  }
+
+  void addMass(const Component& c, const MassProperties& mp, int body, const Transform& bodyTin) {
+    if (!std::isfinite(mp.mass) || mp.mass < 0.0 || !mp.com.allFinite())
+      throw ModelError(c.describe() + ": mass " + std::to_string(mp.mass) +
+                       " kg is invalid; a mass must be finite and >= 0");
+    const std::string problem = checkInertia(mp.mass, mp.inertia);
+    if (!problem.empty()) {
+      const std::string msg = c.describe() + ": " + problem;
+      if (options_.inertia == InertiaCheck::Reject) throw ModelError(msg);
+      model_.warnings.push_back(msg);
+    }
+    if (mp.mass == 0.0 && mp.inertia.isZero(0.0)) return;
+    model_.inertia[body] = model_.inertia[body] + Inertia(mp.mass, mp.com, mp.inertia).transformed(bodyTin);
+  }
+
+  void addFrame(const Component& c, int body, const Transform& T, FrameKind kind) {
+    if (c.name().empty()) return;
+    addNamedFrame(c.fullName(), body, T, kind);
+  }
+  void addNamedFrame(const std::string& name, int body, const Transform& T, FrameKind kind) {
+    if (!frame_names_.insert(name).second)
+      throw ModelError("two components are named '" + name + "'; names of components must be unique");
+    model_.frames.push_back(Frame{name, body, T, kind});
+  }
+
+  static std::string vec(const Vector3& v) {
+    return std::to_string(v.x()) + ", " + std::to_string(v.y()) + ", " + std::to_string(v.z());
+  }
+
+  const CompileOptions& options_;
+  Model& model_;
+  std::unordered_set<const Component*> visited_;
+  std::unordered_set<std::string> frame_names_;
+  std::vector<bool> body_named_;
+};
+
+// A component not reached from the base while every A connector has one
+// parent lies on (or hangs below) a cycle: follow parents until one repeats.
+[[noreturn]] void reportCycle(Component* start) {
+  std::vector<Component*> chain;
+  std::unordered_map<Component*, size_t> pos;
+  Component* c = start;
+  while (pos.find(c) == pos.end()) {
+    pos[c] = chain.size();
+    chain.push_back(c);
+    Connector* a = nullptr;
+    for (Connector* k : c->connectors())
+      if (k->side() == ConnectorSide::A && !k->peers().empty()) a = k;
+    c = &a->peers().front()->owner();
+  }
+  std::string path;
+  for (size_t i = pos[c]; i < chain.size(); ++i) path += "'" + chain[i]->fullName() + "' <- ";
+  path += "'" + c->fullName() + "'";
+  throw ModelError("kinematic cycle " + path +
+                   " is not closed by a connecting rod; a component's frame_a must lead back to the "
+                   "base");
+}
+
+}  // namespace
+
+void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
+               Model& model) {
+  TreeBuilder builder(options, model);
+  builder.addWorld(base);
+  for (Component* c : components)
+    if (!builder.visited(c)) reportCycle(c);
+}
+
+}  // namespace modyn::detail

@@ -1,0 +1,78 @@
+#include "modyn/compile/model.hpp"
+
+#include "modyn/errors.hpp"
+
+namespace modyn {
+
+const char* toString(JointType t) {
+  switch (t) {
+    case JointType::Root: return "root";
+    case JointType::RevoluteX: return "revolute-x";
+    case JointType::RevoluteY: return "revolute-y";
+    case JointType::RevoluteZ: return "revolute-z";
+    case JointType::Revolute: return "revolute";
+    case JointType::PrismaticX: return "prismatic-x";
+    case JointType::PrismaticY: return "prismatic-y";
+    case JointType::PrismaticZ: return "prismatic-z";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Screw: return "screw";
+    case JointType::FreeFlyer: return "free-flyer";
+  }
+  return "?";
+}
+
+const char* toString(FrameKind k) {
+  switch (k) {
+    case FrameKind::Base: return "base";
+    case FrameKind::Joint: return "joint";
+    case FrameKind::Link: return "link";
+    case FrameKind::Body: return "body";
+    case FrameKind::Port: return "port";
+    case FrameKind::Other: return "frame";
+  }
+  return "?";
+}
+
+namespace {
+template <class Names>
+std::string listSome(const Names& names, size_t max = 12) {
+  std::string s;
+  size_t n = 0;
+  for (const auto& nm : names) {
+    if (nm.empty()) continue;
+    if (n == max) return s + ", ...";
+    s += (n++ == 0 ? "" : ", ") + nm;
+  }
+  return s;
+}
+}  // namespace
+
+bool Model::hasFrame(const std::string& name) const {
+  for (const Frame& f : frames)
+    if (f.name == name) return true;
+  return false;
+}
+
+int Model::frameId(const std::string& name) const {
+  for (size_t i = 0; i < frames.size(); ++i)
+    if (frames[i].name == name) return static_cast<int>(i);
+  std::vector<std::string> names;
+  for (const Frame& f : frames) names.push_back(f.name);
+  throw ArgumentError("model '" + this->name + "' has no frame '" + name + "' (frames: " +
+                      listSome(names, 40) + ")");
+}
+
+int Model::jointId(const std::string& name) const {
+  for (int i = 1; i < nbodies; ++i)
+    if (joint_names[i] == name) return i;
+  throw ArgumentError("model '" + this->name + "' has no joint '" + name + "' (joints: " +
+                      listSome(joint_names, 40) + ")");
+}
+
+double Model::totalMass() const {
+  double m = 0.0;
+  for (const Inertia& I : inertia) m += I.mass;
+  return m;
+}
+
+}  // namespace modyn

@@ -1,0 +1,89 @@
+#include "support/test_models.hpp"
+
+#include <Eigen/Eigenvalues>
+
+namespace modyn::test {
+
+std::string sharedPath(const std::string& relative) { return std::string(MODYN_SHARED_DIR) + "/" + relative; }
+std::string sourcePath(const std::string& relative) { return std::string(MODYN_SOURCE_DIR) + "/" + relative; }
+
+Transform randomTransform(std::mt19937_64& rng, double scale) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond quat(n(rng), n(rng), n(rng), n(rng));
+  quat.normalize();
+  return Transform(quat.toRotationMatrix(), scale * Vector3(n(rng), n(rng), n(rng)));
+}
+
+MassProperties randomMassProperties(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.1, 1.0);
+  MassProperties mp;
+  mp.mass = 0.5 + 4.0 * u(rng);
+  mp.com = Vector3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 0.4;
+  // Principal moments from a random box keep the triangle inequality.
+  const double a = u(rng), b = u(rng), c = u(rng);
+  const Vector3 d = mp.mass / 12.0 * Vector3(b * b + c * c, a * a + c * c, a * a + b * b);
+  const Matrix3 R = randomTransform(rng).R;
+  mp.inertia = R * d.asDiagonal() * R.transpose();
+  mp.inertia = 0.5 * (mp.inertia + mp.inertia.transpose()).eval();
+  return mp;
+}
+
+std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOptions& o) {
+  auto robot = std::make_unique<Manipulator>("random_tree");
+  Base& base = robot->add<Base>("world_base", randomTransform(rng, 0.2));
+  connect(*robot, base);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> n(0.0, 1.0);
+  // Attachment points: B connectors that can take a child.
+  std::vector<Connector*> outs;
+  if (o.free_flyer) {
+    auto& ff = robot->add<FreeFlyerJoint>("floating");
+    connect(base.frame_b, ff.frame_a);
+    auto& trunk = robot->add<Link>(randomTransform(rng), randomMassProperties(rng), "trunk");
+    connect(ff.frame_b, trunk.frame_a);
+    outs.push_back(&trunk.frame_b);
+  } else {
+    outs.push_back(&base.frame_b);
+  }
+  for (int k = 0; k < o.joints; ++k) {
+    Connector* parent = outs[static_cast<size_t>(u(rng) * static_cast<double>(outs.size())) % outs.size()];
+    if (o.fixed_offsets && u(rng) < 0.3) {
+      auto& fj = robot->add<FixedJoint>(randomTransform(rng), "f" + std::to_string(k));
+      connect(*parent, fj.frame_a);
+      parent = &fj.frame_b;
+    }
+    Vector3 axis = unitAxis(static_cast<Axis>(static_cast<int>(u(rng) * 3.0) % 3));
+    if (u(rng) < 0.3) axis = -axis;
+    if (o.general_axes && u(rng) < 0.4) axis = Vector3(n(rng), n(rng), n(rng)).normalized();
+    const double kind = u(rng);
+    const std::string jn = "j" + std::to_string(k);
+    Joint* j;
+    if (kind < 0.6)
+      j = &robot->add<RevoluteJoint>(axis, DRIVEN, jn);
+    else if (kind < 0.85)
+      j = &robot->add<PrismaticJoint>(axis, DRIVEN, jn);
+    else
+      j = &robot->add<ScrewJoint>(axis, 0.2 * n(rng), DRIVEN, jn);
+    connect(*parent, j->frame_a);
+    auto& link = robot->add<Link>(randomTransform(rng), randomMassProperties(rng), "l" + std::to_string(k));
+    connect(j->frame_b, link.frame_a);
+    outs.push_back(&link.frame_b);
+    if (o.fixed_offsets && u(rng) < 0.3) {
+      Connector& port = link.addPort("side", randomTransform(rng));
+      outs.push_back(&port);
+    }
+    if (u(rng) < 0.2) {
+      auto& p = robot->add<Body>(randomMassProperties(rng), "p" + std::to_string(k));
+      connect(link.frame_b, p.frame_a);
+    }
+  }
+  robot->init();
+  return robot;
+}
+
+double maxAbsDiff(const MatrixX& a, const MatrixX& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return std::numeric_limits<double>::infinity();
+  return (a - b).cwiseAbs().maxCoeff();
+}
+
+}  // namespace modyn::test

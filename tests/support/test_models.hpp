@@ -1,0 +1,34 @@
+#pragma once
+// Small models built from components for the tests, and random trees.
+#include <memory>
+#include <random>
+#include <string>
+
+#include "modyn/modyn.hpp"
+
+namespace modyn::test {
+
+// Path of a file in ../shared (robots, reference data).
+std::string sharedPath(const std::string& relative);
+std::string sourcePath(const std::string& relative);
+
+struct RandomTreeOptions {
+  int joints = 8;
+  bool free_flyer = false;      // root joint is a free-flyer
+  bool general_axes = true;     // also non-axis-aligned revolute/prismatic/screw axes
+  bool fixed_offsets = true;    // insert FixedJoints and links with ports
+};
+
+// A random tree of random joints (revolute, prismatic, screw) with random
+// placements and physically valid random inertias; every joint named "j<k>",
+// every link "l<k>", plus a few payload bodies "p<k>".
+std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOptions& o = {});
+
+// Random valid mass properties.
+MassProperties randomMassProperties(std::mt19937_64& rng);
+Transform randomTransform(std::mt19937_64& rng, double scale = 0.5);
+
+// Max absolute entry-wise difference.
+double maxAbsDiff(const MatrixX& a, const MatrixX& b);
+
+}  // namespace modyn::test

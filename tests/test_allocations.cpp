@@ -1,0 +1,36 @@
+// Hot paths allocate nothing: count operator new around the algorithms.
+#include <gtest/gtest.h>
+
+#include "modyn/modyn.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/test_models.hpp"
+
+using namespace modyn;
+
+TEST(Allocations, KinematicsAndJacobiansAllocateNothing) {
+  std::mt19937_64 rng(5);
+  for (bool ff : {false, true}) {
+    auto robot = test::randomTree(rng, {.joints = 12, .free_flyer = ff});
+    const Model& m = robot->model();
+    Data d(m);
+    const VectorX q = randomConfiguration(m, rng);
+    const VectorX v = VectorX::Ones(m.nv), a = VectorX::Ones(m.nv);
+    const int f = static_cast<int>(m.frames.size()) - 1;
+    const std::size_t n = test::allocationsDuring([&] {
+      forwardKinematics(m, d, q);
+      forwardKinematics(m, d, q, v);
+      forwardKinematics(m, d, q, v, a);
+      updateFramePlacements(m, d);
+      framePlacement(m, d, q, f);
+      computeFrameJacobian(m, d, q, f);
+      frameJacobian(m, d, f, ReferenceFrame::Local);
+      frameJacobian(m, d, f, ReferenceFrame::World);
+      frameVelocity(m, d, f);
+      frameClassicalAcceleration(m, d, f);
+      frameAccelerationBias(m, d, q, v, f);
+    });
+    EXPECT_EQ(n, 0u);
+  }
+  // The counter works: a vector allocates.
+  EXPECT_GT(test::allocationsDuring([] { std::vector<double> x(10); (void)x; }), 0u);
+}
