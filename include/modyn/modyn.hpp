@@ -11,4 +11,7 @@
 #include "modyn/model/assembly.hpp"
 #include "modyn/model/bodies.hpp"
 #include "modyn/model/joints.hpp"
+#include "modyn/io/load.hpp"
+#include "modyn/io/urdf.hpp"
+#include "modyn/io/yaml_model.hpp"
 #include "modyn/model/manipulator.hpp"
