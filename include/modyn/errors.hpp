@@ -20,10 +20,7 @@ class ModelError : public Error {
 // A malformed model file; the message starts with "file:line: ".
 class ParseError : public Error {
  public:
-  ParseError(const std::string& file, int line, const std::string& what)
-      : Error(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what),
-        file_(file),
-        line_(line) {}
+  ParseError(const std::string& file, int line, const std::string& what);
   const std::string& file() const { return file_; }
   int line() const { return line_; }
 

@@ -1,0 +1,20 @@
+#include "modyn/errors.hpp"
+
+namespace modyn {
+
+namespace {
+std::string location(const std::string& file, int line) {
+  std::string s = file;
+  if (line > 0) {
+    s += ':';
+    s += std::to_string(line);
+  }
+  s += ": ";
+  return s;
+}
+}  // namespace
+
+ParseError::ParseError(const std::string& file, int line, const std::string& what)
+    : Error(location(file, line) + what), file_(file), line_(line) {}
+
+}  // namespace modyn
