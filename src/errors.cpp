@@ -4,12 +4,11 @@ namespace modyn {
 
 namespace {
 std::string location(const std::string& file, int line) {
-  std::string s = file;
-  if (line > 0) {
-    s += ':';
-    s += std::to_string(line);
-  }
-  s += ": ";
+  std::string s;
+  s.reserve(file.size() + 16);
+  s.append(file);
+  if (line > 0) s.append(":").append(std::to_string(line));
+  s.append(": ");
   return s;
 }
 }  // namespace
