@@ -34,3 +34,31 @@ TEST(Allocations, KinematicsAndJacobiansAllocateNothing) {
   // The counter works: a vector allocates.
   EXPECT_GT(test::allocationsDuring([] { std::vector<double> x(10); (void)x; }), 0u);
 }
+
+TEST(Allocations, DynamicsAllocateNothing) {
+  std::mt19937_64 rng(6);
+  for (bool ff : {false, true}) {
+    auto robot = test::randomTree(rng, {.joints = 12, .free_flyer = ff});
+    const Model& m = robot->model();
+    Data d(m);
+    const VectorX q = randomConfiguration(m, rng);
+    const VectorX v = VectorX::Ones(m.nv), a = VectorX::Ones(m.nv), tau = VectorX::Ones(m.nv);
+    ExternalForces fext(m);
+    forwardKinematics(m, d, q);
+    const std::size_t n = test::allocationsDuring([&] {
+      rnea(m, d, q, v, a);
+      fext.clear();
+      fext.addAtFrame(d, 1, Force(Vector3(1, 2, 3), Vector3(0, 0, 1)));
+      rnea(m, d, q, v, a, fext.bodyForces());
+      computeGeneralizedGravity(m, d, q);
+      nonLinearEffects(m, d, q, v);
+      crba(m, d, q);
+      aba(m, d, q, v, tau);
+      aba(m, d, q, v, tau, fext.bodyForces());
+      forwardDynamicsCholesky(m, d, q, v, tau);
+      kineticEnergy(m, d, q, v);
+      potentialEnergy(m, d, q);
+    });
+    EXPECT_EQ(n, 0u);
+  }
+}

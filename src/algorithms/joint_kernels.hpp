@@ -113,4 +113,37 @@ inline Motion jointAxisMotion(const Model& m, int i, int k) {
   return Motion(ax * m.pitch[i], ax);  // screw
 }
 
+// tau_joint = S^T f for the joint into body i (writes nv_joint entries).
+inline void jointForce(const Model& m, int i, const Force& f, double* tau) {
+  const Vector3& ax = m.axis[i];
+  switch (m.joint_type[i]) {
+    case JointType::RevoluteX:
+    case JointType::RevoluteY:
+    case JointType::RevoluteZ:
+    case JointType::Revolute:
+      tau[0] = ax.dot(f.n);
+      return;
+    case JointType::PrismaticX:
+    case JointType::PrismaticY:
+    case JointType::PrismaticZ:
+    case JointType::Prismatic:
+      tau[0] = ax.dot(f.f);
+      return;
+    case JointType::Screw:
+      tau[0] = m.pitch[i] * ax.dot(f.f) + ax.dot(f.n);
+      return;
+    case JointType::FreeFlyer:
+      for (int k = 0; k < 3; ++k) {
+        tau[k] = f.f(k);
+        tau[3 + k] = f.n(k);
+      }
+      return;
+    case JointType::Root:
+      return;
+  }
+}
+
+// Motion subspace S of a one-coordinate joint as a 6-vector [lin; ang].
+inline Vector6 jointAxisVector(const Model& m, int i) { return jointAxisMotion(m, i, 0).vector(); }
+
 }  // namespace modyn::detail

@@ -8,6 +8,20 @@ Data::Data(const Model& model)
       v(model.nbodies),
       a(model.nbodies),
       oMf(model.frames.size()),
-      J(Matrix6X::Zero(6, model.nv)) {}
+      J(Matrix6X::Zero(6, model.nv)),
+      f(model.nbodies),
+      tau(VectorX::Zero(model.nv)),
+      g(VectorX::Zero(model.nv)),
+      nle(VectorX::Zero(model.nv)),
+      Ic(model.nbodies),
+      M(MatrixX::Zero(model.nv, model.nv)),
+      llt(model.nv),
+      IA(model.nbodies, Matrix6::Zero()),
+      pA(model.nbodies),
+      c(model.nbodies),
+      U(Matrix6X::Zero(6, model.nv)),
+      Dinv(model.nbodies, Matrix6::Zero()),
+      u(VectorX::Zero(model.nv)),
+      ddq(VectorX::Zero(model.nv)) {}
 
 }  // namespace modyn

@@ -20,6 +20,10 @@ struct CompileOptions {
   // assembly); any of them not connected to the base is an error.
   std::vector<const Component*> expected;
   std::string name = "robot";
+  // Mimic couplings (URDF <mimic>) copied into Model::mimics; recorded only.
+  std::vector<MimicRecord> mimics;
+  // Gravity of the model (copied into Model::gravity).
+  Vector3 gravity{0.0, 0.0, -9.81};
 };
 
 Model compile(Base& base, const CompileOptions& options = {});

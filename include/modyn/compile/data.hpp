@@ -1,9 +1,11 @@
 #pragma once
 // Workspace of the algorithms, sized once from a Model. Each algorithm family
 // uses its own fields; nothing here is resized by an algorithm.
+#include <Eigen/Cholesky>
 #include <vector>
 
 #include "modyn/compile/model.hpp"
+#include "modyn/math/rigid_inertia.hpp"
 
 namespace modyn {
 
@@ -17,6 +19,26 @@ struct Data {
   std::vector<Motion> a;        // body spatial acceleration, body axes (nbodies)
   std::vector<Transform> oMf;   // world_T_frame (nframes)
   Matrix6X J;                   // frame Jacobian (6 x nv)
+
+  // Inverse dynamics
+  std::vector<Force> f;  // wrench transmitted by the joint into each body, body axes (nbodies)
+  VectorX tau;           // joint forces (nv)
+  VectorX g;             // generalized gravity (nv)
+  VectorX nle;           // nonlinear effects C v + g (nv)
+
+  // Inertia matrix
+  std::vector<RigidInertia> Ic;  // composite inertia of each subtree, body axes (nbodies)
+  MatrixX M;                     // joint-space inertia matrix (nv x nv)
+  Eigen::LLT<MatrixX> llt;       // Cholesky factor of M (forwardDynamicsCholesky)
+
+  // Articulated-body algorithm
+  std::vector<Matrix6> IA;  // articulated inertia, body axes (nbodies)
+  std::vector<Force> pA;    // articulated bias force, body axes (nbodies)
+  std::vector<Motion> c;    // velocity-product acceleration v x (S qdot) (nbodies)
+  Matrix6X U;               // IA * S per joint column (6 x nv)
+  std::vector<Matrix6> Dinv;  // (S^T IA S)^-1, top-left nv_joint block used (nbodies)
+  VectorX u;                // tau - S^T pA (nv)
+  VectorX ddq;              // joint accelerations (nv)
 };
 
 }  // namespace modyn

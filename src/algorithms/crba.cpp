@@ -1,0 +1,49 @@
+// Composite-rigid-body algorithm: M(q) column by column, upper triangle, mirrored.
+#include "joint_kernels.hpp"
+#include "modyn/algorithms/dynamics.hpp"
+
+namespace modyn {
+
+const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
+  checkConfiguration(model, q);
+  for (int i = 1; i < model.nbodies; ++i) {
+    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    data.Ic[i] = RigidInertia(model.inertia[i]);
+  }
+  MatrixX& M = data.M;
+  M.setZero();
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    const int iv = model.idx_v[i];
+    for (int k = 0; k < model.nv_joint[i]; ++k) {
+      // F: the force needed to accelerate subtree i with unit joint rate k.
+      Force F = data.Ic[i] * detail::jointAxisMotion(model, i, k);
+      detail::jointForce(model, i, F, M.col(iv + k).data() + iv);
+      for (int j = i; model.parent[j] > 0; j = model.parent[j]) {
+        F = act(data.liMi[j], F);
+        const int p = model.parent[j];
+        detail::jointForce(model, p, F, M.col(iv + k).data() + model.idx_v[p]);
+      }
+    }
+    if (model.parent[i] > 0) data.Ic[model.parent[i]] += data.Ic[i].transformed(data.liMi[i]);
+  }
+  // Columns hold rows <= column (ancestors come first): mirror into the lower triangle.
+  for (int c = 0; c < model.nv; ++c)
+    for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
+  return M;
+}
+
+const VectorX& forwardDynamicsCholesky(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                       ConstVectorRef tau) {
+  checkVelocity(model, tau, "tau");
+  nonLinearEffects(model, data, q, v);
+  crba(model, data, q);
+  data.llt.compute(data.M);
+  if (data.llt.info() != Eigen::Success)
+    throw ArgumentError("forwardDynamicsCholesky: the inertia matrix of model '" + model.name +
+                        "' is not positive definite at this configuration (a massless subtree?)");
+  data.ddq = tau - data.nle;
+  data.llt.solveInPlace(data.ddq);
+  return data.ddq;
+}
+
+}  // namespace modyn

@@ -1,0 +1,88 @@
+// Recursive Newton-Euler inverse dynamics, body-axes formulation. Gravity enters
+// as an upward acceleration of the world, so data.a holds a - g after rnea().
+#include "joint_kernels.hpp"
+#include "modyn/algorithms/dynamics.hpp"
+
+namespace modyn {
+
+namespace {
+const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                        ConstVectorRef a, const BodyForces* fext) {
+  checkConfiguration(model, q);
+  checkVelocity(model, v);
+  checkVelocity(model, a, "a");
+  if (fext != nullptr && static_cast<int>(fext->size()) != model.nbodies)
+    throw ArgumentError("rnea: external forces need one wrench per body (" + std::to_string(model.nbodies) +
+                        "), got " + std::to_string(fext->size()));
+  data.v[0] = Motion::Zero();
+  data.a[0] = Motion(-model.gravity, Vector3::Zero());
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int iv = model.idx_v[i];
+    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    const Transform& X = data.liMi[i];
+    const Motion vj = detail::jointMotion(model, i, v.data() + iv);
+    data.v[i] = actInv(X, data.v[model.parent[i]]) + vj;
+    data.a[i] = actInv(X, data.a[model.parent[i]]) + detail::jointMotion(model, i, a.data() + iv) +
+                data.v[i].cross(vj);
+    const Inertia& I = model.inertia[i];
+    data.f[i] = I * data.a[i] + crossForce(data.v[i], I * data.v[i]);
+    if (fext != nullptr) data.f[i] -= (*fext)[i];
+  }
+  for (int i = model.nbodies - 1; i > 0; --i) {
+    detail::jointForce(model, i, data.f[i], data.tau.data() + model.idx_v[i]);
+    if (model.parent[i] > 0) data.f[model.parent[i]] += act(data.liMi[i], data.f[i]);
+  }
+  return data.tau;
+}
+}  // namespace
+
+const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
+  return rneaImpl(model, data, q, v, a, nullptr);
+}
+
+const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
+                    const BodyForces& fext) {
+  return rneaImpl(model, data, q, v, a, &fext);
+}
+
+const VectorX& computeGeneralizedGravity(const Model& model, Data& data, ConstVectorRef q) {
+  data.ddq.setZero();  // a zero vector of size nv without allocating
+  rneaImpl(model, data, q, data.ddq, data.ddq, nullptr);
+  data.g = data.tau;
+  return data.g;
+}
+
+const VectorX& nonLinearEffects(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
+  data.ddq.setZero();
+  rneaImpl(model, data, q, v, data.ddq, nullptr);
+  data.nle = data.tau;
+  return data.nle;
+}
+
+void ExternalForces::clear() {
+  for (Force& f : f_) f = Force::Zero();
+}
+
+void ExternalForces::addAtFrame(const Data& data, int frame, const Force& w) {
+  const Frame& fr = model_->frames.at(static_cast<size_t>(frame));
+  const Vector3 p = (data.oMi[fr.body] * fr.placement).p;
+  // About the world origin in world axes, then into the body's axes.
+  f_[fr.body] += actInv(data.oMi[fr.body], Force(w.f, w.n + p.cross(w.f)));
+}
+
+double kineticEnergy(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
+  forwardKinematics(model, data, q, v);
+  double T = 0.0;
+  for (int i = 1; i < model.nbodies; ++i) T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
+  return T;
+}
+
+double potentialEnergy(const Model& model, Data& data, ConstVectorRef q) {
+  forwardKinematics(model, data, q);
+  double V = 0.0;
+  for (int i = 1; i < model.nbodies; ++i)
+    V -= model.inertia[i].mass * model.gravity.dot(data.oMi[i].act(model.inertia[i].com));
+  return V;
+}
+
+}  // namespace modyn
