@@ -1,0 +1,649 @@
+// The YAML model reader. Three steps:
+//   1. read: the YAML text becomes a description (Spec) of scopes — the model and
+//      each assembly template — with every key, type and value checked and every
+//      entry remembering its line;
+//   2. resolve: connect lists and exposed ports are checked against the names in
+//      their scope, template instantiation is checked for cycles and size;
+//   3. build: components are created in a Manipulator (assembly instances as
+//      Assembly objects owning their parts), connected, and init() is run.
+// Errors of any step, and ModelErrors of connect() and init(), become ParseErrors
+// at the line of the entry they concern. Reference: docs/model-format.md.
+#include "modyn/io/yaml_model.hpp"
+
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include "modyn/errors.hpp"
+#include "yaml_reader.hpp"
+
+namespace modyn {
+
+namespace {
+
+using namespace yamlio;
+
+constexpr size_t kMaxInputBytes = size_t{8} << 20;  // 8 MiB of YAML
+constexpr size_t kMaxComponents = 100000;           // after expanding assemblies
+constexpr int kMaxNesting = 32;                      // assemblies within assemblies
+
+enum class Kind { Base, Revolute, Prismatic, Screw, FreeFlyer, Fixed, Link, Body, Rod, Instance };
+
+struct TypeInfo {
+  const char* name;
+  Kind kind;
+  std::vector<std::string> keys;        // parameters besides name and type
+  std::vector<std::string> connectors;  // fixed connectors (links add their ports)
+};
+
+const std::vector<TypeInfo>& builtinTypes() {
+  static const std::vector<TypeInfo> types{
+      {"base", Kind::Base, {"placement"}, {"frame_b"}},
+      {"revolute", Kind::Revolute, {"axis", "mode", "limits"}, {"frame_a", "frame_b"}},
+      {"prismatic", Kind::Prismatic, {"axis", "mode", "limits"}, {"frame_a", "frame_b"}},
+      {"screw", Kind::Screw, {"axis", "pitch", "mode", "limits"}, {"frame_a", "frame_b"}},
+      {"free_flyer", Kind::FreeFlyer, {}, {"frame_a", "frame_b"}},
+      {"fixed", Kind::Fixed, {"placement"}, {"frame_a", "frame_b"}},
+      {"link", Kind::Link, {"placement", "mass", "com", "inertia", "ports"}, {"frame_a", "frame_b"}},
+      {"body", Kind::Body, {"mass", "com", "inertia"}, {"frame_a"}},
+      {"connecting_rod", Kind::Rod, {"length", "mass"}, {"frame_a1", "frame_a2"}},
+  };
+  return types;
+}
+
+const TypeInfo* findBuiltin(const std::string& type) {
+  for (const TypeInfo& t : builtinTypes())
+    if (type == t.name) return &t;
+  return nullptr;
+}
+
+std::vector<std::string> withNameAndType(const std::vector<std::string>& keys) {
+  std::vector<std::string> all{"name", "type"};
+  all.insert(all.end(), keys.begin(), keys.end());
+  return all;
+}
+
+// ---------------------------------------------------------------------------
+// The description read from the file
+
+struct Template;
+
+struct PortSpec {
+  std::string name;
+  Transform placement;
+  int line = 0;
+};
+
+struct ComponentSpec {
+  std::string name;
+  std::string type;
+  Kind kind = Kind::Fixed;
+  int line = 0;
+  Transform placement;
+  Vector3 axis = Vector3::UnitZ();
+  double pitch = 0.0;
+  JointMode mode = JointMode::Driven;
+  JointLimits limits;
+  MassProperties mass;
+  std::vector<PortSpec> ports;
+  double rod_length = 0.0;
+  double rod_mass = 0.0;
+  Template* instance_of = nullptr;
+};
+
+// One end of a connection: component (index in its scope) and connector name.
+struct End {
+  size_t component = 0;
+  std::string connector;
+};
+
+struct Connection {
+  End from, to;
+  int line = 0;
+};
+
+struct Exposure {
+  std::string port;
+  End inner;
+  int line = 0;
+};
+
+struct Scope {
+  std::string what;  // "the model" or "assembly 'arm'"
+  std::vector<ComponentSpec> components;
+  std::unordered_map<std::string, size_t> index;
+  std::vector<Connection> connections;
+};
+
+struct Template {
+  std::string name;
+  int line = 0;
+  YAML::Node node;
+  Fields fields, expose;
+  Scope scope;
+  std::vector<Exposure> exposures;
+  std::vector<std::string> ports;  // exposed port names, in order
+  int state = 0;                   // 0 unvisited, 1 on the DFS stack, 2 done
+  int depth = 0;                   // nesting depth of assemblies inside it (1 = none)
+  size_t size = 0;                 // components it expands to
+  bool used = false;
+};
+
+// ---------------------------------------------------------------------------
+// Step 1 and 2: reading and resolving
+
+class ModelReader {
+ public:
+  explicit ModelReader(const Reader& r) : r_(r) {}
+
+  void read(const YAML::Node& root) {
+    if (!root.IsDefined() || root.IsNull())
+      r_.fail(0, "the file is empty; a model is a mapping with 'components' and 'connect' lists");
+    const Fields top = r_.fields(root, "the model", {"name", "gravity", "assemblies", "components", "connect"});
+    if (const Field* f = top.find("name")) name_ = r_.identifier(f->value, "model 'name'");
+    if (const Field* f = top.find("gravity")) {
+      gravity_ = r_.vector3(f->value, "'gravity'");
+      gravity_line_ = lineOf(f->value);
+    }
+
+    // Template names first, so that components anywhere can use any of them.
+    if (const Field* f = top.find("assemblies")) {
+      const Fields defs = r_.fields(f->value, "'assemblies'");
+      for (const Field& d : defs.items()) {
+        const std::string tname = r_.identifier(d.key_node, "assembly name");
+        if (findBuiltin(tname) != nullptr)
+          r_.fail(d.key_node, "assembly name '" + tname + "' is a built-in component type; choose another");
+        auto t = std::make_unique<Template>();
+        t->name = tname;
+        t->line = lineOf(d.key_node);
+        t->node = d.value;
+        templates_.emplace(tname, std::move(t));
+        template_order_.push_back(tname);
+      }
+    }
+    for (const std::string& tname : template_order_) readTemplate(*templates_.at(tname));
+    for (const std::string& tname : template_order_) resolveTemplate(*templates_.at(tname));
+
+    model_.what = "the model";
+    const YAML::Node& comps = r_.require(top, "components", "the model");
+    readComponents(comps, model_, false);
+    int bases = 0;
+    for (const ComponentSpec& c : model_.components) {
+      if (c.kind != Kind::Base) continue;
+      if (++bases > 1)
+        r_.fail(c.line, "component '" + c.name + "' is a second base; a model has exactly one");
+      base_index_ = static_cast<size_t>(&c - model_.components.data());
+    }
+    if (bases == 0)
+      r_.fail(lineOf(comps), "the model has no component of type 'base'; add one, e.g. {name: base, type: base}");
+    if (const Field* f = top.find("connect")) readConnections(f->value, model_);
+
+    // Instantiation: no cycles, bounded depth and size.
+    size_t total = model_.components.size();
+    for (const ComponentSpec& c : model_.components)
+      if (c.instance_of != nullptr) {
+        visit(*c.instance_of, c.line, 1);
+        total += c.instance_of->size;
+      }
+    for (const std::string& tname : template_order_) visit(*templates_.at(tname), templates_.at(tname)->line, 1);
+    if (total > kMaxComponents)
+      r_.fail(lineOf(comps), "the model expands to " + std::to_string(total) + " components; at most " +
+                                 std::to_string(kMaxComponents) + " are supported");
+  }
+
+  const std::string& name() const { return name_; }
+  const Vector3& gravity() const { return gravity_; }
+  int gravityLine() const { return gravity_line_; }
+  const Scope& model() const { return model_; }
+  size_t baseIndex() const { return base_index_; }
+  const std::vector<std::string>& templateOrder() const { return template_order_; }
+  Template& templateNamed(const std::string& n) const { return *templates_.at(n); }
+
+ private:
+  // Pass 1: components and port names (so that any assembly can use any other).
+  void readTemplate(Template& t) {
+    const std::string what = "assembly '" + t.name + "'";
+    t.scope.what = what;
+    t.fields = r_.fields(t.node, what, {"components", "connect", "expose"});
+    readComponents(r_.require(t.fields, "components", what), t.scope, true);
+    const Field* ex = t.fields.find("expose");
+    if (ex == nullptr)
+      r_.fail(t.fields.line(), what + ": missing required key 'expose' (the ports of the assembly, e.g. "
+                                      "{frame_a: first.frame_a, frame_b: last.frame_b})");
+    t.expose = r_.fields(ex->value, what + " 'expose'");
+    for (const Field& p : t.expose.items()) t.ports.push_back(r_.identifier(p.key_node, what + " port name"));
+  }
+
+  // Pass 2: exposed connectors and connections.
+  void resolveTemplate(Template& t) {
+    const std::string& what = t.scope.what;
+    for (const Field& p : t.expose.items()) {
+      Exposure e;
+      e.port = p.key;
+      e.line = lineOf(p.value);
+      const std::string ref = r_.text(p.value, what + " port '" + e.port + "'");
+      const size_t dot = ref.find('.');
+      if (dot == std::string::npos)
+        r_.fail(p.value, what + " port '" + e.port + "' must name a connector as component.connector, got '" +
+                             ref + "'");
+      e.inner = endpoint(t.scope, p.value, ref.substr(0, dot), ref.substr(dot + 1));
+      t.exposures.push_back(e);
+    }
+    if (const Field* c = t.fields.find("connect")) readConnections(c->value, t.scope);
+  }
+
+  void readComponents(const YAML::Node& list, Scope& scope, bool in_template) {
+    if (!list.IsSequence() || list.size() == 0)
+      r_.fail(list, "'components' of " + scope.what + " must be a non-empty list, got " + describeNode(list));
+    for (auto it = list.begin(); it != list.end(); ++it) {
+      ComponentSpec c = readComponent(*it, scope, in_template);
+      if (scope.index.count(c.name) != 0)
+        r_.fail(c.line, "duplicate component name '" + c.name + "' in " + scope.what + " (first defined at line " +
+                            std::to_string(scope.components[scope.index[c.name]].line) + ")");
+      scope.index[c.name] = scope.components.size();
+      scope.components.push_back(std::move(c));
+    }
+  }
+
+  std::vector<std::string> typeNames() const {
+    std::vector<std::string> names;
+    for (const TypeInfo& t : builtinTypes()) names.push_back(t.name);
+    for (const std::string& t : template_order_) names.push_back(t);
+    return names;
+  }
+
+  ComponentSpec readComponent(const YAML::Node& n, const Scope& scope, bool in_template) {
+    const Fields f = r_.fields(n, "a component of " + scope.what);
+    ComponentSpec c;
+    c.line = f.line();
+    c.name = r_.identifier(r_.require(f, "name", "component of " + scope.what), "component name");
+    const YAML::Node& type_node = r_.require(f, "type", "component '" + c.name + "'");
+    c.type = r_.text(type_node, "component '" + c.name + "' type");
+    const TypeInfo* info = findBuiltin(c.type);
+    if (info == nullptr) {
+      auto t = templates_.find(c.type);
+      if (t == templates_.end())
+        r_.fail(type_node, "component '" + c.name + "' has unknown type '" + c.type + "'; " +
+                               suggestion(c.type, typeNames()) + "valid types: " + joinList(typeNames()));
+      r_.checkKeys(f, "component '" + c.name + "' (an instance of assembly '" + c.type + "')", {"name", "type"});
+      c.kind = Kind::Instance;
+      c.instance_of = t->second.get();
+      return c;
+    }
+    c.kind = info->kind;
+    const std::string what = c.type + " '" + c.name + "'";
+    r_.checkKeys(f, what, withNameAndType(info->keys));
+    if (c.kind == Kind::Base && in_template)
+      r_.fail(c.line, what + ": an assembly cannot contain a base; the base belongs to the model");
+
+    auto optional = [&](const char* key) -> const YAML::Node* {
+      const Field* e = f.find(key);
+      return e != nullptr ? &e->value : nullptr;
+    };
+    if (const YAML::Node* p = optional("placement")) c.placement = r_.placement(*p, what + " 'placement'");
+    if (c.kind == Kind::Revolute || c.kind == Kind::Prismatic || c.kind == Kind::Screw) {
+      c.axis = axis(r_.require(f, "axis", what), what);
+      if (c.kind == Kind::Screw) c.pitch = r_.number(r_.require(f, "pitch", what), what + " 'pitch'");
+      if (const YAML::Node* m = optional("mode")) {
+        const std::string mode = r_.text(*m, what + " 'mode'");
+        if (mode == "driven") c.mode = JointMode::Driven;
+        else if (mode == "dependent") c.mode = JointMode::Dependent;
+        else r_.fail(*m, what + " 'mode' must be 'driven' or 'dependent', got '" + mode + "'");
+      }
+      if (const YAML::Node* l = optional("limits")) c.limits = limits(*l, what);
+    }
+    if (c.kind == Kind::Link || c.kind == Kind::Body) {
+      if (const YAML::Node* m = optional("mass")) {
+        c.mass.mass = r_.number(*m, what + " 'mass'");
+        if (c.mass.mass < 0.0) r_.fail(*m, what + " 'mass' must be >= 0 kg, got " + describeNode(*m));
+      }
+      if (const YAML::Node* m = optional("com")) c.mass.com = r_.vector3(*m, what + " 'com'");
+      if (const YAML::Node* m = optional("inertia")) c.mass.inertia = r_.inertia(*m, what + " 'inertia'");
+    }
+    if (const YAML::Node* p = optional("ports")) {
+      const Fields ports = r_.fields(*p, what + " 'ports'");
+      for (const Field& e : ports.items()) {
+        PortSpec ps;
+        ps.name = r_.identifier(e.key_node, what + " port name");
+        if (ps.name == "frame_a" || ps.name == "frame_b")
+          r_.fail(e.key_node, what + ": port name '" + ps.name + "' is reserved for the link's own frames");
+        ps.line = lineOf(e.key_node);
+        ps.placement = r_.placement(e.value, what + " port '" + ps.name + "'");
+        c.ports.push_back(ps);
+      }
+    }
+    if (c.kind == Kind::Rod) {
+      if (const YAML::Node* m = optional("length")) {
+        c.rod_length = r_.number(*m, what + " 'length'");
+        if (c.rod_length < 0.0)
+          r_.fail(*m, what + " 'length' must be >= 0 m (0: taken from the initial configuration)");
+      }
+      if (const YAML::Node* m = optional("mass")) {
+        c.rod_mass = r_.number(*m, what + " 'mass'");
+        if (c.rod_mass < 0.0) r_.fail(*m, what + " 'mass' must be >= 0 kg, got " + describeNode(*m));
+      }
+    }
+    return c;
+  }
+
+  Vector3 axis(const YAML::Node& n, const std::string& what) const {
+    if (n.IsScalar()) {
+      const std::string s = n.Scalar();
+      static const std::vector<std::pair<std::string, Vector3>> named{
+          {"x", Vector3::UnitX()},  {"y", Vector3::UnitY()},  {"z", Vector3::UnitZ()},
+          {"+x", Vector3::UnitX()}, {"+y", Vector3::UnitY()}, {"+z", Vector3::UnitZ()},
+          {"-x", -Vector3::UnitX()}, {"-y", -Vector3::UnitY()}, {"-z", -Vector3::UnitZ()}};
+      for (const auto& [k, v] : named)
+        if (s == k) return v;
+      r_.fail(n, what + " 'axis' must be one of x, y, z, -x, -y, -z or a list [x, y, z], got " + describeNode(n));
+    }
+    const Vector3 a = r_.vector3(n, what + " 'axis'");
+    if (!(a.norm() > 1e-9)) r_.fail(n, what + " 'axis' has zero length; give a non-zero direction");
+    return a;
+  }
+
+  JointLimits limits(const YAML::Node& n, const std::string& what) const {
+    const Fields f = r_.fields(n, what + " 'limits'", {"lower", "upper", "velocity", "effort"});
+    JointLimits l;
+    if (const Field* e = f.find("lower")) l.lower = r_.number(e->value, what + " lower limit", true);
+    if (const Field* e = f.find("upper")) l.upper = r_.number(e->value, what + " upper limit", true);
+    if (const Field* e = f.find("velocity")) l.velocity = r_.number(e->value, what + " velocity limit", true);
+    if (const Field* e = f.find("effort")) l.effort = r_.number(e->value, what + " effort limit", true);
+    if (l.lower == std::numeric_limits<double>::infinity() || l.upper == -std::numeric_limits<double>::infinity())
+      r_.fail(f.line(), what + ": the lower limit must be below +inf and the upper limit above -inf");
+    if (l.lower > l.upper)
+      r_.fail(f.line(), what + ": lower limit " + describeNode(f.find("lower")->value) +
+                            " is above upper limit " + describeNode(f.find("upper")->value));
+    for (const char* k : {"velocity", "effort"})
+      if (const Field* e = f.find(k))
+        if (r_.number(e->value, what, true) < 0.0)
+          r_.fail(e->value, what + " " + k + " limit must be >= 0, got " + describeNode(e->value));
+    return l;
+  }
+
+  // The connectors a component of the scope offers.
+  std::vector<std::string> connectorsOf(const ComponentSpec& c) const {
+    if (c.kind == Kind::Instance) return c.instance_of->ports;
+    std::vector<std::string> names = findBuiltin(c.type)->connectors;
+    for (const PortSpec& p : c.ports) names.push_back(p.name);
+    return names;
+  }
+
+  End endpoint(const Scope& scope, const YAML::Node& at, const std::string& comp, const std::string& conn) const {
+    auto it = scope.index.find(comp);
+    if (it == scope.index.end()) {
+      std::vector<std::string> names;
+      for (const ComponentSpec& c : scope.components) names.push_back(c.name);
+      r_.fail(at, "unknown component '" + comp + "' in " + scope.what + "; " + suggestion(comp, names) +
+                      "components: " + joinList(names));
+    }
+    const ComponentSpec& c = scope.components[it->second];
+    const std::vector<std::string> names = connectorsOf(c);
+    if (std::find(names.begin(), names.end(), conn) == names.end()) {
+      const std::string kind = c.kind == Kind::Instance ? "assembly '" + c.type + "' instance" : c.type;
+      r_.fail(at, kind + " '" + comp + "' has no connector '" + conn + "'; " + suggestion(conn, names) +
+                      "its connectors: " + joinList(names));
+    }
+    return End{it->second, conn};
+  }
+
+  // A connect entry is a chain [e1, e2, ...]: consecutive ends are joined. An
+  // end is "component.connector", or a bare "component" standing for its
+  // frame_b where the chain leaves it and its frame_a where the chain enters it.
+  // A named connector on the first or a middle end is where the chain leaves
+  // it (entering through frame_a); on the last end, where the chain enters it.
+  void readConnections(const YAML::Node& list, Scope& scope) {
+    if (!list.IsSequence())
+      r_.fail(list, "'connect' of " + scope.what + " must be a list of chains like [a.frame_b, b.frame_a], got " +
+                        describeNode(list));
+    for (auto it = list.begin(); it != list.end(); ++it) {
+      const YAML::Node chain = *it;
+      if (!chain.IsSequence() || chain.size() < 2)
+        r_.fail(chain, "a 'connect' entry must be a list of at least two connectors, e.g. [a.frame_b, b.frame_a], "
+                       "got " + describeNode(chain));
+      std::vector<std::pair<YAML::Node, std::pair<std::string, std::string>>> ends;  // node, (comp, conn)
+      for (auto e = chain.begin(); e != chain.end(); ++e) {
+        const std::string ref = r_.text(*e, "a 'connect' end");
+        const size_t dot = ref.find('.');
+        ends.push_back({*e, {ref.substr(0, dot), dot == std::string::npos ? "" : ref.substr(dot + 1)}});
+      }
+      for (size_t k = 0; k + 1 < ends.size(); ++k) {
+        const auto& [from_node, from] = ends[k];
+        const auto& [to_node, to] = ends[k + 1];
+        Connection c;
+        c.line = lineOf(to_node);
+        c.from = endpoint(scope, from_node, from.first, from.second.empty() ? defaultEnd(scope, from_node, from.first, "frame_b", true) : from.second);
+        const bool last = k + 2 == ends.size();
+        const std::string entry = last && !to.second.empty() ? to.second : "frame_a";
+        if (!last || to.second.empty()) (void)defaultEnd(scope, to_node, to.first, "frame_a", false);
+        c.to = endpoint(scope, to_node, to.first, entry);
+        scope.connections.push_back(c);
+      }
+    }
+  }
+
+  // The default connector of a bare end; a clear error if the component has none.
+  std::string defaultEnd(const Scope& scope, const YAML::Node& at, const std::string& comp,
+                         const std::string& conn, bool leaving) const {
+    auto it = scope.index.find(comp);
+    if (it == scope.index.end()) return conn;  // endpoint() reports it
+    const ComponentSpec& c = scope.components[it->second];
+    const std::vector<std::string> names = connectorsOf(c);
+    if (std::find(names.begin(), names.end(), conn) == names.end()) {
+      const std::string kind = c.kind == Kind::Instance ? "assembly '" + c.type + "' instance" : c.type;
+      r_.fail(at, std::string("the chain ") + (leaving ? "leaves " : "enters ") + kind + " '" + comp +
+                      "' through its default connector " + conn + ", which it does not have; name one of its "
+                      "connectors (" + joinList(names) + ") as " + comp + ".<connector>" +
+                      (leaving ? "" : " at the end of a chain"));
+    }
+    return conn;
+  }
+
+  // Depth-first over instantiations: cycles, nesting depth and size.
+  void visit(Template& t, int line, int depth) {
+    if (depth > kMaxNesting)
+      r_.fail(line, "assemblies are nested more than " + std::to_string(kMaxNesting) + " deep");
+    if (t.state == 1)
+      r_.fail(line, "assembly '" + t.name + "' contains itself (directly or through other assemblies)");
+    if (t.state == 0) {
+      t.state = 1;
+      size_t size = 0;
+      int inner_depth = 1;
+      for (const ComponentSpec& c : t.scope.components) {
+        size = std::min(size + 1, kMaxComponents + 1);
+        if (c.instance_of == nullptr) continue;
+        visit(*c.instance_of, c.line, depth + 1);
+        size = std::min(size + c.instance_of->size, kMaxComponents + 1);
+        inner_depth = std::max(inner_depth, c.instance_of->depth + 1);
+      }
+      t.size = size;
+      t.depth = inner_depth;
+      t.state = 2;
+      if (t.size > kMaxComponents)
+        r_.fail(t.line, "assembly '" + t.name + "' expands to more than " + std::to_string(kMaxComponents) +
+                            " components");
+    }
+    if (depth + t.depth - 1 > kMaxNesting)
+      r_.fail(line, "assemblies are nested more than " + std::to_string(kMaxNesting) + " deep");
+  }
+
+  const Reader& r_;
+  std::string name_ = "robot";
+  Vector3 gravity_{0.0, 0.0, -9.81};
+  int gravity_line_ = 0;
+  Scope model_;
+  size_t base_index_ = 0;
+  std::map<std::string, std::unique_ptr<Template>> templates_;
+  std::vector<std::string> template_order_;
+};
+
+// ---------------------------------------------------------------------------
+// Step 3: building
+
+// Gravity reaches the Model through CompileOptions::gravity where it exists.
+template <class Options>
+bool setGravity(Options& o, const Vector3& g) {
+  if constexpr (requires { o.gravity = g; }) {
+    o.gravity = g;
+    return true;
+  } else {
+    return false;
+  }
+}
+
+// Where new components go: the robot, or an assembly being filled.
+struct Owner {
+  Manipulator* robot = nullptr;
+  Assembly* assembly = nullptr;
+  template <class T, class... Args>
+  T& make(Args&&... args) {
+    if (assembly != nullptr) return assembly->make<T>(std::forward<Args>(args)...);
+    return robot->add<T>(std::forward<Args>(args)...);
+  }
+};
+
+Connector& connectorNamed(Component& c, const std::string& name) {
+  for (Connector* k : c.connectors())
+    if (k->name() == name) return *k;
+  throw ModelError(c.describe() + " has no connector '" + name + "'");  // excluded by the reader
+}
+
+class Builder {
+ public:
+  Builder(const Reader& r, const ModelReader& spec) : r_(r), spec_(spec) {}
+
+  std::unique_ptr<Manipulator> build(const YamlOptions& options) {
+    auto robot = std::make_unique<Manipulator>(spec_.name());
+    const std::vector<Component*> parts = buildScope(spec_.model(), Owner{robot.get(), nullptr});
+    connect(*robot, static_cast<Base&>(*parts[spec_.baseIndex()]));
+    // Assemblies the model does not use are built once on their own, so that
+    // their connections are checked too.
+    for (const std::string& tname : spec_.templateOrder()) {
+      Template& t = spec_.templateNamed(tname);
+      if (t.used) continue;
+      Manipulator scratch;
+      buildTemplate(t, scratch.add<Assembly>(t.name));
+    }
+    robot->options().inertia = options.strict_inertia ? InertiaCheck::Reject : InertiaCheck::Warn;
+    if (!setGravity(robot->options(), spec_.gravity()) && spec_.gravity() != Vector3(0.0, 0.0, -9.81))
+      r_.fail(spec_.gravityLine(), "'gravity' other than [0, 0, -9.81] needs CompileOptions::gravity, which this "
+                                   "build of modyn does not have yet");
+    try {
+      robot->init();
+    } catch (const Error& e) {
+      r_.fail(lineOfMessage(e.what()), e.what());
+    }
+    return robot;
+  }
+
+ private:
+  std::vector<Component*> buildScope(const Scope& scope, Owner owner) {
+    std::vector<Component*> parts;
+    parts.reserve(scope.components.size());
+    for (const ComponentSpec& c : scope.components) {
+      Component& made = create(c, owner);
+      lines_[made.fullName()] = c.line;
+      parts.push_back(&made);
+      if (c.instance_of != nullptr) buildTemplate(*c.instance_of, static_cast<Assembly&>(made));
+    }
+    for (const Connection& k : scope.connections) {
+      try {
+        connect(connectorNamed(*parts[k.from.component], k.from.connector),
+                connectorNamed(*parts[k.to.component], k.to.connector));
+      } catch (const ModelError& e) {
+        r_.fail(k.line, e.what());
+      }
+    }
+    return parts;
+  }
+
+  void buildTemplate(Template& t, Assembly& a) {
+    t.used = true;
+    const std::vector<Component*> parts = buildScope(t.scope, Owner{nullptr, &a});
+    for (const Exposure& e : t.exposures) {
+      try {
+        Connector& inner = connectorNamed(*parts[e.inner.component], e.inner.connector);
+        Connector& port = e.port == "frame_a"   ? a.frame_a
+                          : e.port == "frame_b" ? a.frame_b
+                                                : a.addPort(e.port, inner.side());
+        a.expose(port, inner);
+      } catch (const ModelError& ex) {
+        r_.fail(e.line, ex.what());
+      }
+    }
+  }
+
+  static Component& create(const ComponentSpec& c, Owner& owner) {
+    switch (c.kind) {
+      case Kind::Base: return owner.make<Base>(c.name, c.placement);
+      case Kind::Revolute: return owner.make<RevoluteJoint>(c.axis, c.mode, c.name).setLimits(c.limits);
+      case Kind::Prismatic: return owner.make<PrismaticJoint>(c.axis, c.mode, c.name).setLimits(c.limits);
+      case Kind::Screw: return owner.make<ScrewJoint>(c.axis, c.pitch, c.mode, c.name).setLimits(c.limits);
+      case Kind::FreeFlyer: return owner.make<FreeFlyerJoint>(c.name);
+      case Kind::Fixed: return owner.make<FixedJoint>(c.placement, c.name);
+      case Kind::Link: {
+        Link& l = owner.make<Link>(c.placement, c.mass, c.name);
+        for (const PortSpec& p : c.ports) l.addPort(p.name, p.placement);
+        return l;
+      }
+      case Kind::Body: return owner.make<Body>(c.mass, c.name);
+      case Kind::Rod: return owner.make<ConnectingRod>(c.rod_length, c.rod_mass, c.name);
+      case Kind::Instance: return owner.make<Assembly>(c.name);
+    }
+    throw ModelError("unknown component kind");
+  }
+
+  // The line of the first component named in quotes in an init() message.
+  int lineOfMessage(const std::string& msg) const {
+    for (size_t open = msg.find('\''); open != std::string::npos; open = msg.find('\'', open + 1)) {
+      const size_t close = msg.find('\'', open + 1);
+      if (close == std::string::npos) break;
+      std::string token = msg.substr(open + 1, close - open - 1);
+      for (int attempt = 0; attempt < 2; ++attempt) {
+        auto it = lines_.find(token);
+        if (it != lines_.end()) return it->second;
+        const size_t dot = token.rfind('.');  // "component.connector"
+        if (dot == std::string::npos) break;
+        token.resize(dot);
+      }
+      open = close;
+    }
+    return 0;
+  }
+
+  const Reader& r_;
+  const ModelReader& spec_;
+  std::unordered_map<std::string, int> lines_;
+};
+
+}  // namespace
+
+std::unique_ptr<Manipulator> loadYamlString(const std::string& text, const YamlOptions& options,
+                                            const std::string& source_name) {
+  const Reader r(source_name);
+  if (text.size() > kMaxInputBytes)
+    r.fail(0, "the file has " + std::to_string(text.size()) + " bytes; at most " +
+                  std::to_string(kMaxInputBytes) + " are read");
+  try {
+    const YAML::Node root = YAML::Load(text);
+    ModelReader spec(r);
+    spec.read(root);
+    return Builder(r, spec).build(options);
+  } catch (const YAML::Exception& e) {
+    // Syntax errors, and anything yaml-cpp reports while we walk the nodes.
+    r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML error: " + e.msg);
+  }
+}
+
+std::unique_ptr<Manipulator> loadYaml(const std::string& path, const YamlOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open the file for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ParseError(path, 0, "error while reading the file");
+  return loadYamlString(text.str(), options, path);
+}
+
+}  // namespace modyn

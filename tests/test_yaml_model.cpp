@@ -1,0 +1,667 @@
+// The YAML model format: every component type and parameter form against the
+// same robot built from C++ components; every error case with its file:line
+// message; the example models against the URDF loader, the Pinocchio reference
+// values and finite differences; closed-loop descriptions that parse.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "modyn/io/load.hpp"
+#include "modyn/io/urdf.hpp"
+#include "modyn/io/yaml_model.hpp"
+#include "modyn/modyn.hpp"
+#include "support/test_models.hpp"
+
+using namespace modyn;
+
+namespace {
+
+#define EXPECT_HAS(msg, part) EXPECT_NE(std::string(msg).find(part), std::string::npos) << "message: " << (msg)
+
+// The message of the ParseError that loading `text` as "t.yaml" throws ("" if none).
+std::string parseError(const std::string& text, const YamlOptions& o = {}) {
+  try {
+    loadYamlString(text, o, "t.yaml");
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Expect a ParseError at `line` whose message contains `part`.
+void expectError(const std::string& text, int line, const std::string& part) {
+  const std::string msg = parseError(text);
+  SCOPED_TRACE(text);
+  ASSERT_FALSE(msg.empty()) << "no error";
+  const std::string where = line > 0 ? "t.yaml:" + std::to_string(line) + ": " : "t.yaml: ";
+  EXPECT_EQ(msg.rfind(where, 0), 0u) << "expected it to start with '" << where << "': " << msg;
+  EXPECT_HAS(msg, part);
+}
+
+// A small valid model to break in the error tests; line numbers are 1-based.
+const char* kPendulum = R"(name: pendulum
+components:
+  - {name: base, type: base}
+  - {name: r1, type: revolute, axis: y}
+  - {name: arm, type: link, placement: {xyz: [0, 0, -1]}, mass: 1, com: [0, 0, -0.5], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}}
+connect:
+  - [base, r1, arm]
+)";
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  return nlohmann::json::parse(in);
+}
+
+MatrixX rowMajor(const nlohmann::json& a, int rows, int cols) {
+  MatrixX m(rows, cols);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) m(i, j) = a.at(static_cast<size_t>(i * cols + j)).get<double>();
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+// Parsing: the text twin of the C++ description
+
+TEST(YamlModel, PendulumParses) {
+  auto robot = loadYamlString(kPendulum);
+  const Model& m = robot->model();
+  EXPECT_EQ(m.name, "pendulum");
+  EXPECT_EQ(m.nv, 1);
+  EXPECT_EQ(m.joint_type[1], JointType::RevoluteY);
+  EXPECT_DOUBLE_EQ(m.totalMass(), 1.0);
+  Data d(m);
+  // Hanging arm at q = pi/2 about y: the tip swings to -x.
+  const Transform& T = framePlacement(m, d, VectorX::Constant(1, M_PI / 2), m.frameId("arm"));
+  EXPECT_LT((T.p - Vector3(-1, 0, 0)).norm(), 1e-15);
+}
+
+// Every component type and parameter form, compared with the same robot written
+// in C++ components: same frames at random configurations, same body inertias,
+// joint kinds, axes, pitches and limits.
+TEST(YamlModel, EveryComponentMatchesItsCppTwin) {
+  const std::string text = R"(
+name: everything
+components:
+  - {name: base, type: base, placement: {xyz: [0.1, 0.2, 0.3], rpy: [0.1, -0.2, 0.3]}}
+  - {name: float, type: free_flyer}
+  - {name: off, type: fixed, placement: {xyz: [0, 0, 0.5], quaternion: {x: 0, y: 0, z: 0.6, w: 0.8}}}
+  - name: r1
+    type: revolute
+    axis: [1, 2, 2]
+    limits: {lower: -1, upper: 1.5, velocity: 2, effort: 30}
+  - name: l1
+    type: link
+    placement: {xyz: [0.3, 0, 0], rotation: [[0, -1, 0], [1, 0, 0], [0, 0, 1]]}
+    mass: 2.0
+    com: [0.1, 0.01, 0.02]
+    inertia: [0.02, 0.001, 0.002, 0.03, 0.003, 0.025]
+    ports:
+      side: {xyz: [0.1, 0.2, 0], quaternion: [0.6, 0, 0, 0.8]}
+      top: {rotation: [1, 0, 0, 0, 0, -1, 0, 1, 0]}
+  - {name: p1, type: prismatic, axis: -z, limits: {lower: -0.2, upper: .inf}}
+  - {name: s1, type: screw, axis: x, pitch: 0.01}
+  - {name: l2, type: link, placement: {xyz: [0, 0.2, 0]}, mass: 1.0, inertia: {ixx: 0.01, iyy: 0.02, izz: 0.015, ixy: 0.001}}
+  - {name: tool, type: body, mass: 0.5, com: [0, 0, 0.05], inertia: {ixx: 0.001, iyy: 0.001, izz: 0.001}}
+  - {name: r2, type: revolute, axis: -y, mode: driven}
+  - {name: l3, type: link, placement: {xyz: [0.05, 0, 0]}}
+connect:
+  - [base, float, off, r1, l1, p1, s1, l2, tool]
+  - [l1.side, r2, l3]
+  - [l1.top, l3.frame_a]
+)";
+  // l3 has two parents above (l1.side via r2 and l1.top): an error. Fix the text
+  // to the intended tree by dropping the last chain.
+  EXPECT_HAS(parseError(text), "frame_a is connected to 2 parents");
+  auto robot = loadYamlString(replaced(text, "  - [l1.top, l3.frame_a]\n", ""));
+  const Model& m = robot->model();
+
+  Manipulator twin("everything");
+  auto& base = twin.add<Base>("base", Transform::FromXyzRpy(Vector3(0.1, 0.2, 0.3), Vector3(0.1, -0.2, 0.3)));
+  auto& ff = twin.add<FreeFlyerJoint>("float");
+  auto& off = twin.add<FixedJoint>(
+      Transform(Eigen::Quaterniond(0.8, 0, 0, 0.6).toRotationMatrix(), Vector3(0, 0, 0.5)), "off");
+  auto& r1 = twin.add<RevoluteJoint>(Vector3(1, 2, 2), DRIVEN, "r1");
+  r1.setLimits({-1, 1.5, 2, 30});
+  Matrix3 Rz;
+  Rz << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  auto& l1 = twin.add<Link>(Transform(Rz, Vector3(0.3, 0, 0)), 2.0, Vector3(0.1, 0.01, 0.02),
+                            Inertia::Tensor(0.02, 0.001, 0.002, 0.03, 0.003, 0.025), "l1");
+  auto& side = l1.addPort("side", Transform(Eigen::Quaterniond(0.8, 0.6, 0, 0).toRotationMatrix(),
+                                            Vector3(0.1, 0.2, 0)));
+  Matrix3 Rx;
+  Rx << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  l1.addPort("top", Transform::Rotation(Rx));
+  auto& p1 = twin.add<PrismaticJoint>(Vector3(0, 0, -1), DRIVEN, "p1");
+  p1.setLimits({-0.2, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                std::numeric_limits<double>::infinity()});
+  auto& s1 = twin.add<ScrewJoint>(Axis::X, 0.01, "s1");
+  auto& l2 = twin.add<Link>(Transform::Translation(Vector3(0, 0.2, 0)), 1.0, Vector3::Zero(),
+                            Inertia::Tensor(0.01, 0.001, 0, 0.02, 0, 0.015), "l2");
+  auto& tool = twin.add<Body>(0.5, Vector3(0, 0, 0.05), Matrix3::Identity() * 0.001, "tool");
+  auto& r2 = twin.add<RevoluteJoint>(Vector3(0, -1, 0), DRIVEN, "r2");
+  auto& l3 = twin.add<Link>(Transform::Translation(Vector3(0.05, 0, 0)), MassProperties{}, "l3");
+  connect(base.frame_b, ff.frame_a);
+  connect(ff.frame_b, off.frame_a);
+  connect(off.frame_b, r1.frame_a);
+  connect(r1.frame_b, l1.frame_a);
+  connect(l1.frame_b, p1.frame_a);
+  connect(p1.frame_b, s1.frame_a);
+  connect(s1.frame_b, l2.frame_a);
+  connect(l2.frame_b, tool.frame_a);
+  connect(side, r2.frame_a);
+  connect(r2.frame_b, l3.frame_a);
+  connect(twin, base);
+  twin.init();
+  const Model& t = twin.model();
+
+  ASSERT_EQ(m.nq, t.nq);
+  ASSERT_EQ(m.nv, t.nv);
+  ASSERT_EQ(m.nbodies, t.nbodies);
+  EXPECT_EQ(m.jointNamesInOrder(), t.jointNamesInOrder());
+  for (int b = 1; b < m.nbodies; ++b) {
+    EXPECT_EQ(m.joint_type[b], t.joint_type[b]) << b;
+    EXPECT_LT((m.axis[b] - t.axis[b]).norm(), 1e-15) << b;
+    EXPECT_EQ(m.pitch[b], t.pitch[b]) << b;
+    EXPECT_EQ(m.limits[b].lower, t.limits[b].lower) << b;
+    EXPECT_EQ(m.limits[b].upper, t.limits[b].upper) << b;
+    EXPECT_EQ(m.limits[b].velocity, t.limits[b].velocity) << b;
+    EXPECT_EQ(m.limits[b].effort, t.limits[b].effort) << b;
+    EXPECT_NEAR(m.inertia[b].mass, t.inertia[b].mass, 1e-15) << b;
+    EXPECT_LT((m.inertia[b].com - t.inertia[b].com).norm(), 1e-15) << b;
+    EXPECT_LT((m.inertia[b].I_com - t.inertia[b].I_com).norm(), 1e-15) << b;
+  }
+  ASSERT_EQ(m.frames.size(), t.frames.size());
+  std::mt19937_64 rng(5);
+  Data dm(m), dt(t);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VectorX q = randomConfiguration(m, rng);
+    forwardKinematics(m, dm, q);
+    updateFramePlacements(m, dm);
+    forwardKinematics(t, dt, q);
+    updateFramePlacements(t, dt);
+    for (size_t f = 0; f < t.frames.size(); ++f)
+      EXPECT_TRUE(dm.oMf[m.frameId(t.frames[f].name)].isApprox(dt.oMf[f], 1e-14)) << t.frames[f].name;
+  }
+  EXPECT_TRUE(m.hasFrame("l1.side"));
+  EXPECT_TRUE(m.hasFrame("l1.top"));
+}
+
+TEST(YamlModel, PlacementFormsAgree) {
+  // One rotation in four spellings: rpy, nested and flat matrix, quaternion map and list.
+  const Transform T = Transform::FromXyzRpy(Vector3(1, 2, 3), Vector3(0.3, -0.4, 1.1));
+  const Eigen::Quaterniond q(T.R);
+  auto fixedWith = [](const std::string& placement) {
+    const std::string text = "components:\n  - {name: base, type: base}\n  - {name: f, type: fixed, placement: " +
+                             placement + "}\nconnect:\n  - [base, f]\n";
+    auto robot = loadYamlString(text);
+    Data d(robot->model());
+    return framePlacement(robot->model(), d, VectorX(0), robot->model().frameId("f"));
+  };
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], rpy: [0.3, -0.4, 1.1]}");
+  EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
+  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], rotation: [[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]}",
+                T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0), T.R(2, 1), T.R(2, 2));
+  EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
+  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], rotation: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]}",
+                T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0), T.R(2, 1), T.R(2, 2));
+  EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
+  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], quaternion: {x: %.17g, y: %.17g, z: %.17g, w: %.17g}}", q.x(), q.y(),
+                q.z(), q.w());
+  EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
+  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], quaternion: [%.17g, %.17g, %.17g, %.17g]}", q.x(), q.y(), q.z(), q.w());
+  EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
+  // Defaults: no placement, or only a translation.
+  EXPECT_TRUE(fixedWith("{}").isApprox(Transform::Identity(), 0.0));
+  EXPECT_TRUE(fixedWith("{xyz: [1, 2, 3]}").isApprox(Transform::Translation(Vector3(1, 2, 3)), 0.0));
+}
+
+template <class O>
+constexpr bool kHasGravityOption = requires(O o) { o.gravity = Vector3(); };
+
+TEST(YamlModel, GravityReachesTheModelWhereSupported) {
+  const std::string moon = replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: [0, 0, -1.62]\n");
+  if constexpr (kHasGravityOption<CompileOptions>) {
+    EXPECT_EQ(loadYamlString(moon)->model().gravity, Vector3(0, 0, -1.62));
+  } else {
+    // This modyn cannot carry gravity into the Model yet: a clear error, not a silent default.
+    expectError(moon, 2, "'gravity' other than [0, 0, -9.81] needs CompileOptions::gravity");
+  }
+  const std::string earth = replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: [0, 0, -9.81]\n");
+  EXPECT_EQ(loadYamlString(earth)->model().gravity, Vector3(0, 0, -9.81));
+}
+
+TEST(YamlModel, LenientInertiaOnRequest) {
+  // Breaks the triangle inequality (izz > ixx + iyy): rejected by default, a warning otherwise.
+  const std::string bad = replaced(kPendulum, "izz: 0.01", "izz: 0.5");
+  expectError(bad, 5, "link 'arm'");
+  auto robot = loadYamlString(bad, YamlOptions{.strict_inertia = false});
+  ASSERT_EQ(robot->model().warnings.size(), 1u);
+  EXPECT_HAS(robot->model().warnings[0], "link 'arm'");
+}
+
+TEST(YamlModel, LoadFromFileAndByExtension) {
+  const std::string path = test::sourcePath("models/ur5.yaml");
+  EXPECT_EQ(loadYaml(path)->model().nv, 6);
+  EXPECT_EQ(loadModel(path)->model().nv, 6);
+  try {
+    loadYaml("/nonexistent/robot.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_HAS(e.what(), "/nonexistent/robot.yaml: cannot open the file");
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Errors: each with its file:line and what would be valid
+
+TEST(YamlErrors, SyntaxError) {
+  expectError("components:\n  - {name: base, type: base\n  - [a, b]\n", 3, "YAML error");
+  expectError("name: x\ncomponents: [\n", 3, "YAML error");
+  expectError("", 0, "the file is empty");
+  expectError("- just\n- a list\n", 1, "the model must be a mapping");
+}
+
+TEST(YamlErrors, UnknownTopLevelKey) {
+  expectError(replaced(kPendulum, "connect:", "conect:"), 6,
+              "unknown key 'conect' in the model; did you mean 'connect'? valid keys: name, gravity, assemblies, "
+              "components, connect");
+}
+
+TEST(YamlErrors, UnknownComponentType) {
+  expectError(replaced(kPendulum, "type: revolute", "type: revolut"), 4,
+              "component 'r1' has unknown type 'revolut'; did you mean 'revolute'? valid types: base, revolute, "
+              "prismatic, screw, free_flyer, fixed, link, body, connecting_rod");
+}
+
+TEST(YamlErrors, UnknownParameter) {
+  expectError(replaced(kPendulum, "mass: 1,", "mas: 1,"), 5,
+              "unknown key 'mas' in link 'arm'; did you mean 'mass'? valid keys: name, type, placement, mass, com, "
+              "inertia, ports");
+  expectError(replaced(kPendulum, "axis: y}", "axis: y, pitch: 0.1}"), 4,
+              "unknown key 'pitch' in revolute 'r1'");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{xyz: [0, 0, -1], rpz: [0, 0, 0]}"), 5,
+              "unknown key 'rpz' in link 'arm' 'placement'; did you mean 'rpy'?");
+  expectError(replaced(kPendulum, "ixx: 0.1,", "ixx: 0.1, jxy: 0,"), 5, "unknown key 'jxy' in link 'arm' 'inertia'");
+}
+
+TEST(YamlErrors, MissingRequiredParameter) {
+  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: revolute}"), 4,
+              "revolute 'r1': missing required key 'axis'");
+  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: screw, axis: y}"), 4,
+              "screw 'r1': missing required key 'pitch'");
+  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{type: revolute, axis: y}"), 4,
+              "missing required key 'name'");
+  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, axis: y}"), 4,
+              "component 'r1': missing required key 'type'");
+  expectError("name: x\n", 1, "the model: missing required key 'components'");
+  expectError(replaced(kPendulum, "inertia: {ixx: 0.1,", "inertia: {"), 5, "missing required key 'ixx'");
+}
+
+TEST(YamlErrors, WrongValueTypes) {
+  expectError(replaced(kPendulum, "mass: 1,", "mass: heavy,"), 5, "link 'arm' 'mass' must be a number, got 'heavy'");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: [1],"), 5, "must be a number, got a list of 1 item");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: .nan,"), 5, "'mass' must be a finite number");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: -1,"), 5, "'mass' must be >= 0 kg");
+  expectError(replaced(kPendulum, "axis: y", "axis: w"), 4, "'axis' must be one of x, y, z, -x, -y, -z or a list");
+  expectError(replaced(kPendulum, "axis: y", "axis: [0, 0, 0]"), 4, "'axis' has zero length");
+  expectError(replaced(kPendulum, "axis: y", "axis: y, mode: passive"), 4,
+              "'mode' must be 'driven' or 'dependent', got 'passive'");
+  expectError(replaced(kPendulum, "axis: y", "axis: y, limits: {lower: 1, upper: -1}"), 4,
+              "lower limit '1' is above upper limit '-1'");
+  expectError(replaced(kPendulum, "axis: y", "axis: y, limits: [1, 2]"), 4,
+              "revolute 'r1' 'limits' must be a mapping");
+  expectError(replaced(kPendulum, "name: r1,", "name: r.1,"), 4, "component name 'r.1' is not a valid name");
+  expectError(replaced(kPendulum, "name: r1,", "name: [r1],"), 4, "component name must be a word or string");
+}
+
+TEST(YamlErrors, WrongVectorLengths) {
+  expectError(replaced(kPendulum, "xyz: [0, 0, -1]", "xyz: [0, -1]"), 5,
+              "link 'arm' 'placement' 'xyz' must be a list of 3 numbers [x, y, z], got a list of 2 items");
+  expectError(replaced(kPendulum, "com: [0, 0, -0.5]", "com: 0.5"), 5, "'com' must be a list of 3 numbers");
+  expectError(replaced(kPendulum, "inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}", "inertia: [0.1, 0.1, 0.01]"), 5,
+              "as a list must have 6 numbers [ixx, ixy, ixz, iyy, iyz, izz], got a list of 3 items");
+  expectError(replaced(kPendulum, "axis: y", "axis: [0, 1]"), 4, "'axis' must be a list of 3 numbers");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0], [0, 1]]}"), 5,
+              "'rotation' must be a 3x3 matrix");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}"), 5,
+              "'rotation' is not a rotation matrix");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}"), 5,
+              "'rotation' is not a rotation matrix");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{quaternion: [0, 0, 1, 1]}"), 5,
+              "'quaternion' must have unit norm");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rpy: [0, 0, 1], quaternion: [0, 0, 0, 1]}"), 5,
+              "give at most one of 'rpy', 'rotation' and 'quaternion'");
+}
+
+TEST(YamlErrors, MultiLineEntriesReportTheValueLine) {
+  const std::string text = R"(components:
+  - {name: base, type: base}
+  - name: arm
+    type: link
+    mass: 1
+    com: [0, 0]
+connect:
+  - [base, arm]
+)";
+  expectError(text, 6, "link 'arm' 'com' must be a list of 3 numbers");
+  expectError(replaced(text, "    com: [0, 0]\n", "    comm: [0, 0, 0]\n"), 6, "did you mean 'com'?");
+  // An init() error (a non-physical inertia) mapped back to the component's line.
+  expectError(replaced(text, "    com: [0, 0]\n", "    inertia: {ixx: 1, iyy: 1, izz: 3}\n"), 3,
+              "link 'arm': principal moments 1, 1, 3 break the triangle inequality");
+}
+
+TEST(YamlErrors, DuplicateNamesAndKeys) {
+  expectError(replaced(kPendulum, "name: arm,", "name: r1,"), 5,
+              "duplicate component name 'r1' in the model (first defined at line 4)");
+  expectError(replaced(kPendulum, "axis: y}", "axis: y, axis: z}"), 4, "duplicate key 'axis'");
+  expectError(replaced(kPendulum, "components:", "components:\n  - {name: base2, type: base}"), 4,
+              "component 'base' is a second base; a model has exactly one");
+  expectError(replaced(kPendulum, "{name: base, type: base}", "{name: base, type: fixed}"), 3,
+              "the model has no component of type 'base'");
+}
+
+TEST(YamlErrors, UnknownComponentOrConnectorInConnect) {
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, r2, arm]"), 7,
+              "unknown component 'r2' in the model; did you mean 'r1'? components: base, r1, arm");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base.frame_c, r1, arm]"), 7,
+              "base 'base' has no connector 'frame_c'; did you mean 'frame_b'? its connectors: frame_b");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, r1, arm.tip]"), 7,
+              "link 'arm' has no connector 'tip'; its connectors: frame_a, frame_b");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[r1, base]"), 7,
+              "the chain enters base 'base' through its default connector frame_a, which it does not have");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base]"), 7, "at least two connectors");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, [r1], arm]"), 7, "a 'connect' end must be a word");
+}
+
+TEST(YamlErrors, ConnectErrorsFromTheModel) {
+  // Two A connectors, and a connection made twice: connect()'s ModelError at the entry's line.
+  expectError(replaced(kPendulum, "  - [base, r1, arm]\n", "  - [base, r1, arm]\n  - [r1.frame_a, arm.frame_a]\n"), 8,
+              "are both A connectors");
+  expectError(replaced(kPendulum, "  - [base, r1, arm]\n", "  - [base, r1, arm]\n  - [r1, arm]\n"), 8,
+              "are already connected");
+}
+
+TEST(YamlErrors, InitErrorsMapToTheComponentLine) {
+  // A component left unconnected.
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, r1]"), 5,
+              "link 'arm' is not connected to base 'base'");
+  // A joint whose frame_a is free (hanging by its frame_b).
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, arm]\n  - [r1.frame_b, arm.frame_a]"), 4,
+              "revolute joint 'r1': frame_a is not connected");
+}
+
+TEST(YamlErrors, Assemblies) {
+  const std::string text = R"(assemblies:
+  arm:
+    components:
+      - {name: r1, type: revolute, axis: z}
+      - {name: l1, type: link, placement: {xyz: [1, 0, 0]}}
+    connect:
+      - [r1, l1]
+    expose: {frame_a: r1.frame_a, frame_b: l1.frame_b}
+components:
+  - {name: base, type: base}
+  - {name: a, type: arm}
+connect:
+  - [base, a]
+)";
+  EXPECT_EQ(loadYamlString(text)->model().nv, 1);
+  expectError(replaced(text, "l1.frame_b}", "l1.frame_c}"), 8,
+              "link 'l1' has no connector 'frame_c'; did you mean 'frame_a'? its connectors: frame_a, frame_b");
+  expectError(replaced(text, "frame_b: l1.frame_b}", "frame_b: r1.frame_a}"), 8,
+              "port 'frame_b' is an B port but 'a/r1.frame_a' is not");  // Assembly::expose's message
+  expectError(replaced(text, ", frame_b: l1.frame_b}", "}") + "  - [a, base]\n", 14,
+              "the chain leaves assembly 'arm' instance 'a' through its default connector frame_b, which it does "
+              "not have; name one of its connectors (frame_a)");
+  expectError(replaced(text, "{name: a, type: arm}", "{name: a, type: arm, mass: 1}"), 11,
+              "unknown key 'mass' in component 'a' (an instance of assembly 'arm'); valid keys: name, type");
+  expectError(replaced(text, "      - {name: r1, type: revolute, axis: z}\n",
+                       "      - {name: r1, type: revolute, axis: z}\n      - {name: inner, type: arm}\n"),
+              5, "assembly 'arm' contains itself");
+  expectError(replaced(text, "  arm:\n", "  link:\n"), 2, "assembly name 'link' is a built-in component type");
+  expectError(replaced(text, "      - {name: r1, type: revolute, axis: z}\n",
+                       "      - {name: r1, type: revolute, axis: z}\n      - {name: b, type: base}\n"),
+              5, "an assembly cannot contain a base");
+  expectError(replaced(text, "    expose: {frame_a: r1.frame_a, frame_b: l1.frame_b}\n", ""), 3,
+              "assembly 'arm': missing required key 'expose'");
+  expectError(replaced(text, "frame_a: r1.frame_a", "frame_a: r1"), 8,
+              "port 'frame_a' must name a connector as component.connector");
+  // An error inside an instance is reported at the part's line in the template.
+  expectError(replaced(text, "{xyz: [1, 0, 0]}}", "{xyz: [1, 0, 0]}, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 3}}"),
+              5, "link 'a/l1'");
+}
+
+TEST(YamlErrors, UnusedBrokenTemplateIsReported) {
+  const std::string text = R"(assemblies:
+  arm:
+    components:
+      - {name: r1, type: revolute, axis: z}
+      - {name: l1, type: link}
+    connect:
+      - [r1, l1]
+      - [r1, l1]
+    expose: {frame_a: r1.frame_a}
+components:
+  - {name: base, type: base}
+)";
+  expectError(text, 8, "are already connected");
+}
+
+TEST(YamlErrors, DeeplyNestedAndHugeInputs) {
+  // yaml-cpp's own depth guard, reported as a ParseError.
+  EXPECT_HAS(parseError("components: " + std::string(5000, '[')), "t.yaml:");
+  // Exponential expansion of assemblies is bounded.
+  std::string text = "assemblies:\n  t0:\n    components: [{name: l, type: link}]\n    expose: {frame_a: l.frame_a}\n";
+  for (int k = 1; k <= 8; ++k) {
+    text += "  t" + std::to_string(k) + ":\n    components: [";
+    for (int i = 0; i < 10; ++i) text += (i ? ", " : "") + std::string("{name: c") + std::to_string(i) + ", type: t" + std::to_string(k - 1) + "}";
+    text += "]\n    expose: {frame_a: c0.frame_a}\n";
+  }
+  text += "components:\n  - {name: base, type: base}\n";
+  EXPECT_HAS(parseError(text), "expands to more than 100000 components");
+  EXPECT_HAS(parseError(std::string(9u << 20, ' ')), "t.yaml: the file has");
+}
+
+// ---------------------------------------------------------------------------
+// Closed loops: expressible, parsed, and reported by init() until compiled
+
+TEST(YamlClosedLoops, SliderCrankParsesAndInitReportsTheLoop) {
+  const std::string path = test::sourcePath("tests/data/yaml/slider_crank.yaml");
+  try {
+    loadYaml(path);
+    ADD_FAILURE() << "closed loops are not compiled yet; expected an error";
+  } catch (const ParseError& e) {
+    // The rod is defined at line 13; the message is compile()'s, so the file parsed.
+    EXPECT_EQ(std::string(e.what()).rfind(path + ":13: connecting rod 'rod'", 0), 0u) << e.what();
+    EXPECT_HAS(e.what(), "closed loops through connecting rods are not compiled yet");
+  }
+}
+
+TEST(YamlClosedLoops, DependentJointParsesAndInitReportsIt) {
+  expectError(replaced(kPendulum, "axis: y}", "axis: y, mode: dependent}"), 4,
+              "revolute joint 'r1' is DEPENDENT but is closed by no connecting rod loop");
+}
+
+// ---------------------------------------------------------------------------
+// models/ur5.yaml
+
+TEST(YamlUr5, MatchesPinocchioReference) {
+  auto robot = loadYaml(test::sourcePath("models/ur5.yaml"));
+  const Model& m = robot->model();
+  const nlohmann::json ref = readJson(test::sharedPath("robots/reference/ur5.json"));
+  ASSERT_EQ(m.nv, 6);
+  EXPECT_EQ(m.jointNamesInOrder(), ref.at("joint_names").get<std::vector<std::string>>());
+  Data d(m);
+  const int tool = m.frameId("tool0");
+  int states = 0;
+  for (const auto& s : ref.at("states")) {
+    const std::vector<double> qv = s.at("q").get<std::vector<double>>();
+    const VectorX q = Eigen::Map<const VectorX>(qv.data(), 6);
+    const Matrix6X J = computeFrameJacobian(m, d, q, tool);
+    EXPECT_LT(test::maxAbsDiff(d.oMf[tool].matrix(), rowMajor(s.at("ee_pose"), 4, 4)), 1e-9);
+    EXPECT_LT(test::maxAbsDiff(J, rowMajor(s.at("ee_jacobian"), 6, 6)), 1e-9);
+    // The mass model: M(q) = sum over bodies of J_b^T I_b J_b (body Jacobians at
+    // the body origins, in body axes), against Pinocchio's CRBA on the URDF.
+    forwardKinematics(m, d, q);
+    MatrixX M = MatrixX::Zero(6, 6);
+    for (int b = 1; b < m.nbodies; ++b) {
+      int origin = -1;
+      for (size_t f = 0; f < m.frames.size(); ++f)
+        if (m.frames[f].body == b && m.frames[f].placement.isApprox(Transform::Identity(), 0.0)) origin = static_cast<int>(f);
+      ASSERT_GE(origin, 0);
+      const Matrix6X Jb = frameJacobian(m, d, origin, ReferenceFrame::Local);
+      Matrix6X IJ(6, 6);
+      for (int k = 0; k < 6; ++k) {
+        const Force f = m.inertia[b] * Motion::FromVector(Jb.col(k));
+        IJ.col(k) << f.f, f.n;
+      }
+      M += Jb.transpose() * IJ;
+    }
+    EXPECT_LT(test::maxAbsDiff(M, rowMajor(s.at("mass_matrix"), 6, 6)), 1e-9);
+    ++states;
+  }
+  EXPECT_EQ(states, 20);
+  // The base housing's mass (4 kg) sits on the world, the rest is the arm's.
+  EXPECT_NEAR(m.totalMass(), 3.7 + 8.393 + 2.275 + 1.219 + 1.219 + 0.1879 + 4.0, 1e-12);
+}
+
+TEST(YamlUr5, MatchesTheUrdfLoader) {
+  std::unique_ptr<Manipulator> urdf;
+  try {
+    urdf = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  } catch (const ParseError& e) {
+    if (std::string(e.what()).find("not built yet") != std::string::npos) GTEST_SKIP() << e.what();
+    throw;
+  }
+  auto yaml = loadYaml(test::sourcePath("models/ur5.yaml"));
+  const Model& mu = urdf->model();
+  const Model& my = yaml->model();
+  ASSERT_EQ(mu.nv, my.nv);
+  EXPECT_EQ(mu.jointNamesInOrder(), my.jointNamesInOrder());
+  Data du(mu), dy(my);
+  std::mt19937_64 rng(2024);
+  const int fu = mu.frameId("tool0"), fy = my.frameId("tool0");
+  for (int trial = 0; trial < 100; ++trial) {
+    const VectorX q = randomConfiguration(mu, rng);
+    const Matrix6X Ju = computeFrameJacobian(mu, du, q, fu);
+    const Matrix6X Jy = computeFrameJacobian(my, dy, q, fy);
+    EXPECT_TRUE(du.oMf[fu].isApprox(dy.oMf[fy], 1e-12)) << "q = " << q.transpose();
+    EXPECT_LT(test::maxAbsDiff(Ju, Jy), 1e-12) << "q = " << q.transpose();
+  }
+  for (int i = 1; i < my.nbodies; ++i) {
+    const int j = mu.jointId(my.joint_names[i]);
+    EXPECT_EQ(mu.limits[j].lower, my.limits[i].lower);
+    EXPECT_EQ(mu.limits[j].upper, my.limits[i].upper);
+    EXPECT_EQ(mu.limits[j].velocity, my.limits[i].velocity);
+    EXPECT_EQ(mu.limits[j].effort, my.limits[i].effort);
+  }
+  EXPECT_NEAR(mu.totalMass(), my.totalMass(), 1e-12);
+}
+
+// ---------------------------------------------------------------------------
+// models/two_branch_tree.yaml
+
+Transform mirrored(const Transform& T) {
+  const Matrix3 M = Vector3(1, -1, 1).asDiagonal();
+  return Transform(M * T.R * M, M * T.p);
+}
+
+TEST(YamlTwoBranchTree, Structure) {
+  auto robot = loadYaml(test::sourcePath("models/two_branch_tree.yaml"));
+  const Model& m = robot->model();
+  EXPECT_EQ(m.nv, 7);
+  EXPECT_EQ(m.nq, 7);
+  EXPECT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"lift", "left/yaw", "left/pitch", "left/slide",
+                                                             "right/yaw", "right/pitch", "right/slide"}));
+  // Both branches hang from the body of the lift joint, and are chains.
+  EXPECT_EQ(m.parent[m.jointId("left/yaw")], m.jointId("lift"));
+  EXPECT_EQ(m.parent[m.jointId("right/yaw")], m.jointId("lift"));
+  EXPECT_EQ(m.parent[m.jointId("right/slide")], m.jointId("right/pitch"));
+  EXPECT_EQ(m.joint_type[m.jointId("left/slide")], JointType::PrismaticX);
+  // The instances are Assemblies owned by the robot, owning their parts.
+  Component* left = robot->find("left");
+  ASSERT_NE(left, nullptr);
+  ASSERT_EQ(left->kind(), ComponentKind::Assembly);
+  EXPECT_EQ(static_cast<Assembly*>(left)->parts().size(), 6u);
+  EXPECT_EQ(robot->ownedComponents().size(), 5u);
+  EXPECT_TRUE(m.hasFrame("left/finger.tip"));
+  EXPECT_TRUE(m.hasFrame("right/finger.tip"));
+  EXPECT_NEAR(m.totalMass(), 12.0 + 2 * (1.6 + 1.1 + 0.3), 1e-12);
+}
+
+TEST(YamlTwoBranchTree, MirroredBranchesGiveMirroredPoses) {
+  // The right shoulder is the left one mirrored in the xz-plane (M = diag(1, -1, 1)),
+  // and the branch geometry is symmetric in its own xz-plane, so with the yaw
+  // mirrored (right yaw = -left yaw) every right frame is the mirror image
+  // M T M of its left twin.
+  auto robot = loadYaml(test::sourcePath("models/two_branch_tree.yaml"));
+  const Model& m = robot->model();
+  Data d(m);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    VectorX q = randomConfiguration(m, rng);
+    q(4) = -q(1);
+    q(5) = q(2);
+    q(6) = q(3);
+    forwardKinematics(m, d, q);
+    updateFramePlacements(m, d);
+    for (const Frame& f : m.frames) {
+      if (f.name.rfind("left/", 0) != 0) continue;
+      const int r = m.frameId("right/" + f.name.substr(5));
+      EXPECT_TRUE(d.oMf[r].isApprox(mirrored(d.oMf[m.frameId(f.name)]), 1e-14)) << f.name;
+      ++compared;
+    }
+    // Not a tautology: without mirroring the yaw, the tips differ.
+    q(4) = q(1) + 0.3;
+    forwardKinematics(m, d, q);
+    updateFramePlacements(m, d);
+    EXPECT_FALSE(d.oMf[m.frameId("right/finger.tip")].isApprox(mirrored(d.oMf[m.frameId("left/finger.tip")]), 1e-6));
+  }
+  EXPECT_EQ(compared, 50 * 7);  // yaw, upper, pitch, fore, slide, finger, finger.tip
+}
+
+TEST(YamlTwoBranchTree, JacobiansMatchFiniteDifferences) {
+  auto robot = loadYaml(test::sourcePath("models/two_branch_tree.yaml"));
+  const Model& m = robot->model();
+  Data d(m), d2(m);
+  std::mt19937_64 rng(9);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 10; ++trial) {
+    const VectorX q = randomConfiguration(m, rng);
+    for (size_t f = 0; f < m.frames.size(); ++f) {
+      const int fid = static_cast<int>(f);
+      const Matrix6X J = computeFrameJacobian(m, d, q, fid);
+      MatrixX Jfd(6, m.nv);
+      for (int k = 0; k < m.nv; ++k) {
+        VectorX dq = VectorX::Zero(m.nv);
+        dq(k) = h;
+        const Transform Tp = framePlacement(m, d2, q + dq, fid);
+        const Transform Tm = framePlacement(m, d2, q - dq, fid);
+        Jfd.col(k).head<3>() = (Tp.p - Tm.p) / (2 * h);
+        Jfd.col(k).tail<3>() = logSO3(Tp.R * Tm.R.transpose()) / (2 * h);
+      }
+      EXPECT_LT(test::maxAbsDiff(J, Jfd), 1e-8) << m.frames[f].name;
+      // A branch's joints do not move the other branch.
+      const std::string& name = m.frames[f].name;
+      const int other = name.rfind("left/", 0) == 0 ? 4 : name.rfind("right/", 0) == 0 ? 1 : -1;
+      if (other > 0) {
+        EXPECT_EQ(J.middleCols(other, 3).norm(), 0.0) << name;
+      }
+    }
+  }
+}
+
+}  // namespace
