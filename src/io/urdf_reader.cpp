@@ -1,0 +1,494 @@
+// URDF import: tinyxml2 parse, validation with line numbers, and construction
+// of the component description (see include/modyn/io/urdf.hpp for the mapping).
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "modyn/errors.hpp"
+#include "modyn/io/urdf.hpp"
+
+namespace modyn {
+
+namespace {
+
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLDocument;
+using tinyxml2::XMLElement;
+
+// Deepest link tree accepted (compile walks the tree recursively).
+constexpr int kMaxTreeDepth = 1000;
+
+enum class UrdfJointType { Revolute, Continuous, Prismatic, Fixed, Floating };
+
+struct UrdfLink {
+  std::string name;
+  int line = 0;
+  MassProperties mass;
+};
+
+struct UrdfMimic {
+  std::string joint;
+  double multiplier = 1.0;
+  double offset = 0.0;
+  int line = 0;
+};
+
+struct UrdfJoint {
+  std::string name;
+  int line = 0;
+  UrdfJointType type = UrdfJointType::Fixed;
+  std::string parent, child;
+  Transform origin;
+  Vector3 axis = Vector3::UnitX();
+  JointLimits limits;
+  bool has_mimic = false;
+  UrdfMimic mimic;
+};
+
+const char* typeName(UrdfJointType t) {
+  switch (t) {
+    case UrdfJointType::Revolute: return "revolute";
+    case UrdfJointType::Continuous: return "continuous";
+    case UrdfJointType::Prismatic: return "prismatic";
+    case UrdfJointType::Fixed: return "fixed";
+    case UrdfJointType::Floating: return "floating";
+  }
+  return "?";
+}
+
+std::string number(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+class Reader {
+ public:
+  Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(int line, const std::string& what) const { throw ParseError(source_, line, what); }
+
+  void parse(const std::string& xml) {
+    XMLDocument doc;
+    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) fail(std::max(1, doc.ErrorLineNum()), xmlError(doc));
+    const XMLElement* robot = doc.RootElement();
+    if (robot == nullptr) fail(0, "no XML element found; a URDF file has a <robot> element");
+    if (std::string(robot->Name()) != "robot")
+      fail(robot->GetLineNum(), std::string("root element is <") + robot->Name() + ">; a URDF file has a <robot> element");
+    if (const char* n = robot->Attribute("name")) robot_name_ = n;
+
+    for (const XMLElement* e = robot->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+      const std::string tag = e->Name();
+      if (tag == "link") parseLink(*e);
+      else if (tag == "joint") parseJoint(*e);
+      // Everything else (material, transmission, gazebo, ...) is not kinematics; ignored.
+    }
+    if (links_.empty()) fail(robot->GetLineNum(), "<robot> has no <link>; a URDF model has at least one link");
+    checkJoints();
+  }
+
+  std::unique_ptr<Manipulator> build(const UrdfOptions& options) {
+    findTree();
+    auto robot = std::make_unique<Manipulator>(robot_name_.empty() ? "robot" : robot_name_);
+    Base& base = robot->add<Base>(uniqueName("world"));
+    connect(*robot, base);
+    std::vector<Link*> link_of(links_.size(), nullptr);
+    for (size_t i = 0; i < links_.size(); ++i)
+      link_of[i] = &robot->add<Link>(Transform::Identity(), links_[i].mass, links_[i].name);
+
+    Link& root = *link_of[root_];
+    if (options.floating_base) {
+      auto& ff = robot->add<FreeFlyerJoint>(uniqueName("root_joint"));
+      connect(base.frame_b, ff.frame_a);
+      connect(ff.frame_b, root.frame_a);
+    } else {
+      connect(base.frame_b, root.frame_a);
+    }
+    // Children are connected in the byte order of their joint names; that
+    // connection order is compile()'s depth-first order.
+    for (size_t li = 0; li < links_.size(); ++li) {
+      for (int ji : children_[li]) {
+        const UrdfJoint& j = joints_[ji];
+        Link& child = *link_of[link_index_.at(j.child)];
+        Link& parent = *link_of[li];
+        if (j.type == UrdfJointType::Fixed) {
+          auto& f = robot->add<FixedJoint>(j.origin, j.name);
+          connect(parent.frame_b, f.frame_a);
+          connect(f.frame_b, child.frame_a);
+          continue;
+        }
+        auto& offset = robot->add<FixedJoint>(j.origin);
+        connect(parent.frame_b, offset.frame_a);
+        Connector* out = nullptr;
+        switch (j.type) {
+          case UrdfJointType::Revolute:
+          case UrdfJointType::Continuous: {
+            auto& r = robot->add<RevoluteJoint>(j.axis, DRIVEN, j.name);
+            r.setLimits(j.limits);
+            connect(offset.frame_b, r.frame_a);
+            out = &r.frame_b;
+            break;
+          }
+          case UrdfJointType::Prismatic: {
+            auto& p = robot->add<PrismaticJoint>(j.axis, DRIVEN, j.name);
+            p.setLimits(j.limits);
+            connect(offset.frame_b, p.frame_a);
+            out = &p.frame_b;
+            break;
+          }
+          case UrdfJointType::Floating: {
+            auto& ff = robot->add<FreeFlyerJoint>(j.name);
+            connect(offset.frame_b, ff.frame_a);
+            out = &ff.frame_b;
+            break;
+          }
+          case UrdfJointType::Fixed: break;
+        }
+        connect(*out, child.frame_a);
+      }
+    }
+    robot->options().inertia = options.strict_inertia ? InertiaCheck::Reject : InertiaCheck::Warn;
+    for (const UrdfJoint& j : joints_)
+      if (j.has_mimic) robot->options().mimics.push_back({j.name, j.mimic.joint, j.mimic.multiplier, j.mimic.offset});
+    robot->init();
+    return robot;
+  }
+
+ private:
+  // "malformed XML: mismatched element (XMLElement name=link)" from tinyxml2's
+  // "Error=XML_ERROR_MISMATCHED_ELEMENT ErrorID=14 (0xe) Line number=2: XMLElement name=link".
+  static std::string xmlError(const XMLDocument& doc) {
+    std::string what = doc.ErrorName();
+    if (what.rfind("XML_ERROR_", 0) == 0) what = what.substr(10);
+    for (char& c : what) c = c == '_' ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string full = doc.ErrorStr() != nullptr ? doc.ErrorStr() : "";
+    const size_t ln = full.find("Line number=");
+    const size_t colon = ln == std::string::npos ? ln : full.find(": ", ln);
+    if (colon != std::string::npos && colon + 2 < full.size()) what += " (" + full.substr(colon + 2) + ")";
+    return "malformed XML: " + what;
+  }
+
+  // --- attributes and numbers ---
+
+  std::string where(const XMLElement& e, const std::string& owner) const {
+    return "<" + std::string(e.Name()) + ">" + (owner.empty() ? "" : " of " + owner);
+  }
+
+  const char* required(const XMLElement& e, const char* attr, const std::string& owner) const {
+    const char* v = e.Attribute(attr);
+    if (v == nullptr) fail(e.GetLineNum(), where(e, owner) + " has no '" + attr + "' attribute");
+    return v;
+  }
+
+  int attrLine(const XMLElement& e, const char* attr) const {
+    const XMLAttribute* a = e.FindAttribute(attr);
+    return a != nullptr ? a->GetLineNum() : e.GetLineNum();
+  }
+
+  // Whitespace-separated numbers; `allow_infinite` admits inf/-inf (limits).
+  std::vector<double> numbers(const XMLElement& e, const char* attr, const char* text, const std::string& owner,
+                              bool allow_infinite = false) const {
+    std::vector<double> out;
+    const std::string s = text;
+    size_t i = 0;
+    while (i < s.size()) {
+      while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+      if (i == s.size()) break;
+      size_t j = i;
+      while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j]))) ++j;
+      const std::string tok = s.substr(i, j - i);
+      const char* b = tok.data();
+      const char* end = tok.data() + tok.size();
+      if (b + 1 < end && *b == '+' && b[1] != '-') ++b;
+      double x = 0.0;
+      const auto r = std::from_chars(b, end, x);
+      if (r.ec == std::errc::result_out_of_range)
+        fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + s + "\": '" + tok + "' is out of range");
+      if (r.ec != std::errc() || r.ptr != end || std::isnan(x))
+        fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + s + "\": '" + tok + "' is not a number");
+      if (!allow_infinite && !std::isfinite(x))
+        fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + s + "\": '" + tok +
+                                    "' is not finite");
+      out.push_back(x);
+      i = j;
+    }
+    return out;
+  }
+
+  std::vector<double> numbersN(const XMLElement& e, const char* attr, size_t n, const std::string& owner) const {
+    const char* text = e.Attribute(attr);
+    std::vector<double> v = numbers(e, attr, text, owner);
+    if (v.size() != n)
+      fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + text + "\" has " + std::to_string(v.size()) +
+                                  " number" + (v.size() == 1 ? "" : "s") + "; expected " + std::to_string(n));
+    return v;
+  }
+
+  Vector3 vector3(const XMLElement& e, const char* attr, const std::string& owner, const Vector3& dflt) const {
+    if (e.Attribute(attr) == nullptr) return dflt;
+    const std::vector<double> v = numbersN(e, attr, 3, owner);
+    return Vector3(v[0], v[1], v[2]);
+  }
+
+  double scalar(const XMLElement& e, const char* attr, const std::string& owner, bool allow_infinite = false) const {
+    const char* text = required(e, attr, owner);
+    const std::vector<double> v = numbers(e, attr, text, owner, allow_infinite);
+    if (v.size() != 1)
+      fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + text + "\" has " + std::to_string(v.size()) +
+                                  " numbers; expected one");
+    return v[0];
+  }
+  double scalarOr(const XMLElement& e, const char* attr, const std::string& owner, double dflt,
+                  bool allow_infinite = false) const {
+    return e.Attribute(attr) == nullptr ? dflt : scalar(e, attr, owner, allow_infinite);
+  }
+
+  Transform origin(const XMLElement* parent, const std::string& owner) const {
+    const XMLElement* o = parent->FirstChildElement("origin");
+    if (o == nullptr) return Transform::Identity();
+    return Transform::FromXyzRpy(vector3(*o, "xyz", owner, Vector3::Zero()), vector3(*o, "rpy", owner, Vector3::Zero()));
+  }
+
+  const XMLElement& child(const XMLElement& e, const char* tag, const std::string& owner) const {
+    const XMLElement* c = e.FirstChildElement(tag);
+    if (c == nullptr) fail(e.GetLineNum(), owner + " has no <" + tag + "> element");
+    return *c;
+  }
+
+  // --- elements ---
+
+  void parseLink(const XMLElement& e) {
+    UrdfLink l;
+    l.line = e.GetLineNum();
+    const char* name = e.Attribute("name");
+    if (name == nullptr || *name == '\0') fail(l.line, "<link> has no 'name' attribute");
+    l.name = name;
+    const std::string owner = "link '" + l.name + "'";
+    if (auto it = link_index_.find(l.name); it != link_index_.end())
+      fail(l.line, owner + " is defined twice (first at line " + std::to_string(links_[it->second].line) + ")");
+    if (const XMLElement* in = e.FirstChildElement("inertial")) {
+      const XMLElement& m = child(*in, "mass", "<inertial> of " + owner);
+      l.mass.mass = scalar(m, "value", owner);
+      if (l.mass.mass < 0.0)
+        fail(attrLine(m, "value"), "<mass> of " + owner + " is " + std::string(m.Attribute("value")) +
+                                       " kg; a mass must be >= 0");
+      const XMLElement& i = child(*in, "inertia", "<inertial> of " + owner);
+      const double ixx = scalar(i, "ixx", owner), ixy = scalar(i, "ixy", owner), ixz = scalar(i, "ixz", owner);
+      const double iyy = scalar(i, "iyy", owner), iyz = scalar(i, "iyz", owner), izz = scalar(i, "izz", owner);
+      // The tensor is given in the inertial frame (rotated by rpy); express it in link axes.
+      const Transform T = origin(in, owner);
+      l.mass.com = T.p;
+      l.mass.inertia = T.R * Inertia::Tensor(ixx, ixy, ixz, iyy, iyz, izz) * T.R.transpose();
+    }
+    link_index_[l.name] = links_.size();
+    links_.push_back(std::move(l));
+  }
+
+  void parseJoint(const XMLElement& e) {
+    UrdfJoint j;
+    j.line = e.GetLineNum();
+    const char* name = e.Attribute("name");
+    if (name == nullptr || *name == '\0') fail(j.line, "<joint> has no 'name' attribute");
+    j.name = name;
+    const std::string owner = "joint '" + j.name + "'";
+    if (auto it = joint_index_.find(j.name); it != joint_index_.end())
+      fail(j.line, owner + " is defined twice (first at line " + std::to_string(joints_[it->second].line) + ")");
+    const char* type = e.Attribute("type");
+    if (type == nullptr) fail(j.line, owner + " has no 'type' attribute");
+    const std::string t = type;
+    if (t == "revolute") j.type = UrdfJointType::Revolute;
+    else if (t == "continuous") j.type = UrdfJointType::Continuous;
+    else if (t == "prismatic") j.type = UrdfJointType::Prismatic;
+    else if (t == "fixed") j.type = UrdfJointType::Fixed;
+    else if (t == "floating") j.type = UrdfJointType::Floating;
+    else if (t == "planar")
+      fail(attrLine(e, "type"), owner + ": planar joints are not supported by modyn (use two prismatic and one "
+                                        "revolute joint with massless links in between)");
+    else
+      fail(attrLine(e, "type"), owner + " has unknown type '" + t +
+                                    "' (expected revolute, continuous, prismatic, fixed or floating)");
+
+    j.parent = required(child(e, "parent", owner), "link", owner);
+    j.child = required(child(e, "child", owner), "link", owner);
+    j.origin = origin(&e, owner);
+    if (const XMLElement* a = e.FirstChildElement("axis")) {
+      j.axis = vector3(*a, "xyz", owner, Vector3::UnitX());
+      if (j.type != UrdfJointType::Fixed && j.type != UrdfJointType::Floating && !(j.axis.norm() > 1e-9))
+        fail(attrLine(*a, "xyz"), "<axis> of " + owner + " has zero length; give a non-zero direction");
+    }
+    const XMLElement* lim = e.FirstChildElement("limit");
+    if (j.type == UrdfJointType::Revolute || j.type == UrdfJointType::Prismatic) {
+      if (lim == nullptr)
+        fail(j.line, owner + " (" + t + ") has no <limit>; give lower and upper" +
+                         (j.type == UrdfJointType::Revolute ? " (or make it continuous)" : ""));
+      // URDF: lower and upper default to 0.
+      j.limits.lower = scalarOr(*lim, "lower", owner, 0.0, true);
+      j.limits.upper = scalarOr(*lim, "upper", owner, 0.0, true);
+      if (j.limits.lower > j.limits.upper)
+        fail(lim->GetLineNum(), "<limit> of " + owner + ": lower " + number(j.limits.lower) + " is above upper " +
+                                    number(j.limits.upper));
+    }
+    if (lim != nullptr && (j.type == UrdfJointType::Revolute || j.type == UrdfJointType::Prismatic ||
+                           j.type == UrdfJointType::Continuous)) {
+      j.limits.effort = scalarOr(*lim, "effort", owner, j.limits.effort, true);
+      j.limits.velocity = scalarOr(*lim, "velocity", owner, j.limits.velocity, true);
+      if (j.limits.effort < 0.0 || j.limits.velocity < 0.0)
+        fail(lim->GetLineNum(), "<limit> of " + owner + ": effort and velocity must be >= 0");
+    }
+    if (const XMLElement* m = e.FirstChildElement("mimic")) {
+      j.has_mimic = true;
+      j.mimic.line = m->GetLineNum();
+      j.mimic.joint = required(*m, "joint", owner);
+      j.mimic.multiplier = scalarOr(*m, "multiplier", owner, 1.0);
+      j.mimic.offset = scalarOr(*m, "offset", owner, 0.0);
+    }
+    joint_index_[j.name] = joints_.size();
+    joints_.push_back(std::move(j));
+  }
+
+  static bool isMoving(UrdfJointType t) {
+    return t == UrdfJointType::Revolute || t == UrdfJointType::Continuous || t == UrdfJointType::Prismatic;
+  }
+
+  void checkJoints() {
+    for (const UrdfJoint& j : joints_) {
+      const std::string owner = "joint '" + j.name + "'";
+      if (link_index_.count(j.parent) == 0) fail(j.line, owner + ": parent link '" + j.parent + "' is not defined");
+      if (link_index_.count(j.child) == 0) fail(j.line, owner + ": child link '" + j.child + "' is not defined");
+      if (j.parent == j.child) fail(j.line, owner + " has link '" + j.child + "' as both parent and child");
+      if (auto it = link_index_.find(j.name); it != link_index_.end())
+        fail(j.line, owner + " has the name of the link defined at line " + std::to_string(links_[it->second].line) +
+                         "; modyn names a frame after every link and joint, so they must differ");
+      if (j.has_mimic) {
+        auto it = joint_index_.find(j.mimic.joint);
+        if (it == joint_index_.end())
+          fail(j.mimic.line, "<mimic> of " + owner + " names joint '" + j.mimic.joint + "', which is not defined");
+        const UrdfJoint& m = joints_[it->second];
+        if (!isMoving(j.type) || !isMoving(m.type))
+          fail(j.mimic.line, "<mimic> of " + owner + " (" + typeName(j.type) + ") mimics '" + m.name + "' (" +
+                                 typeName(m.type) + "); both must be revolute, continuous or prismatic");
+        if (m.name == j.name) fail(j.mimic.line, "<mimic> of " + owner + " names the joint itself");
+      }
+    }
+  }
+
+  // Root link, parent joint per link, children sorted by joint name; cycles.
+  void findTree() {
+    std::vector<int> parent_joint(links_.size(), -1);
+    children_.assign(links_.size(), {});
+    for (size_t ji = 0; ji < joints_.size(); ++ji) {
+      const UrdfJoint& j = joints_[ji];
+      const size_t c = link_index_.at(j.child);
+      if (parent_joint[c] >= 0) {
+        const UrdfJoint& first = joints_[parent_joint[c]];
+        fail(j.line, "link '" + j.child + "' is the child of joint '" + first.name + "' (line " +
+                         std::to_string(first.line) + ") and of joint '" + j.name +
+                         "'; a link has at most one parent joint (URDF describes trees)");
+      }
+      parent_joint[c] = static_cast<int>(ji);
+      children_[link_index_.at(j.parent)].push_back(static_cast<int>(ji));
+    }
+    for (auto& ch : children_)
+      std::sort(ch.begin(), ch.end(), [&](int a, int b) { return joints_[a].name < joints_[b].name; });
+
+    std::vector<size_t> roots;
+    for (size_t i = 0; i < links_.size(); ++i)
+      if (parent_joint[i] < 0) roots.push_back(i);
+    if (roots.size() > 1) {
+      std::string list;
+      for (size_t k = 0; k < roots.size() && k < 8; ++k)
+        list += (k ? ", '" : "'") + links_[roots[k]].name + "' (line " + std::to_string(links_[roots[k]].line) + ")";
+      if (roots.size() > 8) list += ", ...";
+      fail(links_[roots[1]].line, std::to_string(roots.size()) + " links are not the child of any joint: " + list +
+                                      "; a URDF tree has exactly one root link (connect the others with joints)");
+    }
+    // Walk from the root (iteratively); links not reached lie on cycles.
+    std::vector<int> depth(links_.size(), -1);
+    if (!roots.empty()) {
+      root_ = roots[0];
+      std::vector<size_t> todo{root_};
+      depth[root_] = 0;
+      while (!todo.empty()) {
+        const size_t l = todo.back();
+        todo.pop_back();
+        for (int ji : children_[l]) {
+          const size_t c = link_index_.at(joints_[ji].child);
+          depth[c] = depth[l] + 1;
+          if (depth[c] > kMaxTreeDepth)
+            fail(joints_[ji].line, "the link tree is deeper than " + std::to_string(kMaxTreeDepth) + " joints at joint '" +
+                                       joints_[ji].name + "'");
+          todo.push_back(c);
+        }
+      }
+    }
+    for (size_t i = 0; i < links_.size(); ++i) {
+      if (depth[i] >= 0) continue;
+      // Follow parents until a link repeats: that is the cycle.
+      std::vector<size_t> chain;
+      std::unordered_map<size_t, size_t> pos;
+      size_t l = i;
+      while (pos.find(l) == pos.end()) {
+        pos[l] = chain.size();
+        chain.push_back(l);
+        l = link_index_.at(joints_[parent_joint[l]].parent);
+      }
+      // The cycle's joints from parent to child, starting at the first in the file.
+      std::vector<const UrdfJoint*> loop;
+      for (size_t k = chain.size(); k-- > pos[l];) loop.push_back(&joints_[parent_joint[chain[k]]]);
+      std::rotate(loop.begin(),
+                  std::min_element(loop.begin(), loop.end(), [](auto* a, auto* b) { return a->line < b->line; }),
+                  loop.end());
+      std::string cycle;
+      const int line = loop.front()->line;
+      for (const UrdfJoint* j : loop) cycle += (cycle.empty() ? "'" : "', '") + j->name;
+      fail(line, "joints " + cycle + "' form a cycle" +
+                     (roots.empty() ? " and no link is the root (every link is some joint's child)" : "") +
+                     "; URDF describes trees");
+    }
+  }
+
+  // "world" unless a link or joint already has that name.
+  std::string uniqueName(const std::string& wanted) const {
+    std::string n = wanted;
+    if (wanted == "world" && (link_index_.count(n) || joint_index_.count(n))) n = "__world__";
+    while (link_index_.count(n) || joint_index_.count(n)) n += "_";
+    return n;
+  }
+
+  std::string source_;
+  std::string robot_name_;
+  std::vector<UrdfLink> links_;
+  std::vector<UrdfJoint> joints_;
+  std::unordered_map<std::string, size_t> link_index_;
+  std::unordered_map<std::string, size_t> joint_index_;
+  std::vector<std::vector<int>> children_;
+  size_t root_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Manipulator> loadUrdfString(const std::string& xml, const UrdfOptions& options,
+                                            const std::string& source_name) {
+  Reader reader(source_name);
+  reader.parse(xml);
+  return reader.build(options);
+}
+
+std::unique_ptr<Manipulator> loadUrdf(const std::string& path, const UrdfOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open URDF file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw ParseError(path, 0, "cannot read URDF file");
+  return loadUrdfString(ss.str(), options, path);
+}
+
+}  // namespace modyn
