@@ -1,1 +1,33 @@
+# The `modyn` command-line tool (docs/cli.md).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
+file(GLOB MODYN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(modyn_cli ${MODYN_CLI_SOURCES})
+# The installed tool finds the installed libmodyn.so next to it.
+set_target_properties(modyn_cli PROPERTIES OUTPUT_NAME modyn
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(modyn_cli PRIVATE modyn CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(modyn_cli PRIVATE ${MODYN_WARNINGS})
+target_compile_definitions(modyn_cli PRIVATE MODYN_VERSION="${PROJECT_VERSION}")
+install(TARGETS modyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# CLI tests: tools/modyn/tests/cli_tests.py drives the built executable.
+if(MODYN_BUILD_TESTS)
+  enable_testing()  # this directory is added before the top level enables testing
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(MODYN_CLI_TEST ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
+      --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test_work)
+  foreach(case info_json info_text info_yaml errors)
+    add_test(NAME cli_${case} COMMAND ${MODYN_CLI_TEST} ${case})
+  endforeach()
+  file(GLOB MODYN_CLI_ROBOTS ${PROJECT_SOURCE_DIR}/../shared/robots/*.urdf)
+  foreach(urdf ${MODYN_CLI_ROBOTS})
+    get_filename_component(robot ${urdf} NAME_WE)
+    add_test(NAME cli_compute_${robot} COMMAND ${MODYN_CLI_TEST} compute_reference ${robot})
+  endforeach()
+  # The hand-written YAML UR5 against the same reference values.
+  add_test(NAME cli_compute_ur5_yaml COMMAND ${MODYN_CLI_TEST}
+    --model ${PROJECT_SOURCE_DIR}/models/ur5.yaml compute_reference ur5)
+endif()

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Set up, build everything (Release, -O3) and run the whole test suite; then
+# prove find_package(modyn) works from an install prefix; then build and run the
+# tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+#
+# Environment:
+#   MODYN_JOBS=N           parallel build and test jobs (default 2)
+#   MODYN_SANITIZE_PASS=0  skip the sanitizer pass
+#   MODYN_BUILD_DIR=dir    Release build directory (default build)
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+JOBS="${MODYN_JOBS:-2}"
+BUILD="${MODYN_BUILD_DIR:-build}"
+ASAN_BUILD="${BUILD}-asan"
+START=$SECONDS
+
+phase() { echo; echo "=== [$((SECONDS - START)) s] $*"; }
+
+phase "setup"
+bash scripts/setup.sh
+
+if [[ ! -d ../shared/robots ]]; then
+  echo "test.sh: ../shared/robots not found beside the repository ($ROOT/../shared)" >&2
+  exit 1
+fi
+
+phase "configure Release in $BUILD"
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMODYN_NATIVE=OFF
+phase "build"
+cmake --build "$BUILD" -j "$JOBS"
+phase "test (Release)"
+ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS"
+
+phase "install and build the find_package(modyn) consumer"
+TMP="$(mktemp -d)"
+trap 'rm -rf "$TMP"' EXIT
+cmake --install "$BUILD" --prefix "$TMP/prefix" > "$TMP/install.log"
+cmake -S tests/consumer -B "$TMP/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$TMP/prefix"
+cmake --build "$TMP/consumer" -j "$JOBS"
+"$TMP/consumer/modyn_consumer"
+# The installed command-line tool finds the installed library on its own.
+"$TMP/prefix/bin/modyn" --version
+"$TMP/prefix/bin/modyn" info ../shared/robots/ur5.urdf --json > "$TMP/ur5_info.json"
+echo "installed modyn tool: ok"
+
+if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
+  phase "configure ASan+UBSan (RelWithDebInfo) in $ASAN_BUILD"
+  cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMODYN_SANITIZE=ON \
+    -DMODYN_BUILD_BENCH=OFF
+  phase "build (sanitizers)"
+  cmake --build "$ASAN_BUILD" -j "$JOBS"
+  phase "test (sanitizers)"
+  ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1" \
+  UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+    ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
+fi
+
+phase "all passed in $((SECONDS - START)) s"

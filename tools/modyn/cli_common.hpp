@@ -1,0 +1,32 @@
+#pragma once
+// Shared pieces of the `modyn` command-line tool: its error type, model loading
+// with warnings on stderr, and file reading.
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "modyn/io/load.hpp"
+
+namespace modyn::cli {
+
+// Bad command-line input (unreadable file, malformed states file, ...). main()
+// prints the message on stderr and exits with status 1, like modyn::Error.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ModelOptions {
+  std::string path;
+  bool strict_inertia = false;
+  bool floating_base = false;
+};
+
+// Load a .urdf/.yaml/.yml model; throws InputError when the file cannot be
+// read, modyn::Error when it is not a valid model. Model warnings go to stderr.
+std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options);
+
+// Whole content of a file; throws InputError naming `what` and the path.
+std::string readFile(const std::string& path, const std::string& what);
+
+}  // namespace modyn::cli

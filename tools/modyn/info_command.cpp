@@ -1,0 +1,181 @@
+// modyn info MODEL [--json]
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+
+namespace modyn::cli {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+std::string bodyName(const Model& m, int b) {
+  return b < 0 ? std::string() : m.body_names[static_cast<size_t>(b)];
+}
+
+std::string num(double x) {
+  std::ostringstream s;
+  s << std::setprecision(6) << x;
+  return s.str();
+}
+
+// "[lower, upper]" (a stream, not operator+: GCC 12 warns falsely on "[" + string&&).
+std::string interval(double lower, double upper) {
+  std::ostringstream s;
+  s << std::setprecision(6) << "[" << lower << ", " << upper << "]";
+  return s.str();
+}
+
+// Infinite limits become null in JSON.
+ojson limit(double x) { return std::isfinite(x) ? ojson(x) : ojson(nullptr); }
+
+std::vector<std::vector<int>> childrenOf(const Model& m) {
+  std::vector<std::vector<int>> children(static_cast<size_t>(m.nbodies));
+  for (int b = 1; b < m.nbodies; ++b) children[static_cast<size_t>(m.parent[b])].push_back(b);
+  return children;
+}
+
+ojson infoJson(const Model& m) {
+  ojson j = ojson::object();
+  j["name"] = m.name;
+  j["dof"] = m.nv;
+  j["nq"] = m.nq;
+  j["nv"] = m.nv;
+  j["joint_names"] = m.jointNamesInOrder();
+  ojson joints = ojson::array();
+  for (int b = 1; b < m.nbodies; ++b) {
+    const JointLimits& l = m.limits[b];
+    joints.push_back({{"name", m.joint_names[b]},
+                      {"type", toString(m.joint_type[b])},
+                      {"body", m.body_names[b]},
+                      {"idx_q", m.idx_q[b]},
+                      {"nq", m.nq_joint[b]},
+                      {"idx_v", m.idx_v[b]},
+                      {"nv", m.nv_joint[b]},
+                      {"lower", limit(l.lower)},
+                      {"upper", limit(l.upper)},
+                      {"velocity", limit(l.velocity)},
+                      {"effort", limit(l.effort)}});
+  }
+  j["joints"] = std::move(joints);
+  ojson frames = ojson::array();
+  ojson frame_details = ojson::array();
+  for (const Frame& f : m.frames) {
+    frames.push_back(f.name);
+    frame_details.push_back({{"name", f.name}, {"body", bodyName(m, f.body)}, {"kind", toString(f.kind)}});
+  }
+  j["frames"] = std::move(frames);
+  j["frame_details"] = std::move(frame_details);
+  ojson bodies = ojson::array();
+  for (int b = 0; b < m.nbodies; ++b) {
+    const Inertia& I = m.inertia[b];
+    ojson body = {{"name", m.body_names[b]},
+                  {"parent", b == 0 ? ojson(nullptr) : ojson(bodyName(m, m.parent[b]))},
+                  {"joint", b == 0 ? ojson(nullptr) : ojson(m.joint_names[b])},
+                  {"joint_type", toString(m.joint_type[b])},
+                  {"mass", I.mass},
+                  {"com", {I.com.x(), I.com.y(), I.com.z()}}};
+    bodies.push_back(std::move(body));
+  }
+  j["bodies"] = std::move(bodies);
+  j["total_mass"] = m.totalMass();
+  j["gravity"] = {m.gravity.x(), m.gravity.y(), m.gravity.z()};
+  j["mimics"] = ojson::array();
+  for (const MimicRecord& r : m.mimics)
+    j["mimics"].push_back({{"joint", r.joint},
+                           {"mimicked", r.mimicked},
+                           {"multiplier", r.multiplier},
+                           {"offset", r.offset}});
+  j["warnings"] = m.warnings;
+  return j;
+}
+
+void printTree(const Model& m, const std::vector<std::vector<int>>& children, int b, int depth,
+               std::ostream& out) {
+  out << std::string(static_cast<size_t>(2 + 2 * depth), ' ') << m.body_names[b];
+  if (b == 0)
+    out << "  (world)";
+  else
+    out << "  <- " << m.joint_names[b] << " (" << toString(m.joint_type[b]) << ")";
+  out << "  mass " << num(m.inertia[b].mass) << "\n";
+  for (int c : children[static_cast<size_t>(b)]) printTree(m, children, c, depth + 1, out);
+}
+
+// Rows of cells printed as left-aligned columns, indented by two spaces.
+void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {
+  std::vector<size_t> width;
+  for (const auto& r : rows)
+    for (size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  for (const auto& r : rows) {
+    std::string line = " ";
+    for (size_t c = 0; c < r.size(); ++c)
+      line += " " + (c + 1 < r.size() ? r[c] + std::string(width[c] - r[c].size(), ' ') : r[c]);
+    out << line << "\n";
+  }
+}
+
+void infoText(const Model& m, std::ostream& out) {
+  out << "model: " << m.name << "\n";
+  out << "dof: " << m.nv << "  (nq " << m.nq << ", nv " << m.nv << ", " << m.njoints()
+      << " joints, " << m.nbodies << " bodies including the world)\n";
+  out << "total mass: " << num(m.totalMass()) << " kg\n";
+
+  out << "\njoints (model order):\n";
+  std::vector<std::vector<std::string>> rows{{"#", "name", "type", "q index", "limits"}};
+  for (int b = 1; b < m.nbodies; ++b) {
+    const JointLimits& l = m.limits[b];
+    const bool limited = std::isfinite(l.lower) || std::isfinite(l.upper);
+    rows.push_back({std::to_string(b - 1), m.joint_names[b], toString(m.joint_type[b]),
+                    std::to_string(m.idx_q[b]),
+                    limited ? interval(l.lower, l.upper) : std::string("none")});
+  }
+  printTable(rows, out);
+
+  out << "\nbodies:\n";
+  rows = {{"name", "parent", "joint", "joint type", "mass [kg]"}};
+  for (int b = 0; b < m.nbodies; ++b)
+    rows.push_back({m.body_names[b], b == 0 ? "-" : bodyName(m, m.parent[b]),
+                    b == 0 ? "-" : m.joint_names[b], toString(m.joint_type[b]),
+                    num(m.inertia[b].mass)});
+  printTable(rows, out);
+
+  out << "\nframes:\n";
+  rows = {{"name", "body", "kind"}};
+  for (const Frame& f : m.frames) rows.push_back({f.name, bodyName(m, f.body), toString(f.kind)});
+  printTable(rows, out);
+
+  out << "\ntree:\n";
+  printTree(m, childrenOf(m), 0, 0, out);
+
+  if (!m.mimics.empty()) {
+    out << "\nmimic joints (recorded, not coupled):\n";
+    for (const MimicRecord& r : m.mimics)
+      out << "  " << r.joint << " = " << num(r.multiplier) << " * " << r.mimicked << " + "
+          << num(r.offset) << "\n";
+  }
+  out << "\nwarnings:" << (m.warnings.empty() ? " none" : "") << "\n";
+  for (const std::string& w : m.warnings) out << "  " << w << "\n";
+}
+
+}  // namespace
+
+void runInfo(const InfoOptions& options, std::ostream& out) {
+  std::unique_ptr<Manipulator> robot = loadForCli(options.model);
+  const Model& m = robot->model();
+  if (options.json) {
+    out << infoJson(m).dump(2) << "\n";
+  } else {
+    std::ostringstream s;
+    infoText(m, s);
+    out << s.str();
+  }
+}
+
+}  // namespace modyn::cli

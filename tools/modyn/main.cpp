@@ -1,0 +1,78 @@
+// modyn: command-line front end of the library (docs/cli.md).
+//   modyn info MODEL [--json]
+//   modyn compute MODEL --frame NAME --states FILE.json
+// Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "modyn/errors.hpp"
+
+#ifndef MODYN_VERSION
+#define MODYN_VERSION "unknown"
+#endif
+
+namespace {
+
+void addModelOptions(CLI::App& cmd, modyn::cli::ModelOptions& m) {
+  cmd.add_option("model", m.path, "Model file: .urdf, .yaml or .yml")->required();
+  cmd.add_flag("--strict-inertia", m.strict_inertia,
+               "Reject non-physical inertias instead of loading them with a warning");
+  cmd.add_flag("--floating-base", m.floating_base,
+               "URDF only: put a free-flyer joint between the world and the root link");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace modyn::cli;
+  CLI::App app{"modyn: robot kinematics and dynamics from URDF or modyn YAML models", "modyn"};
+  app.set_version_flag("--version", "modyn " MODYN_VERSION);
+  app.require_subcommand(1);
+
+  InfoOptions info;
+  CLI::App* info_cmd = app.add_subcommand(
+      "info", "Print dof, joints, bodies, frames, the tree, total mass and warnings of a model");
+  addModelOptions(*info_cmd, info.model);
+  info_cmd->add_flag("--json", info.json, "Print one JSON object instead of text");
+
+  ComputeOptions compute;
+  bool pretty = false;
+  CLI::App* compute_cmd = app.add_subcommand(
+      "compute", "Pose and world-aligned Jacobian of a frame for each state of a JSON file");
+  addModelOptions(*compute_cmd, compute.model);
+  compute_cmd->add_option("--frame,-f", compute.frame, "Name of the frame")->required();
+  compute_cmd->add_option("--states,-s", compute.states_path,
+                          "JSON file {\"joint_names\": [...], \"states\": [{\"q\": [...]}, ...]}")
+      ->required();
+  compute_cmd->add_flag("--pretty", pretty, "Indent the JSON output");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, version or the usage error
+    return code == 0 ? 0 : 2;
+  }
+
+  std::ostringstream out;
+  try {
+    if (info_cmd->parsed()) {
+      runInfo(info, out);
+    } else {
+      compute.indent = pretty ? 2 : -1;
+      runCompute(compute, out);
+    }
+  } catch (const modyn::Error& e) {
+    std::cerr << "modyn: error: " << e.what() << "\n";
+    return 1;
+  } catch (const InputError& e) {
+    std::cerr << "modyn: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "modyn: error: " << e.what() << "\n";
+    return 1;
+  }
+  std::cout << out.str() << std::flush;
+  return std::cout ? 0 : 1;
+}

@@ -1,0 +1,260 @@
+#!/usr/bin/env python3
+"""Tests of the `modyn` command-line tool, run by ctest (tools/modyn/CMakeLists.txt).
+
+  cli_tests.py --modyn EXE --shared DIR --source DIR --work DIR CASE [ROBOT]
+
+CASE is one of: info_json, info_text, info_yaml, errors, compute_reference ROBOT.
+compute_reference checks `modyn compute` on ../shared/robots/ROBOT.urdf (or on
+--model FILE, e.g. a YAML model of the same robot) against
+../shared/robots/reference/ROBOT.json (Pinocchio values) to 1e-9, in the file's
+joint order, in a permuted order and in the model's order. Only the Python
+standard library is used.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+TOL = 1e-9
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+
+
+def run(args, expect_ok=True):
+    p = subprocess.run([ARGS.modyn] + args, capture_output=True, text=True, timeout=300)
+    check(p.returncode >= 0, f"modyn {' '.join(args)} was killed by signal {-p.returncode}\n{p.stderr}")
+    if expect_ok:
+        check(p.returncode == 0, f"modyn {' '.join(args)} exited {p.returncode}:\n{p.stderr}")
+    return p
+
+
+def robot_path(robot):
+    return os.path.join(ARGS.shared, "robots", robot + ".urdf")
+
+
+def reference(robot):
+    with open(os.path.join(ARGS.shared, "robots", "reference", robot + ".json")) as f:
+        return json.load(f)
+
+
+def write(name, content):
+    os.makedirs(ARGS.work, exist_ok=True)
+    path = os.path.join(ARGS.work, name)
+    with open(path, "w") as f:
+        f.write(content if isinstance(content, str) else json.dumps(content))
+    return path
+
+
+def max_diff(a, b):
+    check(len(a) == len(b), f"length {len(a)} != {len(b)}")
+    return max((abs(x - y) for x, y in zip(a, b)), default=0.0)
+
+
+def compute(robot, frame, states_file):
+    p = run(["compute", ARGS.model or robot_path(robot), "--frame", frame, "--states", states_file])
+    return json.loads(p.stdout)
+
+
+def compare_states(out, ref_states, perm, label):
+    """out's states vs reference states; perm[i] = reference column of output column i."""
+    check(len(out["states"]) == len(ref_states), f"{label}: {len(out['states'])} states, expected {len(ref_states)}")
+    n = len(perm)
+    worst_pose = worst_jac = 0.0
+    for k, (o, r) in enumerate(zip(out["states"], ref_states)):
+        check(len(o["pose"]) == 16, f"{label}: state {k}: pose has {len(o['pose'])} numbers")
+        check(len(o["jacobian"]) == 6 * n, f"{label}: state {k}: jacobian has {len(o['jacobian'])} numbers")
+        dp = max_diff(o["pose"], r["ee_pose"])
+        jref = [r["ee_jacobian"][row * n + perm[c]] for row in range(6) for c in range(n)]
+        dj = max_diff(o["jacobian"], jref)
+        check(dp <= TOL, f"{label}: state {k}: pose differs from the reference by {dp:.3g}")
+        check(dj <= TOL, f"{label}: state {k}: jacobian differs from the reference by {dj:.3g}")
+        worst_pose, worst_jac = max(worst_pose, dp), max(worst_jac, dj)
+    print(f"{label}: {len(ref_states)} states, max |pose diff| {worst_pose:.2e}, max |jacobian diff| {worst_jac:.2e}")
+
+
+def case_compute_reference(robot):
+    ref = reference(robot)
+    names = ref["joint_names"]
+    n = len(names)
+    frame = ref["end_effector_link"]
+    ref_path = os.path.join(ARGS.shared, "robots", "reference", robot + ".json")
+
+    # 1. The reference file itself (extra keys ignored; joint_names given).
+    out = compute(robot, frame, ref_path)
+    check(out["joint_names"] == names, f"output joint_names {out['joint_names']} != {names}")
+    check(out["frame"] == frame, f"output frame {out['frame']!r} != {frame!r}")
+    compare_states(out, ref["states"], list(range(n)), f"{robot} (reference order)")
+
+    # 2. A permuted joint order: inputs and Jacobian columns follow it.
+    perm = list(reversed(range(n)))
+    if n > 2:
+        perm = perm[1:] + perm[:1]
+    states = [{"q": [s["q"][i] for i in perm], "v": [s["v"][i] for i in perm],
+               "a": [s["a"][i] for i in perm]} for s in ref["states"][:5]]
+    out = compute(robot, frame, write(f"{robot}_permuted.json",
+                                      {"joint_names": [names[i] for i in perm], "states": states}))
+    check(out["joint_names"] == [names[i] for i in perm], "permuted joint_names not repeated in output")
+    compare_states(out, ref["states"][:5], perm, f"{robot} (permuted order)")
+
+    # 3. No joint_names: the model's order, which by the URDF loader's rule is
+    #    Pinocchio's depth-first order; q only (v and a are optional).
+    out = compute(robot, frame, write(f"{robot}_model_order.json",
+                                      {"states": [{"q": s["q"]} for s in ref["states"][:5]]}))
+    check(out["joint_names"] == names, f"model order {out['joint_names']} != reference order {names}")
+    compare_states(out, ref["states"][:5], list(range(n)), f"{robot} (model order, q only)")
+
+
+def urdf_total_mass(path):
+    return sum(float(m.get("value")) for m in ET.parse(path).getroot().iter("mass"))
+
+
+def case_info_json():
+    for robot in ["ur5", "panda", "iiwa14", "solo12", "romeo_small"]:
+        ref = reference(robot)
+        p = run(["info", robot_path(robot), "--json"])
+        info = json.loads(p.stdout)
+        for key in ["dof", "joint_names", "frames", "bodies", "total_mass", "warnings"]:
+            check(key in info, f"{robot}: info --json has no key '{key}'")
+        check(info["dof"] == ref["dof"], f"{robot}: dof {info['dof']} != {ref['dof']}")
+        check(info["joint_names"] == ref["joint_names"], f"{robot}: joint_names {info['joint_names']}")
+        check(all(isinstance(f, str) for f in info["frames"]), f"{robot}: frames must be names")
+        check(ref["end_effector_link"] in info["frames"], f"{robot}: no frame {ref['end_effector_link']}")
+        mass = urdf_total_mass(robot_path(robot))
+        check(abs(info["total_mass"] - mass) <= 1e-9 * max(1.0, mass),
+              f"{robot}: total_mass {info['total_mass']} != sum of URDF masses {mass}")
+        check(abs(sum(b["mass"] for b in info["bodies"]) - mass) <= 1e-9 * max(1.0, mass),
+              f"{robot}: body masses do not add up to {mass}")
+        if robot == "romeo_small":
+            # Two arm links break the triangle inequality: loaded with warnings,
+            # listed in the JSON and repeated on stderr.
+            check(len(info["warnings"]) > 0, "romeo_small: expected inertia warnings")
+            check("warning" in p.stderr, "romeo_small: warnings not printed on stderr")
+        else:
+            check(info["warnings"] == [], f"{robot}: unexpected warnings {info['warnings']}")
+        print(f"{robot}: dof {info['dof']}, {len(info['frames'])} frames, "
+              f"{len(info['bodies'])} bodies, total mass {info['total_mass']:.6g} kg")
+
+
+def case_info_text():
+    ref = reference("ur5")
+    out = run(["info", robot_path("ur5")]).stdout
+    for needle in ["dof: 6", "total mass:", "tree:", "frames", "bodies"] + ref["joint_names"]:
+        check(needle in out, f"info text has no {needle!r}:\n{out}")
+    # The tree is indented by depth: tool0's body is deeper than shoulder_link.
+    lines = out.splitlines()
+    tree = lines[lines.index("tree:") + 1:]
+    depth = {l.strip().split()[0]: len(l) - len(l.lstrip()) for l in tree if l.startswith("  ")}
+    check(depth.get("shoulder_link", 0) < depth.get("wrist_3_link", 0), f"tree not indented:\n{out}")
+    print(out)
+
+
+def case_info_yaml():
+    """A YAML model with two branches (models/two_branch_tree.yaml)."""
+    path = os.path.join(ARGS.source, "models", "two_branch_tree.yaml")
+    info = json.loads(run(["info", path, "--json"]).stdout)
+    check(info["dof"] == len(info["joint_names"]) == info["nv"], f"dof {info['dof']} vs joints {info['joint_names']}")
+    check(abs(sum(b["mass"] for b in info["bodies"]) - info["total_mass"]) <= 1e-12, "body masses vs total_mass")
+    check(set(info["joint_names"]) <= set(info["frames"]), "every joint is a frame")
+    parents = [b["parent"] for b in info["bodies"]]
+    branch_points = [p for p in set(parents) if p is not None and parents.count(p) >= 2]
+    check(branch_points, f"no body with two children: {parents}")
+    check(info["warnings"] == [], f"unexpected warnings {info['warnings']}")
+    print(f"two_branch_tree: dof {info['dof']}, branches at {branch_points}, joints {info['joint_names']}")
+
+
+def expect_error(args, *needles, code=1):
+    p = run(args, expect_ok=False)
+    check(p.returncode == code, f"modyn {' '.join(args)}: exit {p.returncode}, expected {code}\n{p.stderr}")
+    check(p.stdout == "", f"modyn {' '.join(args)}: printed to stdout on error: {p.stdout[:200]}")
+    for n in needles:
+        check(n in p.stderr, f"modyn {' '.join(args)}: message lacks {n!r}: {p.stderr!r}")
+    print(f"ok ({p.returncode}): {p.stderr.strip()[:160]}")
+
+
+def case_errors():
+    ur5 = robot_path("ur5")
+    ref = reference("ur5")
+    ref_path = os.path.join(ARGS.shared, "robots", "reference", "ur5.json")
+    q = ref["states"][0]["q"]
+    # Usage errors.
+    expect_error([], "subcommand", code=2)
+    expect_error(["compute", ur5, "--states", ref_path], "--frame", code=2)
+    expect_error(["info"], "model", code=2)
+    # Files.
+    expect_error(["info", "/nonexistent/robot.urdf"], "cannot open model file", "/nonexistent/robot.urdf")
+    expect_error(["info", write("model.txt", "x")], "model.txt", "expected .urdf, .yaml or .yml")
+    expect_error(["compute", ur5, "--frame", "tool0", "--states", "/nonexistent/s.json"],
+                 "cannot open states file", "/nonexistent/s.json")
+    bad_urdf = write("broken.urdf", "<robot name='x'><link name='a'></robot>")
+    expect_error(["info", bad_urdf], "broken.urdf")
+    bad_yaml = write("broken.yaml", "name: x\ncomponents:\n  - {name: base, type: base}\n  - {name: j, type: hinge}\n")
+    expect_error(["info", bad_yaml], "broken.yaml:4")
+    # Unknown frame.
+    expect_error(["compute", ur5, "--frame", "nope", "--states", ref_path], "no frame 'nope'", "tool0")
+    # Malformed JSON, with the byte position.
+    f = write("malformed.json", '{"states": [{"q": [0, 1,]}]}')
+    expect_error(["compute", ur5, "--frame", "tool0", "--states", f], "malformed.json", "malformed JSON at byte 25", "line 1, column 25")
+    expect_error(["compute", ur5, "--frame", "tool0", "--states", write("empty.json", "")], "malformed JSON")
+    # Structure.
+    def states_err(doc, *needles):
+        expect_error(["compute", ur5, "--frame", "tool0", "--states", write("bad_states.json", doc)],
+                     "bad_states.json", *needles)
+    states_err([1, 2], "expected a JSON object")
+    states_err({"joint_names": ref["joint_names"]}, "missing key 'states'")
+    states_err({"states": {"q": q}}, "'states' must be an array")
+    states_err({"states": [{"q": q}, 3]}, "state 1 must be an object")
+    states_err({"states": [{"q": q}, {"q": q}, {"q": q[:5]}]}, "state 2: 'q' has 5 entries, expected 6")
+    states_err({"states": [{"q": q, "v": [0] * 7}]}, "state 0: 'v' has 7 entries, expected 6")
+    states_err({"states": [{"q": q, "a": [0] * 5}]}, "state 0: 'a' has 5 entries, expected 6")
+    states_err({"states": [{"v": [0] * 6}]}, "state 0: missing key 'q'")
+    states_err({"states": [{"q": q[:3] + ["x"] + q[4:]}]}, "state 0: q[3] must be a number")
+    states_err({"states": [{"q": 1.0}]}, "'q' must be an array")
+    # joint_names.
+    names = ref["joint_names"]
+    states_err({"joint_names": names[:5] + ["elbow"], "states": [{"q": q}]}, "no joint 'elbow'")
+    states_err({"joint_names": names[:5], "states": [{"q": q[:5]}]}, "missing joint(s) 'wrist_3_joint'")
+    states_err({"joint_names": names + names[:1], "states": [{"q": q}]}, "'shoulder_pan_joint' is listed twice")
+    states_err({"joint_names": "shoulder_pan_joint", "states": []}, "'joint_names' must be an array")
+    states_err({"joint_names": names[:5] + [3], "states": []}, "joint_names[5] must be a string")
+    # The strict option rejects romeo_small's non-physical inertias.
+    expect_error(["info", robot_path("romeo_small"), "--strict-inertia"], "romeo_small.urdf",
+                 "triangle inequality")
+    # An empty list of states is valid.
+    out = json.loads(run(["compute", ur5, "--frame", "tool0", "--states", write("none.json", {"states": []})]).stdout)
+    check(out == {"joint_names": names, "frame": "tool0", "states": []}, f"empty states: {out}")
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--modyn", required=True)
+    ap.add_argument("--shared", required=True)
+    ap.add_argument("--source", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--model", help="model file for compute_reference (default: the shared URDF)")
+    ap.add_argument("case")
+    ap.add_argument("robot", nargs="?")
+    ARGS = ap.parse_args()
+    cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
+             "errors": case_errors,
+             "compute_reference": lambda: case_compute_reference(ARGS.robot)}
+    try:
+        cases[ARGS.case]()
+    except Failure as e:
+        print(f"FAIL: {e}", file=sys.stderr)
+        return 1
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
