@@ -1,6 +1,10 @@
 // modyn against KDL on the shared URDFs. KDL gets its models from urdfdom
 // through an independent converter (support/kdl_from_urdf), which is itself
 // checked first against the Pinocchio reference values of ../shared/robots/reference.
+// Then, for 100 random states per robot: the tool pose and the world-aligned
+// tool Jacobian of modyn (loadUrdf, framePlacement, computeFrameJacobian) vs
+// KDL's ChainFkSolverPos_recursive and ChainJntToJacSolver, and the pose of
+// every link (forwardKinematics) vs KDL's TreeFkSolverPos_recursive.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -160,6 +164,81 @@ TEST_P(KdlCompare, ConverterReproducesReferenceValues) {
     ++states;
   }
   EXPECT_GE(states, 10);
+}
+
+// modyn vs KDL on 100 random states within the joint limits.
+TEST_P(KdlCompare, ToolPoseJacobianAndLinkPosesMatchKdl) {
+  const Robot& robot = GetParam();
+  const auto manip = loadUrdf(urdfPath(robot));
+  const Model& model = manip->model();
+  Data data(model), full(model);
+  const int tool = model.frameId(robot.tip);
+
+  const KDL::Tree tree = kdltest::treeFromUrdfFile(urdfPath(robot));
+  const KDL::Chain chain = kdltest::chainToTip(tree, robot.tip);
+  const unsigned n = chain.getNrOfJoints();
+  // modyn's q index and J column of each chain joint.
+  std::vector<int> iq, iv;
+  for (const std::string& name : kdltest::chainJointNames(chain)) {
+    const int body = model.jointId(name);
+    ASSERT_EQ(model.nq_joint[body], 1) << name;
+    iq.push_back(model.idx_q[body]);
+    iv.push_back(model.idx_v[body]);
+  }
+  ASSERT_EQ(iq.size(), n);
+  ASSERT_EQ(static_cast<unsigned>(model.nq), tree.getNrOfJoints());
+  // The tree's coordinate of each modyn coordinate, by joint name.
+  std::vector<int> tree_q(model.nq, -1);
+  for (const auto& [seg_name, element] : tree.getSegments()) {
+    const KDL::Joint& j = GetTreeElementSegment(element).getJoint();
+    if (j.getType() == KDL::Joint::Fixed) continue;
+    tree_q[model.idx_q[model.jointId(j.getName())]] = static_cast<int>(GetTreeElementQNr(element));
+  }
+  for (int k = 0; k < model.nq; ++k) ASSERT_GE(tree_q[k], 0) << "coordinate " << k;
+  // Links modyn knows as frames.
+  std::vector<std::pair<std::string, int>> links;
+  for (const auto& [seg_name, element] : tree.getSegments())
+    if (model.hasFrame(seg_name)) links.emplace_back(seg_name, model.frameId(seg_name));
+  EXPECT_EQ(links.size(), tree.getSegments().size()) << "every URDF link should be a modyn frame";
+
+  KDL::ChainFkSolverPos_recursive fk(chain);
+  KDL::ChainJntToJacSolver jac(chain);
+  KDL::TreeFkSolverPos_recursive tree_fk(tree);
+  std::mt19937_64 rng(20240 + n);
+  for (int trial = 0; trial < 100; ++trial) {
+    const VectorX q = randomConfiguration(model, rng);
+    KDL::JntArray qk(n), qt(tree.getNrOfJoints());
+    for (unsigned k = 0; k < n; ++k) qk(k) = q(iq[k]);
+    for (int k = 0; k < model.nq; ++k) qt(tree_q[k]) = q(k);
+
+    KDL::Frame F;
+    ASSERT_GE(fk.JntToCart(qk, F), 0);
+    const Transform& T = framePlacement(model, data, q, tool);
+    EXPECT_LT(frameDiff(F, T), 1e-9) << "trial " << trial;
+
+    KDL::Jacobian Jk(n);
+    ASSERT_GE(jac.JntToJac(qk, Jk), 0);
+    const Matrix6X& J = computeFrameJacobian(model, data, q, tool);
+    ASSERT_EQ(J.cols(), model.nv);
+    // KDL's Jacobian: reference point at the tool origin, base (world) axes,
+    // rows [v; w]: modyn's WorldAligned. Columns of joints off the chain are zero.
+    Matrix6X Jexp = Matrix6X::Zero(6, model.nv);
+    for (unsigned k = 0; k < n; ++k)
+      for (int r = 0; r < 6; ++r) Jexp(r, iv[k]) = Jk(r, k);
+    EXPECT_LT(test::maxAbsDiff(J, Jexp), 1e-9) << "trial " << trial;
+
+    forwardKinematics(model, full, q);
+    updateFramePlacements(model, full);
+    double dl = 0.0;
+    std::string worst;
+    for (const auto& [name, f] : links) {
+      KDL::Frame Fl;
+      ASSERT_GE(tree_fk.JntToCart(qt, Fl, name), 0) << name;
+      const double d = frameDiff(Fl, full.oMf[f]);
+      if (d > dl) dl = d, worst = name;
+    }
+    EXPECT_LT(dl, 1e-9) << "trial " << trial << ", link " << worst;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedRobots, KdlCompare, ::testing::ValuesIn(kRobots),
