@@ -22,6 +22,8 @@ Data::Data(const Model& model)
       U(Matrix6X::Zero(6, model.nv)),
       Dinv(model.nbodies, Matrix6::Zero()),
       u(VectorX::Zero(model.nv)),
-      ddq(VectorX::Zero(model.nv)) {}
+      ddq(VectorX::Zero(model.nv)),
+      Y(MatrixX::Zero(model.nv, 10 * (model.nbodies - 1))),
+      dtau_dparam(VectorX::Zero(model.nv)) {}
 
 }  // namespace modyn

@@ -39,6 +39,10 @@ struct Data {
   std::vector<Matrix6> Dinv;  // (S^T IA S)^-1, top-left nv_joint block used (nbodies)
   VectorX u;                // tau - S^T pA (nv)
   VectorX ddq;              // joint accelerations (nv)
+
+  // Regressors
+  MatrixX Y;              // joint-torque regressor (nv x 10*(nbodies-1))
+  VectorX dtau_dparam;    // one column of Y (nv)
 };
 
 }  // namespace modyn

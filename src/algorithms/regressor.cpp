@@ -1,0 +1,162 @@
+// Joint-torque regressor. The body wrench f = I a + v x* (I v) is linear in the
+// body's parameters, f = A(v, a) pi; the joints above the body see it through
+// the force transforms, so column block i of Y is S_j^T X_j<-i A_i for every
+// ancestor j of body i (and zero elsewhere).
+#include <Eigen/QR>
+
+#include "joint_kernels.hpp"
+#include "modyn/algorithms/regressor.hpp"
+
+namespace modyn {
+
+namespace {
+
+using Matrix6x10 = Eigen::Matrix<double, 6, 10>;
+
+// L(x) with I x = L(x) [xx xy xz yy yz zz]^T for a symmetric I.
+Eigen::Matrix<double, 3, 6> inertiaProductMatrix(const Vector3& x) {
+  Eigen::Matrix<double, 3, 6> L;
+  L << x(0), x(1), x(2), 0, 0, 0,  //
+      0, x(0), 0, x(1), x(2), 0,   //
+      0, 0, x(0), 0, x(1), x(2);
+  return L;
+}
+
+// A(v, a) with f = A pi for the body twist v and spatial acceleration a (both
+// body axes, a including the -gravity offset).
+Matrix6x10 bodyRegressor(const Motion& v, const Motion& a) {
+  Matrix6x10 A = Matrix6x10::Zero();
+  const Vector3 acc = a.v + v.w.cross(v.v);  // classical acceleration of the origin
+  const Matrix3 W = skew(v.w);
+  A.block<3, 1>(0, 0) = acc;
+  A.block<3, 3>(0, 1) = skew(a.w) + W * W;
+  A.block<3, 3>(3, 1) = -skew(acc);
+  A.block<3, 6>(3, 4) = inertiaProductMatrix(a.w) + W * inertiaProductMatrix(v.w);
+  return A;
+}
+
+// RNEA forward pass only: fills data.liMi, data.v, data.a (with -gravity).
+void forwardPass(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
+  checkConfiguration(model, q);
+  checkVelocity(model, v);
+  checkVelocity(model, a, "a");
+  data.v[0] = Motion::Zero();
+  data.a[0] = Motion(-model.gravity, Vector3::Zero());
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int iv = model.idx_v[i];
+    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    const Motion vj = detail::jointMotion(model, i, v.data() + iv);
+    data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) + vj;
+    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + detail::jointMotion(model, i, a.data() + iv) +
+                data.v[i].cross(vj);
+  }
+}
+
+// Writes S_j^T X_j<-i F into out (rows of the joints on the path of body i)
+// for each column of F; columns of out are the 10 (or 1) parameter columns.
+template <class ForceColumns, class Out>
+void propagateUp(const Model& model, const Data& data, int body, ForceColumns F, Out&& out) {
+  for (int j = body;; j = model.parent[j]) {
+    for (int c = 0; c < F.cols(); ++c) {
+      const Force f = Force::FromVector(F.col(c));
+      double tau[6];
+      detail::jointForce(model, j, f, tau);
+      for (int k = 0; k < model.nv_joint[j]; ++k) out(model.idx_v[j] + k, c) = tau[k];
+    }
+    if (model.parent[j] <= 0) break;
+    for (int c = 0; c < F.cols(); ++c) F.col(c) = act(data.liMi[j], Force::FromVector(F.col(c))).vector();
+  }
+}
+
+}  // namespace
+
+VectorX inertialParameters(const Model& model) {
+  VectorX pi(10 * (model.nbodies - 1));
+  for (int i = 1; i < model.nbodies; ++i) pi.segment<10>(10 * (i - 1)) = model.inertia[i].parameters();
+  return pi;
+}
+
+void setInertialParameters(Model& model, const VectorX& pi) {
+  if (pi.size() != 10 * (model.nbodies - 1))
+    throw ArgumentError("setInertialParameters: expected " + std::to_string(10 * (model.nbodies - 1)) +
+                        " parameters, got " + std::to_string(pi.size()));
+  for (int i = 1; i < model.nbodies; ++i)
+    model.inertia[i] = Inertia::FromParameters(pi.segment<10>(10 * (i - 1)));
+}
+
+const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                    ConstVectorRef a) {
+  forwardPass(model, data, q, v, a);
+  data.Y.setZero();
+  for (int i = 1; i < model.nbodies; ++i) {
+    Matrix6x10 F = bodyRegressor(data.v[i], data.a[i]);
+    propagateUp(model, data, i, F, data.Y.middleCols<10>(10 * (i - 1)));
+  }
+  return data.Y;
+}
+
+const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, ConstVectorRef q,
+                                              ConstVectorRef v, ConstVectorRef a, int body, int k) {
+  if (body < 1 || body >= model.nbodies || k < 0 || k > 9)
+    throw ArgumentError("jointTorqueParameterDerivative: body must be in 1.." +
+                        std::to_string(model.nbodies - 1) + " and k in 0..9");
+  forwardPass(model, data, q, v, a);
+  data.dtau_dparam.setZero();
+  Vector6 F = bodyRegressor(data.v[body], data.a[body]).col(k);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 1>> out(data.dtau_dparam.data(), model.nv);
+  propagateUp(model, data, body, F, [&](int row, int) -> double& { return out(row); });
+  return data.dtau_dparam;
+}
+
+BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, int samples, double tolerance) {
+  const int np = 10 * (model.nbodies - 1);
+  if (samples <= 0) samples = std::max(20, 2 * np / std::max(1, model.nv) + 10);
+  Data data(model);
+  MatrixX W(static_cast<Eigen::Index>(samples) * model.nv, np);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int s = 0; s < samples; ++s) {
+    VectorX q(model.nq);
+    // Random joint values over a full turn, not only within limits: identifiability
+    // is a property of the structure.
+    for (int i = 1; i < model.nbodies; ++i) {
+      if (model.joint_type[i] == JointType::FreeFlyer) {
+        Eigen::Quaterniond qt(u(rng), u(rng), u(rng), u(rng));
+        qt.normalize();
+        q.segment<3>(model.idx_q[i]) = Vector3(u(rng), u(rng), u(rng));
+        q.segment<4>(model.idx_q[i] + 3) = qt.coeffs();
+      } else {
+        q(model.idx_q[i]) = M_PI * u(rng);
+      }
+    }
+    const VectorX v = VectorX::NullaryExpr(model.nv, [&] { return u(rng); });
+    const VectorX a = VectorX::NullaryExpr(model.nv, [&] { return u(rng); });
+    W.middleRows(static_cast<Eigen::Index>(s) * model.nv, model.nv) = jointTorqueRegressor(model, data, q, v, a);
+  }
+  Eigen::ColPivHouseholderQR<MatrixX> qr(W);
+  qr.setThreshold(tolerance);
+  const int r = static_cast<int>(qr.rank());
+  BaseParameters bp;
+  const auto& perm = qr.colsPermutation().indices();
+  // W P = Q R, R = [R1 R2]: the first r pivoted columns are independent and
+  // W_dep = W_indep * R1^-1 R2, so beta = pi_indep + R1^-1 R2 pi_dep.
+  const MatrixX R = qr.matrixR().topRows(r).triangularView<Eigen::Upper>();
+  const MatrixX R1 = R.leftCols(r);
+  const MatrixX R2 = R.rightCols(np - r);
+  const MatrixX G = R1.triangularView<Eigen::Upper>().solve(R2);
+  std::vector<std::pair<int, int>> indep;  // (column, position among pivots)
+  for (int k = 0; k < r; ++k) indep.emplace_back(perm(k), k);
+  std::sort(indep.begin(), indep.end());
+  bp.K = MatrixX::Zero(r, np);
+  for (int row = 0; row < r; ++row) {
+    const int pos = indep[row].second;
+    bp.independent.push_back(indep[row].first);
+    bp.K(row, indep[row].first) = 1.0;
+    for (int d = 0; d < np - r; ++d) {
+      const double g = G(pos, d);
+      if (std::abs(g) > 1e-12) bp.K(row, perm(r + d)) += g;
+    }
+  }
+  return bp;
+}
+
+}  // namespace modyn
