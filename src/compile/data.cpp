@@ -24,6 +24,7 @@ Data::Data(const Model& model)
       u(VectorX::Zero(model.nv)),
       ddq(VectorX::Zero(model.nv)),
       Y(MatrixX::Zero(model.nv, 10 * (model.nbodies - 1))),
-      dtau_dparam(VectorX::Zero(model.nv)) {}
+      dtau_dparam(VectorX::Zero(model.nv)),
+      Jparam(Matrix6X::Zero(6, 9 * (model.nbodies - 1))) {}
 
 }  // namespace modyn

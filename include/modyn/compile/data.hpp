@@ -43,6 +43,7 @@ struct Data {
   // Regressors
   MatrixX Y;              // joint-torque regressor (nv x 10*(nbodies-1))
   VectorX dtau_dparam;    // one column of Y (nv)
+  Matrix6X Jparam;        // kinematic parameter Jacobian (6 x 9*(nbodies-1))
 };
 
 }  // namespace modyn
