@@ -226,19 +226,12 @@ TEST(YamlModel, PlacementFormsAgree) {
   EXPECT_TRUE(fixedWith("{xyz: [1, 2, 3]}").isApprox(Transform::Translation(Vector3(1, 2, 3)), 0.0));
 }
 
-template <class O>
-constexpr bool kHasGravityOption = requires(O o) { o.gravity = Vector3(); };
-
-TEST(YamlModel, GravityReachesTheModelWhereSupported) {
+TEST(YamlModel, Gravity) {
   const std::string moon = replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: [0, 0, -1.62]\n");
-  if constexpr (kHasGravityOption<CompileOptions>) {
-    EXPECT_EQ(loadYamlString(moon)->model().gravity, Vector3(0, 0, -1.62));
-  } else {
-    // This modyn cannot carry gravity into the Model yet: a clear error, not a silent default.
-    expectError(moon, 2, "'gravity' other than [0, 0, -9.81] needs CompileOptions::gravity");
-  }
-  const std::string earth = replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: [0, 0, -9.81]\n");
-  EXPECT_EQ(loadYamlString(earth)->model().gravity, Vector3(0, 0, -9.81));
+  EXPECT_EQ(loadYamlString(moon)->model().gravity, Vector3(0, 0, -1.62));
+  EXPECT_EQ(loadYamlString(kPendulum)->model().gravity, Vector3(0, 0, -9.81));  // the default
+  expectError(replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: -9.81\n"), 2,
+              "'gravity' must be a list of 3 numbers [x, y, z], got '-9.81'");
 }
 
 TEST(YamlModel, LenientInertiaOnRequest) {

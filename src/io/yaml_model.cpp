@@ -143,10 +143,7 @@ class ModelReader {
       r_.fail(0, "the file is empty; a model is a mapping with 'components' and 'connect' lists");
     const Fields top = r_.fields(root, "the model", {"name", "gravity", "assemblies", "components", "connect"});
     if (const Field* f = top.find("name")) name_ = r_.identifier(f->value, "model 'name'");
-    if (const Field* f = top.find("gravity")) {
-      gravity_ = r_.vector3(f->value, "'gravity'");
-      gravity_line_ = lineOf(f->value);
-    }
+    if (const Field* f = top.find("gravity")) gravity_ = r_.vector3(f->value, "'gravity'");
 
     // Template names first, so that components anywhere can use any of them.
     if (const Field* f = top.find("assemblies")) {
@@ -195,7 +192,6 @@ class ModelReader {
 
   const std::string& name() const { return name_; }
   const Vector3& gravity() const { return gravity_; }
-  int gravityLine() const { return gravity_line_; }
   const Scope& model() const { return model_; }
   size_t baseIndex() const { return base_index_; }
   const std::vector<std::string>& templateOrder() const { return template_order_; }
@@ -472,7 +468,6 @@ class ModelReader {
   const Reader& r_;
   std::string name_ = "robot";
   Vector3 gravity_{0.0, 0.0, -9.81};
-  int gravity_line_ = 0;
   Scope model_;
   size_t base_index_ = 0;
   std::map<std::string, std::unique_ptr<Template>> templates_;
@@ -482,16 +477,6 @@ class ModelReader {
 // ---------------------------------------------------------------------------
 // Step 3: building
 
-// Gravity reaches the Model through CompileOptions::gravity where it exists.
-template <class Options>
-bool setGravity(Options& o, const Vector3& g) {
-  if constexpr (requires { o.gravity = g; }) {
-    o.gravity = g;
-    return true;
-  } else {
-    return false;
-  }
-}
 
 // Where new components go: the robot, or an assembly being filled.
 struct Owner {
@@ -527,9 +512,7 @@ class Builder {
       buildTemplate(t, scratch.add<Assembly>(t.name));
     }
     robot->options().inertia = options.strict_inertia ? InertiaCheck::Reject : InertiaCheck::Warn;
-    if (!setGravity(robot->options(), spec_.gravity()) && spec_.gravity() != Vector3(0.0, 0.0, -9.81))
-      r_.fail(spec_.gravityLine(), "'gravity' other than [0, 0, -9.81] needs CompileOptions::gravity, which this "
-                                   "build of modyn does not have yet");
+    robot->options().gravity = spec_.gravity();
     try {
       robot->init();
     } catch (const Error& e) {
