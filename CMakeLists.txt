@@ -18,6 +18,11 @@ option(MODYN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(MODYN_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(MODYN_NATIVE "Benchmarks only: compile for this machine's CPU (-march=native)" OFF)
 
+if(MODYN_BUILD_FUZZ)
+  # Coverage instrumentation for the library too, so libFuzzer sees into the parsers.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(MODYN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)

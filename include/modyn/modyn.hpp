@@ -4,6 +4,7 @@
 #include "modyn/algorithms/dynamics.hpp"
 #include "modyn/algorithms/parameter_jacobian.hpp"
 #include "modyn/algorithms/regressor.hpp"
+#include "modyn/algorithms/simulation.hpp"
 #include "modyn/algorithms/jacobian.hpp"
 #include "modyn/algorithms/kinematics.hpp"
 #include "modyn/compile/compile.hpp"

@@ -1,0 +1,119 @@
+#include "modyn/algorithms/simulation.hpp"
+
+#include <ostream>
+
+#include "modyn/algorithms/configuration.hpp"
+#include "modyn/errors.hpp"
+#include "modyn/math/lie.hpp"
+
+namespace modyn {
+
+void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out) {
+  for (int i = 1; i < model.nbodies; ++i) {
+    const int iq = model.idx_q[i], iv = model.idx_v[i];
+    if (model.joint_type[i] != JointType::FreeFlyer) {
+      out(iq) = q(iq) + v(iv) * dt;
+      continue;
+    }
+    const Eigen::Quaterniond quat(q(iq + 6), q(iq + 3), q(iq + 4), q(iq + 5));
+    const Transform T(quat.toRotationMatrix(), q.segment<3>(iq));
+    const Transform Tn = T * expSE3(Motion(v.segment<3>(iv) * dt, v.segment<3>(iv + 3) * dt));
+    Eigen::Quaterniond qn(Tn.R);
+    qn.normalize();
+    out.segment<3>(iq) = Tn.p;
+    out.segment<4>(iq + 3) = qn.coeffs();
+  }
+}
+
+Simulator::Simulator(const Model& model, Integrator integrator, double dt)
+    : model_(model),
+      data_(model),
+      integrator_(integrator),
+      dt_(dt),
+      q_(neutralConfiguration(model)),
+      v_(VectorX::Zero(model.nv)),
+      a_(VectorX::Zero(model.nv)),
+      tau_(VectorX::Zero(model.nv)),
+      tau_start_(VectorX::Zero(model.nv)),
+      qk_(q_),
+      vk_(v_),
+      ak_(v_),
+      dq_(v_),
+      dv_(v_) {
+  if (!(dt > 0.0)) throw ArgumentError("Simulator: time step must be positive, got " + std::to_string(dt));
+}
+
+void Simulator::setState(const VectorX& q, const VectorX& v, double t) {
+  checkConfiguration(model_, q);
+  checkVelocity(model_, v);
+  q_ = q;
+  v_ = v;
+  t_ = t;
+}
+
+void Simulator::acceleration(double t, const VectorX& q, const VectorX& v, VectorX& out) {
+  tau_.setZero();
+  if (controller_) controller_(t, q, v, tau_);
+  out = aba(model_, data_, q, v, tau_);
+  if (!out.allFinite())
+    throw ArgumentError("Simulator: non-finite joint acceleration at t = " + std::to_string(t));
+}
+
+void Simulator::step() {
+  switch (integrator_) {
+    case Integrator::SemiImplicitEuler:
+      acceleration(t_, q_, v_, a_);
+      tau_start_ = tau_;
+      v_ += dt_ * a_;
+      integrateInto(model_, q_, v_, dt_, q_);
+      break;
+    case Integrator::RK4: {
+      // Stage k: (dq_k, dv_k) = (v_k, a(q_k, v_k)), q_k = q (+) c dt dq_{k-1}.
+      acceleration(t_, q_, v_, a_);
+      tau_start_ = tau_;
+      dq_ = v_;
+      dv_ = a_;
+      vk_ = v_ + 0.5 * dt_ * a_;
+      integrateInto(model_, q_, v_, 0.5 * dt_, qk_);
+      acceleration(t_ + 0.5 * dt_, qk_, vk_, ak_);
+      dq_ += 2.0 * vk_;
+      dv_ += 2.0 * ak_;
+      integrateInto(model_, q_, vk_, 0.5 * dt_, qk_);
+      vk_ = v_ + 0.5 * dt_ * ak_;
+      acceleration(t_ + 0.5 * dt_, qk_, vk_, ak_);
+      dq_ += 2.0 * vk_;
+      dv_ += 2.0 * ak_;
+      integrateInto(model_, q_, vk_, dt_, qk_);
+      vk_ = v_ + dt_ * ak_;
+      acceleration(t_ + dt_, qk_, vk_, ak_);
+      dq_ += vk_;
+      dv_ += ak_;
+      integrateInto(model_, q_, dq_, dt_ / 6.0, q_);
+      v_ += dt_ / 6.0 * dv_;
+      break;
+    }
+  }
+  t_ += dt_;
+}
+
+TrajectoryCsv::TrajectoryCsv(const Model& model, std::ostream& out) : out_(out) {
+  out_ << "t";
+  for (const char* prefix : {"q_", "v_", "a_", "tau_"}) {
+    for (int i = 1; i < model.nbodies; ++i) {
+      const int n = std::string(prefix) == "q_" ? model.nq_joint[i] : model.nv_joint[i];
+      for (int k = 0; k < n; ++k)
+        out_ << ',' << prefix << model.joint_names[i] << (n > 1 ? "_" + std::to_string(k) : "");
+    }
+  }
+  out_ << '\n';
+  out_.precision(12);
+}
+
+void TrajectoryCsv::write(const Simulator& sim) {
+  out_ << sim.time();
+  for (const VectorX* x : {&sim.q(), &sim.v(), &sim.a(), &sim.tau()})
+    for (Eigen::Index k = 0; k < x->size(); ++k) out_ << ',' << (*x)(k);
+  out_ << '\n';
+}
+
+}  // namespace modyn

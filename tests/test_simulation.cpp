@@ -1,0 +1,139 @@
+// Simulation: energy conservation of a passive, undamped UR5 (RK4, 1 ms, 10 s);
+// a closed-form small-amplitude pendulum period; power balance with a
+// controller; a step allocates nothing.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "modyn/algorithms/simulation.hpp"
+#include "modyn/modyn.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/test_models.hpp"
+
+using namespace modyn;
+
+namespace {
+
+double totalEnergy(const Model& m, Data& d, const VectorX& q, const VectorX& v) {
+  return kineticEnergy(m, d, q, v) + potentialEnergy(m, d, q);
+}
+
+TEST(Simulation, PassiveUr5ConservesEnergyWithRk4) {
+  auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  const Model& m = robot->model();
+  Data d(m);
+  Simulator sim(m, Integrator::RK4, 1e-3);
+  VectorX q0(6);
+  q0 << 0.3, -1.0, 1.2, -0.5, 0.8, 0.1;
+  sim.setState(q0, VectorX::Zero(6));
+  const double E0 = totalEnergy(m, d, q0, VectorX::Zero(6));
+  // Scale: the largest swing of potential energy along the way.
+  double Vmin = E0, Vmax = E0, drift = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    sim.step();
+    const double V = potentialEnergy(m, d, sim.q());
+    Vmin = std::min(Vmin, V);
+    Vmax = std::max(Vmax, V);
+    drift = std::max(drift, std::abs(totalEnergy(m, d, sim.q(), sim.v()) - E0));
+  }
+  const double relative = drift / (Vmax - Vmin);
+  std::printf("UR5 passive RK4 dt=1ms 10s: max |E - E0| = %.3e J; potential energy swing %.3e J; ratio %.3e\n",
+              drift, Vmax - Vmin, relative);
+  EXPECT_GT(Vmax - Vmin, 1.0);  // the arm really falls
+  EXPECT_LT(relative, 1e-6);
+}
+
+TEST(Simulation, SemiImplicitEulerKeepsEnergyBounded) {
+  auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  const Model& m = robot->model();
+  Data d(m);
+  Simulator sim(m, Integrator::SemiImplicitEuler, 1e-4);
+  VectorX q0(6);
+  q0 << 0.3, -1.0, 1.2, -0.5, 0.8, 0.1;
+  sim.setState(q0, VectorX::Zero(6));
+  const double E0 = totalEnergy(m, d, q0, VectorX::Zero(6));
+  double drift = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    sim.step();
+    drift = std::max(drift, std::abs(totalEnergy(m, d, sim.q(), sim.v()) - E0));
+  }
+  EXPECT_LT(drift / std::abs(E0 == 0.0 ? 1.0 : E0), 1e-2);
+}
+
+TEST(Simulation, SmallPendulumPeriod) {
+  // Point-like mass m at distance l: period 2 pi sqrt((I + m l^2) / (m g l)).
+  const double mass = 1.0, l = 0.5, I = 1e-3, g = 9.81;
+  Base base;
+  RevoluteJoint r(Axis::Y, "r");
+  Body bob(MassProperties{mass, Vector3(0, 0, -l), Vector3(I, I, I).asDiagonal()}, "bob");
+  connect(base.frame_b, r.frame_a);
+  connect(r.frame_b, bob.frame_a);
+  Manipulator robot;
+  connect(robot, base);
+  robot.init();
+  Simulator sim(robot.model(), Integrator::RK4, 1e-4);
+  sim.setState(VectorX::Constant(1, 1e-3), VectorX::Zero(1));
+  const double period = 2 * M_PI * std::sqrt((I + mass * l * l) / (mass * g * l));
+  // Time of the second downward zero crossing of q after release = 3/4 period.
+  double prev = sim.q()(0), crossing = -1.0;
+  int crossings = 0;
+  while (sim.time() < 2 * period && crossing < 0) {
+    sim.step();
+    const double cur = sim.q()(0);
+    if ((prev > 0) != (cur > 0) && ++crossings == 2) {
+      crossing = sim.time() - sim.dt() * cur / (cur - prev);
+    }
+    prev = cur;
+  }
+  EXPECT_NEAR(crossing, 0.75 * period, 1e-6);
+}
+
+TEST(Simulation, ControllerPowerBalance) {
+  // With a PD controller, the energy change over a step is the work of tau.
+  std::mt19937_64 rng(4);
+  auto robot = test::randomTree(rng, {.joints = 5});
+  const Model& m = robot->model();
+  Data d(m);
+  Simulator sim(m, Integrator::RK4, 1e-4);
+  const VectorX target = randomConfiguration(m, rng);
+  sim.setController([&](double, const VectorX& q, const VectorX& v, VectorX& tau) {
+    tau = 20.0 * (target - q) - 2.0 * v;
+  });
+  sim.setState(neutralConfiguration(m), VectorX::Zero(m.nv));
+  double work = 0.0;
+  const double E0 = totalEnergy(m, d, sim.q(), sim.v());
+  for (int k = 0; k < 2000; ++k) {
+    const VectorX v0 = sim.v();
+    sim.step();
+    // Trapezoid of tau . v over the step (tau at both ends from the controller law).
+    const VectorX tau0 = sim.tau();
+    const VectorX tau1 = 20.0 * (target - sim.q()) - 2.0 * sim.v();
+    work += 0.5 * sim.dt() * (tau0.dot(v0) + tau1.dot(sim.v()));
+  }
+  const double E1 = totalEnergy(m, d, sim.q(), sim.v());
+  EXPECT_NEAR(E1 - E0, work, 1e-5 * (1.0 + std::abs(work)));
+}
+
+TEST(Simulation, StepAllocatesNothingAndCsvHasHeader) {
+  std::mt19937_64 rng(5);
+  auto robot = test::randomTree(rng, {.joints = 6, .free_flyer = true});
+  const Model& m = robot->model();
+  for (Integrator integ : {Integrator::RK4, Integrator::SemiImplicitEuler}) {
+    Simulator sim(m, integ, 1e-3);
+    sim.setController([](double, const VectorX&, const VectorX& v, VectorX& tau) { tau = -0.1 * v; });
+    sim.step();
+    EXPECT_EQ(test::allocationsDuring([&] {
+                for (int k = 0; k < 10; ++k) sim.step();
+              }),
+              0u);
+    EXPECT_NEAR(sim.q().segment<4>(3).norm(), 1.0, 1e-12);  // quaternion stays unit
+  }
+  std::ostringstream os;
+  Simulator sim(m, Integrator::RK4, 1e-3);
+  TrajectoryCsv csv(m, os);
+  csv.write(sim);
+  EXPECT_EQ(os.str().rfind("t,q_floating_0,", 0), 0u) << os.str().substr(0, 80);
+  EXPECT_THROW(Simulator(m, Integrator::RK4, 0.0), ArgumentError);
+}
+
+}  // namespace
