@@ -6,8 +6,13 @@ foreach(src ${MODYN_EXAMPLE_SOURCES})
   target_link_libraries(${name} PRIVATE modyn)
   target_compile_options(${name} PRIVATE ${MODYN_WARNINGS})
 endforeach()
+target_compile_definitions(two_branch_release PRIVATE
+  MODYN_EXAMPLE_MODEL="${PROJECT_SOURCE_DIR}/models/two_branch_tree.yaml")
 # The demo checks its own Jacobian against finite differences.
 if(MODYN_BUILD_TESTS)
   enable_testing()  # this directory is added before the top level enables testing
   add_test(NAME example_demo_6axis COMMAND demo_6axis)
+  add_test(NAME example_two_branch_release
+           COMMAND two_branch_release ${PROJECT_SOURCE_DIR}/models/two_branch_tree.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/two_branch_release 0.2)
 endif()

@@ -16,6 +16,7 @@
 #include "modyn/model/bodies.hpp"
 #include "modyn/model/joints.hpp"
 #include "modyn/io/load.hpp"
+#include "modyn/io/svg_plot.hpp"
 #include "modyn/io/urdf.hpp"
 #include "modyn/io/yaml_model.hpp"
 #include "modyn/model/manipulator.hpp"

@@ -1,0 +1,77 @@
+// The two-branch tree robot of models/two_branch_tree.yaml (a prismatic lifting
+// column and two identical revolute-revolute-prismatic arms) released from rest
+// under gravity. The prismatic joints (column, telescopic fingers) are held by
+// PD drives at their start positions; the revolute joints swing freely. Writes
+// the trajectory as CSV and plots q, v and a of every joint as SVG files.
+//
+//   two_branch_release [model.yaml] [output-directory] [seconds]
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "modyn/io/svg_plot.hpp"
+#include "modyn/modyn.hpp"
+
+#ifndef MODYN_EXAMPLE_MODEL
+#define MODYN_EXAMPLE_MODEL "models/two_branch_tree.yaml"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace modyn;
+  const std::string model_path = argc > 1 ? argv[1] : MODYN_EXAMPLE_MODEL;
+  const std::filesystem::path out_dir = argc > 2 ? argv[2] : "two_branch_release";
+  const double seconds = argc > 3 ? std::stod(argv[3]) : 2.0;
+  try {
+    auto robot = loadYaml(model_path);
+    const Model& m = robot->model();
+    std::filesystem::create_directories(out_dir);
+
+    Simulator sim(m, Integrator::RK4, 1e-3);
+    VectorX q0 = neutralConfiguration(m);
+    q0(m.idx_q[m.jointId("lift")]) = 0.3;  // mid-stroke
+    q0(m.idx_q[m.jointId("left/pitch")]) = -0.4;
+    q0(m.idx_q[m.jointId("right/pitch")]) = 0.6;
+    sim.setState(q0, VectorX::Zero(m.nv));
+    std::vector<int> held;  // velocity index of every prismatic joint
+    for (int i = 1; i < m.nbodies; ++i)
+      if (isPrismatic(m.joint_type[i])) held.push_back(m.idx_v[i]);
+    sim.setController([&](double, const VectorX& q, const VectorX& v, VectorX& tau) {
+      for (int k : held) tau(k) = 4000.0 * (q0(k) - q(k)) - 200.0 * v(k);
+    });
+
+    std::ofstream csv_file(out_dir / "trajectory.csv");
+    TrajectoryCsv csv(m, csv_file);
+    std::vector<double> t;
+    const auto names = m.jointNamesInOrder();
+    std::vector<PlotSeries> Q(m.nv), V(m.nv), A(m.nv);
+    for (int k = 0; k < m.nv; ++k) Q[k].name = V[k].name = A[k].name = names[k];
+    Data d(m);
+    const double E0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+    const int steps = static_cast<int>(seconds / sim.dt());
+    for (int s = 0; s <= steps; ++s) {
+      if (s > 0) sim.step();
+      if (s > 0) csv.write(sim);  // a() and tau() belong to the start of the last step
+      t.push_back(sim.time());
+      for (int k = 0; k < m.nv; ++k) {
+        Q[k].values.push_back(sim.q()(k));
+        V[k].values.push_back(sim.v()(k));
+        A[k].values.push_back(s > 0 ? sim.a()(k) : 0.0);
+      }
+    }
+    for (int k = 0; k < m.nv; ++k) A[k].values.front() = A[k].values.size() > 1 ? A[k].values[1] : 0.0;
+    writeSvgPlot((out_dir / "q.svg").string(), "Two-branch tree released from rest: joint displacement",
+                 "q [rad or m]", t, Q);
+    writeSvgPlot((out_dir / "v.svg").string(), "Joint velocity", "v [rad/s or m/s]", t, V);
+    writeSvgPlot((out_dir / "a.svg").string(), "Joint acceleration", "a [rad/s^2 or m/s^2]", t, A);
+    const double E1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+    std::printf("simulated %.2f s of %s (%d dof) with RK4, dt = 1 ms\n", seconds, m.name.c_str(), m.nv);
+    std::printf("final q:");
+    for (int k = 0; k < m.nv; ++k) std::printf(" %s=%.4f", names[k].c_str(), sim.q()(k));
+    std::printf("\nenergy change %.4f J (the prismatic drives do work)\n", E1 - E0);
+    std::printf("wrote %s/{trajectory.csv,q.svg,v.svg,a.svg}\n", out_dir.c_str());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

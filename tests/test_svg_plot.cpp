@@ -1,0 +1,32 @@
+// SVG plots: a valid file with one polyline per series; bad input is an error.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "modyn/errors.hpp"
+#include "modyn/io/svg_plot.hpp"
+
+using namespace modyn;
+
+TEST(SvgPlot, WritesOnePolylinePerSeries) {
+  const auto path = (std::filesystem::temp_directory_path() / "modyn_test_plot.svg").string();
+  writeSvgPlot(path, "t<1>", "y", {0.0, 0.5, 1.0}, {{"a", {0.0, 1.0, 0.0}}, {"b", {1.0, 2.0, 3.0}}});
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string svg = ss.str();
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  size_t count = 0;
+  for (size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) ++count;
+  EXPECT_EQ(count, 2u);
+  EXPECT_NE(svg.find("t&lt;1&gt;"), std::string::npos);  // the title is escaped
+  std::filesystem::remove(path);
+}
+
+TEST(SvgPlot, RejectsMismatchedOrNonFiniteSeries) {
+  EXPECT_THROW(writeSvgPlot("/tmp/x.svg", "", "", {0.0, 1.0}, {{"a", {1.0}}}), Error);
+  EXPECT_THROW(writeSvgPlot("/tmp/x.svg", "", "", {0.0, 1.0}, {{"a", {1.0, NAN}}}), Error);
+  EXPECT_THROW(writeSvgPlot("/nonexistent/dir/x.svg", "", "", {0.0, 1.0}, {{"a", {1.0, 2.0}}}), Error);
+}
