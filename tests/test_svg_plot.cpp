@@ -1,6 +1,7 @@
 // SVG plots: a valid file with one polyline per series; bad input is an error.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
