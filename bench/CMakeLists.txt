@@ -21,19 +21,10 @@ target_compile_options(modyn_bench PRIVATE ${MODYN_WARNINGS})
 target_link_libraries(modyn_bench PRIVATE benchmark::benchmark ${MUJOCO_LIBRARY}
   PkgConfig::BENCH_KDL PkgConfig::BENCH_URDFDOM)
 
+# MODYN_NATIVE is not applied here: a -march=native copy of modyn linked
+# statically into this executable was tried and crashed inside urdfdom's
+# parseURDFFile (cause not found yet). The benchmarks use the shipped flags.
 if(MODYN_NATIVE)
-  # Benchmarks only: modyn's sources compiled again for this CPU into a static
-  # library, and the modyn benchmark units with them. KDL-facing units keep the
-  # default flags and 16-byte Eigen alignment, as Debian's KDL was built.
-  get_target_property(BENCH_MODYN_LIBS modyn LINK_LIBRARIES)
-  add_library(modyn_native STATIC ${MODYN_SOURCES})
-  target_include_directories(modyn_native PUBLIC ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(modyn_native PUBLIC ${BENCH_MODYN_LIBS})
-  target_compile_options(modyn_native PRIVATE -march=native)
-  set_source_files_properties(${BENCH_MODYN_SOURCES} PROPERTIES COMPILE_OPTIONS -march=native)
-  set_source_files_properties(${BENCH_KDL_SOURCES} PROPERTIES COMPILE_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16)
-  target_link_libraries(modyn_bench PRIVATE modyn_native)
-  target_compile_definitions(modyn_bench PRIVATE MODYN_BENCH_NATIVE=1)
-else()
-  target_link_libraries(modyn_bench PRIVATE modyn)
+  message(WARNING "MODYN_NATIVE: not applied to modyn_bench (see bench/CMakeLists.txt)")
 endif()
+target_link_libraries(modyn_bench PRIVATE modyn)
