@@ -28,3 +28,11 @@ if(MODYN_NATIVE)
   message(WARNING "MODYN_NATIVE: not applied to modyn_bench (see bench/CMakeLists.txt)")
 endif()
 target_link_libraries(modyn_bench PRIVATE modyn)
+
+# modyn_ik_bench: IK success-rate study, modyn next to KDL (plain executable;
+# KDL's code in ik_kdl.cpp). docs/ik.md has the protocol and the numbers.
+add_executable(modyn_ik_bench ik_main.cpp ik_kdl.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
+target_include_directories(modyn_ik_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(modyn_ik_bench PRIVATE MODYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_compile_options(modyn_ik_bench PRIVATE ${MODYN_WARNINGS})
+target_link_libraries(modyn_ik_bench PRIVATE modyn PkgConfig::BENCH_KDL PkgConfig::BENCH_URDFDOM)
