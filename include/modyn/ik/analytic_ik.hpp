@@ -1,0 +1,93 @@
+#pragma once
+// Closed-form inverse kinematics as plug-ins.
+//
+// An AnalyticIk returns every solution of the 6 joints moving one frame of a
+// Model, and the one nearest to a given configuration. Solvers are found
+// through a registry of factories: each factory looks at the model's geometry
+// (joint axes at q = 0) and either builds a solver or declines, so an assembly
+// that knows its own closed form registers a factory and `modyn ik` (and any
+// caller of findAnalyticIk) uses it in place of the numerical solver.
+//
+// Shipped solvers (derived on the product of exponentials of the model's own
+// joint axes, with Paden-Kahan-type subproblems; no D-H table, no datasheet):
+//  - "ur":     6R arms with joints 2, 3, 4 parallel, joint 1 not parallel to
+//              them, and axes 5 and 6 intersecting (Universal Robots type);
+//  - "pieper": 6R arms whose axes 4, 5, 6 meet in one point (spherical wrist)
+//              and whose axes 1 and 2 intersect (PUMA-type shoulder; arms
+//              with an offset between axes 1 and 2, like KUKA KR, are not covered).
+// Both give up to 8 solutions. Each candidate is checked by forward kinematics
+// on the model (1e-8 m / rad) before it is returned; angles are reported in
+// (-pi, pi], moved by 2 pi into the joint limits when needed, and solutions
+// outside the limits are dropped.
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "modyn/algorithms/kinematics.hpp"
+
+namespace modyn {
+
+namespace ik {
+// Paden-Kahan-type subproblems. Axes are unit vectors through the origin.
+// 1: theta with Rot(w, theta) u = v (components normal to w; needs them non-zero).
+double subproblem1(const Vector3& w, const Vector3& u, const Vector3& v);
+// 2: (theta1, theta2) with Rot(w1, theta1) Rot(w2, theta2) u = v, w1 not parallel
+//    to w2. Returns the number of solutions (0, 1 or 2) written to t1, t2.
+int subproblem2(const Vector3& w1, const Vector3& w2, const Vector3& u, const Vector3& v,
+                double t1[2], double t2[2]);
+// 3: theta with |Rot(w, theta) u - d| = delta. Returns 0, 1 or 2 solutions.
+int subproblem3(const Vector3& w, const Vector3& u, const Vector3& d, double delta, double t[2]);
+// 4: theta with a . Rot(w, theta) b = c. Returns 0, 1 or 2 solutions.
+int subproblem4(const Vector3& w, const Vector3& a, const Vector3& b, double c, double t[2]);
+}  // namespace ik
+
+class AnalyticIk {
+ public:
+  virtual ~AnalyticIk() = default;
+  virtual const char* name() const = 0;
+
+  const Model& model() const { return model_; }
+  int frame() const { return frame_; }
+  // Bodies of the 6 joints, root first.
+  const std::vector<int>& chain() const { return bodies_; }
+
+  // All solutions (model.nq entries each; joints off the chain are 0), at most
+  // 8, distinct, within the joint limits. Returns their number.
+  int solveAll(const Transform& target, std::vector<VectorX>& solutions);
+  // The solution nearest to q_near (2 pi shifts within the limits chosen to be
+  // nearest too); joints off the chain keep their q_near values. False (q
+  // unchanged) when there is none.
+  bool solveNearest(const Transform& target, ConstVectorRef q_near, VectorX& q);
+
+ protected:
+  // Checks that the frame is moved by exactly 6 revolute joints; throws
+  // ArgumentError naming `solver` otherwise. Fills the zero-configuration axes.
+  AnalyticIk(const Model& model, int frame, const char* solver);
+  // Candidate chain angles (6 each) for the target, before checking.
+  virtual void candidates(const Transform& target, std::vector<std::array<double, 6>>& out) const = 0;
+
+  const Model& model_;
+  int frame_;
+  std::vector<int> bodies_;
+  std::array<Vector3, 6> w_;  // axis directions at q = 0, world
+  std::array<Vector3, 6> p_;  // a point on each axis at q = 0, world
+  Transform M_;               // world_T_frame at q = 0
+  Data data_;
+  std::vector<std::array<double, 6>> cand_;
+};
+
+// Factories: build a solver for (model, frame) or return nullptr when the
+// geometry is not theirs.
+using AnalyticIkFactory = std::function<std::unique_ptr<AnalyticIk>(const Model&, int)>;
+// Add a factory (tried before the built-in ones, latest first).
+void registerAnalyticIk(const std::string& name, AnalyticIkFactory factory);
+// The first registered or built-in solver that accepts the model; nullptr if none.
+std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame);
+
+// The built-in solvers; throw ArgumentError saying which geometric condition fails.
+std::unique_ptr<AnalyticIk> makeUrIk(const Model& model, int frame);
+std::unique_ptr<AnalyticIk> makePieperIk(const Model& model, int frame);
+
+}  // namespace modyn

@@ -1,0 +1,194 @@
+#include "modyn/ik/analytic_ik.hpp"
+
+#include <cmath>
+
+#include "modyn/errors.hpp"
+#include "modyn/ik/dh.hpp"
+#include "modyn/math/lie.hpp"
+
+namespace modyn {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+// Slack for acos / sqrt arguments that rounding pushed just outside their domain.
+constexpr double kSlack = 1e-9;
+}  // namespace
+
+namespace ik {
+
+double subproblem1(const Vector3& w, const Vector3& u, const Vector3& v) {
+  const Vector3 up = u - w.dot(u) * w;
+  const Vector3 vp = v - w.dot(v) * w;
+  return std::atan2(w.dot(up.cross(vp)), up.dot(vp));
+}
+
+int subproblem2(const Vector3& w1, const Vector3& w2, const Vector3& u, const Vector3& v,
+                double t1[2], double t2[2]) {
+  // z = Rot(w2, t2) u = Rot(w1, -t1) v keeps w2.z = w2.u, w1.z = w1.v, |z| = |u|.
+  // z = a w1 + b w2 + g (w1 x w2).
+  const double c = w1.dot(w2);
+  const double s2 = 1.0 - c * c;
+  const double a = (w1.dot(v) - c * w2.dot(u)) / s2;
+  const double b = (w2.dot(u) - c * w1.dot(v)) / s2;
+  double g2 = (u.squaredNorm() - a * a - b * b - 2.0 * a * b * c) / s2;
+  const double scale = std::max(u.squaredNorm(), 1e-300);
+  if (g2 < -kSlack * scale) return 0;
+  g2 = std::max(g2, 0.0);
+  const Vector3 n = w1.cross(w2);
+  const double g = std::sqrt(g2);
+  const int count = g2 <= kSlack * kSlack * scale ? 1 : 2;
+  for (int k = 0; k < count; ++k) {
+    const Vector3 z = a * w1 + b * w2 + (k == 0 ? g : -g) * n;
+    t2[k] = subproblem1(w2, u, z);
+    t1[k] = subproblem1(w1, z, v);
+  }
+  return count;
+}
+
+int subproblem3(const Vector3& w, const Vector3& u, const Vector3& d, double delta, double t[2]) {
+  const Vector3 up = u - w.dot(u) * w;
+  const Vector3 dp = d - w.dot(d) * w;
+  const double h = w.dot(u - d);
+  const double dp2 = delta * delta - h * h;  // squared distance left in the plane
+  const double nu = up.norm(), nd = dp.norm();
+  if (nu < 1e-12 || nd < 1e-12) return 0;
+  const double theta0 = subproblem1(w, up, dp);
+  double cphi = (nu * nu + nd * nd - dp2) / (2.0 * nu * nd);
+  if (std::abs(cphi) > 1.0 + kSlack) return 0;
+  cphi = std::clamp(cphi, -1.0, 1.0);
+  const double phi = std::acos(cphi);
+  t[0] = theta0 + phi;
+  t[1] = theta0 - phi;
+  return phi < 1e-12 ? 1 : 2;
+}
+
+int subproblem4(const Vector3& w, const Vector3& a, const Vector3& b, double c, double t[2]) {
+  const Vector3 bp = b - w.dot(b) * w;
+  const double A = a.dot(bp);
+  const double B = a.dot(w.cross(bp));
+  const double C = c - a.dot(w) * w.dot(b);
+  const double rho = std::hypot(A, B);
+  if (rho < 1e-12) return 0;
+  double x = C / rho;
+  if (std::abs(x) > 1.0 + kSlack) return 0;
+  x = std::clamp(x, -1.0, 1.0);
+  const double base = std::atan2(B, A);
+  const double phi = std::acos(x);
+  t[0] = base + phi;
+  t[1] = base - phi;
+  return phi < 1e-12 ? 1 : 2;
+}
+
+}  // namespace ik
+
+AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
+    : model_(model), frame_(frame), data_(model) {
+  bodies_ = chainJoints(model, frame);
+  const std::string who = std::string("analytic IK '") + solver + "' for frame '" +
+                          model.frames[frame].name + "': ";
+  if (bodies_.size() != 6)
+    throw ArgumentError(who + std::to_string(bodies_.size()) +
+                        " joints move the frame; the closed form needs exactly 6");
+  for (int b : bodies_)
+    if (!isRevolute(model.joint_type[b]))
+      throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is not revolute");
+  const VectorX q0 = VectorX::Zero(model.nq);
+  M_ = framePlacement(model, data_, q0, frame);
+  for (int k = 0; k < 6; ++k) {
+    const Transform& oMi = data_.oMi[bodies_[k]];
+    w_[k] = (oMi.R * model.axis[bodies_[k]]).normalized();
+    p_[k] = oMi.p;
+  }
+}
+
+int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solutions) {
+  solutions.clear();
+  if (!target.R.allFinite() || !target.p.allFinite())
+    throw ArgumentError(std::string("analytic IK '") + name() + "': the target pose has non-finite entries");
+  cand_.clear();
+  candidates(target, cand_);
+  VectorX q = VectorX::Zero(model_.nq);
+  for (const auto& c : cand_) {
+    bool ok = true;
+    for (int k = 0; k < 6 && ok; ++k) {
+      const JointLimits& l = model_.limits[bodies_[k]];
+      double x = std::remainder(c[k], 2.0 * kPi);  // (-pi, pi]
+      if (!std::isfinite(x)) ok = false;
+      // Into the limits by 2 pi shifts when the canonical angle is outside.
+      while (ok && x > l.upper && x - 2.0 * kPi >= l.lower) x -= 2.0 * kPi;
+      while (ok && x < l.lower && x + 2.0 * kPi <= l.upper) x += 2.0 * kPi;
+      if (!(x >= l.lower && x <= l.upper)) ok = false;
+      q(model_.idx_q[bodies_[k]]) = x;
+    }
+    if (!ok) continue;
+    const Transform& T = framePlacement(model_, data_, q, frame_);
+    if ((T.p - target.p).norm() > 1e-8 || logSO3(target.R * T.R.transpose()).norm() > 1e-8) continue;
+    bool distinct = true;
+    for (const VectorX& s : solutions)
+      if ((s - q).cwiseAbs().maxCoeff() < 1e-7) distinct = false;
+    if (distinct) solutions.push_back(q);
+  }
+  return static_cast<int>(solutions.size());
+}
+
+bool AnalyticIk::solveNearest(const Transform& target, ConstVectorRef q_near, VectorX& q) {
+  checkConfiguration(model_, q_near);
+  std::vector<VectorX> all;
+  if (solveAll(target, all) == 0) return false;
+  double best = std::numeric_limits<double>::infinity();
+  VectorX cand = q_near;
+  for (const VectorX& s : all) {
+    double dist = 0.0;
+    for (int k = 0; k < 6; ++k) {
+      const int iq = model_.idx_q[bodies_[k]];
+      const JointLimits& l = model_.limits[bodies_[k]];
+      // Among x + 2 pi m within the limits, the one nearest to q_near.
+      double x = s(iq);
+      const double m = std::round((q_near(iq) - x) / (2.0 * kPi));
+      for (double shift : {m, m - 1.0, m + 1.0}) {
+        const double y = s(iq) + 2.0 * kPi * shift;
+        if (y >= l.lower && y <= l.upper && std::abs(y - q_near(iq)) < std::abs(x - q_near(iq))) x = y;
+      }
+      cand(iq) = x;
+      dist += (x - q_near(iq)) * (x - q_near(iq));
+    }
+    if (dist < best) {
+      best = dist;
+      q = cand;
+    }
+  }
+  return true;
+}
+
+namespace {
+struct Registered {
+  std::string name;
+  AnalyticIkFactory factory;
+};
+std::vector<Registered>& registry() {
+  static std::vector<Registered> r;
+  return r;
+}
+template <class F>
+std::unique_ptr<AnalyticIk> tryBuild(F&& f, const Model& model, int frame) {
+  try {
+    return f(model, frame);
+  } catch (const ArgumentError&) {
+    return nullptr;  // the geometry is not this solver's
+  }
+}
+}  // namespace
+
+void registerAnalyticIk(const std::string& name, AnalyticIkFactory factory) {
+  registry().push_back({name, std::move(factory)});
+}
+
+std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame) {
+  for (auto it = registry().rbegin(); it != registry().rend(); ++it)
+    if (auto s = tryBuild(it->factory, model, frame)) return s;
+  if (auto s = tryBuild(makeUrIk, model, frame)) return s;
+  if (auto s = tryBuild(makePieperIk, model, frame)) return s;
+  return nullptr;
+}
+
+}  // namespace modyn
