@@ -14,5 +14,5 @@ if(MODYN_BUILD_TESTS)
   add_test(NAME example_demo_6axis COMMAND demo_6axis)
   add_test(NAME example_two_branch_release
            COMMAND two_branch_release ${PROJECT_SOURCE_DIR}/models/two_branch_tree.yaml
-                   ${CMAKE_CURRENT_BINARY_DIR}/two_branch_release 0.2)
+                   ${CMAKE_CURRENT_BINARY_DIR}/two_branch_release_output 0.2)
 endif()

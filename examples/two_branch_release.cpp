@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     for (int k = 0; k < m.nv; ++k) std::printf(" %s=%.4f", names[k].c_str(), sim.q()(k));
     std::printf("\nenergy change %.4f J (the prismatic drives do work)\n", E1 - E0);
     std::printf("wrote %s/{trajectory.csv,q.svg,v.svg,a.svg}\n", out_dir.c_str());
-  } catch (const Error& e) {
+  } catch (const std::exception& e) {  // modyn::Error, or a filesystem error for the output
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }

@@ -3,6 +3,7 @@
 // 6x6 one.
 #include <Eigen/LU>
 
+#include "force_elements.hpp"
 #include "joint_kernels.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
@@ -34,9 +35,12 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
     throw ArgumentError("aba: external forces need one wrench per body (" + std::to_string(model.nbodies) +
                         "), got " + std::to_string(fext->size()));
   // Pass 1: velocities, bias accelerations and forces.
+  const bool elements = model.hasBodyForceElements();
   data.v[0] = Motion::Zero();
+  data.oMi[0] = Transform::Identity();
   for (int i = 1; i < model.nbodies; ++i) {
     detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    if (elements) data.oMi[i] = data.oMi[model.parent[i]] * data.liMi[i];
     const Motion vj = detail::jointMotion(model, i, v.data() + model.idx_v[i]);
     data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) + vj;
     data.c[i] = data.v[i].cross(vj);
@@ -44,6 +48,11 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
     data.IA[i] = I.matrix();
     data.pA[i] = crossForce(data.v[i], I * data.v[i]);
     if (fext != nullptr) data.pA[i] -= (*fext)[i];
+  }
+  if (elements) {
+    for (Force& f : data.fel) f = Force::Zero();
+    detail::addBodyElementForces(model, data, data.fel);
+    for (int i = 1; i < model.nbodies; ++i) data.pA[i] -= data.fel[i];
   }
   // Pass 2: articulated inertias from the leaves to the root.
   for (int i = model.nbodies - 1; i > 0; --i) {
@@ -54,13 +63,14 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
     if (model.nv_joint[i] == 1) {
       const Vector6 S = detail::jointAxisVector(model, i);
       const Vector6 U = data.IA[i] * S;
-      const double D = S.dot(U);
+      const double D = S.dot(U) + model.armature[i];
       if (!(D > 0.0))
         throw ArgumentError("aba: joint '" + model.joint_names[i] + "' of model '" + model.name +
                             "' moves no mass (articulated inertia " + std::to_string(D) + ")");
       data.U.col(iv) = U;
       data.Dinv[i](0, 0) = 1.0 / D;
-      data.u(iv) = tau(iv) - S.dot(data.pA[i].vector());
+      data.u(iv) = tau(iv) - S.dot(data.pA[i].vector()) +
+                   detail::jointElementForce(model, i, q(model.idx_q[i]), v(iv));
       if (parent == 0) continue;
       Ia = data.IA[i] - U * U.transpose() / D;
       pa = data.pA[i].vector() + Ia * data.c[i].vector() + U * (data.u(iv) / D);

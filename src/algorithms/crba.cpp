@@ -29,6 +29,8 @@ const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
   // Columns hold rows <= column (ancestors come first): mirror into the lower triangle.
   for (int c = 0; c < model.nv; ++c)
     for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
+  for (int i = 1; i < model.nbodies; ++i)  // reflected rotor inertia of the drives
+    if (model.nv_joint[i] == 1) M(model.idx_v[i], model.idx_v[i]) += model.armature[i];
   return M;
 }
 

@@ -1,5 +1,6 @@
 // Recursive Newton-Euler inverse dynamics, body-axes formulation. Gravity enters
 // as an upward acceleration of the world, so data.a holds a - g after rnea().
+#include "force_elements.hpp"
 #include "joint_kernels.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
@@ -14,12 +15,15 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
   if (fext != nullptr && static_cast<int>(fext->size()) != model.nbodies)
     throw ArgumentError("rnea: external forces need one wrench per body (" + std::to_string(model.nbodies) +
                         "), got " + std::to_string(fext->size()));
+  const bool elements = model.hasBodyForceElements();
+  data.oMi[0] = Transform::Identity();
   data.v[0] = Motion::Zero();
   data.a[0] = Motion(-model.gravity, Vector3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const int iv = model.idx_v[i];
     detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
     const Transform& X = data.liMi[i];
+    if (elements) data.oMi[i] = data.oMi[model.parent[i]] * X;
     const Motion vj = detail::jointMotion(model, i, v.data() + iv);
     data.v[i] = actInv(X, data.v[model.parent[i]]) + vj;
     data.a[i] = actInv(X, data.a[model.parent[i]]) + detail::jointMotion(model, i, a.data() + iv) +
@@ -28,8 +32,16 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
     data.f[i] = I * data.a[i] + crossForce(data.v[i], I * data.v[i]);
     if (fext != nullptr) data.f[i] -= (*fext)[i];
   }
+  if (elements) {
+    for (Force& f : data.fel) f = Force::Zero();
+    detail::addBodyElementForces(model, data, data.fel);
+    for (int i = 1; i < model.nbodies; ++i) data.f[i] -= data.fel[i];
+  }
   for (int i = model.nbodies - 1; i > 0; --i) {
-    detail::jointForce(model, i, data.f[i], data.tau.data() + model.idx_v[i]);
+    const int iv = model.idx_v[i];
+    detail::jointForce(model, i, data.f[i], data.tau.data() + iv);
+    if (model.nv_joint[i] == 1)
+      data.tau(iv) += model.armature[i] * a(iv) - detail::jointElementForce(model, i, q(model.idx_q[i]), v(iv));
     if (model.parent[i] > 0) data.f[model.parent[i]] += act(data.liMi[i], data.f[i]);
   }
   return data.tau;
@@ -73,15 +85,32 @@ void ExternalForces::addAtFrame(const Data& data, int frame, const Force& w) {
 double kineticEnergy(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
   forwardKinematics(model, data, q, v);
   double T = 0.0;
-  for (int i = 1; i < model.nbodies; ++i) T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
+  for (int i = 1; i < model.nbodies; ++i) {
+    T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
+    if (model.nv_joint[i] == 1) T += 0.5 * model.armature[i] * v(model.idx_v[i]) * v(model.idx_v[i]);
+  }
   return T;
 }
 
 double potentialEnergy(const Model& model, Data& data, ConstVectorRef q) {
   forwardKinematics(model, data, q);
   double V = 0.0;
-  for (int i = 1; i < model.nbodies; ++i)
+  for (int i = 1; i < model.nbodies; ++i) {
     V -= model.inertia[i].mass * model.gravity.dot(data.oMi[i].act(model.inertia[i].com));
+    if (model.nv_joint[i] == 1) {
+      const double dq = q(model.idx_q[i]) - model.rest[i];
+      V += 0.5 * model.stiffness[i] * dq * dq;
+    }
+  }
+  data.oMi[0] = Transform::Identity();
+  for (const SpringElement& s : model.springs) {
+    const double L = (data.oMi[s.body_b].act(s.point_b) - data.oMi[s.body_a].act(s.point_a)).norm();
+    V += 0.5 * s.stiffness * (L - s.rest_length) * (L - s.rest_length);
+  }
+  // Loads fixed in world axes are conservative: V = -F . p. (Loads in local axes
+  // and torques turning with the body are not, and have no potential.)
+  for (const LoadElement& l : model.loads)
+    if (l.world_axes) V -= l.force.dot((data.oMi[l.body] * l.placement).p);
   return V;
 }
 

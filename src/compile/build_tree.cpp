@@ -37,6 +37,7 @@ class TreeBuilder {
     model_.joint_names.push_back("");
     model_.body_names.push_back(base.fullName());
     model_.limits.push_back({});
+    pushDriveDefaults();
     visited_.insert(&base);
     addFrame(base, 0, base.placement(), FrameKind::Base);
     walk(base.frame_b, 0, base.placement());
@@ -69,6 +70,7 @@ class TreeBuilder {
         const Vector3 axis = j.axis() / n;
         const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), 1, 1);
         model_.limits.back() = j.limits();
+        setDrive(j);
         walk(j.frame_b, b, Transform::Identity());
         break;
       }
@@ -106,6 +108,27 @@ class TreeBuilder {
         addFrame(c, body, bodyTin, FrameKind::Body);
         break;
       }
+      case ComponentKind::Spring: {
+        auto& sp = static_cast<Spring&>(c);
+        if (!(sp.stiffness() >= 0.0) || !(sp.restLength() >= 0.0) || !(sp.damping() >= 0.0))
+          throw ModelError(c.describe() + ": stiffness, rest length and damping must be finite and >= 0");
+        auto [it, fresh] = spring_index_.try_emplace(&c, model_.springs.size());
+        if (fresh) model_.springs.push_back(SpringElement{c.fullName(), 0, 0, Vector3::Zero(), Vector3::Zero(),
+                                                          sp.stiffness(), sp.restLength(), sp.damping()});
+        SpringElement& e = model_.springs[it->second];
+        (&in == &sp.frame_a1 ? e.body_a : e.body_b) = body;
+        (&in == &sp.frame_a1 ? e.point_a : e.point_b) = bodyTin.p;
+        break;
+      }
+      case ComponentKind::ExternalLoad: {
+        auto& l = static_cast<ExternalLoad&>(c);
+        if (!l.force().allFinite() || !l.torque().allFinite())
+          throw ModelError(c.describe() + ": force and torque must be finite");
+        model_.loads.push_back(LoadElement{c.fullName(), body, bodyTin, l.force(), l.torque(),
+                                           l.axes() == ExternalLoad::Axes::World});
+        addFrame(c, body, bodyTin, FrameKind::Other);
+        break;
+      }
       case ComponentKind::ConnectingRod:
         throw ModelError(c.describe() +
                          ": closed loops through connecting rods are not compiled yet by this "
@@ -130,9 +153,38 @@ class TreeBuilder {
     model_.joint_names.push_back(c.fullName());
     model_.body_names.push_back(c.fullName());
     model_.limits.push_back({});
+    pushDriveDefaults();
     body_named_.push_back(false);
     addFrame(c, b, Transform::Identity(), FrameKind::Joint);
     return b;
+  }
+
+  void pushDriveDefaults() {
+    model_.armature.push_back(0.0);
+    model_.gear_ratio.push_back(1.0);
+    model_.damping.push_back(0.0);
+    model_.coulomb.push_back(0.0);
+    model_.stiffness.push_back(0.0);
+    model_.rest.push_back(0.0);
+  }
+
+  void setDrive(const Joint& j) {
+    const Gear& g = j.gear();
+    const JointSpring& sp = j.spring();
+    if (!std::isfinite(g.ratio) || g.ratio == 0.0)
+      throw ModelError(j.describe() + ": gear ratio " + std::to_string(g.ratio) + " must be finite and non-zero");
+    if (!(g.rotor_inertia >= 0.0) || !(g.viscous >= 0.0) || !(g.coulomb >= 0.0) || !std::isfinite(g.rotor_inertia) ||
+        !std::isfinite(g.viscous) || !std::isfinite(g.coulomb))
+      throw ModelError(j.describe() + ": rotor inertia and friction coefficients must be finite and >= 0");
+    if (!(sp.stiffness >= 0.0) || !(sp.damping >= 0.0) || !std::isfinite(sp.stiffness) ||
+        !std::isfinite(sp.damping) || !std::isfinite(sp.rest))
+      throw ModelError(j.describe() + ": spring stiffness and damping must be finite and >= 0");
+    model_.armature.back() = g.ratio * g.ratio * g.rotor_inertia;
+    model_.gear_ratio.back() = g.ratio;
+    model_.damping.back() = g.viscous + sp.damping;
+    model_.coulomb.back() = g.coulomb;
+    model_.stiffness.back() = sp.stiffness;
+    model_.rest.back() = sp.rest;
   }
 
   void nameBody(const Component& c, int body) {
@@ -176,6 +228,7 @@ class TreeBuilder {
   std::unordered_set<const Component*> visited_;
   std::unordered_set<std::string> frame_names_;
   std::vector<bool> body_named_;
+  std::unordered_map<const Component*, size_t> spring_index_;
 };
 
 // A component not reached from the base while every A connector has one
@@ -193,8 +246,8 @@ class TreeBuilder {
     c = &a->peers().front()->owner();
   }
   std::string path;
-  for (size_t i = pos[c]; i < chain.size(); ++i) path += "'" + chain[i]->fullName() + "' <- ";
-  path += "'" + c->fullName() + "'";
+  for (size_t i = pos[c]; i < chain.size(); ++i) path.append("'").append(chain[i]->fullName()).append("' <- ");
+  path.append("'").append(c->fullName()).append("'");
   throw ModelError("kinematic cycle " + path +
                    " is not closed by a connecting rod; a component's frame_a must lead back to the "
                    "base");

@@ -13,6 +13,7 @@ Data::Data(const Model& model)
       tau(VectorX::Zero(model.nv)),
       g(VectorX::Zero(model.nv)),
       nle(VectorX::Zero(model.nv)),
+      fel(model.nbodies),
       Ic(model.nbodies),
       M(MatrixX::Zero(model.nv, model.nv)),
       llt(model.nv),

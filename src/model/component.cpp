@@ -16,6 +16,8 @@ const char* toString(ComponentKind kind) {
     case ComponentKind::Link: return "link";
     case ComponentKind::Body: return "body";
     case ComponentKind::ConnectingRod: return "connecting rod";
+    case ComponentKind::Spring: return "spring";
+    case ComponentKind::ExternalLoad: return "external load";
     case ComponentKind::Assembly: return "assembly";
   }
   return "component";

@@ -25,6 +25,7 @@ struct Data {
   VectorX tau;           // joint forces (nv)
   VectorX g;             // generalized gravity (nv)
   VectorX nle;           // nonlinear effects C v + g (nv)
+  std::vector<Force> fel;  // wrenches of springs and loads on each body, body axes (nbodies)
 
   // Inertia matrix
   std::vector<RigidInertia> Ic;  // composite inertia of each subtree, body axes (nbodies)

@@ -46,6 +46,23 @@ struct Frame {
   FrameKind kind = FrameKind::Other;
 };
 
+// A linear spring-damper between two points fixed to bodies.
+struct SpringElement {
+  std::string name;
+  int body_a = 0, body_b = 0;
+  Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // in body axes
+  double stiffness = 0.0, rest_length = 0.0, damping = 0.0;
+};
+
+// A constant external force and torque on a point of a body.
+struct LoadElement {
+  std::string name;
+  int body = 0;
+  Transform placement;  // body_T_point (the frame the load is attached to)
+  Vector3 force = Vector3::Zero(), torque = Vector3::Zero();
+  bool world_axes = true;  // force and torque in world axes, else in the frame's axes
+};
+
 // URDF <mimic>: q[joint] = multiplier * q[mimicked] + offset (recorded only).
 struct MimicRecord {
   std::string joint;
@@ -75,10 +92,22 @@ struct Model {
   std::vector<std::string> joint_names;   // name of the joint into each body ("" for world)
   std::vector<std::string> body_names;    // name of each body (first link after the joint)
   std::vector<JointLimits> limits;        // of the joint into each body
+  // Joint drives and springs (1-coordinate joints; zero otherwise), per body:
+  std::vector<double> armature;           // reflected rotor inertia ratio^2 * J_rotor
+  std::vector<double> gear_ratio;         // recorded for users (motor / joint)
+  std::vector<double> damping;            // viscous friction + spring damping
+  std::vector<double> coulomb;            // Coulomb friction magnitude
+  std::vector<double> stiffness;          // joint spring stiffness
+  std::vector<double> rest;               // joint spring rest position
   // Supporting bodies of body i, root first, ending with i (world excluded):
   // support[support_begin[i] .. support_begin[i+1]).
   std::vector<int> support_begin;  // (nbodies + 1)
   std::vector<int> support;
+
+  // --- force elements ---
+  std::vector<SpringElement> springs;
+  std::vector<LoadElement> loads;
+  bool hasBodyForceElements() const { return !springs.empty() || !loads.empty(); }
 
   // --- frames ---
   std::vector<Frame> frames;

@@ -113,4 +113,57 @@ class ConnectingRod : public Component {
   double mass_;
 };
 
+// A linear spring-damper between the origins of two frames: the force along
+// the line between them is stiffness (L - rest_length) + damping dL/dt.
+// Both ends are A connectors, attached to B connectors of the tree.
+class Spring : public Component {
+ public:
+  Spring(double stiffness, double rest_length, double damping = 0.0, std::string name = "")
+      : Component(ComponentKind::Spring, std::move(name)),
+        stiffness_(stiffness),
+        rest_length_(rest_length),
+        damping_(damping) {}
+  Connector frame_a1{this, "frame_a1", ConnectorSide::A};
+  Connector frame_a2{this, "frame_a2", ConnectorSide::A};
+  double stiffness() const { return stiffness_; }
+  double restLength() const { return rest_length_; }
+  double damping() const { return damping_; }
+  std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
+
+ private:
+  double stiffness_, rest_length_, damping_;
+};
+
+// A constant force (through the frame origin) and torque acting on the frame it
+// is attached to, given in world axes (default) or in the frame's own axes.
+class ExternalLoad : public Component {
+ public:
+  enum class Axes { World, Local };
+  ExternalLoad(const Vector3& force, const Vector3& torque, Axes axes = Axes::World, std::string name = "")
+      : Component(ComponentKind::ExternalLoad, std::move(name)), force_(force), torque_(torque), axes_(axes) {}
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  const Vector3& force() const { return force_; }
+  const Vector3& torque() const { return torque_; }
+  Axes axes() const { return axes_; }
+  void setForce(const Vector3& f) { force_ = f; }
+  void setTorque(const Vector3& t) { torque_ = t; }
+  std::vector<Connector*> connectors() override { return {&frame_a}; }
+
+ private:
+  Vector3 force_, torque_;
+  Axes axes_;
+};
+
+// Convenience names for a pure force and a pure torque.
+class ExtForce : public ExternalLoad {
+ public:
+  explicit ExtForce(const Vector3& force, Axes axes = Axes::World, std::string name = "")
+      : ExternalLoad(force, Vector3::Zero(), axes, std::move(name)) {}
+};
+class ExtTorque : public ExternalLoad {
+ public:
+  explicit ExtTorque(const Vector3& torque, Axes axes = Axes::World, std::string name = "")
+      : ExternalLoad(Vector3::Zero(), torque, axes, std::move(name)) {}
+};
+
 }  // namespace modyn

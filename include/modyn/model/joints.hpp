@@ -27,6 +27,24 @@ struct JointLimits {
   double effort = std::numeric_limits<double>::infinity();
 };
 
+// A drive on a joint: a gear of `ratio` (motor turns per joint turn) with a rotor
+// inertia reflected to the joint as ratio^2 * rotor_inertia, and joint-side
+// viscous (N m s/rad or N s/m) and Coulomb (N m or N) friction.
+struct Gear {
+  double ratio = 1.0;
+  double rotor_inertia = 0.0;
+  double viscous = 0.0;
+  double coulomb = 0.0;
+};
+
+// A torsional (or, on a prismatic joint, linear) spring-damper on the joint
+// coordinate: tau_spring = -stiffness (q - rest) - damping qdot.
+struct JointSpring {
+  double stiffness = 0.0;
+  double rest = 0.0;
+  double damping = 0.0;
+};
+
 class Joint : public Component {
  public:
   Connector frame_a{this, "frame_a", ConnectorSide::A};
@@ -39,6 +57,16 @@ class Joint : public Component {
   const JointLimits& limits() const { return limits_; }
   Joint& setLimits(const JointLimits& l) {
     limits_ = l;
+    return *this;
+  }
+  const Gear& gear() const { return gear_; }
+  Joint& setGear(const Gear& g) {
+    gear_ = g;
+    return *this;
+  }
+  const JointSpring& spring() const { return spring_; }
+  Joint& setSpring(const JointSpring& s) {
+    spring_ = s;
     return *this;
   }
   std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
@@ -57,6 +85,8 @@ class Joint : public Component {
   double pitch_;
   JointMode mode_;
   JointLimits limits_;
+  Gear gear_;
+  JointSpring spring_;
 };
 
 class RevoluteJoint : public Joint {
