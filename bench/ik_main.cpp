@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -41,8 +42,17 @@ struct Stats {
   std::string solver;
   int solved = 0, claimed = 0, claimed_but_wrong = 0, n = 0;
   std::vector<double> time_us;
+  double cpu_us = 0.0;
   double solved_time = 0.0;
 };
+
+// CPU time of this thread, us: unlike wall time it does not count the time
+// the thread waits for a core on a loaded machine.
+double threadCpuUs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -55,9 +65,9 @@ void printRow(const std::string& robot, const Stats& s) {
   double mean = 0.0;
   for (double t : s.time_us) mean += t;
   mean /= std::max<size_t>(1, s.time_us.size());
-  std::printf("| %-7s | %-27s | %7.2f %% | %9.1f | %9.1f | %11.1f | %5d |\n", robot.c_str(),
+  std::printf("| %-7s | %-27s | %7.2f %% | %9.1f | %9.1f | %11.1f | %8.1f | %5d |\n", robot.c_str(),
               s.solver.c_str(), 100.0 * s.solved / s.n, mean, median(s.time_us),
-              s.solved ? s.solved_time / s.solved : 0.0, s.claimed_but_wrong);
+              s.solved ? s.solved_time / s.solved : 0.0, s.cpu_us / s.n, s.claimed_but_wrong);
 }
 
 }  // namespace
@@ -95,8 +105,8 @@ int main(int argc, char** argv) {
   std::printf("IK study: %d targets per robot, budget %.0f us, solver tolerance %g, seed %llu\n",
               ntargets, budget_us, tol, static_cast<unsigned long long>(seed));
   std::printf("solved = checked by modyn FK: |dp| <= 1e-5 m, angle <= 1e-4 rad, within limits\n\n");
-  std::printf("| robot   | solver                      | solved    | mean [us] | median    | mean solved | wrong |\n");
-  std::printf("|---------|-----------------------------|-----------|-----------|-----------|-------------|-------|\n");
+  std::printf("| robot   | solver                      | solved    | mean [us] | median    | mean solved | cpu mean | wrong |\n");
+  std::printf("|---------|-----------------------------|-----------|-----------|-----------|-------------|----------|-------|\n");
 
   std::stringstream list(robots);
   std::string want;
@@ -171,9 +181,11 @@ int main(int argc, char** argv) {
       r.q = q0;
       VectorX q = q0;
       for (const Transform& target : targets) {
+        const double c0 = threadCpuUs();
         const auto t0 = std::chrono::steady_clock::now();
         const bool claimed = ik.solve(target, q0, r);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        s.cpu_us += threadCpuUs() - c0;
         s.time_us.push_back(us);
         q = r.q;
         const bool ok = claimed && solvedCheck(q, target);
@@ -201,9 +213,11 @@ int main(int argc, char** argv) {
         for (int r = 0; r < 3; ++r)
           for (int col = 0; col < 3; ++col) tg[3 * r + col] = target.R(r, col);
         for (int r = 0; r < 3; ++r) tg[9 + r] = target.p(r);
+        const double c0 = threadCpuUs();
         const auto t0 = std::chrono::steady_clock::now();
         const bool claimed = ik.solve(tg, q0c, budget_us, qc);
         const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        s.cpu_us += threadCpuUs() - c0;
         s.time_us.push_back(us);
         q = q0;
         for (int k = 0; k < n; ++k) q(model.idx_q[bodies[k]]) = qc[k];
@@ -220,6 +234,6 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\nmean/median over all targets (failures count with the time they took); "
-              "'mean solved' over solved targets; 'wrong': reported success that failed the check\n");
+              "'mean solved' over solved targets; 'cpu mean': thread CPU time per target (all targets); 'wrong': reported success that failed the check\n");
   return 0;
 }

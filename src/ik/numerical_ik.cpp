@@ -91,6 +91,7 @@ NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options
   best_.resize(n_);
   start_.resize(n_);
   J_.resize(6, n_);
+  Jw_.resize(6, n_);
   Jd_.resize(6, n_);
 }
 
@@ -181,7 +182,7 @@ bool NumericalIk::attempt(const Transform& target, int& iterations,
     best_cost_ = E;
     best_ = qc_;
   }
-  double mu = 1.0;
+  double mu = 0.1;
   int slow = 0;
   bool jacobian_valid = false;
   const bool position_only = options_.target == IkTarget::Position;
@@ -193,18 +194,44 @@ bool NumericalIk::attempt(const Transform& target, int& iterations,
       jacobian_valid = true;
     }
     const double lambda = mu * (E + options_.damping_bias);
-    if (position_only) {
-      Matrix3 A;
-      A.noalias() = J_.topRows<3>() * J_.topRows<3>().transpose();
-      A.diagonal().array() += lambda;
-      const Vector3 y = A.llt().solve(e.head<3>());
-      dq_.noalias() = J_.topRows<3>().transpose() * y;
-    } else {
-      Matrix6 A;
-      A.noalias() = J_ * J_.transpose();
-      A.diagonal().array() += lambda;
-      const Vector6 y = A.llt().solve(e);
-      dq_.noalias() = J_.transpose() * y;
+    // Damped least-squares step; joints that the step would push through a
+    // limit are then locked at it and the step is solved again for the others.
+    Jw_ = J_;
+    Vector6 r = e;
+    dq_.setZero();
+    for (int pass = 0; pass < 2; ++pass) {
+      if (position_only) {
+        Matrix3 A;
+        A.noalias() = Jw_.topRows<3>() * Jw_.topRows<3>().transpose();
+        A.diagonal().array() += lambda;
+        const Vector3 y = A.llt().solve(r.head<3>());
+        qn_.noalias() = Jw_.topRows<3>().transpose() * y;
+      } else {
+        Matrix6 A;
+        A.noalias() = Jw_ * Jw_.transpose();
+        A.diagonal().array() += lambda;
+        const Vector6 y = A.llt().solve(r);
+        qn_.noalias() = Jw_.transpose() * y;
+      }
+      dq_ += qn_;
+      if (pass == 1) break;
+      bool locked = false;
+      for (int k = 0; k < n_; ++k) {
+        if (wraps_[k]) continue;
+        const double x = qc_(k) + dq_(k);
+        const double bound = x < clo_(k) ? clo_(k) : (x > chi_(k) ? chi_(k) : x);
+        if (bound == x) continue;
+        locked = true;
+        dq_(k) = bound - qc_(k);
+        Jw_.col(k).setZero();
+      }
+      if (!locked) break;
+      // Residual left for the free joints once the locked ones sit at their bounds.
+      r = e;
+      for (int k = 0; k < n_; ++k)
+        if (Jw_.col(k).isZero(0.0)) r.noalias() -= J_.col(k) * dq_(k);
+      for (int k = 0; k < n_; ++k)  // the second pass adds the free joints' step
+        if (!Jw_.col(k).isZero(0.0)) dq_(k) = 0.0;
     }
     qn_ = qc_ + dq_;
     project(qn_);

@@ -9,8 +9,10 @@
 // iteration is Gauss-Newton near the solution and gradient-like far from it.
 // Alternatively (IkOptions::error = ErrorModel::Se3Log) the error is the
 // spatial twist log(T_d T(q)^-1) with the spatial (World) Jacobian.
-// Joint limits are enforced by projection (clamping) after every step;
-// revolute joints without limits wrap to [-pi, pi]. When the error stops
+// Joint limits: joints that a step would push through a limit are locked at
+// it and the step is solved again for the other joints (one active-set pass),
+// then the result is projected (clamped) into the limits; revolute joints
+// without limits wrap to [-pi, pi]. When the error stops
 // decreasing the solver restarts from a random configuration within the limits
 // (seeded RNG), until it converges or the time budget (steady_clock) runs out.
 //
@@ -139,6 +141,7 @@ class NumericalIk {
   VectorX qfull_;             // full configuration used for forward kinematics
   VectorX qc_, qn_, dq_, best_, start_;
   Matrix6X J_;                // chain Jacobian (6 x n) at qc_
+  Matrix6X Jw_;               // working copy of J_ with joints locked at limits
   Matrix6X Jd_;               // D-H formulation: Jacobian of the last evalPose
   double best_cost_ = 0.0;
   Transform T_;
