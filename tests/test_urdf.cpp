@@ -374,6 +374,28 @@ TEST(UrdfErrorFiles, MessagesNameTheFileAndLine) {
   }
 }
 
+// A chain of n continuous joints, one link and joint per line after the first.
+std::string chain(int n) {
+  std::string x = "<robot name=\"chain\"><link name=\"l0\"/>\n";
+  for (int i = 1; i <= n; ++i) {
+    const std::string k = std::to_string(i), p = std::to_string(i - 1);
+    x += "<link name=\"l" + k + "\"/><joint name=\"j" + k + "\" type=\"continuous\"><parent link=\"l" + p +
+         "\"/><child link=\"l" + k + "\"/><origin xyz=\"0 0 0.1\"/></joint>\n";
+  }
+  return x + "</robot>";
+}
+
+TEST(UrdfErrors, TreeDepthIsBounded) {
+  auto robot = loadUrdfString(chain(300));
+  EXPECT_EQ(robot->model().nq, 300);
+  Data d(robot->model());
+  const Transform& tip = framePlacement(robot->model(), d, VectorX::Zero(300), robot->model().frameId("l300"));
+  EXPECT_NEAR(tip.p.z(), 30.0, 1e-12);
+  const Failure f = parseFailure(chain(301));
+  EXPECT_EQ(f.line, 302) << f.message;
+  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"), std::string::npos) << f.message;
+}
+
 TEST(UrdfErrorFiles, MissingFile) {
   try {
     loadUrdf("/nonexistent/robot.urdf");

@@ -23,8 +23,9 @@ using tinyxml2::XMLAttribute;
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
 
-// Deepest link tree accepted (compile walks the tree recursively).
-constexpr int kMaxTreeDepth = 1000;
+// Deepest link tree accepted: compile() walks the tree recursively, and under
+// AddressSanitizer its stack overflows near 550 levels of URDF joints.
+constexpr int kMaxTreeDepth = 300;
 
 enum class UrdfJointType { Revolute, Continuous, Prismatic, Fixed, Floating };
 

@@ -7,7 +7,9 @@
 // (named after the URDF joint; fixed joints become named FixedJoints). The model's
 // joint order is depth-first from the root link, children of a link visited in
 // the byte order of their joint names (the order urdfdom, and so Pinocchio and
-// KDL's parsers, give).
+// KDL's parsers, give). The Base is named "world", or "__world__" when a link or
+// joint is called "world". <mimic> becomes a MimicRecord in Model::mimics.
+// docs/urdf.md has the details.
 #include <memory>
 #include <string>
 
@@ -30,8 +32,9 @@ std::unique_ptr<Manipulator> loadUrdfString(const std::string& xml, const UrdfOp
                                             const std::string& source_name = "<string>");
 
 // Write a compiled model as URDF (one link per body and named frame, fixed
-// joints for frames), such that loadUrdf() of the result gives the same kinematics
-// and dynamics.
+// joints for frames), such that loadUrdf() of the result gives the same joint
+// order, kinematics and dynamics, and every frame of the model. Throws Error for
+// joints URDF cannot express (screw joints).
 std::string toUrdf(const Model& model);
 void saveUrdf(const Model& model, const std::string& path);
 
