@@ -22,4 +22,25 @@ struct ComputeOptions {
 };
 void runCompute(const ComputeOptions& options, std::ostream& out);
 
+struct IkCommandOptions {
+  ModelOptions model;
+  std::string frame;
+  std::string targets_path;
+  double timeout_ms = 5.0;
+  unsigned long long seed = 42;
+  std::string solver = "auto";  // auto (closed form when the model admits one), numerical, analytic
+  int indent = -1;
+};
+void runIk(const IkCommandOptions& options, std::ostream& out);  // ik_command.cpp
+
+struct SimulateOptions {
+  ModelOptions model;
+  double time = 0.0;
+  double dt = 1e-3;
+  std::string out_path;
+  std::string integrator = "rk4";
+  std::string q0, v0;  // comma-separated, model order; default neutral / zero
+};
+void runSimulate(const SimulateOptions& options, std::ostream& out);
+
 }  // namespace modyn::cli

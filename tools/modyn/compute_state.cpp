@@ -1,6 +1,7 @@
 #include "compute_state.hpp"
 
 #include "cli_common.hpp"
+#include "modyn/algorithms/dynamics.hpp"
 #include "modyn/algorithms/jacobian.hpp"
 #include "modyn/algorithms/kinematics.hpp"
 
@@ -22,8 +23,12 @@ nlohmann::ordered_json computeState(const ComputeContext& ctx, Data& data, const
   out["pose"] = rowMajor(pose.matrix());
   const Matrix6X& J = frameJacobian(ctx.model, data, ctx.frame, ReferenceFrame::WorldAligned);
   out["jacobian"] = rowMajor(ctx.order.columnsFromModel(J));
-  // state.v and state.a are parsed and checked but not needed yet; the
-  // dynamics outputs will use them.
+  // Dynamics: inverse dynamics with the model's gravity and force elements, the
+  // joint-space inertia matrix, and forward dynamics of that torque (ABA).
+  const VectorX tau = rnea(ctx.model, data, state.q, state.v, state.a);
+  out["tau"] = rowMajor(ctx.order.vFromModel(tau).transpose());
+  out["mass_matrix"] = rowMajor(ctx.order.rowsAndColumnsFromModel(crba(ctx.model, data, state.q)));
+  out["qdd"] = rowMajor(ctx.order.vFromModel(aba(ctx.model, data, state.q, state.v, tau)).transpose());
   return out;
 }
 

@@ -64,7 +64,7 @@ def compute(robot, frame, states_file):
     return json.loads(p.stdout)
 
 
-def compare_states(out, ref_states, perm, label):
+def compare_states(out, ref_states, perm, label, dynamics=True):
     """out's states vs reference states; perm[i] = reference column of output column i."""
     check(len(out["states"]) == len(ref_states), f"{label}: {len(out['states'])} states, expected {len(ref_states)}")
     n = len(perm)
@@ -78,6 +78,16 @@ def compare_states(out, ref_states, perm, label):
         check(dp <= TOL, f"{label}: state {k}: pose differs from the reference by {dp:.3g}")
         check(dj <= TOL, f"{label}: state {k}: jacobian differs from the reference by {dj:.3g}")
         worst_pose, worst_jac = max(worst_pose, dp), max(worst_jac, dj)
+        # Dynamics, 1e-8 relative to the largest reference entry (the issue's tolerance).
+        for key, ref_key, ref_values in () if not dynamics else (
+                ("tau", "tau_rnea", [r["tau_rnea"][perm[c]] for c in range(n)]),
+                ("qdd", "aba_ddq", [r["aba_ddq"][perm[c]] for c in range(n)]),
+                ("mass_matrix", "mass_matrix",
+                 [r["mass_matrix"][perm[i] * n + perm[j]] for i in range(n) for j in range(n)])):
+            check(key in o, f"{label}: state {k}: no '{key}' in the output")
+            scale = 1.0 + max(abs(x) for x in ref_values)
+            d = max_diff(o[key], ref_values) / scale
+            check(d <= 1e-8, f"{label}: state {k}: {key} differs from {ref_key} by {d:.3g} (relative)")
     print(f"{label}: {len(ref_states)} states, max |pose diff| {worst_pose:.2e}, max |jacobian diff| {worst_jac:.2e}")
 
 
@@ -110,7 +120,7 @@ def case_compute_reference(robot):
     out = compute(robot, frame, write(f"{robot}_model_order.json",
                                       {"states": [{"q": s["q"]} for s in ref["states"][:5]]}))
     check(out["joint_names"] == names, f"model order {out['joint_names']} != reference order {names}")
-    compare_states(out, ref["states"][:5], list(range(n)), f"{robot} (model order, q only)")
+    compare_states(out, ref["states"][:5], list(range(n)), f"{robot} (model order, q only)", dynamics=False)
 
 
 def urdf_total_mass(path):
@@ -233,6 +243,30 @@ def case_errors():
     check(out == {"joint_names": names, "frame": "tool0", "states": []}, f"empty states: {out}")
 
 
+def case_simulate():
+    ur5 = robot_path("ur5")
+    csv_path = os.path.join(ARGS.work, "ur5_sim.csv")
+    p = run(["simulate", ur5, "--time", "0.5", "--dt", "0.001", "--out", csv_path,
+             "--q0", "0.3,-1.0,1.2,-0.5,0.8,0.1"])
+    with open(csv_path) as f:
+        rows = [line.rstrip("\n").split(",") for line in f]
+    header, rows = rows[0], rows[1:]
+    check(header[0] == "t" and header[1] == "q_shoulder_pan_joint", f"csv header {header[:3]}")
+    check(len(header) == 1 + 4 * 6, f"csv has {len(header)} columns")
+    check(len(rows) == 500, f"csv has {len(rows)} rows, expected 500")
+    check(abs(float(rows[-1][0]) - 0.5) < 1e-9, f"last time {rows[-1][0]}")
+    # The arm falls (q changes) and, passive and undamped, keeps its energy.
+    check(abs(float(rows[-1][2]) - (-1.0)) > 1e-3, "shoulder_lift did not move under gravity")
+    words = p.stdout.split()
+    e0, e1 = float(words[words.index("energy") + 1]), float(words[words.index("->") + 1])
+    check(abs(e1 - e0) < 1e-6 * (1 + abs(e0)), f"energy {e0} -> {e1}")
+    print(p.stdout.strip())
+    expect_error(["simulate", ur5, "--time", "1", "--dt", "0", "--out", csv_path], "--dt must be positive")
+    expect_error(["simulate", ur5, "--time", "1", "--out", csv_path, "--q0", "1,2"], "--q0 needs 6")
+    expect_error(["simulate", ur5, "--time", "1", "--out", csv_path, "--integrator", "leapfrog"], "rk4 or euler")
+    expect_error(["simulate", ur5, "--time", "1", "--out", "/nonexistent/x.csv"], "cannot write")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -245,7 +279,7 @@ def main():
     ap.add_argument("robot", nargs="?")
     ARGS = ap.parse_args()
     cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
-             "errors": case_errors,
+             "errors": case_errors, "simulate": case_simulate,
              "compute_reference": lambda: case_compute_reference(ARGS.robot)}
     try:
         cases[ARGS.case]()
