@@ -27,6 +27,12 @@ if(MODYN_BUILD_TESTS)
     get_filename_component(robot ${urdf} NAME_WE)
     add_test(NAME cli_compute_${robot} COMMAND ${MODYN_CLI_TEST} compute_reference ${robot})
   endforeach()
+  # modyn ik (tools/modyn/tests/ik_tests.py).
+  foreach(case ik_ur5 ik_panda ik_errors)
+    add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/ik_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_ik ${case})
+  endforeach()
   # The hand-written YAML UR5 against the same reference values.
   add_test(NAME cli_compute_ur5_yaml COMMAND ${MODYN_CLI_TEST}
     --model ${PROJECT_SOURCE_DIR}/models/ur5.yaml compute_reference ur5)

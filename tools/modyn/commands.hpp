@@ -22,6 +22,16 @@ struct ComputeOptions {
 };
 void runCompute(const ComputeOptions& options, std::ostream& out);
 
+struct IkCommandOptions {
+  ModelOptions model;
+  std::string frame;
+  std::string targets_path;
+  double timeout_ms = 5.0;
+  unsigned long long seed = 42;
+  std::string solver = "auto";  // auto (closed form when the model admits one), numerical, analytic
+  int indent = -1;
+};
+void runIk(const IkCommandOptions& options, std::ostream& out);  // ik_command.cpp
 
 struct SimulateOptions {
   ModelOptions model;

@@ -1,6 +1,7 @@
 // modyn: command-line front end of the library (docs/cli.md).
 //   modyn info MODEL [--json]
 //   modyn compute MODEL --frame NAME --states FILE.json
+//   modyn ik MODEL --frame NAME --targets FILE.json [--timeout-ms T] [--seed S]
 //   modyn simulate MODEL --time T [--dt DT] --out FILE.csv
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
@@ -49,6 +50,20 @@ int main(int argc, char** argv) {
       ->required();
   compute_cmd->add_flag("--pretty", pretty, "Indent the JSON output");
 
+  IkCommandOptions ik;
+  bool ik_pretty = false;
+  CLI::App* ik_cmd = app.add_subcommand(
+      "ik", "Inverse kinematics of a frame for each target pose of a JSON file (docs/ik.md)");
+  addModelOptions(*ik_cmd, ik.model);
+  ik_cmd->add_option("--frame,-f", ik.frame, "Name of the frame")->required();
+  ik_cmd->add_option("--targets", ik.targets_path,
+                     "JSON file {\"targets\": [{\"pose\": [16 numbers], \"q0\": [...]}, ...]}")
+      ->required();
+  ik_cmd->add_option("--timeout-ms", ik.timeout_ms, "Time budget per target, ms (default 5)");
+  ik_cmd->add_option("--seed", ik.seed, "Seed of the random restarts (default 42)");
+  ik_cmd->add_option("--solver", ik.solver, "auto (default), numerical or analytic");
+  ik_cmd->add_flag("--pretty", ik_pretty, "Indent the JSON output");
+
   SimulateOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand(
       "simulate", "Passive (zero-torque) fixed-step simulation from an initial state, written as CSV");
@@ -71,6 +86,9 @@ int main(int argc, char** argv) {
   try {
     if (info_cmd->parsed()) {
       runInfo(info, out);
+    } else if (ik_cmd->parsed()) {
+      ik.indent = ik_pretty ? 2 : -1;
+      runIk(ik, out);
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
     } else {

@@ -1,0 +1,235 @@
+#!/usr/bin/env python3
+"""Tests of `modyn ik`, run by ctest (tools/modyn/CMakeLists.txt).
+
+  ik_tests.py --modyn EXE --shared DIR --work DIR CASE
+
+CASE: ik_ur5, ik_panda (targets are forward-kinematics poses of random
+configurations within the URDF limits, plus an unreachable one; every reported
+success is re-checked here: 1e-5 m, 1e-4 rad, within the limits; failures
+carry a reason; no NaN anywhere), ik_errors (bad input gives a clear message
+and a non-zero exit). The forward kinematics used here is this script's own
+(URDF origins and axes, plain Python), independent of modyn.
+"""
+import argparse
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+
+
+def run(args, expect_ok=True):
+    p = subprocess.run([ARGS.modyn] + args, capture_output=True, text=True, timeout=300)
+    check(p.returncode >= 0, f"modyn {' '.join(args)} killed by signal {-p.returncode}\n{p.stderr}")
+    if expect_ok:
+        check(p.returncode == 0, f"modyn {' '.join(args)} exited {p.returncode}:\n{p.stderr}")
+    return p
+
+
+def write(name, content):
+    os.makedirs(ARGS.work, exist_ok=True)
+    path = os.path.join(ARGS.work, name)
+    with open(path, "w") as f:
+        f.write(content if isinstance(content, str) else json.dumps(content))
+    return path
+
+
+def urdf(robot):
+    return os.path.join(ARGS.shared, "robots", robot + ".urdf")
+
+
+def joints(robot):
+    """URDF joints by child link: (name, type, parent, xyz, rpy, axis, lower, upper)."""
+    out = {}
+    for j in ET.parse(urdf(robot)).getroot().iter("joint"):
+        o = j.find("origin")
+        xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
+        rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
+        a = j.find("axis")
+        axis = [float(v) for v in (a.get("xyz") if a is not None else "1 0 0").split()]
+        lim = j.find("limit")
+        lo, hi = (-math.inf, math.inf)
+        if j.get("type") in ("revolute", "prismatic"):
+            lo, hi = float(lim.get("lower")), float(lim.get("upper"))
+        out[j.find("child").get("link")] = (j.get("name"), j.get("type"), j.find("parent").get("link"),
+                                            xyz, rpy, axis, lo, hi)
+    return out
+
+
+def matmul(A, B):
+    return [[sum(A[i][k] * B[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
+
+
+def transform(R, p):
+    return [R[0] + [p[0]], R[1] + [p[1]], R[2] + [p[2]], [0.0, 0.0, 0.0, 1.0]]
+
+
+def rpy_matrix(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr]]
+
+
+def axis_rotation(a, t):
+    n = math.sqrt(sum(x * x for x in a))
+    x, y, z = (v / n for v in a)
+    c, s, C = math.cos(t), math.sin(t), 1 - math.cos(t)
+    return [[c + x * x * C, x * y * C - z * s, x * z * C + y * s],
+            [y * x * C + z * s, c + y * y * C, y * z * C - x * s],
+            [z * x * C - y * s, z * y * C + x * s, c + z * z * C]]
+
+
+def chain(robot, tip):
+    """Joints from the root to link `tip`, root first."""
+    js, out, link = joints(robot), [], tip
+    while link in js:
+        out.append(js[link])
+        link = js[link][2]
+    return out[::-1]
+
+
+def fk(robot, tip, names, q):
+    """world_T_tip as 16 row-major numbers; q in `names` order."""
+    value = dict(zip(names, q))
+    T = [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+    for name, typ, _, xyz, rpy, axis, _, _ in chain(robot, tip):
+        T = matmul(T, transform(rpy_matrix(*rpy), xyz))
+        if typ in ("revolute", "continuous"):
+            T = matmul(T, transform(axis_rotation(axis, value[name]), [0, 0, 0]))
+        elif typ == "prismatic":
+            d = value[name]
+            n = math.sqrt(sum(v * v for v in axis))
+            T = matmul(T, transform(axis_rotation([1, 0, 0], 0.0), [d * v / n for v in axis]))
+    return [T[r][c] for r in range(4) for c in range(4)]
+
+
+def rotation_angle(a, b):
+    """Angle of Ra Rb^T for two 4x4 row-major poses."""
+    Ra = [[a[4 * r + c] for c in range(3)] for r in range(3)]
+    Rb = [[b[4 * r + c] for c in range(3)] for r in range(3)]
+    tr = sum(Ra[i][k] * Rb[i][k] for i in range(3) for k in range(3))  # trace(Ra Rb^T)
+    return math.acos(max(-1.0, min(1.0, (tr - 1.0) / 2.0)))
+
+
+def finite(x):
+    if isinstance(x, list):
+        return all(finite(v) for v in x)
+    return isinstance(x, (int, float)) and math.isfinite(x)
+
+
+def ik_case(robot, frame, solver_expected):
+    moving = [j for j in chain(robot, frame) if j[1] != "fixed"]
+    lim = {j[0]: (j[6], j[7]) for j in moving}
+    rng = random.Random(7)
+    names = json.loads(run(["info", urdf(robot), "--json"]).stdout)["joint_names"]
+    check(sorted(names) == sorted(lim), f"joint names {names} vs URDF chain {sorted(lim)}")
+    qs = [[rng.uniform(*lim[n]) for n in names] for _ in range(40)]
+    targets = [fk(robot, frame, names, q) for q in qs]
+    entries = [{"pose": p} for p in targets]
+    entries[3]["q0"] = qs[3]  # an exact initial guess
+    far = [1, 0, 0, 5.0, 0, 1, 0, 0.0, 0, 0, 1, 0.3, 0, 0, 0, 1]  # out of reach
+    entries.append({"pose": far})
+    tfile = write(f"{robot}_targets.json", {"targets": entries})
+    for solver in ("auto", "numerical"):
+        p = run(["ik", urdf(robot), "--frame", frame, "--targets", tfile, "--timeout-ms", "20", "--seed", "3",
+                 "--solver", solver])
+        out = json.loads(p.stdout)
+        check(out["joint_names"] == names, f"joint_names {out['joint_names']}")
+        check(out["solver"] == (solver_expected if solver == "auto" else "numerical"), f"solver {out['solver']}")
+        res = out["results"]
+        check(len(res) == len(entries), f"{len(res)} results for {len(entries)} targets")
+        for k, r in enumerate(res):
+            for key in ("success", "q", "position_error", "orientation_error", "iterations", "time_us"):
+                check(key in r, f"result {k}: missing '{key}'")
+            check(finite(r["q"]) and finite(r["position_error"]) and finite(r["orientation_error"])
+                  and finite(r["time_us"]), f"result {k}: non-finite output {r}")
+            check(len(r["q"]) == len(names), f"result {k}: q has {len(r['q'])} entries")
+        solved = [r for r in res[:-1] if r["success"]]
+        check(len(solved) == len(entries) - 1, f"{solver}: {len(solved)} of {len(entries) - 1} reachable targets solved")
+        check(not res[-1]["success"] and "unreachable" in res[-1].get("reason", ""),
+              f"unreachable target: {res[-1]}")
+        # Independent re-check of every success through `modyn compute`.
+        for k, (r, t) in enumerate(zip(res[:-1], targets)):
+            g = fk(robot, frame, names, r["q"])
+            dp = math.dist([g[3], g[7], g[11]], [t[3], t[7], t[11]])
+            da = rotation_angle(g, t)
+            check(dp <= 1e-5 and da <= 1e-4, f"{solver}: target {k}: FK of q misses by {dp:.2e} m, {da:.2e} rad")
+            for n, x in zip(names, r["q"]):
+                check(lim[n][0] <= x <= lim[n][1], f"{solver}: target {k}: {n} = {x} outside {lim[n]}")
+            check(abs(r["position_error"] - dp) < 1e-8, f"reported position_error {r['position_error']} vs {dp}")
+        print(f"{robot} {solver}: {len(solved)}/{len(entries) - 1} solved, unreachable one reported: "
+              f"{res[-1]['reason']}")
+
+
+def expect_error(args, needle):
+    p = run(args, expect_ok=False)
+    check(p.returncode != 0, f"modyn {' '.join(args)} succeeded, expected an error")
+    check(needle in p.stderr, f"modyn {' '.join(args)}: stderr lacks '{needle}':\n{p.stderr}")
+    check("Traceback" not in p.stderr and "terminate" not in p.stderr, f"crash: {p.stderr}")
+
+
+def case_errors():
+    ur5 = urdf("ur5")
+    good = [1, 0, 0, 0.3, 0, 1, 0, 0.1, 0, 0, 1, 0.4, 0, 0, 0, 1]
+    ok = write("ok.json", {"targets": [{"pose": good}]})
+    expect_error(["ik", ur5, "--frame", "nope", "--targets", ok], "nope")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", "/nonexistent.json"], "cannot open targets file")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("bad.json", "{\"targets\": [")], "malformed JSON")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("nokey.json", {"poses": []})], "missing key 'targets'")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("short.json", {"targets": [{"pose": [1, 2]}]})],
+                 "target 0: 'pose' has 2 entries, expected 16")
+    skew = list(good)
+    skew[0] = 2.0
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("skew.json", {"targets": [{"pose": skew}]})],
+                 "not a rotation matrix")
+    row = list(good)
+    row[15] = 2.0
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("row.json", {"targets": [{"pose": row}]})],
+                 "bottom row")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets",
+                  write("q0.json", {"targets": [{"pose": good, "q0": [0, 0]}]})], "'q0' has 2 entries, expected 6")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets",
+                  write("q0s.json", {"targets": [{"pose": good, "q0": [0, 0, 0, "x", 0, 0]}]})], "q0[3] must be a number")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", ok, "--timeout-ms", "0"], "--timeout-ms must be a positive")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", ok, "--solver", "magic"], "--solver must be")
+    expect_error(["ik", urdf("panda"), "--frame", "panda_hand_tcp", "--targets", ok, "--solver", "analytic"],
+                 "no closed-form solver")
+    # An empty list is valid.
+    out = json.loads(run(["ik", ur5, "--frame", "tool0", "--targets", write("none.json", {"targets": []})]).stdout)
+    check(out["results"] == [], f"empty targets: {out}")
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--modyn", required=True)
+    ap.add_argument("--shared", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("case")
+    ARGS = ap.parse_args()
+    cases = {"ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
+             "ik_panda": lambda: ik_case("panda", "panda_hand_tcp", "numerical"),
+             "ik_errors": case_errors}
+    try:
+        cases[ARGS.case]()
+    except Failure as e:
+        print(f"FAIL: {e}", file=sys.stderr)
+        return 1
+    print("PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
