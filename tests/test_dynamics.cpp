@@ -13,11 +13,7 @@ using namespace modyn;
 
 namespace {
 
-VectorX randomVector(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return VectorX::NullaryExpr(n, [&] { return u(rng); });
-}
-
+using test::randomVector;
 double relErr(const VectorX& a, const VectorX& b) { return (a - b).norm() / (1.0 + b.norm()); }
 
 class DynamicsTrees : public ::testing::TestWithParam<bool> {};

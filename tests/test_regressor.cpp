@@ -12,11 +12,7 @@ using namespace modyn;
 
 namespace {
 
-VectorX randomVector(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return VectorX::NullaryExpr(n, [&] { return u(rng); });
-}
-
+using test::randomVector;
 class RegressorTrees : public ::testing::TestWithParam<bool> {};
 
 TEST_P(RegressorTrees, RegressorTimesParametersIsTau) {

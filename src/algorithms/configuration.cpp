@@ -39,11 +39,16 @@ VectorX integrate(const Model& model, const VectorX& q, const VectorX& v, double
   if (q.size() != model.nq || v.size() != model.nv)
     throw ArgumentError("integrate: q needs " + std::to_string(model.nq) + " and v " +
                         std::to_string(model.nv) + " entries");
-  VectorX out = q;
+  VectorX out(model.nq);
+  integrateInto(model, q, v, dt, out);
+  return out;
+}
+
+void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out) {
   for (int i = 1; i < model.nbodies; ++i) {
     const int iq = model.idx_q[i], iv = model.idx_v[i];
     if (model.joint_type[i] != JointType::FreeFlyer) {
-      out(iq) += v(iv) * dt;
+      out(iq) = q(iq) + v(iv) * dt;
       continue;
     }
     // Body-frame twist: T(t+dt) = T(t) exp(v dt).
@@ -55,7 +60,6 @@ VectorX integrate(const Model& model, const VectorX& q, const VectorX& v, double
     out.segment<3>(iq) = Tn.p;
     out.segment<4>(iq + 3) = qn.coeffs();
   }
-  return out;
 }
 
 VectorX difference(const Model& model, const VectorX& q0, const VectorX& q1) {

@@ -4,26 +4,8 @@
 
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/errors.hpp"
-#include "modyn/math/lie.hpp"
 
 namespace modyn {
-
-void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out) {
-  for (int i = 1; i < model.nbodies; ++i) {
-    const int iq = model.idx_q[i], iv = model.idx_v[i];
-    if (model.joint_type[i] != JointType::FreeFlyer) {
-      out(iq) = q(iq) + v(iv) * dt;
-      continue;
-    }
-    const Eigen::Quaterniond quat(q(iq + 6), q(iq + 3), q(iq + 4), q(iq + 5));
-    const Transform T(quat.toRotationMatrix(), q.segment<3>(iq));
-    const Transform Tn = T * expSE3(Motion(v.segment<3>(iv) * dt, v.segment<3>(iv + 3) * dt));
-    Eigen::Quaterniond qn(Tn.R);
-    qn.normalize();
-    out.segment<3>(iq) = Tn.p;
-    out.segment<4>(iq + 3) = qn.coeffs();
-  }
-}
 
 Simulator::Simulator(const Model& model, Integrator integrator, double dt)
     : model_(model),

@@ -81,6 +81,11 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
   return robot;
 }
 
+VectorX randomVector(std::mt19937_64& rng, int n) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  return VectorX::NullaryExpr(n, [&] { return u(rng); });
+}
+
 double maxAbsDiff(const MatrixX& a, const MatrixX& b) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) return std::numeric_limits<double>::infinity();
   return (a - b).cwiseAbs().maxCoeff();

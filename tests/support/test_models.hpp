@@ -28,6 +28,9 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
 MassProperties randomMassProperties(std::mt19937_64& rng);
 Transform randomTransform(std::mt19937_64& rng, double scale = 0.5);
 
+// n numbers uniform in [-1, 1].
+VectorX randomVector(std::mt19937_64& rng, int n);
+
 // Max absolute entry-wise difference.
 double maxAbsDiff(const MatrixX& a, const MatrixX& b);
 

@@ -14,6 +14,8 @@ VectorX neutralConfiguration(const Model& model);
 VectorX randomConfiguration(const Model& model, std::mt19937_64& rng);
 // q (+) v*dt: the configuration reached moving with velocity v for time dt.
 VectorX integrate(const Model& model, const VectorX& q, const VectorX& v, double dt = 1.0);
+// The same into out, without allocating (out must have size nq; may alias q).
+void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out);
 // v such that integrate(q0, v) = q1 (the inverse of integrate).
 VectorX difference(const Model& model, const VectorX& q0, const VectorX& q1);
 

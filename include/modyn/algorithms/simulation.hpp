@@ -4,6 +4,7 @@
 #include <functional>
 #include <iosfwd>
 
+#include "modyn/algorithms/configuration.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
 namespace modyn {
@@ -47,9 +48,6 @@ class Simulator {
   VectorX q_, v_, a_, tau_, tau_start_;
   VectorX qk_, vk_, ak_, dq_, dv_;  // RK4 stages
 };
-
-// q (+) v*dt into out, without allocating (out must have size nq; may alias q).
-void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out);
 
 // Writes "t,q_<joint>...,v_<joint>...,a_<joint>...,tau_<joint>..." rows.
 class TrajectoryCsv {
