@@ -29,7 +29,8 @@ std::string IkResult::message() const {
            std::to_string(restarts) + " restarts); the target is likely out of reach";
       break;
     case IkStatus::JointLimits:
-      m += ": the closest configuration found has joints at their limits";
+      m += ": the closest configuration found has joints at their limits, and without the limits "
+           "the target is reached from it";
       break;
     default:
       break;
@@ -107,7 +108,7 @@ void NumericalIk::project(VectorX& x) const {
   for (int k = 0; k < n_; ++k) {
     if (wraps_[k]) {
       if (std::abs(x(k)) > kPi) x(k) = wrapAngle(x(k));
-    } else {
+    } else if (!unconstrained_) {
       x(k) = std::min(std::max(x(k), clo_(k)), chi_(k));
     }
   }
@@ -214,7 +215,7 @@ bool NumericalIk::attempt(const Transform& target, int& iterations,
         qn_.noalias() = Jw_.transpose() * y;
       }
       dq_ += qn_;
-      if (pass == 1) break;
+      if (pass == 1 || unconstrained_) break;
       bool locked = false;
       for (int k = 0; k < n_; ++k) {
         if (wraps_[k]) continue;
@@ -306,7 +307,22 @@ bool NumericalIk::solve(const Transform& target, ConstVectorRef q0, IkResult& re
       const double tol = 1e-9 * (1.0 + std::abs(best_(k)));
       if (best_(k) <= clo_(k) + tol || best_(k) >= chi_(k) - tol) at_limit = true;
     }
-    if (at_limit)
+    // Blocked by the limits, or out of reach? With joints pinned at limits,
+    // iterate once more from the best configuration with the limits lifted:
+    // if that converges, the limits are what stands in the way.
+    bool limits_block = false;
+    if (at_limit) {
+      start_ = best_;
+      const double saved_cost = best_cost_;
+      unconstrained_ = true;
+      qc_ = best_;
+      int extra = 0;
+      limits_block = attempt(target, extra, std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
+      unconstrained_ = false;
+      best_ = start_;
+      best_cost_ = saved_cost;
+    }
+    if (limits_block)
       result.status = IkStatus::JointLimits;
     else if (options_.max_restarts == 0)
       result.status = IkStatus::NotConverged;

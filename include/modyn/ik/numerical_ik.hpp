@@ -47,7 +47,8 @@ enum class Formulation { Poe, DenavitHartenberg };
 enum class IkStatus {
   Success,
   BudgetExhausted,  // no configuration within tolerance found within time/restarts: likely unreachable
-  JointLimits,      // best configuration found is pinned at a joint limit: the limits block the target
+  JointLimits,      // the best configuration found is pinned at joint limits, and without
+                    // the limits the iteration from it converges: the limits block the target
   NotConverged      // only for single attempts without restarts: iteration limit reached
 };
 const char* toString(IkStatus s);
@@ -144,6 +145,7 @@ class NumericalIk {
   Matrix6X Jw_;               // working copy of J_ with joints locked at limits
   Matrix6X Jd_;               // D-H formulation: Jacobian of the last evalPose
   double best_cost_ = 0.0;
+  bool unconstrained_ = false;  // failure diagnosis: iterate without the limits
   Transform T_;
   std::mt19937_64 rng_;
 };

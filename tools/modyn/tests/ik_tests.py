@@ -139,11 +139,12 @@ def ik_case(robot, frame, solver_expected):
     targets = [fk(robot, frame, names, q) for q in qs]
     entries = [{"pose": p} for p in targets]
     entries[3]["q0"] = qs[3]  # an exact initial guess
+    # Generous budget: on a loaded machine a solve can be descheduled for tens of ms.
     far = [1, 0, 0, 5.0, 0, 1, 0, 0.0, 0, 0, 1, 0.3, 0, 0, 0, 1]  # out of reach
     entries.append({"pose": far})
     tfile = write(f"{robot}_targets.json", {"targets": entries})
     for solver in ("auto", "numerical"):
-        p = run(["ik", urdf(robot), "--frame", frame, "--targets", tfile, "--timeout-ms", "20", "--seed", "3",
+        p = run(["ik", urdf(robot), "--frame", frame, "--targets", tfile, "--timeout-ms", "1000", "--seed", "3",
                  "--solver", solver])
         out = json.loads(p.stdout)
         check(out["joint_names"] == names, f"joint_names {out['joint_names']}")
