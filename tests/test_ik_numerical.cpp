@@ -341,3 +341,32 @@ TEST(NumericalIk, BadInputIsAClearError) {
   // A frame on the base: nothing moves it.
   EXPECT_THROW(NumericalIk(m, m.frames[0].name), ArgumentError);
 }
+
+TEST(NumericalIk, RandomTreesOfRevolutePrismaticAndScrewJoints) {
+  // General axes and joint kinds; targets are poses of random configurations,
+  // so they are reachable; chains of any length to the frame.
+  std::mt19937_64 rng(18);
+  int solved = 0, total = 0;
+  for (int tree = 0; tree < 10; ++tree) {
+    auto robot = test::randomTree(rng, {.joints = 8});
+    const Model& m = robot->model();
+    const int frame = static_cast<int>(m.frames.size()) - 1;
+    if (chainJoints(m, frame).empty()) continue;
+    IkOptions o;
+    o.time_budget = std::chrono::milliseconds(100);
+    NumericalIk ik(m, frame, o);
+    Data d(m);
+    IkResult r;
+    for (int t = 0; t < 20; ++t) {
+      const VectorX qt = randomConfiguration(m, rng);
+      const Transform target = framePlacement(m, d, qt, frame);
+      ++total;
+      if (ik.solve(target, neutralConfiguration(m), r)) {
+        ++solved;
+        expectReaches(m, frame, target, r.q, 1e-6, 1e-6);
+      }
+    }
+  }
+  EXPECT_GT(total, 100);
+  EXPECT_EQ(solved, total);
+}
