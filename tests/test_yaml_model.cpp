@@ -274,7 +274,7 @@ TEST(YamlErrors, UnknownTopLevelKey) {
 TEST(YamlErrors, UnknownComponentType) {
   expectError(replaced(kPendulum, "type: revolute", "type: revolut"), 4,
               "component 'r1' has unknown type 'revolut'; did you mean 'revolute'? valid types: base, revolute, "
-              "prismatic, screw, free_flyer, fixed, link, body, connecting_rod");
+              "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
 }
 
 TEST(YamlErrors, UnknownParameter) {
@@ -655,6 +655,417 @@ TEST(YamlTwoBranchTree, JacobiansMatchFiniteDifferences) {
       }
     }
   }
+}
+
+// ---------------------------------------------------------------------------
+// Force elements: joint gears and springs, linear springs, external loads
+
+VectorX vec1(double x) { return VectorX::Constant(1, x); }
+
+// Two per-body arrays of Model, entry by entry.
+void expectSameVector(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << what << "[" << i << "]";
+}
+
+// rnea() and potentialEnergy() of two models at random states.
+void expectSameDynamics(const Model& m, const Model& t, uint64_t seed) {
+  ASSERT_EQ(m.nq, t.nq);
+  ASSERT_EQ(m.nv, t.nv);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  Data dm(m), dt(t);
+  for (int trial = 0; trial < 20; ++trial) {
+    const VectorX q = randomConfiguration(m, rng);
+    const VectorX v = VectorX::NullaryExpr(m.nv, [&] { return u(rng); });
+    const VectorX a = VectorX::NullaryExpr(m.nv, [&] { return u(rng); });
+    const VectorX tm = rnea(m, dm, q, v, a), tt = rnea(t, dt, q, v, a);
+    EXPECT_LT((tm - tt).norm(), 1e-12) << "rnea at trial " << trial << ": " << tm.transpose() << " vs "
+                                       << tt.transpose();
+    EXPECT_NEAR(potentialEnergy(m, dm, q), potentialEnergy(t, dt, q), 1e-12) << trial;
+  }
+}
+
+TEST(YamlForceElements, EveryElementMatchesItsCppTwin) {
+  const std::string text = R"(name: elements
+components:
+  - {name: base, type: base}
+  - name: j1
+    type: revolute
+    axis: z
+    gear: {ratio: 50, rotor_inertia: 2.0e-5, viscous: 0.3, coulomb: 1.5}
+    spring: {stiffness: 12, rest: 0.25, damping: 0.4}
+  - {name: l1, type: link, placement: {xyz: [0, 0, 0.3]}, mass: 2, com: [0, 0, 0.15], inertia: {ixx: 0.02, iyy: 0.02, izz: 0.004}}
+  - {name: j2, type: prismatic, axis: [1, 0, 1], spring: {stiffness: 150}, gear: {viscous: 3}}
+  - {name: l2, type: link, placement: {xyz: [0.4, 0, 0]}, mass: 1, com: [0.2, 0, 0],
+     inertia: {ixx: 0.001, iyy: 0.013, izz: 0.013}, ports: {tip: {xyz: [0.4, 0.05, 0], rpy: [0.3, 0, 0.2]}}}
+  - {name: j3, type: screw, axis: -y, pitch: 0.02, gear: {ratio: -3, rotor_inertia: 0.001}, spring: {rest: -0.5, damping: 0.1}}
+  - {name: l3, type: link, placement: {xyz: [0.2, 0, 0]}, mass: 0.5, com: [0.1, 0, 0], inertia: {ixx: 0.0005, iyy: 0.002, izz: 0.002}}
+  - {name: j4, type: revolute, axis: x, gear: {}, spring: {}}
+  - {name: l4, type: link, placement: {xyz: [0.1, 0, 0]}, mass: 0.2, com: [0.05, 0, 0], inertia: {ixx: 0.0001, iyy: 0.0002, izz: 0.0002}}
+  - {name: tie, type: spring, stiffness: 40, rest_length: 0.1, damping: 0.7}
+  - {name: tie2, type: spring, stiffness: 5, rest_length: 0}
+  - {name: push, type: external_load, force: [1, -2, 3], torque: [0.1, 0.2, -0.3]}
+  - {name: thrust, type: external_load, force: [0, 0, 4], axes: local}
+  - {name: twist, type: external_load, torque: [0, 0.5, 0], axes: world}
+connect:
+  - [base, j1, l1, j2, l2, j3, l3, j4, l4]
+  - [l1, tie.frame_a1]
+  - [l3.frame_b, tie.frame_a2]
+  - [tie2.frame_a1, base.frame_b]
+  - [l2.tip, tie2.frame_a2]
+  - [l3, push]
+  - [l2.tip, thrust]
+  - [l1.frame_b, twist.frame_a]
+)";
+  auto robot = loadYamlString(text);
+  const Model& m = robot->model();
+
+  Manipulator twin("elements");
+  auto& base = twin.add<Base>("base");
+  auto& j1 = twin.add<RevoluteJoint>(Axis::Z, "j1");
+  j1.setGear({.ratio = 50, .rotor_inertia = 2.0e-5, .viscous = 0.3, .coulomb = 1.5})
+      .setSpring({.stiffness = 12, .rest = 0.25, .damping = 0.4});
+  auto& l1 = twin.add<Link>(Transform::Translation(Vector3(0, 0, 0.3)), 2.0, Vector3(0, 0, 0.15),
+                            Inertia::Tensor(0.02, 0, 0, 0.02, 0, 0.004), "l1");
+  auto& j2 = twin.add<PrismaticJoint>(Vector3(1, 0, 1), DRIVEN, "j2");
+  j2.setSpring({.stiffness = 150}).setGear({.viscous = 3});
+  auto& l2 = twin.add<Link>(Transform::Translation(Vector3(0.4, 0, 0)), 1.0, Vector3(0.2, 0, 0),
+                            Inertia::Tensor(0.001, 0, 0, 0.013, 0, 0.013), "l2");
+  auto& tip = l2.addPort("tip", Transform::FromXyzRpy(Vector3(0.4, 0.05, 0), Vector3(0.3, 0, 0.2)));
+  auto& j3 = twin.add<ScrewJoint>(Vector3(0, -1, 0), 0.02, DRIVEN, "j3");
+  j3.setGear({.ratio = -3, .rotor_inertia = 0.001}).setSpring({.rest = -0.5, .damping = 0.1});
+  auto& l3 = twin.add<Link>(Transform::Translation(Vector3(0.2, 0, 0)), 0.5, Vector3(0.1, 0, 0),
+                            Inertia::Tensor(0.0005, 0, 0, 0.002, 0, 0.002), "l3");
+  auto& j4 = twin.add<RevoluteJoint>(Axis::X, "j4");
+  auto& l4 = twin.add<Link>(Transform::Translation(Vector3(0.1, 0, 0)), 0.2, Vector3(0.05, 0, 0),
+                            Inertia::Tensor(0.0001, 0, 0, 0.0002, 0, 0.0002), "l4");
+  auto& tie = twin.add<Spring>(40.0, 0.1, 0.7, "tie");
+  auto& tie2 = twin.add<Spring>(5.0, 0.0, 0.0, "tie2");
+  auto& push = twin.add<ExternalLoad>(Vector3(1, -2, 3), Vector3(0.1, 0.2, -0.3), ExternalLoad::Axes::World, "push");
+  auto& thrust = twin.add<ExtForce>(Vector3(0, 0, 4), ExternalLoad::Axes::Local, "thrust");
+  auto& twist = twin.add<ExtTorque>(Vector3(0, 0.5, 0), ExternalLoad::Axes::World, "twist");
+  connect(base.frame_b, j1.frame_a);
+  connect(j1.frame_b, l1.frame_a);
+  connect(l1.frame_b, j2.frame_a);
+  connect(j2.frame_b, l2.frame_a);
+  connect(l2.frame_b, j3.frame_a);
+  connect(j3.frame_b, l3.frame_a);
+  connect(l3.frame_b, j4.frame_a);
+  connect(j4.frame_b, l4.frame_a);
+  connect(l1.frame_b, tie.frame_a1);
+  connect(l3.frame_b, tie.frame_a2);
+  connect(base.frame_b, tie2.frame_a1);
+  connect(tip, tie2.frame_a2);
+  connect(l3.frame_b, push.frame_a);
+  connect(tip, thrust.frame_a);
+  connect(l1.frame_b, twist.frame_a);
+  connect(twin, base);
+  twin.init();
+  const Model& t = twin.model();
+
+  ASSERT_EQ(m.nbodies, t.nbodies);
+  EXPECT_EQ(m.jointNamesInOrder(), t.jointNamesInOrder());
+  expectSameVector(m.armature, t.armature, "armature");
+  expectSameVector(m.gear_ratio, t.gear_ratio, "gear_ratio");
+  expectSameVector(m.damping, t.damping, "damping");
+  expectSameVector(m.coulomb, t.coulomb, "coulomb");
+  expectSameVector(m.stiffness, t.stiffness, "stiffness");
+  expectSameVector(m.rest, t.rest, "rest");
+  // The values themselves, so that a reader and a twin that both dropped a key would not pass.
+  const int b1 = m.frames[m.frameId("j1")].body, b3 = m.frames[m.frameId("j3")].body;
+  const int b4 = m.frames[m.frameId("j4")].body;
+  EXPECT_EQ(m.armature[b1], 50.0 * 50.0 * 2.0e-5);
+  EXPECT_EQ(m.damping[b1], 0.3 + 0.4);
+  EXPECT_EQ(m.coulomb[b1], 1.5);
+  EXPECT_EQ(m.stiffness[b1], 12.0);
+  EXPECT_EQ(m.rest[b1], 0.25);
+  EXPECT_EQ(m.gear_ratio[b3], -3.0);
+  EXPECT_EQ(m.armature[b3], 9.0 * 0.001);
+  EXPECT_EQ(m.rest[b3], -0.5);
+  // `gear: {}` and `spring: {}` are the struct defaults.
+  EXPECT_EQ(m.gear_ratio[b4], 1.0);
+  EXPECT_EQ(m.armature[b4] + m.damping[b4] + m.coulomb[b4] + m.stiffness[b4] + m.rest[b4], 0.0);
+
+  ASSERT_EQ(m.springs.size(), 2u);
+  ASSERT_EQ(m.springs.size(), t.springs.size());
+  for (size_t i = 0; i < t.springs.size(); ++i) {
+    const SpringElement &a = m.springs[i], &b = t.springs[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.body_a, b.body_a) << a.name;
+    EXPECT_EQ(a.body_b, b.body_b) << a.name;
+    EXPECT_EQ(a.point_a, b.point_a) << a.name;
+    EXPECT_EQ(a.point_b, b.point_b) << a.name;
+    EXPECT_EQ(a.stiffness, b.stiffness) << a.name;
+    EXPECT_EQ(a.rest_length, b.rest_length) << a.name;
+    EXPECT_EQ(a.damping, b.damping) << a.name;
+  }
+  // tie2 runs from the world (frame_a1 given first in its chain) to the tip port of l2.
+  EXPECT_EQ(m.springs[1].name, "tie2");
+  EXPECT_EQ(m.springs[1].body_a, 0);
+  EXPECT_EQ(m.springs[1].body_b, m.frames[m.frameId("l2.tip")].body);
+
+  ASSERT_EQ(m.loads.size(), 3u);
+  ASSERT_EQ(m.loads.size(), t.loads.size());
+  for (size_t i = 0; i < t.loads.size(); ++i) {
+    const LoadElement &a = m.loads[i], &b = t.loads[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.body, b.body) << a.name;
+    EXPECT_TRUE(a.placement.isApprox(b.placement, 0.0)) << a.name;
+    EXPECT_EQ(a.force, b.force) << a.name;
+    EXPECT_EQ(a.torque, b.torque) << a.name;
+    EXPECT_EQ(a.world_axes, b.world_axes) << a.name;
+  }
+  for (const char* name : {"push", "thrust", "twist"}) EXPECT_TRUE(m.hasFrame(name)) << name;
+  expectSameDynamics(m, t, 21);
+
+  // The elements do act: without them the torques differ.
+  auto bare = loadYamlString(R"(name: bare
+components:
+  - {name: base, type: base}
+  - {name: j1, type: revolute, axis: z}
+  - {name: l1, type: link, placement: {xyz: [0, 0, 0.3]}, mass: 2, com: [0, 0, 0.15], inertia: {ixx: 0.02, iyy: 0.02, izz: 0.004}}
+connect:
+  - [base, j1, l1]
+)");
+  EXPECT_EQ(bare->model().springs.size() + bare->model().loads.size(), 0u);
+  EXPECT_EQ(bare->model().armature[1], 0.0);
+}
+
+// The example of docs/model-format.md against the closed form of a one-joint
+// pendulum: geared hinge with a torsional spring, a linear spring to a fixed
+// anchor and a constant world force at the tip.
+const char* kSprungPendulum = R"(name: sprung_pendulum
+components:
+  - {name: base, type: base}
+  - name: hinge
+    type: revolute
+    axis: y
+    gear: {ratio: 40, rotor_inertia: 1.5e-5, viscous: 0.2, coulomb: 0.5}
+    spring: {stiffness: 8, rest: 0.3, damping: 0.05}
+  - {name: arm, type: link, placement: {xyz: [0.5, 0, 0]}, mass: 1.2, com: [0.25, 0, 0],
+     inertia: {ixx: 0.001, iyy: 0.025, izz: 0.025}}
+  - {name: anchor, type: fixed, placement: {xyz: [0.5, 0, 0.4]}}
+  - {name: cord, type: spring, stiffness: 30, rest_length: 0.2, damping: 0.5}
+  - {name: wind, type: external_load, force: [2, 0, 0]}
+connect:
+  - [base, hinge, arm]
+  - [base, anchor]
+  - [anchor, cord.frame_a1]
+  - [arm, cord.frame_a2]
+  - [arm, wind]
+)";
+
+TEST(YamlForceElements, SprungPendulumMatchesTheClosedForm) {
+  auto robot = loadYamlString(kSprungPendulum);
+  const Model& m = robot->model();
+  ASSERT_EQ(m.nv, 1);
+  Data d(m);
+  const double mass = 1.2, l = 0.5, lc = 0.25, Iyy = 0.025, g = 9.81;
+  const double ratio = 40, J = 1.5e-5, b = 0.2, fc = 0.5, kj = 8, q0 = 0.3, cj = 0.05;
+  const double k = 30, L0 = 0.2, c = 0.5, Fx = 2.0;
+  const Vector3 anchor(0.5, 0, 0.4);
+  for (double q : {-1.2, 0.0, 0.3, 0.9, 2.4}) {
+    for (double qd : {-0.8, 0.6}) {
+      const double qdd = 1.1;
+      // Rotation q about y: the tip (l, 0, 0) goes to (l cos q, 0, -l sin q).
+      const Vector3 p(l * std::cos(q), 0, -l * std::sin(q)), dp(-l * std::sin(q), 0, -l * std::cos(q));
+      const Vector3 delta = p - anchor;
+      const double L = delta.norm(), dL = delta.dot(dp) / L;
+      const double tension = k * (L - L0) + c * dL * qd;
+      const double sign = qd > 0 ? 1.0 : -1.0;
+      const double expected = (Iyy + mass * lc * lc + ratio * ratio * J) * qdd  // inertia and reflected rotor
+                              - mass * g * lc * std::cos(q)                       // gravity: V = -m g lc sin q
+                              + kj * (q - q0) + (b + cj) * qd + fc * sign          // joint spring, friction
+                              + tension * dL                                       // linear spring
+                              - dp.x() * Fx;                                       // -J^T F of the wind
+      EXPECT_NEAR(rnea(m, d, vec1(q), vec1(qd), vec1(qdd))(0), expected, 1e-12) << q << " " << qd;
+    }
+  }
+}
+
+TEST(YamlForceElements, SpringsAndLoadsInsideAssemblies) {
+  // A spring within an assembly, and a load on its exposed port.
+  const std::string text = R"(assemblies:
+  leg:
+    components:
+      - {name: hip, type: revolute, axis: y, spring: {stiffness: 3, rest: 0.1}}
+      - {name: thigh, type: link, placement: {xyz: [0, 0, -0.4]}, mass: 1, com: [0, 0, -0.2], inertia: {ixx: 0.01, iyy: 0.01, izz: 0.001}}
+      - {name: strap, type: spring, stiffness: 50, rest_length: 0.3}
+      - {name: mount, type: fixed, placement: {xyz: [0.1, 0, 0]}}
+    connect:
+      - [hip, thigh]
+      - [mount, strap.frame_a1]
+      - [thigh, strap.frame_a2]
+    expose: {frame_a: hip.frame_a, mount: mount.frame_a, foot: thigh.frame_b}
+components:
+  - {name: base, type: base}
+  - {name: left, type: leg}
+  - {name: kick, type: external_load, force: [0, 0, 10], axes: local}
+connect:
+  - [base, left]
+  - [base, left.mount]
+  - [left.foot, kick]
+)";
+  auto robot = loadYamlString(text);
+  const Model& m = robot->model();
+  Manipulator twin;
+  auto& base = twin.add<Base>("base");
+  auto& left = twin.add<Assembly>("left");
+  auto& hip = left.make<RevoluteJoint>(Axis::Y, "hip");
+  hip.setSpring({.stiffness = 3, .rest = 0.1});
+  auto& thigh = left.make<Link>(Transform::Translation(Vector3(0, 0, -0.4)), 1.0, Vector3(0, 0, -0.2),
+                                Inertia::Tensor(0.01, 0, 0, 0.01, 0, 0.001), "thigh");
+  auto& strap = left.make<Spring>(50.0, 0.3, 0.0, "strap");
+  auto& mount = left.make<FixedJoint>(Transform::Translation(Vector3(0.1, 0, 0)), "mount");
+  auto& kick = twin.add<ExtForce>(Vector3(0, 0, 10), ExternalLoad::Axes::Local, "kick");
+  connect(hip.frame_b, thigh.frame_a);
+  connect(mount.frame_b, strap.frame_a1);
+  connect(thigh.frame_b, strap.frame_a2);
+  left.expose(left.frame_a, hip.frame_a);
+  Connector& mount_port = left.addPort("mount", ConnectorSide::A);
+  left.expose(mount_port, mount.frame_a);
+  Connector& foot = left.addPort("foot", ConnectorSide::B);
+  left.expose(foot, thigh.frame_b);
+  connect(base.frame_b, left.frame_a);
+  connect(base.frame_b, mount_port);
+  connect(foot, kick.frame_a);
+  connect(twin, base);
+  twin.init();
+  const Model& t = twin.model();
+  ASSERT_EQ(m.springs.size(), 1u);
+  EXPECT_EQ(m.springs[0].name, "left/strap");
+  EXPECT_EQ(m.springs[0].name, t.springs[0].name);
+  EXPECT_EQ(m.springs[0].point_a, t.springs[0].point_a);
+  EXPECT_EQ(m.springs[0].point_b, t.springs[0].point_b);
+  ASSERT_EQ(m.loads.size(), 1u);
+  EXPECT_EQ(m.loads[0].name, "kick");
+  EXPECT_EQ(m.loads[0].body, t.loads[0].body);
+  expectSameVector(m.stiffness, t.stiffness, "stiffness");
+  expectSameVector(m.rest, t.rest, "rest");
+  expectSameDynamics(m, t, 22);
+  // An init() error of a part: the part's line inside the assembly.
+  expectError(replaced(text, "stiffness: 50,", "stiffness: -50,"), 6,
+              "spring 'left/strap': stiffness, rest length and damping must be finite and >= 0");
+}
+
+// A small model with every new element, to break in the error tests.
+const char* kElements = R"(name: elements
+components:
+  - {name: base, type: base}
+  - {name: r1, type: revolute, axis: y, gear: {ratio: 10}, spring: {stiffness: 5}}
+  - {name: arm, type: link, placement: {xyz: [0, 0, -1]}, mass: 1, com: [0, 0, -0.5], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}}
+  - {name: tie, type: spring, stiffness: 20, rest_length: 0.5}
+  - {name: push, type: external_load, force: [1, 0, 0]}
+connect:
+  - [base, r1, arm]
+  - [base, tie.frame_a1]
+  - [arm, tie.frame_a2]
+  - [arm, push]
+)";
+
+TEST(YamlForceElementErrors, TheBaseModelLoads) {
+  auto robot = loadYamlString(kElements);
+  EXPECT_EQ(robot->model().springs.size(), 1u);
+  EXPECT_EQ(robot->model().loads.size(), 1u);
+  EXPECT_EQ(robot->model().armature[1], 0.0);  // ratio 10, no rotor inertia
+  EXPECT_EQ(robot->model().gear_ratio[1], 10.0);
+  EXPECT_EQ(robot->model().stiffness[1], 5.0);
+}
+
+TEST(YamlForceElementErrors, UnknownKeys) {
+  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {ration: 10}"), 4,
+              "unknown key 'ration' in revolute 'r1' 'gear'; did you mean 'ratio'? valid keys: ratio, rotor_inertia, "
+              "viscous, coulomb");
+  expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: {stifness: 5}"), 4,
+              "unknown key 'stifness' in revolute 'r1' 'spring'; did you mean 'stiffness'? valid keys: stiffness, "
+              "rest, damping");
+  expectError(replaced(kElements, "gear: {ratio: 10}", "gears: {ratio: 10}"), 4,
+              "unknown key 'gears' in revolute 'r1'; did you mean 'gear'? valid keys: name, type, axis, mode, limits, "
+              "gear, spring");
+  expectError(replaced(kElements, "rest_length: 0.5}", "rest_lenght: 0.5}"), 6,
+              "unknown key 'rest_lenght' in spring 'tie'; did you mean 'rest_length'? valid keys: name, type, "
+              "stiffness, rest_length, damping");
+  expectError(replaced(kElements, "force: [1, 0, 0]}", "forces: [1, 0, 0]}"), 7,
+              "unknown key 'forces' in external_load 'push'; did you mean 'force'? valid keys: name, type, force, "
+              "torque, axes");
+  // Only the 1-coordinate joints take a gear.
+  expectError(replaced(kElements, "{name: r1, type: revolute, axis: y, gear: {ratio: 10}, spring: {stiffness: 5}}",
+                       "{name: r1, type: free_flyer, gear: {ratio: 10}}"),
+              4, "unknown key 'gear' in free_flyer 'r1'");
+  expectError(replaced(kElements, "type: revolute", "type: sprng"), 4,
+              "component 'r1' has unknown type 'sprng'; did you mean 'spring'? valid types: base, revolute, "
+              "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
+  expectError(replaced(kElements, "rest_length: 0.5}", "rest_length: 0.5, length: 1}"), 6,
+              "unknown key 'length' in spring 'tie'");
+}
+
+TEST(YamlForceElementErrors, WrongTypesAndVectorLengths) {
+  expectError(replaced(kElements, "ratio: 10", "ratio: fast"), 4,
+              "revolute 'r1' 'gear' 'ratio' must be a number, got 'fast'");
+  expectError(replaced(kElements, "stiffness: 5}", "stiffness: .inf}"), 4,
+              "revolute 'r1' 'spring' 'stiffness' must be a finite number");
+  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: 10"), 4,
+              "revolute 'r1' 'gear' must be a mapping {key: value, ...}, got '10'");
+  expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: [5, 0, 0]"), 4,
+              "revolute 'r1' 'spring' must be a mapping");
+  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {ratio: 10, ratio: 5}"), 4, "duplicate key 'ratio'");
+  expectError(replaced(kElements, "stiffness: 20,", "stiffness: stiff,"), 6,
+              "spring 'tie' 'stiffness' must be a number, got 'stiff'");
+  expectError(replaced(kElements, "stiffness: 20, rest_length: 0.5", "stiffness: 20"), 6,
+              "spring 'tie': missing required key 'rest_length'");
+  expectError(replaced(kElements, "stiffness: 20, rest_length: 0.5", "rest_length: 0.5"), 6,
+              "spring 'tie': missing required key 'stiffness'");
+  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0]"), 7,
+              "external_load 'push' 'force' must be a list of 3 numbers [x, y, z], got a list of 2 items");
+  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], torque: [0, 0, 0, 1]"), 7,
+              "external_load 'push' 'torque' must be a list of 3 numbers [x, y, z], got a list of 4 items");
+  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, .nan, 0]"), 7,
+              "external_load 'push' 'force' entry must be a finite number");
+  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], axes: wrld"), 7,
+              "external_load 'push' 'axes' must be 'world' or 'local', got 'wrld'; did you mean 'world'?");
+  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], axes: [local]"), 7,
+              "external_load 'push' 'axes' must be a word or string");
+}
+
+TEST(YamlForceElementErrors, InitErrorsMapToTheComponentLine) {
+  // Ranges are checked by init(); its ModelError names the component, reported at its line.
+  expectError(replaced(kElements, "stiffness: 20,", "stiffness: -20,"), 6,
+              "spring 'tie': stiffness, rest length and damping must be finite and >= 0");
+  expectError(replaced(kElements, "rest_length: 0.5", "rest_length: 0.5, damping: -1"), 6,
+              "spring 'tie': stiffness, rest length and damping must be finite and >= 0");
+  expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: {stiffness: -5}"), 4,
+              "revolute joint 'r1': spring stiffness and damping must be finite and >= 0");
+  expectError(replaced(kElements, "ratio: 10", "ratio: 0"), 4, "revolute joint 'r1': gear ratio 0");
+  expectError(replaced(kElements, "ratio: 10", "ratio: 10, coulomb: -0.1"), 4,
+              "revolute joint 'r1': rotor inertia and friction coefficients must be finite and >= 0");
+  // A block-style entry: the component's line, not the value's.
+  const std::string block = replaced(kElements, "  - {name: tie, type: spring, stiffness: 20, rest_length: 0.5}\n",
+                                     "  - name: tie\n    type: spring\n    stiffness: -20\n    rest_length: 0.5\n");
+  expectError(block, 6, "spring 'tie': stiffness, rest length");
+  // A spring with a loose end.
+  expectError(replaced(kElements, "  - [arm, tie.frame_a2]\n", ""), 6, "spring 'tie': frame_a2 is not connected");
+  expectError(replaced(kElements, "  - [arm, push]\n", ""), 7, "external load 'push' is not connected to base 'base'");
+}
+
+TEST(YamlForceElementErrors, ConnectWithTheirConnectors) {
+  expectError(replaced(kElements, "[arm, tie.frame_a2]", "[arm, tie]"), 11,
+              "the chain enters spring 'tie' through its default connector frame_a, which it does not have; name "
+              "one of its connectors (frame_a1, frame_a2) as tie.<connector> at the end of a chain");
+  expectError(replaced(kElements, "[arm, tie.frame_a2]", "[arm, tie.frame_a3]"), 11,
+              "spring 'tie' has no connector 'frame_a3'; did you mean 'frame_a1'? its connectors: frame_a1, frame_a2");
+  expectError(replaced(kElements, "[arm, push]", "[push, arm]"), 12,
+              "the chain leaves external_load 'push' through its default connector frame_b, which it does not have");
+  // Two A connectors, and a spring end taken twice.
+  expectError(replaced(kElements, "[arm, tie.frame_a2]", "[tie.frame_a2, arm]"), 11, "are both A connectors");
+  expectError(replaced(kElements, "  - [arm, push]\n", "  - [arm, push]\n  - [arm, tie.frame_a1]\n"), 6,
+              "spring 'tie': frame_a1 is connected to 2 parents");
+  // Either order, connectors spelled out.
+  auto robot = loadYamlString(replaced(kElements, "[arm, tie.frame_a2]", "[tie.frame_a2, arm.frame_b]"));
+  auto ref = loadYamlString(kElements);
+  ASSERT_EQ(robot->model().springs.size(), 1u);
+  EXPECT_EQ(robot->model().springs[0].body_b, ref->model().springs[0].body_b);
+  EXPECT_EQ(robot->model().springs[0].point_b, ref->model().springs[0].point_b);
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ constexpr size_t kMaxInputBytes = size_t{8} << 20;  // 8 MiB of YAML
 constexpr size_t kMaxComponents = 100000;           // after expanding assemblies
 constexpr int kMaxNesting = 32;                      // assemblies within assemblies
 
-enum class Kind { Base, Revolute, Prismatic, Screw, FreeFlyer, Fixed, Link, Body, Rod, Instance };
+enum class Kind { Base, Revolute, Prismatic, Screw, FreeFlyer, Fixed, Link, Body, Rod, Spring, Load, Instance };
 
 struct TypeInfo {
   const char* name;
@@ -41,14 +41,16 @@ struct TypeInfo {
 const std::vector<TypeInfo>& builtinTypes() {
   static const std::vector<TypeInfo> types{
       {"base", Kind::Base, {"placement"}, {"frame_b"}},
-      {"revolute", Kind::Revolute, {"axis", "mode", "limits"}, {"frame_a", "frame_b"}},
-      {"prismatic", Kind::Prismatic, {"axis", "mode", "limits"}, {"frame_a", "frame_b"}},
-      {"screw", Kind::Screw, {"axis", "pitch", "mode", "limits"}, {"frame_a", "frame_b"}},
+      {"revolute", Kind::Revolute, {"axis", "mode", "limits", "gear", "spring"}, {"frame_a", "frame_b"}},
+      {"prismatic", Kind::Prismatic, {"axis", "mode", "limits", "gear", "spring"}, {"frame_a", "frame_b"}},
+      {"screw", Kind::Screw, {"axis", "pitch", "mode", "limits", "gear", "spring"}, {"frame_a", "frame_b"}},
       {"free_flyer", Kind::FreeFlyer, {}, {"frame_a", "frame_b"}},
       {"fixed", Kind::Fixed, {"placement"}, {"frame_a", "frame_b"}},
       {"link", Kind::Link, {"placement", "mass", "com", "inertia", "ports"}, {"frame_a", "frame_b"}},
       {"body", Kind::Body, {"mass", "com", "inertia"}, {"frame_a"}},
       {"connecting_rod", Kind::Rod, {"length", "mass"}, {"frame_a1", "frame_a2"}},
+      {"spring", Kind::Spring, {"stiffness", "rest_length", "damping"}, {"frame_a1", "frame_a2"}},
+      {"external_load", Kind::Load, {"force", "torque", "axes"}, {"frame_a"}},
   };
   return types;
 }
@@ -86,10 +88,15 @@ struct ComponentSpec {
   double pitch = 0.0;
   JointMode mode = JointMode::Driven;
   JointLimits limits;
+  Gear gear;                 // joints
+  JointSpring joint_spring;  // joints
   MassProperties mass;
   std::vector<PortSpec> ports;
   double rod_length = 0.0;
   double rod_mass = 0.0;
+  double stiffness = 0.0, rest_length = 0.0, damping = 0.0;  // spring
+  Vector3 force = Vector3::Zero(), torque = Vector3::Zero();  // external_load
+  ExternalLoad::Axes load_axes = ExternalLoad::Axes::World;
   Template* instance_of = nullptr;
 };
 
@@ -289,6 +296,25 @@ class ModelReader {
         else r_.fail(*m, what + " 'mode' must be 'driven' or 'dependent', got '" + mode + "'");
       }
       if (const YAML::Node* l = optional("limits")) c.limits = limits(*l, what);
+      // Ranges (ratio non-zero, coefficients >= 0) are init()'s to check; its
+      // ModelError is reported at the joint's line.
+      if (const YAML::Node* g = optional("gear")) {
+        const std::string gw = what + " 'gear'";
+        const Fields gf = r_.fields(*g, gw, {"ratio", "rotor_inertia", "viscous", "coulomb"});
+        if (const Field* e = gf.find("ratio")) c.gear.ratio = r_.number(e->value, gw + " 'ratio'");
+        if (const Field* e = gf.find("rotor_inertia"))
+          c.gear.rotor_inertia = r_.number(e->value, gw + " 'rotor_inertia'");
+        if (const Field* e = gf.find("viscous")) c.gear.viscous = r_.number(e->value, gw + " 'viscous'");
+        if (const Field* e = gf.find("coulomb")) c.gear.coulomb = r_.number(e->value, gw + " 'coulomb'");
+      }
+      if (const YAML::Node* s = optional("spring")) {
+        const std::string sw = what + " 'spring'";
+        const Fields sf = r_.fields(*s, sw, {"stiffness", "rest", "damping"});
+        if (const Field* e = sf.find("stiffness"))
+          c.joint_spring.stiffness = r_.number(e->value, sw + " 'stiffness'");
+        if (const Field* e = sf.find("rest")) c.joint_spring.rest = r_.number(e->value, sw + " 'rest'");
+        if (const Field* e = sf.find("damping")) c.joint_spring.damping = r_.number(e->value, sw + " 'damping'");
+      }
     }
     if (c.kind == Kind::Link || c.kind == Kind::Body) {
       if (const YAML::Node* m = optional("mass")) {
@@ -319,6 +345,25 @@ class ModelReader {
       if (const YAML::Node* m = optional("mass")) {
         c.rod_mass = r_.number(*m, what + " 'mass'");
         if (c.rod_mass < 0.0) r_.fail(*m, what + " 'mass' must be >= 0 kg, got " + describeNode(*m));
+      }
+    }
+    if (c.kind == Kind::Spring) {  // signs are init()'s to check, as for the C++ Spring
+      c.stiffness = r_.number(r_.require(f, "stiffness", what), what + " 'stiffness'");
+      c.rest_length = r_.number(r_.require(f, "rest_length", what), what + " 'rest_length'");
+      if (const YAML::Node* m = optional("damping")) c.damping = r_.number(*m, what + " 'damping'");
+    }
+    if (c.kind == Kind::Load) {
+      if (const YAML::Node* m = optional("force")) c.force = r_.vector3(*m, what + " 'force'");
+      if (const YAML::Node* m = optional("torque")) c.torque = r_.vector3(*m, what + " 'torque'");
+      if (const YAML::Node* m = optional("axes")) {
+        const std::string axes = r_.text(*m, what + " 'axes'");
+        if (axes == "world") c.load_axes = ExternalLoad::Axes::World;
+        else if (axes == "local") c.load_axes = ExternalLoad::Axes::Local;
+        else {
+          const std::string hint = suggestion(axes, {"world", "local"});
+          r_.fail(*m, what + " 'axes' must be 'world' or 'local', got '" + axes + "'" +
+                          (hint.empty() ? "" : "; " + hint.substr(0, hint.size() - 1)));
+        }
       }
     }
     return c;
@@ -561,9 +606,9 @@ class Builder {
   static Component& create(const ComponentSpec& c, Owner& owner) {
     switch (c.kind) {
       case Kind::Base: return owner.make<Base>(c.name, c.placement);
-      case Kind::Revolute: return owner.make<RevoluteJoint>(c.axis, c.mode, c.name).setLimits(c.limits);
-      case Kind::Prismatic: return owner.make<PrismaticJoint>(c.axis, c.mode, c.name).setLimits(c.limits);
-      case Kind::Screw: return owner.make<ScrewJoint>(c.axis, c.pitch, c.mode, c.name).setLimits(c.limits);
+      case Kind::Revolute: return joint(owner.make<RevoluteJoint>(c.axis, c.mode, c.name), c);
+      case Kind::Prismatic: return joint(owner.make<PrismaticJoint>(c.axis, c.mode, c.name), c);
+      case Kind::Screw: return joint(owner.make<ScrewJoint>(c.axis, c.pitch, c.mode, c.name), c);
       case Kind::FreeFlyer: return owner.make<FreeFlyerJoint>(c.name);
       case Kind::Fixed: return owner.make<FixedJoint>(c.placement, c.name);
       case Kind::Link: {
@@ -573,9 +618,16 @@ class Builder {
       }
       case Kind::Body: return owner.make<Body>(c.mass, c.name);
       case Kind::Rod: return owner.make<ConnectingRod>(c.rod_length, c.rod_mass, c.name);
+      case Kind::Spring: return owner.make<Spring>(c.stiffness, c.rest_length, c.damping, c.name);
+      case Kind::Load: return owner.make<ExternalLoad>(c.force, c.torque, c.load_axes, c.name);
       case Kind::Instance: return owner.make<Assembly>(c.name);
     }
     throw ModelError("unknown component kind");
+  }
+
+  // Limits, gear and spring of a 1-coordinate joint.
+  static Joint& joint(Joint& j, const ComponentSpec& c) {
+    return j.setLimits(c.limits).setGear(c.gear).setSpring(c.joint_spring);
   }
 
   // The line of the first component named in quotes in an init() message.
