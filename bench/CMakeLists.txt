@@ -8,11 +8,13 @@ find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 pkg_check_modules(BENCH_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 pkg_check_modules(BENCH_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
-set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp)
-set(BENCH_KDL_SOURCES kdl_kinematics.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
-set(BENCH_MUJOCO_SOURCES mujoco_kinematics.cpp mujoco_model.cpp)
+set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp)
+set(BENCH_KDL_SOURCES kdl_kinematics.cpp kdl_dynamics.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
+set(BENCH_MUJOCO_SOURCES mujoco_kinematics.cpp mujoco_dynamics.cpp mujoco_model.cpp)
 
-add_executable(modyn_bench main.cpp bench_common.cpp
+# The dynamics benchmarks (RNEA/CRBA/ABA, bench_dynamics.* and *_dynamics.cpp)
+# register themselves at static initialisation.
+add_executable(modyn_bench main.cpp bench_common.cpp bench_dynamics.cpp
   ${BENCH_MODYN_SOURCES} ${BENCH_KDL_SOURCES} ${BENCH_MUJOCO_SOURCES})
 target_include_directories(modyn_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
   ${MUJOCO_INCLUDE_DIR})

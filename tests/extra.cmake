@@ -16,3 +16,14 @@ target_compile_options(modyn_kdl_support PRIVATE ${MODYN_WARNINGS})
 if(TARGET test_kdl_compare)
   target_link_libraries(test_kdl_compare PRIVATE modyn_kdl_support nlohmann_json::nlohmann_json)
 endif()
+
+# Dynamics against KDL and MuJoCo. MuJoCo comes from the library and header
+# directly (Debian's mujocoConfig.cmake names a missing include directory, as
+# in bench/CMakeLists.txt); the MuJoCo model helper is the benchmarks' own.
+if(TARGET test_dynamics_compare)
+  find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+  target_sources(test_dynamics_compare PRIVATE ${PROJECT_SOURCE_DIR}/bench/mujoco_model.cpp)
+  target_include_directories(test_dynamics_compare PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(test_dynamics_compare PRIVATE modyn_kdl_support PkgConfig::URDFDOM ${MUJOCO_LIBRARY})
+endif()
