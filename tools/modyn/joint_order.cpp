@@ -37,7 +37,7 @@ JointOrder::JointOrder(const Model& model, const std::vector<std::string>& names
   }
   std::vector<std::string> missing;
   for (int b = 1; b < model.nbodies; ++b)
-    if (hasCoordinates(model, b) && seen.count(model.joint_names[b]) == 0)
+    if (hasCoordinates(model, b) && !seen.contains(model.joint_names[b]))
       missing.push_back(model.joint_names[b]);
   if (!missing.empty())
     throw InputError(source + ": joint_names: missing joint(s) " + quoted(missing) + " of model '" +
