@@ -26,6 +26,12 @@ endif()
 if(MODYN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen stops trusting glibc's 16-byte malloc alignment and switches
+  # to its own offset-header allocator, which is not ABI-compatible with Eigen
+  # objects created inside the uninstrumented system libraries (KDL): a matrix
+  # allocated there and freed here reads a header that is not there. ASan's
+  # malloc is 16-byte aligned like glibc's, so keep Eigen's normal path.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(GNUInstallDirs)

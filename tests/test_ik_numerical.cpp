@@ -85,7 +85,10 @@ TEST_P(NumericalIkRobots, ReachesForwardKinematicsTargetsFromTheMiddleOfTheLimit
   IkOptions o;
   o.position_tolerance = 1e-8;
   o.orientation_tolerance = 1e-8;
-  o.time_budget = std::chrono::milliseconds(50);  // generous: the machine is shared
+  // Bounded by restarts, not time: the outcome must not depend on machine speed
+  // (sanitizer builds, loaded CI machines).
+  o.max_restarts = 200;
+  o.time_budget = std::chrono::seconds(60);
   NumericalIk ik(m, frame, o);
   Data d(m);
   std::mt19937_64 rng(11);
@@ -114,7 +117,10 @@ TEST_P(NumericalIkRobots, PositionOnlyTargets) {
   IkOptions o;
   o.target = IkTarget::Position;
   o.position_tolerance = 1e-9;
-  o.time_budget = std::chrono::milliseconds(50);
+  // Bounded by restarts, not time: the outcome must not depend on machine speed
+  // (sanitizer builds, loaded CI machines).
+  o.max_restarts = 200;
+  o.time_budget = std::chrono::seconds(60);
   NumericalIk ik(m, frame, o);
   Data d(m);
   std::mt19937_64 rng(12);
@@ -161,7 +167,10 @@ TEST_P(NumericalIkRobots, DenavitHartenbergAndSe3LogFormulationsSolve) {
     IkOptions o;
     if (variant == 0) o.formulation = Formulation::DenavitHartenberg;
     else o.error = ErrorModel::Se3Log;
-    o.time_budget = std::chrono::milliseconds(50);
+    // Bounded by restarts, not time: the outcome must not depend on machine speed
+    // (sanitizer builds, loaded CI machines).
+    o.max_restarts = 200;
+    o.time_budget = std::chrono::seconds(60);
     NumericalIk ik(m, frame, o);
     EXPECT_EQ(ik.dhChain() != nullptr, variant == 0);
     Data d(m);
@@ -181,7 +190,8 @@ TEST_P(NumericalIkRobots, SolveAllocatesNothing) {
   const int frame = m.frameId(GetParam().frame);
   for (int variant = 0; variant < 4; ++variant) {
     IkOptions o;
-    o.time_budget = std::chrono::milliseconds(2);
+    o.max_restarts = 20;  // deterministic work whatever the machine speed
+    o.time_budget = std::chrono::seconds(60);
     if (variant == 1) o.target = IkTarget::Position;
     if (variant == 2) o.formulation = Formulation::DenavitHartenberg;
     if (variant == 3) o.error = ErrorModel::Se3Log;
@@ -243,7 +253,8 @@ TEST(NumericalIk, TargetBeyondJointLimitsIsReportedAsLimits) {
   const int frame = m.frameId("tool");
   IkOptions o;
   o.target = IkTarget::Position;
-  o.time_budget = std::chrono::milliseconds(3);
+  o.max_restarts = 20;  // deterministic: no time budget that a slow machine could exhaust
+  o.time_budget = std::chrono::seconds(60);
   NumericalIk ik(m, frame, o);
   IkResult r;
   const Transform target = Transform::Translation({2.0 * std::cos(1.0), 2.0 * std::sin(1.0), 0.0});
@@ -268,6 +279,8 @@ TEST(NumericalIk, JointsWithoutLimitsWrapToMinusPiPi) {
   const int frame = m.frameId("tool");
   IkOptions o;
   o.target = IkTarget::Position;
+  o.max_restarts = 20;  // deterministic: not bounded by the default 5 ms budget
+  o.time_budget = std::chrono::seconds(60);
   NumericalIk ik(m, frame, o);
   IkResult r;
   const Transform target = Transform::Translation({std::cos(3.0) + std::cos(3.0 + 1.0),
@@ -285,7 +298,10 @@ TEST(NumericalIk, SeveralDistinctSolutions) {
   const Model& m = robot->model();
   const int frame = m.frameId("tool0");
   IkOptions o;
-  o.time_budget = std::chrono::milliseconds(200);
+  // Bounded by restarts, not time: the outcome must not depend on machine speed
+  // (sanitizer builds, loaded CI machines).
+  o.max_restarts = 200;
+  o.time_budget = std::chrono::seconds(60);
   NumericalIk ik(m, frame, o);
   Data d(m);
   std::mt19937_64 rng(16);
@@ -353,7 +369,10 @@ TEST(NumericalIk, RandomTreesOfRevolutePrismaticAndScrewJoints) {
     const int frame = static_cast<int>(m.frames.size()) - 1;
     if (chainJoints(m, frame).empty()) continue;
     IkOptions o;
-    o.time_budget = std::chrono::milliseconds(100);
+    // Bounded by restarts, not time: the outcome must not depend on machine speed
+    // (sanitizer builds, loaded CI machines).
+    o.max_restarts = 200;
+    o.time_budget = std::chrono::seconds(60);
     NumericalIk ik(m, frame, o);
     Data d(m);
     IkResult r;

@@ -278,6 +278,9 @@ def main():
     ap.add_argument("case")
     ap.add_argument("robot", nargs="?")
     ARGS = ap.parse_args()
+    # One work directory per test case: ctest runs cases in parallel.
+    ARGS.work = os.path.join(ARGS.work, ARGS.case + ("_" + ARGS.robot if ARGS.robot else ""))
+    os.makedirs(ARGS.work, exist_ok=True)
     cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
              "errors": case_errors, "simulate": case_simulate,
              "compute_reference": lambda: case_compute_reference(ARGS.robot)}

@@ -220,6 +220,9 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("case")
     ARGS = ap.parse_args()
+    # One work directory per test case: ctest runs cases in parallel.
+    ARGS.work = os.path.join(ARGS.work, ARGS.case)
+    os.makedirs(ARGS.work, exist_ok=True)
     cases = {"ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
              "ik_panda": lambda: ik_case("panda", "panda_hand_tcp", "numerical"),
              "ik_errors": case_errors}
