@@ -114,9 +114,21 @@ TEST(UrdfImport, EdgeCasesFile) {
   EXPECT_EQ(m.frames[0].kind, FrameKind::Base);
   EXPECT_EQ(m.frames[m.frameId("world")].kind, FrameKind::Link);
   // Root is "root"; children of "world" in byte order of joint names: a_spin, z_slide.
-  EXPECT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"a_spin", "z_slide", "free"}));
-  EXPECT_EQ(m.nq, 1 + 1 + 7);
-  EXPECT_EQ(m.nv, 1 + 1 + 6);
+  // z_slide mimics a_spin: coupled, it has no coordinate of its own.
+  EXPECT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"a_spin", "free"}));
+  EXPECT_EQ(m.nq, 1 + 7);
+  EXPECT_EQ(m.nv, 1 + 6);
+  EXPECT_EQ(m.nq_tree, 1 + 1 + 7);
+  ASSERT_EQ(m.couplings.size(), 1u);
+  EXPECT_EQ(m.couplings[0].body, m.jointId("z_slide"));
+  EXPECT_EQ(m.couplings[0].master, m.jointId("a_spin"));
+  // Kept independent on request, in the model's depth-first order.
+  UrdfOptions loose;
+  loose.couple_mimics = false;
+  auto independent = loadUrdf(dataPath("edge_cases.urdf"), loose);
+  EXPECT_EQ(independent->model().jointNamesInOrder(), (std::vector<std::string>{"a_spin", "z_slide", "free"}));
+  EXPECT_EQ(independent->model().nq, 1 + 1 + 7);
+  EXPECT_TRUE(independent->model().couplings.empty());
   EXPECT_EQ(m.joint_type[m.jointId("a_spin")], JointType::RevoluteX);  // default axis 1 0 0
   EXPECT_EQ(m.joint_type[m.jointId("z_slide")], JointType::PrismaticZ);  // "0 0 2" normalised
   EXPECT_EQ(m.joint_type[m.jointId("free")], JointType::FreeFlyer);
@@ -146,7 +158,14 @@ TEST(UrdfImport, EdgeCasesFile) {
   forwardKinematics(m, d, neutralConfiguration(m));
   updateFramePlacements(m, d);
   EXPECT_LT((d.oMf[m.frameId("wheel")].p - Vector3(0, 1, 1)).norm(), 1e-15);
-  EXPECT_LT((d.oMf[m.frameId("drone")].p - Vector3(0, 0, 1)).norm(), 1e-15);
+  // z_slide follows a_spin: -2 * 0 + 0.25 m along its axis (z).
+  EXPECT_LT((d.oMf[m.frameId("drone")].p - Vector3(0, 0, 1.25)).norm(), 1e-15);
+  // Without the coupling it stays at its zero.
+  const Model& mi = independent->model();
+  Data di(mi);
+  forwardKinematics(mi, di, neutralConfiguration(mi));
+  updateFramePlacements(mi, di);
+  EXPECT_LT((di.oMf[mi.frameId("drone")].p - Vector3(0, 0, 1)).norm(), 1e-15);
 }
 
 TEST(UrdfImport, FloatingBaseOption) {
@@ -535,12 +554,16 @@ TEST(UrdfRoundTrip, HandBuiltModelKeepsJointOrder) {
   robot.options().mimics.push_back({"beta", "alpha", 0.5, -0.1});
   robot.init();
   const Model& m = robot.model();
-  ASSERT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"zeta", "yank", "drone_joint", "alpha", "beta"}));
+  // beta follows alpha (coupled): not in q.
+  ASSERT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"zeta", "yank", "drone_joint", "alpha"}));
+  ASSERT_EQ(m.couplings.size(), 1u);
 
   const std::string xml = toUrdf(m);
   auto again = loadUrdfString(xml, {}, "exported hand_built");
   expectSameModel(m, again->model(), rng, false);
   EXPECT_EQ(again->model().mimics.size(), 1u);
+  ASSERT_EQ(again->model().couplings.size(), 1u);
+  EXPECT_EQ(again->model().joint_names[again->model().couplings[0].body], "beta");
 }
 
 // Random trees (joint names j<k> are not in depth-first byte order) round-trip;

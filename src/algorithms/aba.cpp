@@ -26,6 +26,23 @@ void addArticulatedToParent(Matrix6& parent, const Matrix6& Ia, const Transform&
   parent.bottomRightCorner<3, 3>() += C + P * B - B.transpose() * P - P * A * P;
 }
 
+// Coupled joints: the articulated-body recursion has no coupling between
+// branches, so solve M ddq = tau - b with M = G^T M_tree G from crba and the
+// bias b = G^T rnea(q, v, 0) (with the external forces) in tree coordinates.
+const VectorX& abaCoupled(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                          ConstVectorRef tau, const BodyForces* fext) {
+  data.ddq.setZero();
+  data.nle = fext != nullptr ? rnea(model, data, q, v, data.ddq, *fext) : rnea(model, data, q, v, data.ddq);
+  crba(model, data, q);
+  data.llt.compute(data.M);
+  if (data.llt.info() != Eigen::Success)
+    throw ArgumentError("aba: the inertia matrix of model '" + model.name +
+                        "' is not positive definite at this configuration (a massless subtree?)");
+  data.ddq = tau - data.nle;
+  data.llt.solveInPlace(data.ddq);
+  return data.ddq;
+}
+
 const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                        ConstVectorRef tau, const BodyForces* fext) {
   checkConfiguration(model, q);
@@ -34,6 +51,7 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
   if (fext != nullptr && static_cast<int>(fext->size()) != model.nbodies)
     throw ArgumentError("aba: external forces need one wrench per body (" + std::to_string(model.nbodies) +
                         "), got " + std::to_string(fext->size()));
+  if (model.hasCouplings()) return abaCoupled(model, data, q, v, tau, fext);
   // Pass 1: velocities, bias accelerations and forces.
   const bool elements = model.hasBodyForceElements();
   data.v[0] = Motion::Zero();

@@ -19,6 +19,7 @@ VectorX randomConfiguration(const Model& model, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int i = 1; i < model.nbodies; ++i) {
+    if (model.isCoupled(i)) continue;  // follows its master; not in q
     const int iq = model.idx_q[i];
     if (model.joint_type[i] == JointType::FreeFlyer) {
       for (int k = 0; k < 3; ++k) q(iq + k) = 2.0 * u(rng) - 1.0;
@@ -46,6 +47,7 @@ VectorX integrate(const Model& model, const VectorX& q, const VectorX& v, double
 
 void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out) {
   for (int i = 1; i < model.nbodies; ++i) {
+    if (model.isCoupled(i)) continue;
     const int iq = model.idx_q[i], iv = model.idx_v[i];
     if (model.joint_type[i] != JointType::FreeFlyer) {
       out(iq) = q(iq) + v(iv) * dt;
@@ -65,6 +67,7 @@ void integrateInto(const Model& model, const VectorX& q, const VectorX& v, doubl
 VectorX difference(const Model& model, const VectorX& q0, const VectorX& q1) {
   VectorX v(model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
+    if (model.isCoupled(i)) continue;
     const int iq = model.idx_q[i], iv = model.idx_v[i];
     if (model.joint_type[i] != JointType::FreeFlyer) {
       v(iv) = q1(iq) - q0(iq);

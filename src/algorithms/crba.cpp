@@ -1,4 +1,5 @@
 // Composite-rigid-body algorithm: M(q) column by column, upper triangle, mirrored.
+#include "coupling.hpp"
 #include "joint_kernels.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
@@ -6,11 +7,13 @@ namespace modyn {
 
 const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
   checkConfiguration(model, q);
+  const bool coupled = model.hasCouplings();
+  const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {
-    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     data.Ic[i] = RigidInertia(model.inertia[i]);
   }
-  MatrixX& M = data.M;
+  MatrixX& M = coupled ? data.M_tree : data.M;  // over the tree coordinates
   M.setZero();
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int iv = model.idx_v[i];
@@ -24,14 +27,24 @@ const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
         detail::jointForce(model, p, F, M.col(iv + k).data() + model.idx_v[p]);
       }
     }
+    if (coupled) {
+      // Coupled joints sit after their descendants in the tree coordinates, so
+      // (ancestor row, joint column) is not always above the diagonal: mirror
+      // each joint's blocks with its ancestors here.
+      for (int p = model.parent[i]; p > 0; p = model.parent[p])
+        M.block(iv, model.idx_v[p], model.nv_joint[i], model.nv_joint[p]) =
+            M.block(model.idx_v[p], iv, model.nv_joint[p], model.nv_joint[i]).transpose();
+    }
     if (model.parent[i] > 0) data.Ic[model.parent[i]] += data.Ic[i].transformed(data.liMi[i]);
   }
   // Columns hold rows <= column (ancestors come first): mirror into the lower triangle.
-  for (int c = 0; c < model.nv; ++c)
-    for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
+  if (!coupled)
+    for (int c = 0; c < model.nv; ++c)
+      for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
   for (int i = 1; i < model.nbodies; ++i)  // reflected rotor inertia of the drives
     if (model.nv_joint[i] == 1) M(model.idx_v[i], model.idx_v[i]) += model.armature[i];
-  return M;
+  if (coupled) detail::foldMatrix(model, data.M_tree, data.M);
+  return data.M;
 }
 
 const VectorX& forwardDynamicsCholesky(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,

@@ -1,5 +1,6 @@
 #include "modyn/algorithms/jacobian.hpp"
 
+#include "coupling.hpp"
 #include "joint_kernels.hpp"
 
 namespace modyn {
@@ -7,7 +8,8 @@ namespace modyn {
 const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, ReferenceFrame rf) {
   const Frame& f = model.frames[frame];
   const Transform& oMf = updateFramePlacement(model, data, frame);
-  Matrix6X& J = data.J;
+  const bool coupled = model.hasCouplings();
+  Matrix6X& J = coupled ? data.J_tree : data.J;  // columns over the tree coordinates
   J.setZero();
   // Column of joint dof k of body i: its unit motion in world axes, taken to
   // the frame origin (WorldAligned), the world origin (World) or frame axes (Local).
@@ -33,7 +35,8 @@ const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, Referen
       }
     }
   }
-  return J;
+  if (coupled) detail::foldColumns(model, data.J_tree, data.J);
+  return data.J;
 }
 
 const Matrix6X& computeFrameJacobian(const Model& model, Data& data, ConstVectorRef q, int frame,
@@ -46,9 +49,10 @@ Motion frameAccelerationBias(const Model& model, Data& data, ConstVectorRef q, C
                              int frame, ReferenceFrame rf) {
   checkVelocity(model, v);
   forwardKinematics(model, data, q, v);
+  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
   data.a[0] = Motion::Zero();
   for (int i = 1; i < model.nbodies; ++i) {
-    const Motion vj = detail::jointMotion(model, i, v.data() + model.idx_v[i]);
+    const Motion vj = detail::jointMotion(model, i, vt.data() + model.idx_v[i]);
     data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + data.v[i].cross(vj);
   }
   return frameClassicalAcceleration(model, data, frame, rf);

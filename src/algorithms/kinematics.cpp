@@ -1,5 +1,6 @@
 #include "modyn/algorithms/kinematics.hpp"
 
+#include "coupling.hpp"
 #include "joint_kernels.hpp"
 
 namespace modyn {
@@ -17,9 +18,10 @@ void checkVelocity(const Model& model, ConstVectorRef v, const char* what) {
 
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
   checkConfiguration(model, q);
+  const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   data.oMi[0] = Transform::Identity();
   for (int i = 1; i < model.nbodies; ++i) {
-    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     const Transform& P = data.oMi[model.parent[i]];
     data.oMi[i].R.noalias() = P.R * data.liMi[i].R;
     data.oMi[i].p.noalias() = P.R * data.liMi[i].p;
@@ -30,10 +32,11 @@ void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
   checkVelocity(model, v);
   forwardKinematics(model, data, q);
+  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
   data.v[0] = Motion::Zero();
   for (int i = 1; i < model.nbodies; ++i) {
     data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) +
-                detail::jointMotion(model, i, v.data() + model.idx_v[i]);
+                detail::jointMotion(model, i, vt.data() + model.idx_v[i]);
   }
 }
 
@@ -41,11 +44,13 @@ void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVe
                        ConstVectorRef a) {
   checkVelocity(model, a, "a");
   forwardKinematics(model, data, q, v);
+  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
+  const detail::TreeRef at = detail::treeMotion(model, data.a_tree, a);
   data.a[0] = Motion::Zero();
   for (int i = 1; i < model.nbodies; ++i) {
-    const Motion vj = detail::jointMotion(model, i, v.data() + model.idx_v[i]);
+    const Motion vj = detail::jointMotion(model, i, vt.data() + model.idx_v[i]);
     data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) +
-                detail::jointMotion(model, i, a.data() + model.idx_v[i]) + data.v[i].cross(vj);
+                detail::jointMotion(model, i, at.data() + model.idx_v[i]) + data.v[i].cross(vj);
   }
 }
 
@@ -62,11 +67,12 @@ const Transform& updateFramePlacement(const Model& model, Data& data, int frame)
 
 const Transform& framePlacement(const Model& model, Data& data, ConstVectorRef q, int frame) {
   checkConfiguration(model, q);
+  const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   const int body = model.frames[frame].body;
   data.oMi[0] = Transform::Identity();
   for (int k = model.support_begin[body]; k < model.support_begin[body + 1]; ++k) {
     const int i = model.support[k];
-    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     const Transform& P = data.oMi[model.parent[i]];
     data.oMi[i].R.noalias() = P.R * data.liMi[i].R;
     data.oMi[i].p.noalias() = P.R * data.liMi[i].p;

@@ -1,6 +1,7 @@
 // Kinematic parameter Jacobian. Every parameter of the joint into body i moves
 // the whole subtree of i rigidly: a translation of the joint frame, a rotation
 // about its origin, or (axis) a change of the joint motion X_J(q) itself.
+#include "coupling.hpp"
 #include "joint_kernels.hpp"
 #include "modyn/algorithms/parameter_jacobian.hpp"
 
@@ -33,7 +34,7 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
     case KinematicParameter::Axis: {
       const JointType t = model.joint_type[body];
       if (t == JointType::FreeFlyer) return J;
-      const double qi = q(model.idx_q[body]);
+      const double qi = detail::treeCoordinate(model, q, body);
       const Vector3& a = model.axis[body];
       Matrix3 dw = Matrix3::Zero(), dp = Matrix3::Zero();  // joint-frame rotation and translation per d
       if (isRevolute(t) || t == JointType::Screw) dw = leftJacobianSO3(a * qi) * qi;

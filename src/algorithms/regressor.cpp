@@ -4,6 +4,7 @@
 // ancestor j of body i (and zero elsewhere).
 #include <Eigen/QR>
 
+#include "coupling.hpp"
 #include "joint_kernels.hpp"
 #include "modyn/algorithms/regressor.hpp"
 
@@ -40,14 +41,17 @@ void forwardPass(const Model& model, Data& data, ConstVectorRef q, ConstVectorRe
   checkConfiguration(model, q);
   checkVelocity(model, v);
   checkVelocity(model, a, "a");
+  const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
+  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
+  const detail::TreeRef at = detail::treeMotion(model, data.a_tree, a);
   data.v[0] = Motion::Zero();
   data.a[0] = Motion(-model.gravity, Vector3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const int iv = model.idx_v[i];
-    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
-    const Motion vj = detail::jointMotion(model, i, v.data() + iv);
+    detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
+    const Motion vj = detail::jointMotion(model, i, vt.data() + iv);
     data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) + vj;
-    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + detail::jointMotion(model, i, a.data() + iv) +
+    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + detail::jointMotion(model, i, at.data() + iv) +
                 data.v[i].cross(vj);
   }
 }
@@ -87,11 +91,14 @@ void setInertialParameters(Model& model, const VectorX& pi) {
 const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                                     ConstVectorRef a) {
   forwardPass(model, data, q, v, a);
-  data.Y.setZero();
+  const bool coupled = model.hasCouplings();
+  MatrixX& Y = coupled ? data.Y_tree : data.Y;  // rows over the tree coordinates
+  Y.setZero();
   for (int i = 1; i < model.nbodies; ++i) {
     Matrix6x10 F = bodyRegressor(data.v[i], data.a[i]);
-    propagateUp(model, data, i, F, data.Y.middleCols<10>(10 * (i - 1)));
+    propagateUp(model, data, i, F, Y.middleCols<10>(10 * (i - 1)));
   }
+  if (coupled) detail::foldRows(model, data.Y_tree, data.Y);
   return data.Y;
 }
 
@@ -101,10 +108,12 @@ const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, Co
     throw ArgumentError("jointTorqueParameterDerivative: body must be in 1.." +
                         std::to_string(model.nbodies - 1) + " and k in 0..9");
   forwardPass(model, data, q, v, a);
-  data.dtau_dparam.setZero();
+  const bool coupled = model.hasCouplings();
+  VectorX& dtau = coupled ? data.tau_tree : data.dtau_dparam;  // over the tree coordinates
+  dtau.setZero();
   Vector6 F = bodyRegressor(data.v[body], data.a[body]).col(k);
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 1>> out(data.dtau_dparam.data(), model.nv);
-  propagateUp(model, data, body, F, [&](int row, int) -> double& { return out(row); });
+  propagateUp(model, data, body, F, [&](int row, int) -> double& { return dtau(row); });
+  if (coupled) detail::foldForces(model, data.tau_tree, data.dtau_dparam);
   return data.dtau_dparam;
 }
 
@@ -119,6 +128,7 @@ BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, i
     // Random joint values over a full turn, not only within limits: identifiability
     // is a property of the structure.
     for (int i = 1; i < model.nbodies; ++i) {
+      if (model.isCoupled(i)) continue;
       if (model.joint_type[i] == JointType::FreeFlyer) {
         Eigen::Quaterniond qt(u(rng), u(rng), u(rng), u(rng));
         qt.normalize();

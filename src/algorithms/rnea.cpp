@@ -1,5 +1,6 @@
 // Recursive Newton-Euler inverse dynamics, body-axes formulation. Gravity enters
 // as an upward acceleration of the world, so data.a holds a - g after rnea().
+#include "coupling.hpp"
 #include "force_elements.hpp"
 #include "joint_kernels.hpp"
 #include "modyn/algorithms/dynamics.hpp"
@@ -16,17 +17,22 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
     throw ArgumentError("rnea: external forces need one wrench per body (" + std::to_string(model.nbodies) +
                         "), got " + std::to_string(fext->size()));
   const bool elements = model.hasBodyForceElements();
+  const bool coupled = model.hasCouplings();
+  const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
+  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
+  const detail::TreeRef at = detail::treeMotion(model, data.a_tree, a);
+  VectorX& tau = coupled ? data.tau_tree : data.tau;
   data.oMi[0] = Transform::Identity();
   data.v[0] = Motion::Zero();
   data.a[0] = Motion(-model.gravity, Vector3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
     const int iv = model.idx_v[i];
-    detail::jointPlacement(model, i, q.data() + model.idx_q[i], data.liMi[i]);
+    detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     const Transform& X = data.liMi[i];
     if (elements) data.oMi[i] = data.oMi[model.parent[i]] * X;
-    const Motion vj = detail::jointMotion(model, i, v.data() + iv);
+    const Motion vj = detail::jointMotion(model, i, vt.data() + iv);
     data.v[i] = actInv(X, data.v[model.parent[i]]) + vj;
-    data.a[i] = actInv(X, data.a[model.parent[i]]) + detail::jointMotion(model, i, a.data() + iv) +
+    data.a[i] = actInv(X, data.a[model.parent[i]]) + detail::jointMotion(model, i, at.data() + iv) +
                 data.v[i].cross(vj);
     const Inertia& I = model.inertia[i];
     data.f[i] = I * data.a[i] + crossForce(data.v[i], I * data.v[i]);
@@ -39,11 +45,12 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
   }
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int iv = model.idx_v[i];
-    detail::jointForce(model, i, data.f[i], data.tau.data() + iv);
+    detail::jointForce(model, i, data.f[i], tau.data() + iv);
     if (model.nv_joint[i] == 1)
-      data.tau(iv) += model.armature[i] * a(iv) - detail::jointElementForce(model, i, q(model.idx_q[i]), v(iv));
+      tau(iv) += model.armature[i] * at(iv) - detail::jointElementForce(model, i, qt(model.idx_q[i]), vt(iv));
     if (model.parent[i] > 0) data.f[model.parent[i]] += act(data.liMi[i], data.f[i]);
   }
+  if (coupled) detail::foldForces(model, data.tau_tree, data.tau);
   return data.tau;
 }
 }  // namespace
@@ -84,10 +91,11 @@ void ExternalForces::addAtFrame(const Data& data, int frame, const Force& w) {
 
 double kineticEnergy(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
   forwardKinematics(model, data, q, v);
+  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
   double T = 0.0;
   for (int i = 1; i < model.nbodies; ++i) {
     T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
-    if (model.nv_joint[i] == 1) T += 0.5 * model.armature[i] * v(model.idx_v[i]) * v(model.idx_v[i]);
+    if (model.nv_joint[i] == 1) T += 0.5 * model.armature[i] * vt(model.idx_v[i]) * vt(model.idx_v[i]);
   }
   return T;
 }
@@ -98,7 +106,7 @@ double potentialEnergy(const Model& model, Data& data, ConstVectorRef q) {
   for (int i = 1; i < model.nbodies; ++i) {
     V -= model.inertia[i].mass * model.gravity.dot(data.oMi[i].act(model.inertia[i].com));
     if (model.nv_joint[i] == 1) {
-      const double dq = q(model.idx_q[i]) - model.rest[i];
+      const double dq = detail::treeCoordinate(model, q, i) - model.rest[i];
       V += 0.5 * model.stiffness[i] * dq * dq;
     }
   }

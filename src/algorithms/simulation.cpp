@@ -82,9 +82,12 @@ TrajectoryCsv::TrajectoryCsv(const Model& model, std::ostream& out) : out_(out) 
   out_ << "t";
   for (const char* prefix : {"q_", "v_", "a_", "tau_"}) {
     for (int i = 1; i < model.nbodies; ++i) {
+      if (model.isCoupled(i)) continue;  // no entries of its own in q, v
       const int n = std::string(prefix) == "q_" ? model.nq_joint[i] : model.nv_joint[i];
-      for (int k = 0; k < n; ++k)
-        out_ << ',' << prefix << model.joint_names[i] << (n > 1 ? "_" + std::to_string(k) : "");
+      for (int k = 0; k < n; ++k) {
+        out_ << ',' << prefix << model.joint_names[i];
+        if (n > 1) out_ << '_' << k;
+      }
     }
   }
   out_ << '\n';

@@ -25,6 +25,21 @@ class TreeBuilder {
  public:
   TreeBuilder(const CompileOptions& o, Model& m) : options_(o), model_(m) {}
 
+  // Joint::couple settings, by body, once the whole tree is known.
+  void collectCouplings(std::vector<PendingCoupling>& out) const {
+    for (const auto& [body, joint] : coupled_) {
+      const Joint::Coupling& c = joint->coupling();
+      auto it = joint_body_.find(c.master);
+      if (it == joint_body_.end())
+        throw ModelError(joint->describe() + " is coupled to " + c.master->describe() +
+                         ", which is not part of the model (connect it to the base, or uncouple)");
+      if (!std::isfinite(c.ratio) || !std::isfinite(c.offset))
+        throw ModelError(joint->describe() + ": coupling ratio and offset must be finite");
+      out.push_back({body, it->second, c.ratio, c.offset});
+      model_.mimics.push_back({model_.joint_names[body], model_.joint_names[it->second], c.ratio, c.offset});
+    }
+  }
+
   void addWorld(Base& base) {
     model_.parent.push_back(-1);
     model_.joint_type.push_back(JointType::Root);
@@ -69,6 +84,8 @@ class TreeBuilder {
                            " is above upper limit " + std::to_string(j.limits().upper));
         const Vector3 axis = j.axis() / n;
         const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), 1, 1);
+        joint_body_[&j] = b;
+        if (j.coupling().master != nullptr) coupled_.emplace_back(b, &j);
         model_.limits.back() = j.limits();
         setDrive(j);
         walk(j.frame_b, b, Transform::Identity());
@@ -226,6 +243,8 @@ class TreeBuilder {
   const CompileOptions& options_;
   Model& model_;
   std::unordered_set<const Component*> visited_;
+  std::unordered_map<const Joint*, int> joint_body_;        // body of each one-coordinate joint
+  std::vector<std::pair<int, const Joint*>> coupled_;      // joints with Joint::couple set, by body
   std::unordered_set<std::string> frame_names_;
   std::vector<bool> body_named_;
   std::unordered_map<const Component*, size_t> spring_index_;
@@ -256,11 +275,12 @@ class TreeBuilder {
 }  // namespace
 
 void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
-               Model& model) {
+               Model& model, std::vector<PendingCoupling>& couplings) {
   TreeBuilder builder(options, model);
   builder.addWorld(base);
   for (Component* c : components)
     if (!builder.visited(c)) reportCycle(c);
+  builder.collectCouplings(couplings);
 }
 
 }  // namespace modyn::detail

@@ -10,8 +10,11 @@ Model compile(Base& base, const CompileOptions& options) {
   model.gravity = options.gravity;
   model.mimics = options.mimics;
   const std::vector<Component*> components = detail::collectComponents(base, options);
-  detail::buildTree(base, components, options, model);
-  detail::finalizeModel(model);
+  std::vector<detail::PendingCoupling> couplings;
+  detail::buildTree(base, components, options, model, couplings);
+  detail::addNamedCouplings(model, options.mimics, couplings);
+  if (!options.couple_mimics) couplings.clear();  // recorded in model.mimics only
+  detail::finalizeModel(model, couplings);
   return model;
 }
 

@@ -26,6 +26,16 @@ Data::Data(const Model& model)
       ddq(VectorX::Zero(model.nv)),
       Y(MatrixX::Zero(model.nv, 10 * (model.nbodies - 1))),
       dtau_dparam(VectorX::Zero(model.nv)),
-      Jparam(Matrix6X::Zero(6, 9 * (model.nbodies - 1))) {}
+      Jparam(Matrix6X::Zero(6, 9 * (model.nbodies - 1))) {
+  if (!model.hasCouplings()) return;
+  const int nt = model.nv_tree;
+  q_tree = VectorX::Zero(model.nq_tree);
+  v_tree = VectorX::Zero(nt);
+  a_tree = VectorX::Zero(nt);
+  tau_tree = VectorX::Zero(nt);
+  M_tree = MatrixX::Zero(nt, nt);
+  J_tree = Matrix6X::Zero(6, nt);
+  Y_tree = MatrixX::Zero(nt, 10 * (model.nbodies - 1));
+}
 
 }  // namespace modyn

@@ -2,19 +2,41 @@
 
 namespace modyn::detail {
 
-void finalizeModel(Model& model) {
+void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pending, std::vector<int>& follow,
+                      std::vector<double>& ratio, std::vector<double>& offset);
+
+void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending) {
   model.nbodies = static_cast<int>(model.parent.size());
+  std::vector<int> follow;
+  std::vector<double> ratio, offset;
+  resolveCouplings(model, pending, follow, ratio, offset);
+
+  // Independent joints first, in body (depth-first) order: they are q. The
+  // coupled joints' entries follow them in the tree coordinates.
   model.idx_q.assign(model.nbodies, 0);
   model.idx_v.assign(model.nbodies, 0);
   int nq = 0, nv = 0;
-  for (int i = 1; i < model.nbodies; ++i) {
-    model.idx_q[i] = nq;
-    model.idx_v[i] = nv;
-    nq += model.nq_joint[i];
-    nv += model.nv_joint[i];
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 1; i < model.nbodies; ++i) {
+      if ((follow[i] >= 0) != (pass == 1)) continue;
+      model.idx_q[i] = nq;
+      model.idx_v[i] = nv;
+      nq += model.nq_joint[i];
+      nv += model.nv_joint[i];
+    }
+    if (pass == 0) {
+      model.nq = nq;
+      model.nv = nv;
+    }
   }
-  model.nq = nq;
-  model.nv = nv;
+  model.nq_tree = nq;
+  model.nv_tree = nv;
+  model.couplings.clear();
+  for (int i = 1; i < model.nbodies; ++i) {
+    if (follow[i] < 0) continue;
+    const int m = follow[i];
+    model.couplings.push_back({i, m, model.idx_q[i], model.idx_v[i], model.idx_q[m], model.idx_v[m], ratio[i], offset[i]});
+  }
 
   model.support_begin.assign(model.nbodies + 1, 0);
   model.support.clear();

@@ -69,6 +69,13 @@ int Model::jointId(const std::string& name) const {
                       listSome(joint_names, 40) + ")");
 }
 
+std::vector<std::string> Model::jointNamesInOrder() const {
+  std::vector<std::string> names;
+  for (int i = 1; i < nbodies; ++i)
+    if (!isCoupled(i)) names.push_back(joint_names[i]);
+  return names;
+}
+
 double Model::totalMass() const {
   double m = 0.0;
   for (const Inertia& I : inertia) m += I.mass;

@@ -89,9 +89,12 @@ AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
   if (bodies_.size() != 6)
     throw ArgumentError(who + std::to_string(bodies_.size()) +
                         " joints move the frame; the closed form needs exactly 6");
-  for (int b : bodies_)
+  for (int b : bodies_) {
     if (!isRevolute(model.joint_type[b]))
       throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is not revolute");
+    if (model.isCoupled(b))
+      throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is coupled (mimic) to another joint");
+  }
   const VectorX q0 = VectorX::Zero(model.nq);
   M_ = framePlacement(model, data_, q0, frame);
   for (int k = 0; k < 6; ++k) {

@@ -54,6 +54,10 @@ NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options
       throw ArgumentError("inverse kinematics: joint '" + model.joint_names[b] +
                           "' on the path to frame '" + model.frames[frame].name +
                           "' is a free-flyer; only one-coordinate joints are supported");
+    if (model.isCoupled(b))
+      throw ArgumentError("inverse kinematics: joint '" + model.joint_names[b] + "' on the path to frame '" +
+                          model.frames[frame].name +
+                          "' is coupled (mimic) to another joint; the IK solvers take independent joints only");
     chain_q_.push_back(model.idx_q[b]);
     chain_v_.push_back(model.idx_v[b]);
     const JointLimits& l = model.limits[b];

@@ -157,6 +157,7 @@ class Reader {
       }
     }
     robot->options().inertia = options.strict_inertia ? InertiaCheck::Reject : InertiaCheck::Warn;
+    robot->options().couple_mimics = options.couple_mimics;
     for (const UrdfJoint& j : joints_)
       if (j.has_mimic) robot->options().mimics.push_back({j.name, j.mimic.joint, j.mimic.multiplier, j.mimic.offset});
     robot->init();

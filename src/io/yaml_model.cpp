@@ -41,9 +41,9 @@ struct TypeInfo {
 const std::vector<TypeInfo>& builtinTypes() {
   static const std::vector<TypeInfo> types{
       {"base", Kind::Base, {"placement"}, {"frame_b"}},
-      {"revolute", Kind::Revolute, {"axis", "mode", "limits", "gear", "spring"}, {"frame_a", "frame_b"}},
-      {"prismatic", Kind::Prismatic, {"axis", "mode", "limits", "gear", "spring"}, {"frame_a", "frame_b"}},
-      {"screw", Kind::Screw, {"axis", "pitch", "mode", "limits", "gear", "spring"}, {"frame_a", "frame_b"}},
+      {"revolute", Kind::Revolute, {"axis", "mode", "limits", "gear", "spring", "mimic"}, {"frame_a", "frame_b"}},
+      {"prismatic", Kind::Prismatic, {"axis", "mode", "limits", "gear", "spring", "mimic"}, {"frame_a", "frame_b"}},
+      {"screw", Kind::Screw, {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic"}, {"frame_a", "frame_b"}},
       {"free_flyer", Kind::FreeFlyer, {}, {"frame_a", "frame_b"}},
       {"fixed", Kind::Fixed, {"placement"}, {"frame_a", "frame_b"}},
       {"link", Kind::Link, {"placement", "mass", "com", "inertia", "ports"}, {"frame_a", "frame_b"}},
@@ -90,6 +90,9 @@ struct ComponentSpec {
   JointLimits limits;
   Gear gear;                 // joints
   JointSpring joint_spring;  // joints
+  std::string mimic_joint;   // joints: `mimic:` master in the same scope ("" none)
+  double mimic_multiplier = 1.0, mimic_offset = 0.0;
+  int mimic_line = 0;
   MassProperties mass;
   std::vector<PortSpec> ports;
   double rod_length = 0.0;
@@ -306,6 +309,14 @@ class ModelReader {
           c.gear.rotor_inertia = r_.number(e->value, gw + " 'rotor_inertia'");
         if (const Field* e = gf.find("viscous")) c.gear.viscous = r_.number(e->value, gw + " 'viscous'");
         if (const Field* e = gf.find("coulomb")) c.gear.coulomb = r_.number(e->value, gw + " 'coulomb'");
+      }
+      if (const YAML::Node* mm = optional("mimic")) {
+        const std::string mw = what + " 'mimic'";
+        const Fields mf = r_.fields(*mm, mw, {"joint", "multiplier", "offset"});
+        c.mimic_joint = r_.text(r_.require(mf, "joint", mw), mw + " 'joint'");
+        c.mimic_line = lineOf(*mm);
+        if (const Field* e = mf.find("multiplier")) c.mimic_multiplier = r_.number(e->value, mw + " 'multiplier'");
+        if (const Field* e = mf.find("offset")) c.mimic_offset = r_.number(e->value, mw + " 'offset'");
       }
       if (const YAML::Node* s = optional("spring")) {
         const std::string sw = what + " 'spring'";
@@ -575,6 +586,20 @@ class Builder {
       lines_[made.fullName()] = c.line;
       parts.push_back(&made);
       if (c.instance_of != nullptr) buildTemplate(*c.instance_of, static_cast<Assembly&>(made));
+    }
+    // `mimic:` names a joint of the same scope (model or assembly).
+    for (size_t i = 0; i < scope.components.size(); ++i) {
+      const ComponentSpec& c = scope.components[i];
+      if (c.mimic_joint.empty()) continue;
+      size_t m = 0;
+      while (m < scope.components.size() && scope.components[m].name != c.mimic_joint) ++m;
+      const bool joint = m < scope.components.size() && (scope.components[m].kind == Kind::Revolute ||
+                                                         scope.components[m].kind == Kind::Prismatic ||
+                                                         scope.components[m].kind == Kind::Screw);
+      if (!joint)
+        r_.fail(c.mimic_line, "component '" + c.name + "' 'mimic': '" + c.mimic_joint +
+                                  "' is not a revolute, prismatic or screw joint of the same model or assembly");
+      static_cast<Joint&>(*parts[i]).couple(static_cast<Joint&>(*parts[m]), c.mimic_multiplier, c.mimic_offset);
     }
     for (const Connection& k : scope.connections) {
       try {

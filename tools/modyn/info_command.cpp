@@ -56,6 +56,7 @@ ojson infoJson(const Model& m) {
                       {"nq", m.nq_joint[b]},
                       {"idx_v", m.idx_v[b]},
                       {"nv", m.nv_joint[b]},
+                      {"coupled", m.isCoupled(b)},
                       {"lower", limit(l.lower)},
                       {"upper", limit(l.upper)},
                       {"velocity", limit(l.velocity)},
@@ -90,6 +91,13 @@ ojson infoJson(const Model& m) {
                            {"mimicked", r.mimicked},
                            {"multiplier", r.multiplier},
                            {"offset", r.offset}});
+  j["nq_tree"] = m.nq_tree;
+  j["couplings"] = ojson::array();
+  for (const JointCoupling& c : m.couplings)
+    j["couplings"].push_back({{"joint", m.joint_names[c.body]},
+                              {"master", m.joint_names[c.master]},
+                              {"ratio", c.ratio},
+                              {"offset", c.offset}});
   j["warnings"] = m.warnings;
   return j;
 }
@@ -133,7 +141,7 @@ void infoText(const Model& m, std::ostream& out) {
     const JointLimits& l = m.limits[b];
     const bool limited = std::isfinite(l.lower) || std::isfinite(l.upper);
     rows.push_back({std::to_string(b - 1), m.joint_names[b], toString(m.joint_type[b]),
-                    std::to_string(m.idx_q[b]),
+                    m.isCoupled(b) ? std::string("coupled") : std::to_string(m.idx_q[b]),
                     limited ? interval(l.lower, l.upper) : std::string("none")});
   }
   printTable(rows, out);
@@ -154,7 +162,12 @@ void infoText(const Model& m, std::ostream& out) {
   out << "\ntree:\n";
   printTree(m, childrenOf(m), 0, 0, out);
 
-  if (!m.mimics.empty()) {
+  if (!m.couplings.empty()) {
+    out << "\ncoupled joints (no coordinate of their own):\n";
+    for (const JointCoupling& c : m.couplings)
+      out << "  " << m.joint_names[c.body] << " = " << num(c.ratio) << " * " << m.joint_names[c.master] << " + "
+          << num(c.offset) << "\n";
+  } else if (!m.mimics.empty()) {
     out << "\nmimic joints (recorded, not coupled):\n";
     for (const MimicRecord& r : m.mimics)
       out << "  " << r.joint << " = " << num(r.multiplier) << " * " << r.mimicked << " + "

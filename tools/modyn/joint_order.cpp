@@ -7,8 +7,9 @@
 namespace modyn::cli {
 
 namespace {
+// Joints with entries in q: coupled (mimic) joints follow their master instead.
 bool hasCoordinates(const Model& model, int body) {
-  return model.nq_joint[body] > 0 || model.nv_joint[body] > 0;
+  return (model.nq_joint[body] > 0 || model.nv_joint[body] > 0) && !model.isCoupled(body);
 }
 std::string quoted(const std::vector<std::string>& names) {
   std::string s;
@@ -18,7 +19,8 @@ std::string quoted(const std::vector<std::string>& names) {
 }  // namespace
 
 JointOrder::JointOrder(const Model& model) {
-  for (int b = 1; b < model.nbodies; ++b) addJoint(model, b);
+  for (int b = 1; b < model.nbodies; ++b)
+    if (hasCoordinates(model, b)) addJoint(model, b);
 }
 
 JointOrder::JointOrder(const Model& model, const std::vector<std::string>& names,
@@ -33,6 +35,9 @@ JointOrder::JointOrder(const Model& model, const std::vector<std::string>& names
                        "' (its joints: " + quoted(model.jointNamesInOrder()) + ")");
     if (!seen.emplace(n, true).second)
       throw InputError(source + ": joint_names: joint '" + n + "' is listed twice");
+    if (model.isCoupled(it->second))
+      throw InputError(source + ": joint_names: joint '" + n + "' of model '" + model.name +
+                       "' is coupled (mimic) to another joint and has no coordinate of its own");
     addJoint(model, it->second);
   }
   std::vector<std::string> missing;

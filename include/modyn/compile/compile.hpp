@@ -20,8 +20,13 @@ struct CompileOptions {
   // assembly); any of them not connected to the base is an error.
   std::vector<const Component*> expected;
   std::string name = "robot";
-  // Mimic couplings (URDF <mimic>) copied into Model::mimics; recorded only.
+  // Mimic couplings by joint name (URDF <mimic>), added to those set with
+  // Joint::couple. All are kept in Model::mimics.
   std::vector<MimicRecord> mimics;
+  // true: a mimic joint follows its master and has no coordinate of its own
+  // (Model::couplings). false: every joint stays independent and the mimics
+  // are only recorded (as KDL and MuJoCo's URDF import treat them).
+  bool couple_mimics = true;
   // Gravity of the model (copied into Model::gravity).
   Vector3 gravity{0.0, 0.0, -9.81};
 };

@@ -45,6 +45,17 @@ struct Data {
   MatrixX Y;              // joint-torque regressor (nv x 10*(nbodies-1))
   VectorX dtau_dparam;    // one column of Y (nv)
   Matrix6X Jparam;        // kinematic parameter Jacobian (6 x 9*(nbodies-1))
+
+  // Coupled joints (Model::couplings; all empty when the model has none): the
+  // inputs expanded to tree coordinates, and the algorithms' results over the
+  // tree coordinates before they are folded onto the independent ones.
+  VectorX q_tree;     // (nq_tree)
+  VectorX v_tree;     // (nv_tree)
+  VectorX a_tree;     // (nv_tree)
+  VectorX tau_tree;   // (nv_tree)
+  MatrixX M_tree;     // (nv_tree x nv_tree)
+  Matrix6X J_tree;    // (6 x nv_tree)
+  MatrixX Y_tree;     // (nv_tree x 10*(nbodies-1))
 };
 
 }  // namespace modyn

@@ -63,7 +63,9 @@ struct LoadElement {
   bool world_axes = true;  // force and torque in world axes, else in the frame's axes
 };
 
-// URDF <mimic>: q[joint] = multiplier * q[mimicked] + offset (recorded only).
+// A mimic coupling as written (URDF <mimic>, Joint::couple, YAML `mimic:`):
+// q[joint] = multiplier * q[mimicked] + offset. compile() resolves it into a
+// JointCoupling unless CompileOptions::couple_mimics is false.
 struct MimicRecord {
   std::string joint;
   std::string mimicked;
@@ -71,11 +73,26 @@ struct MimicRecord {
   double offset = 0.0;
 };
 
+// A joint whose coordinate follows another's (a mimic joint or a coupled
+// drive): q_tree[q] = ratio * q[q_master] + offset, v_tree[v] = ratio * v[v_master].
+// Chains of mimics are resolved to the independent joint at their end.
+struct JointCoupling {
+  int body = 0;         // body of the coupled joint
+  int master = 0;       // body of the independent joint it follows
+  int q = 0, v = 0;     // its entries in the tree coordinates (>= nq, >= nv)
+  int q_master = 0, v_master = 0;  // the master's entries in q, v
+  double ratio = 1.0, offset = 0.0;
+};
+
 struct Model {
   std::string name;
   int nbodies = 1;  // bodies including the world (body 0)
-  int nq = 0;       // configuration size
+  int nq = 0;       // configuration size: the independent coordinates
   int nv = 0;       // velocity size (degrees of freedom)
+  // Tree coordinates: one entry for every joint of the tree, independent or
+  // not; the first nq (nv) are q (v) themselves, the coupled joints' follow.
+  int nq_tree = 0;
+  int nv_tree = 0;
   Vector3 gravity{0.0, 0.0, -9.81};
 
   // --- per body (nbodies); index 0 is the world and has no joint ---
@@ -85,8 +102,8 @@ struct Model {
   std::vector<double> pitch;              // screw pitch, m/rad
   std::vector<Transform> placement;       // parent_T_joint: joint frame in the parent body
   std::vector<Inertia> inertia;           // all mass rigidly attached to the body, body frame
-  std::vector<int> idx_q;                 // first index of the joint in q
-  std::vector<int> idx_v;                 // first index of the joint in v
+  std::vector<int> idx_q;                 // first index of the joint in the tree q (< nq: in q itself)
+  std::vector<int> idx_v;                 // first index of the joint in the tree v (< nv: in v itself)
   std::vector<int> nq_joint;              // q entries of the joint
   std::vector<int> nv_joint;              // v entries of the joint
   std::vector<std::string> joint_names;   // name of the joint into each body ("" for world)
@@ -111,8 +128,13 @@ struct Model {
 
   // --- frames ---
   std::vector<Frame> frames;
-  // --- records kept for later stages ---
-  std::vector<MimicRecord> mimics;
+  // --- coupled joints (nq_tree - nq of them) ---
+  std::vector<JointCoupling> couplings;
+  bool hasCouplings() const { return !couplings.empty(); }
+  bool isCoupled(int body) const { return body > 0 && idx_v[body] >= nv; }
+
+  // --- records ---
+  std::vector<MimicRecord> mimics;  // as written, coupled or not (URDF export)
   std::vector<std::string> warnings;  // non-fatal findings of compile (e.g. lenient inertia)
 
   int njoints() const { return nbodies - 1; }
@@ -121,8 +143,9 @@ struct Model {
   bool hasFrame(const std::string& name) const;
   // Body whose joint is called `name`; throws ArgumentError.
   int jointId(const std::string& name) const;
-  // Names of the joints in q order (one per joint, free-flyers included).
-  std::vector<std::string> jointNamesInOrder() const { return {joint_names.begin() + 1, joint_names.end()}; }
+  // Names of the independent joints in q order (one per joint, free-flyers
+  // included; coupled joints are not in q).
+  std::vector<std::string> jointNamesInOrder() const;
   double totalMass() const;
 };
 

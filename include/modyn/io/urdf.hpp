@@ -8,7 +8,8 @@
 // joint order is depth-first from the root link, children of a link visited in
 // the byte order of their joint names (the order urdfdom, and so Pinocchio and
 // KDL's parsers, give). The Base is named "world", or "__world__" when a link or
-// joint is called "world". <mimic> becomes a MimicRecord in Model::mimics.
+// joint is called "world". <mimic> couples the joint to its master (Model::couplings) and is
+// recorded in Model::mimics.
 // docs/urdf.md has the details.
 #include <memory>
 #include <string>
@@ -23,6 +24,10 @@ struct UrdfOptions {
   bool strict_inertia = false;
   // Put a free-flyer joint between the world and the root link.
   bool floating_base = false;
+  // <mimic> joints follow their master and have no coordinate of their own
+  // (false: they stay independent joints, as KDL and MuJoCo load them; the
+  // mimics are recorded in Model::mimics either way).
+  bool couple_mimics = true;
 };
 
 // Parse and init() a URDF file. Throws ParseError ("file:line: what") for

@@ -64,6 +64,22 @@ class Joint : public Component {
     gear_ = g;
     return *this;
   }
+  // Couple this joint to `master`: q = ratio * q_master + offset (a mimic joint,
+  // or two joints driven by one motor through gears). The joint then has no
+  // coordinate of its own; both must be one-coordinate joints of the model.
+  Joint& couple(const Joint& master, double ratio = 1.0, double offset = 0.0) {
+    coupling_ = {&master, ratio, offset};
+    return *this;
+  }
+  Joint& uncouple() {
+    coupling_ = {};
+    return *this;
+  }
+  struct Coupling {
+    const Joint* master = nullptr;
+    double ratio = 1.0, offset = 0.0;
+  };
+  const Coupling& coupling() const { return coupling_; }
   const JointSpring& spring() const { return spring_; }
   Joint& setSpring(const JointSpring& s) {
     spring_ = s;
@@ -87,6 +103,7 @@ class Joint : public Component {
   JointLimits limits_;
   Gear gear_;
   JointSpring spring_;
+  Coupling coupling_;
 };
 
 class RevoluteJoint : public Joint {
