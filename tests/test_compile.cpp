@@ -200,7 +200,7 @@ TEST(CompileErrors, DependentJointWithoutLoop) {
   connect(base.frame_b, r.frame_a);
   Manipulator robot;
   connect(robot, base);
-  EXPECT_HAS(modelError([&] { robot.init(); }), "revolute joint 'r4' is DEPENDENT");
+  EXPECT_HAS(modelError([&] { robot.init(); }), "joint 'r4' is DEPENDENT but lies on no loop closed by a connecting rod");
 }
 
 TEST(CompileErrors, InvertedLimits) {

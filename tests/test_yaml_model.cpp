@@ -467,23 +467,42 @@ TEST(YamlErrors, DeeplyNestedAndHugeInputs) {
 }
 
 // ---------------------------------------------------------------------------
-// Closed loops: expressible, parsed, and reported by init() until compiled
+// Closed loops
 
-TEST(YamlClosedLoops, SliderCrankParsesAndInitReportsTheLoop) {
-  const std::string path = test::sourcePath("tests/data/yaml/slider_crank.yaml");
-  try {
-    loadYaml(path);
-    ADD_FAILURE() << "closed loops are not compiled yet; expected an error";
-  } catch (const ParseError& e) {
-    // The rod is defined at line 13; the message is compile()'s, so the file parsed.
-    EXPECT_EQ(std::string(e.what()).rfind(path + ":13: connecting rod 'rod'", 0), 0u) << e.what();
-    EXPECT_HAS(e.what(), "closed loops through connecting rods are not compiled yet");
+TEST(YamlClosedLoops, SliderCrankLoadsAndCloses) {
+  auto robot = loadYaml(test::sourcePath("tests/data/yaml/slider_crank.yaml"));
+  const Model& m = robot->model();
+  ASSERT_EQ(m.nq, 1);
+  ASSERT_EQ(m.loops.size(), 1u);
+  EXPECT_EQ(m.joint_names[m.loops[0].joint], "slider_joint");
+  Data d(m);
+  const int slider = m.frameId("slider");
+  for (double t : {-2.0, -0.3, 0.0, 0.9, 3.0}) {
+    // Crank pin at (0.1 cos t, 0, -0.1 sin t) (rotation about y); slider on x.
+    const double s = 0.1 * std::cos(t) - std::sqrt(0.09 - 0.01 * std::sin(t) * std::sin(t));
+    EXPECT_NEAR(framePlacement(m, d, VectorX::Constant(1, t), slider).p.x(), s, 1e-13);
   }
 }
 
-TEST(YamlClosedLoops, DependentJointParsesAndInitReportsIt) {
+TEST(YamlClosedLoops, DependentJointWithoutLoopIsReported) {
   expectError(replaced(kPendulum, "axis: y}", "axis: y, mode: dependent}"), 4,
-              "revolute joint 'r1' is DEPENDENT but is closed by no connecting rod loop");
+              "joint 'r1' is DEPENDENT but lies on no loop closed by a connecting rod");
+}
+
+TEST(YamlClosedLoops, RodWithMassIsReportedAtItsLine) {
+  const std::string text = R"(name: t
+components:
+  - {name: base, type: base}
+  - {name: j, type: revolute, axis: z}
+  - {name: l, type: link, placement: {xyz: [0.1, 0, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
+  - {name: k, type: revolute, axis: z, mode: dependent}
+  - {name: l2, type: link, placement: {xyz: [0.1, 0, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
+  - {name: rod, type: connecting_rod, mass: 0.5}
+connect:
+  - [base, j, l, rod.frame_a1]
+  - [base, k, l2, rod.frame_a2]
+)";
+  expectError(text, 8, "connecting rod 'rod': rods with mass are not supported yet");
 }
 
 // ---------------------------------------------------------------------------

@@ -43,7 +43,7 @@ const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
       for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
   for (int i = 1; i < model.nbodies; ++i)  // reflected rotor inertia of the drives
     if (model.nv_joint[i] == 1) M(model.idx_v[i], model.idx_v[i]) += model.armature[i];
-  if (coupled) detail::foldMatrix(model, data.M_tree, data.M);
+  if (coupled) detail::foldMatrix(model, data, data.M_tree, data.M);
   return data.M;
 }
 

@@ -35,7 +35,7 @@ const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, Referen
       }
     }
   }
-  if (coupled) detail::foldColumns(model, data.J_tree, data.J);
+  if (coupled) detail::foldColumns(model, data, data.J_tree, data.J);
   return data.J;
 }
 
@@ -48,13 +48,10 @@ const Matrix6X& computeFrameJacobian(const Model& model, Data& data, ConstVector
 Motion frameAccelerationBias(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                              int frame, ReferenceFrame rf) {
   checkVelocity(model, v);
-  forwardKinematics(model, data, q, v);
-  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
-  data.a[0] = Motion::Zero();
-  for (int i = 1; i < model.nbodies; ++i) {
-    const Motion vj = detail::jointMotion(model, i, vt.data() + model.idx_v[i]);
-    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + data.v[i].cross(vj);
-  }
+  // Zero independent accelerations; a loop's dependent joints still accelerate
+  // (their velocity term), which forwardKinematics includes.
+  data.ddq.setZero();
+  forwardKinematics(model, data, q, v, data.ddq);
   return frameClassicalAcceleration(model, data, frame, rf);
 }
 

@@ -32,7 +32,7 @@ void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
   checkVelocity(model, v);
   forwardKinematics(model, data, q);
-  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
+  const detail::TreeRef vt = detail::treeVelocity(model, data, v);
   data.v[0] = Motion::Zero();
   for (int i = 1; i < model.nbodies; ++i) {
     data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) +
@@ -44,8 +44,8 @@ void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVe
                        ConstVectorRef a) {
   checkVelocity(model, a, "a");
   forwardKinematics(model, data, q, v);
-  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
-  const detail::TreeRef at = detail::treeMotion(model, data.a_tree, a);
+  const detail::TreeRef vt = detail::treeVelocity(model, data, v);
+  const detail::TreeRef at = detail::treeAcceleration(model, data, a);
   data.a[0] = Motion::Zero();
   for (int i = 1; i < model.nbodies; ++i) {
     const Motion vj = detail::jointMotion(model, i, vt.data() + model.idx_v[i]);

@@ -34,7 +34,7 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
     case KinematicParameter::Axis: {
       const JointType t = model.joint_type[body];
       if (t == JointType::FreeFlyer) return J;
-      const double qi = detail::treeCoordinate(model, q, body);
+      const double qi = detail::treeCoordinate(model, data, q, body);
       const Vector3& a = model.axis[body];
       Matrix3 dw = Matrix3::Zero(), dp = Matrix3::Zero();  // joint-frame rotation and translation per d
       if (isRevolute(t) || t == JointType::Screw) dw = leftJacobianSO3(a * qi) * qi;

@@ -42,8 +42,8 @@ void forwardPass(const Model& model, Data& data, ConstVectorRef q, ConstVectorRe
   checkVelocity(model, v);
   checkVelocity(model, a, "a");
   const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
-  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
-  const detail::TreeRef at = detail::treeMotion(model, data.a_tree, a);
+  const detail::TreeRef vt = detail::treeVelocity(model, data, v);
+  const detail::TreeRef at = detail::treeAcceleration(model, data, a);
   data.v[0] = Motion::Zero();
   data.a[0] = Motion(-model.gravity, Vector3::Zero());
   for (int i = 1; i < model.nbodies; ++i) {
@@ -98,7 +98,7 @@ const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorR
     Matrix6x10 F = bodyRegressor(data.v[i], data.a[i]);
     propagateUp(model, data, i, F, Y.middleCols<10>(10 * (i - 1)));
   }
-  if (coupled) detail::foldRows(model, data.Y_tree, data.Y);
+  if (coupled) detail::foldRows(model, data, data.Y_tree, data.Y);
   return data.Y;
 }
 
@@ -113,7 +113,7 @@ const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, Co
   dtau.setZero();
   Vector6 F = bodyRegressor(data.v[body], data.a[body]).col(k);
   propagateUp(model, data, body, F, [&](int row, int) -> double& { return dtau(row); });
-  if (coupled) detail::foldForces(model, data.tau_tree, data.dtau_dparam);
+  if (coupled) detail::foldForces(model, data, data.tau_tree, data.dtau_dparam);
   return data.dtau_dparam;
 }
 

@@ -19,8 +19,8 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
   const bool elements = model.hasBodyForceElements();
   const bool coupled = model.hasCouplings();
   const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
-  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
-  const detail::TreeRef at = detail::treeMotion(model, data.a_tree, a);
+  const detail::TreeRef vt = detail::treeVelocity(model, data, v);
+  const detail::TreeRef at = detail::treeAcceleration(model, data, a);
   VectorX& tau = coupled ? data.tau_tree : data.tau;
   data.oMi[0] = Transform::Identity();
   data.v[0] = Motion::Zero();
@@ -50,7 +50,7 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
       tau(iv) += model.armature[i] * at(iv) - detail::jointElementForce(model, i, qt(model.idx_q[i]), vt(iv));
     if (model.parent[i] > 0) data.f[model.parent[i]] += act(data.liMi[i], data.f[i]);
   }
-  if (coupled) detail::foldForces(model, data.tau_tree, data.tau);
+  if (coupled) detail::foldForces(model, data, data.tau_tree, data.tau);
   return data.tau;
 }
 }  // namespace
@@ -91,7 +91,7 @@ void ExternalForces::addAtFrame(const Data& data, int frame, const Force& w) {
 
 double kineticEnergy(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
   forwardKinematics(model, data, q, v);
-  const detail::TreeRef vt = detail::treeMotion(model, data.v_tree, v);
+  const detail::TreeRef vt = detail::treeVelocity(model, data, v);
   double T = 0.0;
   for (int i = 1; i < model.nbodies; ++i) {
     T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
@@ -106,7 +106,7 @@ double potentialEnergy(const Model& model, Data& data, ConstVectorRef q) {
   for (int i = 1; i < model.nbodies; ++i) {
     V -= model.inertia[i].mass * model.gravity.dot(data.oMi[i].act(model.inertia[i].com));
     if (model.nv_joint[i] == 1) {
-      const double dq = detail::treeCoordinate(model, q, i) - model.rest[i];
+      const double dq = detail::treeCoordinate(model, data, q, i) - model.rest[i];
       V += 0.5 * model.stiffness[i] * dq * dq;
     }
   }

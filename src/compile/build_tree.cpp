@@ -25,6 +25,12 @@ class TreeBuilder {
  public:
   TreeBuilder(const CompileOptions& o, Model& m) : options_(o), model_(m) {}
 
+  // Rods and dependent joints found in the walk.
+  void collectLoops(TreeExtras& out) const {
+    out.rods = rods_;
+    out.dependent = dependent_;
+  }
+
   // Joint::couple settings, by body, once the whole tree is known.
   void collectCouplings(std::vector<PendingCoupling>& out) const {
     for (const auto& [body, joint] : coupled_) {
@@ -75,16 +81,19 @@ class TreeBuilder {
         if (!(n > 1e-9) || !j.axis().allFinite())
           throw ModelError(j.describe() + ": axis (" + vec(j.axis()) +
                            ") has zero length; give a non-zero direction");
-        if (j.mode() == JointMode::Dependent)
+        if (j.mode() == JointMode::Dependent && j.jointKind() == JointKind::Screw)
           throw ModelError(j.describe() +
-                           " is DEPENDENT but is closed by no connecting rod loop; dependent joints "
-                           "are solved by loop closures, which this model has none of");
+                           " is DEPENDENT; loop closures solve revolute and prismatic dependent joints only");
+        if (j.mode() == JointMode::Dependent && j.coupling().master != nullptr)
+          throw ModelError(j.describe() + " is DEPENDENT and coupled to " + j.coupling().master->describe() +
+                           "; a joint is either solved by its loop or follows another joint");
         if (j.limits().lower > j.limits().upper)
           throw ModelError(j.describe() + ": lower limit " + std::to_string(j.limits().lower) +
                            " is above upper limit " + std::to_string(j.limits().upper));
         const Vector3 axis = j.axis() / n;
         const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), 1, 1);
         joint_body_[&j] = b;
+        if (j.mode() == JointMode::Dependent) dependent_.push_back(b);
         if (j.coupling().master != nullptr) coupled_.emplace_back(b, &j);
         model_.limits.back() = j.limits();
         setDrive(j);
@@ -146,10 +155,25 @@ class TreeBuilder {
         addFrame(c, body, bodyTin, FrameKind::Other);
         break;
       }
-      case ComponentKind::ConnectingRod:
-        throw ModelError(c.describe() +
-                         ": closed loops through connecting rods are not compiled yet by this "
-                         "version of modyn (tracked in the closed-loop issue)");
+      case ComponentKind::ConnectingRod: {
+        auto& rod = static_cast<ConnectingRod&>(c);
+        if (!std::isfinite(rod.length()) || !(rod.mass() >= 0.0) || !std::isfinite(rod.mass()))
+          throw ModelError(c.describe() + ": length must be finite (<= 0: taken from the initial configuration) "
+                                          "and mass finite and >= 0");
+        if (rod.mass() > 0.0)
+          throw ModelError(c.describe() + ": rods with mass are not supported yet; put the rod's mass on the "
+                                          "bodies at its ends (a massless rod)");
+        auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
+        if (fresh) rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(), Vector3::Zero(),
+                                              rod.length(), rod.mass()});
+        PendingRod& r = rods_[it->second];
+        (&in == &rod.frame_a1 ? r.body_a : r.body_b) = body;
+        (&in == &rod.frame_a1 ? r.point_a : r.point_b) = bodyTin.p;
+        if (!c.name().empty())
+          addNamedFrame(c.fullName() + (&in == &rod.frame_a1 ? ".frame_a1" : ".frame_a2"), body, bodyTin,
+                        FrameKind::Other);
+        break;
+      }
       case ComponentKind::Base:
       case ComponentKind::Assembly:
         throw ModelError(c.describe() + " cannot be a child of another component");
@@ -245,6 +269,9 @@ class TreeBuilder {
   std::unordered_set<const Component*> visited_;
   std::unordered_map<const Joint*, int> joint_body_;        // body of each one-coordinate joint
   std::vector<std::pair<int, const Joint*>> coupled_;      // joints with Joint::couple set, by body
+  std::vector<int> dependent_;                             // bodies of DEPENDENT joints
+  std::vector<PendingRod> rods_;
+  std::unordered_map<const Component*, size_t> rod_index_;
   std::unordered_set<std::string> frame_names_;
   std::vector<bool> body_named_;
   std::unordered_map<const Component*, size_t> spring_index_;
@@ -275,12 +302,13 @@ class TreeBuilder {
 }  // namespace
 
 void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
-               Model& model, std::vector<PendingCoupling>& couplings) {
+               Model& model, TreeExtras& extras) {
   TreeBuilder builder(options, model);
   builder.addWorld(base);
   for (Component* c : components)
     if (!builder.visited(c)) reportCycle(c);
-  builder.collectCouplings(couplings);
+  builder.collectCouplings(extras.couplings);
+  builder.collectLoops(extras);
 }
 
 }  // namespace modyn::detail

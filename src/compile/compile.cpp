@@ -10,11 +10,15 @@ Model compile(Base& base, const CompileOptions& options) {
   model.gravity = options.gravity;
   model.mimics = options.mimics;
   const std::vector<Component*> components = detail::collectComponents(base, options);
-  std::vector<detail::PendingCoupling> couplings;
-  detail::buildTree(base, components, options, model, couplings);
-  detail::addNamedCouplings(model, options.mimics, couplings);
-  if (!options.couple_mimics) couplings.clear();  // recorded in model.mimics only
-  detail::finalizeModel(model, couplings);
+  detail::TreeExtras extras;
+  detail::buildTree(base, components, options, model, extras);
+  detail::addNamedCouplings(model, options.mimics, extras.couplings);
+  if (!options.couple_mimics) extras.couplings.clear();  // recorded in model.mimics only
+  model.nbodies = static_cast<int>(model.parent.size());
+  std::vector<detail::PendingLoop> loops;
+  detail::analyzeLoops(model, extras.rods, extras.dependent, loops);
+  detail::finalizeModel(model, extras.couplings, extras.dependent);
+  detail::setUpLoops(model, extras.rods, loops);
   return model;
 }
 

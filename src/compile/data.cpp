@@ -36,6 +36,12 @@ Data::Data(const Model& model)
   M_tree = MatrixX::Zero(nt, nt);
   J_tree = Matrix6X::Zero(6, nt);
   Y_tree = MatrixX::Zero(nt, 10 * (model.nbodies - 1));
+  if (model.loops.empty()) return;
+  G_tree = MatrixX::Zero(nt, model.nv);
+  G_tree.topRows(model.nv).setIdentity();
+  for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
+  loop_gamma = VectorX::Zero(static_cast<Eigen::Index>(model.loops.size()));
+  MG_tree = MatrixX::Zero(nt, model.nv);
 }
 
 }  // namespace modyn

@@ -19,11 +19,37 @@ struct PendingCoupling {
   double ratio = 1.0, offset = 0.0;
 };
 
+// A connecting rod met while building the tree (both ends recorded).
+struct PendingRod {
+  std::string what;  // "connecting rod 'name'"
+  std::string name;
+  int body_a = -1, body_b = -1;
+  Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();
+  double length = 0.0, mass = 0.0;
+};
+// A loop: rod index, the dependent joint assigned to it, its bodies.
+struct PendingLoop {
+  int rod = 0;
+  int joint = 0;
+  int lca = 0;
+  std::vector<int> path;
+};
+struct TreeExtras {
+  std::vector<PendingCoupling> couplings;
+  std::vector<PendingRod> rods;
+  std::vector<int> dependent;  // bodies of DEPENDENT joints
+};
+
 // Phase 2: walk the tree from the base depth-first, creating one body per
 // moving joint and merging rigidly attached components into it; validates
 // joint axes and inertias. Reports cycles that no connecting rod closes.
 void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
-               Model& model, std::vector<PendingCoupling>& couplings);
+               Model& model, TreeExtras& extras);
+
+// Phase 2b: loops of the connecting rods, matching of dependent joints to
+// them, and the order of solution (loops in `loops` are in that order).
+void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const std::vector<int>& dependent,
+                  std::vector<PendingLoop>& loops);
 
 // Phase 3: the couplings by name (options.mimics) turned into bodies.
 void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimics,
@@ -32,6 +58,10 @@ void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimic
 // Phase 4: couplings resolved (chains to their independent joint, cycles and
 // joint kinds checked), q/v indices (independent coordinates first), support
 // paths.
-void finalizeModel(Model& model, const std::vector<PendingCoupling>& couplings);
+void finalizeModel(Model& model, const std::vector<PendingCoupling>& couplings, const std::vector<int>& dependent);
+
+// Phase 5: Model::loops from the analysis; rod lengths not given are taken and
+// the branch of each closure chosen at the initial configuration (q = 0).
+void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::vector<PendingLoop>& loops);
 
 }  // namespace modyn::detail

@@ -19,7 +19,7 @@ if(MODYN_BUILD_TESTS)
   set(MODYN_CLI_TEST ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
       --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test_work)
-  foreach(case info_json info_text info_yaml errors simulate)
+  foreach(case info_json info_text info_yaml errors simulate closed_loop)
     add_test(NAME cli_${case} COMMAND ${MODYN_CLI_TEST} ${case})
   endforeach()
   file(GLOB MODYN_CLI_ROBOTS ${PROJECT_SOURCE_DIR}/../shared/robots/*.urdf)

@@ -98,6 +98,18 @@ ojson infoJson(const Model& m) {
                               {"master", m.joint_names[c.master]},
                               {"ratio", c.ratio},
                               {"offset", c.offset}});
+  // Closed loops in solution order.
+  j["loops"] = ojson::array();
+  for (const LoopClosure& l : m.loops) {
+    ojson path = ojson::array();
+    for (int b : l.path) path.push_back(m.joint_names[b]);
+    j["loops"].push_back({{"rod", l.rod},
+                          {"dependent_joint", m.joint_names[l.joint]},
+                          {"length", l.length},
+                          {"body_a", m.body_names[l.body_a]},
+                          {"body_b", m.body_names[l.body_b]},
+                          {"joints", std::move(path)}});
+  }
   j["warnings"] = m.warnings;
   return j;
 }
@@ -172,6 +184,16 @@ void infoText(const Model& m, std::ostream& out) {
     for (const MimicRecord& r : m.mimics)
       out << "  " << r.joint << " = " << num(r.multiplier) << " * " << r.mimicked << " + "
           << num(r.offset) << "\n";
+  }
+  if (!m.loops.empty()) {
+    out << "\nclosed loops (solved in this order):\n";
+    int k = 1;
+    for (const LoopClosure& l : m.loops) {
+      std::string joints;
+      for (int b : l.path) joints += (joints.empty() ? "" : ", ") + m.joint_names[b];
+      out << "  " << k++ << ". rod " << l.rod << " (" << num(l.length) << " m) gives " << m.joint_names[l.joint]
+          << "; loop joints: " << joints << "\n";
+    }
   }
   out << "\nwarnings:" << (m.warnings.empty() ? " none" : "") << "\n";
   for (const std::string& w : m.warnings) out << "  " << w << "\n";

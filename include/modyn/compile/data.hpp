@@ -56,6 +56,13 @@ struct Data {
   MatrixX M_tree;     // (nv_tree x nv_tree)
   Matrix6X J_tree;    // (6 x nv_tree)
   MatrixX Y_tree;     // (nv_tree x 10*(nbodies-1))
+  // Closed loops (empty without): G_tree = d q_tree / d q at the configuration
+  // last solved (nv_tree x nv; identity rows for q, the ratio for mimics, the
+  // closure's rows for dependent joints); loop_gamma, each loop's dependent
+  // acceleration at zero independent acceleration (nloops); MG_tree, M_tree G.
+  MatrixX G_tree;
+  VectorX loop_gamma;
+  MatrixX MG_tree;
 };
 
 }  // namespace modyn

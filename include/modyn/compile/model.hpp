@@ -84,6 +84,21 @@ struct JointCoupling {
   double ratio = 1.0, offset = 0.0;
 };
 
+// A kinematic loop closed by a connecting rod: the rod keeps its end points
+// (point_a on body_a, point_b on body_b) `length` apart, which determines the
+// loop's dependent joint. Solved analytically, in Model::loops order.
+struct LoopClosure {
+  std::string rod;         // name of the connecting rod
+  int body_a = 0, body_b = 0;
+  Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // rod ends in body axes
+  double length = 0.0;     // m
+  int joint = 0;           // body of the dependent joint the loop solves
+  int joint_side = 1;      // +1: the joint moves end a (it supports body_a), -1: end b
+  int lca = 0;             // lowest common ancestor of body_a and body_b
+  std::vector<int> path;   // bodies of the loop: body_a and body_b up to the lca (excluded)
+  int branch = 1;          // which root of the closure equation (chosen at the initial configuration)
+};
+
 struct Model {
   std::string name;
   int nbodies = 1;  // bodies including the world (body 0)
@@ -130,8 +145,15 @@ struct Model {
   std::vector<Frame> frames;
   // --- coupled joints (nq_tree - nq of them) ---
   std::vector<JointCoupling> couplings;
-  bool hasCouplings() const { return !couplings.empty(); }
+  // --- closed loops (one dependent joint each), in solution order ---
+  std::vector<LoopClosure> loops;
+  std::vector<int> loop_of;  // loop solving the body's joint, -1 if none (nbodies)
+
+  // Tree coordinates differ from q: mimic couplings or loop-dependent joints.
+  bool hasCouplings() const { return !couplings.empty() || !loops.empty(); }
+  // The body's joint has no entry in q: coupled to another, or solved by a loop.
   bool isCoupled(int body) const { return body > 0 && idx_v[body] >= nv; }
+  bool isDependent(int body) const { return body > 0 && loop_of[body] >= 0; }
 
   // --- records ---
   std::vector<MimicRecord> mimics;  // as written, coupled or not (URDF export)

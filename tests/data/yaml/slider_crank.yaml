@@ -1,6 +1,6 @@
-# A slider-crank: the crank is driven, the slider is dependent, and a connecting
-# rod closes the loop. Loop closure comes with the closed-loop issue; until then
-# the file must parse and init() must report the loop.
+# A slider-crank: the crank is driven, the slider is dependent, and a (massless)
+# connecting rod of 0.3 m closes the loop. At q = 0 the crank pin is at x = 0.1
+# and the slider starts on the root nearest its 0: s = 0.1 - 0.3 = -0.2.
 name: slider_crank
 components:
   - {name: base, type: base}
@@ -10,7 +10,7 @@ components:
   - {name: guide, type: fixed, placement: {xyz: [0, 0, 0]}}
   - {name: slider_joint, type: prismatic, axis: x, mode: dependent}
   - {name: slider, type: link, mass: 0.3, inertia: {ixx: 0.0002, iyy: 0.0002, izz: 0.0002}}
-  - {name: rod, type: connecting_rod, length: 0.3, mass: 0.2}
+  - {name: rod, type: connecting_rod, length: 0.3}
 connect:
   - [base, crank_joint, crank, rod.frame_a1]
   - [base, guide, slider_joint, slider, rod.frame_a2]

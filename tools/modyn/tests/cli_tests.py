@@ -12,6 +12,7 @@ standard library is used.
 """
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -181,6 +182,30 @@ def case_info_yaml():
     print(f"two_branch_tree: dof {info['dof']}, branches at {branch_points}, joints {info['joint_names']}")
 
 
+def case_closed_loop():
+    """A closed loop (tests/data/yaml/slider_crank.yaml): info lists it, compute runs over the crank only."""
+    path = os.path.join(ARGS.source, "tests", "data", "yaml", "slider_crank.yaml")
+    info = json.loads(run(["info", path, "--json"]).stdout)
+    check(info["joint_names"] == ["crank_joint"], f"joint_names {info['joint_names']}")
+    check(info["nq"] == 1 and info["nq_tree"] == 2, f"nq {info['nq']} nq_tree {info['nq_tree']}")
+    loops = info["loops"]
+    check(len(loops) == 1 and loops[0]["rod"] == "rod" and loops[0]["dependent_joint"] == "slider_joint",
+          f"loops {loops}")
+    check(abs(loops[0]["length"] - 0.3) < 1e-15, f"rod length {loops[0]['length']}")
+    check(set(loops[0]["joints"]) == {"crank_joint", "slider_joint"}, f"loop joints {loops[0]['joints']}")
+    text = run(["info", path]).stdout
+    check("closed loops (solved in this order):" in text and "gives slider_joint" in text, text)
+    t = 0.7
+    states = write("slider_states.json", {"joint_names": ["crank_joint"], "states": [{"q": [t], "v": [0.5], "a": [0.1]}]})
+    out = json.loads(run(["compute", path, "--frame", "slider", "--states", states]).stdout)
+    pose = out["states"][0]["pose"]
+    s = 0.1 * math.cos(t) - math.sqrt(0.09 - 0.01 * math.sin(t) ** 2)
+    check(abs(pose[3] - s) < 1e-12, f"slider x {pose[3]} vs closed form {s}")
+    check(len(out["states"][0]["jacobian"]) == 6, "jacobian over the one independent joint")
+    check(len(out["states"][0]["mass_matrix"]) == 1, "1 x 1 mass matrix")
+    print(f"slider_crank: slider at {pose[3]:.6f} m for crank {t} rad, loop {loops[0]}")
+
+
 def expect_error(args, *needles, code=1):
     p = run(args, expect_ok=False)
     check(p.returncode == code, f"modyn {' '.join(args)}: exit {p.returncode}, expected {code}\n{p.stderr}")
@@ -279,7 +304,7 @@ def main():
     ap.add_argument("robot", nargs="?")
     ARGS = ap.parse_args()
     cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
-             "errors": case_errors, "simulate": case_simulate,
+             "errors": case_errors, "simulate": case_simulate, "closed_loop": case_closed_loop,
              "compute_reference": lambda: case_compute_reference(ARGS.robot)}
     try:
         cases[ARGS.case]()

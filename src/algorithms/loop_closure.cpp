@@ -1,0 +1,197 @@
+// Analytic closure of loops through connecting rods. The rod keeps its two end
+// points at a fixed distance L: |p_a - p_b|^2 = L^2. Written in the joint frame
+// of the loop's dependent joint, with the end point x on the joint's side in its
+// body frame and u the other end in its joint frame:
+//   revolute (axis a):  |R(a, q) x - u|^2 = L^2  ->  P cos q + Q sin q + K = 0
+//   prismatic (axis a): |x + a q - u|^2 = L^2    ->  q^2 + 2 (a.w) q + |w|^2 - L^2 = 0
+// Each has two roots; the one chosen at the initial configuration (`branch`) is
+// kept. Rates and accelerations come from the differentiated constraint
+//   e . (v_a - v_b) = 0,   |v_a - v_b|^2 + e . (acc_a - acc_b) = 0,  e = p_a - p_b,
+// solved for the dependent joint, given every joint solved before it.
+#include "loop_closure.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "joint_kernels.hpp"
+#include "modyn/errors.hpp"
+
+namespace modyn::detail {
+
+namespace {
+
+// Poses of the bodies supporting `body` (root first) from data.q_tree.
+void supportPoses(const Model& m, Data& d, int body) {
+  d.oMi[0] = Transform::Identity();
+  for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
+    const int i = m.support[k];
+    jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
+    d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
+  }
+}
+
+// Body twists (body axes) and bias accelerations (zero joint accelerations)
+// of the bodies supporting `body`, from data.v_tree.
+void supportMotions(const Model& m, Data& d, int body) {
+  d.v[0] = Motion::Zero();
+  d.a[0] = Motion::Zero();
+  for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
+    const int i = m.support[k];
+    const Motion vj = jointMotion(m, i, d.v_tree.data() + m.idx_v[i]);
+    d.v[i] = actInv(d.liMi[i], d.v[m.parent[i]]) + vj;
+    d.a[i] = actInv(d.liMi[i], d.a[m.parent[i]]) + d.v[i].cross(vj);
+  }
+}
+
+// World velocity of the end point, per unit rate of joint j (one coordinate).
+Vector3 pointJacobianColumn(const Model& m, const Data& d, int j, const Vector3& p) {
+  const Motion S = jointAxisMotion(m, j, 0);
+  const Transform& T = d.oMi[j];
+  return T.R * S.v + (T.R * S.w).cross(p - T.p);
+}
+
+std::string describeLoop(const Model& m, const LoopClosure& l) {
+  return "loop closed by connecting rod '" + l.rod + "' (dependent joint '" + m.joint_names[l.joint] + "')";
+}
+
+double wrapAngle(double x) { return std::remainder(x, 2.0 * M_PI); }
+
+// Coefficient of joint j's rate in e . (v_a - v_b).
+double rateCoefficient(const Model& m, const Data& d, const LoopClosure& l, int j, const Vector3& pa,
+                       const Vector3& pb, const Vector3& e) {
+  // j is on the path of exactly one end: the side whose support contains it.
+  bool side_a = false;
+  for (int k = m.support_begin[l.body_a]; k < m.support_begin[l.body_a + 1]; ++k) side_a |= m.support[k] == j;
+  return side_a ? e.dot(pointJacobianColumn(m, d, j, pa)) : -e.dot(pointJacobianColumn(m, d, j, pb));
+}
+
+// row += scale * (d q_tree[j] / d q): joint j independent, coupled, or solved
+// by an earlier loop (its row of G_tree is current).
+void addJointRow(const Model& m, Data& d, int j, double scale, Eigen::Index row) {
+  d.G_tree.row(row) += scale * d.G_tree.row(m.idx_v[j]);
+}
+
+}  // namespace
+
+double loopEndDistance(const Model& m, Data& d, const LoopClosure& l) {
+  supportPoses(m, d, l.body_a);
+  const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
+  supportPoses(m, d, l.body_b);
+  return (pa - d.oMi[l.body_b].act(l.point_b)).norm();
+}
+
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root) {
+  const int j = l.joint;
+  // Pose of the dependent joint's frame and its body's placement of the near end.
+  const bool joint_on_a = l.joint_side > 0;
+  const int near_body = joint_on_a ? l.body_a : l.body_b, far_body = joint_on_a ? l.body_b : l.body_a;
+  const Vector3& near_point = joint_on_a ? l.point_a : l.point_b;
+  const Vector3& far_point = joint_on_a ? l.point_b : l.point_a;
+  supportPoses(m, d, near_body);
+  // x: the near end in the dependent joint's body frame (independent of q_j).
+  const Vector3 x = d.oMi[j].actInv(d.oMi[near_body].act(near_point));
+  const Transform joint_frame = d.oMi[m.parent[j]] * m.placement[j];
+  supportPoses(m, d, far_body);
+  const Vector3 u = joint_frame.actInv(d.oMi[far_body].act(far_point));
+  const Vector3& a = m.axis[j];
+  const double L2 = l.length * l.length;
+  double roots[2];
+  if (isPrismatic(m.joint_type[j])) {
+    const Vector3 w = x - u;
+    const double b = a.dot(w);
+    double disc = b * b - w.squaredNorm() + L2;
+    if (disc < 0.0) {
+      if (disc < -1e-12 * (L2 + w.squaredNorm()))
+        throw ClosureError(describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
+                           std::to_string(l.length) + " m cannot reach along the joint axis (closest miss " +
+                           std::to_string(std::sqrt(std::max(0.0, w.squaredNorm() - b * b)) - l.length) + " m)");
+      disc = 0.0;
+    }
+    roots[0] = -b + std::sqrt(disc);
+    roots[1] = -b - std::sqrt(disc);
+  } else {
+    const double ax = a.dot(x), au = a.dot(u);
+    const double P = -2.0 * (u.dot(x) - ax * au);
+    const double Q = -2.0 * u.dot(a.cross(x));
+    const double K = x.squaredNorm() + u.squaredNorm() - 2.0 * ax * au - L2;
+    const double rho = std::hypot(P, Q);
+    if (!(rho > 1e-12 * (x.squaredNorm() + u.squaredNorm() + L2)))
+      throw ClosureError(describeLoop(m, l) + ": the joint does not change the rod's end distance at this "
+                         "configuration (its end lies on the joint axis)");
+    double c = -K / rho;
+    if (std::abs(c) > 1.0) {
+      if (std::abs(c) > 1.0 + 1e-10)
+        throw ClosureError(describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
+                           std::to_string(l.length) + " m is " + (c > 0 ? "too long" : "too short") +
+                           " for the loop (closure equation needs cos = " + std::to_string(c) + ")");
+      c = c > 0 ? 1.0 : -1.0;
+    }
+    const double theta = std::atan2(Q, P), s = std::acos(c);
+    roots[0] = wrapAngle(theta + s);
+    roots[1] = wrapAngle(theta - s);
+  }
+  if (other_root != nullptr) *other_root = roots[branch > 0 ? 1 : 0];
+  return roots[branch > 0 ? 0 : 1];
+}
+
+void solveLoopPositions(const Model& m, Data& d) {
+  for (size_t k = 0; k < m.loops.size(); ++k) {
+    const LoopClosure& l = m.loops[k];
+    d.q_tree(m.idx_q[l.joint]) = solveLoopJoint(m, d, l, l.branch, nullptr);
+    // Rate row: e . (v_a - v_b) = sum_j c_j v_j = 0 solved for v_joint.
+    supportPoses(m, d, l.body_a);
+    const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
+    supportPoses(m, d, l.body_b);
+    const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
+    supportPoses(m, d, l.body_a);  // both sides' poses are current now (disjoint below the LCA)
+    const Vector3 e = pa - pb;
+    const double cj = rateCoefficient(m, d, l, l.joint, pa, pb, e);
+    if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
+      throw ClosureError(describeLoop(m, l) + " is singular at this configuration: the dependent joint cannot move "
+                         "the rod's ends along the rod, so its rate is not determined");
+    const Eigen::Index row = m.idx_v[l.joint];
+    d.G_tree.row(row).setZero();
+    for (int b : l.path)
+      if (b != l.joint) addJointRow(m, d, b, -rateCoefficient(m, d, l, b, pa, pb, e) / cj, row);
+  }
+}
+
+void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_tree) {
+  for (const LoopClosure& l : m.loops) v_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(v);
+}
+
+void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree) {
+  for (size_t k = 0; k < m.loops.size(); ++k) {
+    const LoopClosure& l = m.loops[k];
+    // With all joint accelerations zero: the ends' velocities and bias accelerations.
+    supportPoses(m, d, l.body_b);
+    supportMotions(m, d, l.body_b);
+    const auto point = [&](int body, const Vector3& r, Vector3& p, Vector3& vel, Vector3& acc) {
+      const Transform& T = d.oMi[body];
+      const Motion& v = d.v[body];
+      const Motion& ab = d.a[body];
+      const Vector3 vl = v.v + v.w.cross(r);
+      p = T.act(r);
+      vel = T.R * vl;
+      acc = T.R * (ab.v + ab.w.cross(r) + v.w.cross(vl));
+    };
+    Vector3 pb, vb, ab;
+    point(l.body_b, l.point_b, pb, vb, ab);
+    supportPoses(m, d, l.body_a);
+    supportMotions(m, d, l.body_a);
+    Vector3 pa, va, aa;
+    point(l.body_a, l.point_a, pa, va, aa);
+    const Vector3 e = pa - pb, de = va - vb;
+    // Poses of side b are still current (supportPoses(a) touched only a's path
+    // and the common ancestors, which it recomputed to the same values).
+    double rhs = de.squaredNorm() + e.dot(aa - ab);
+    for (int b : l.path)
+      if (b != l.joint && m.loop_of[b] >= 0)
+        rhs += rateCoefficient(m, d, l, b, pa, pb, e) * d.loop_gamma(m.loop_of[b]);
+    const double cj = rateCoefficient(m, d, l, l.joint, pa, pb, e);
+    d.loop_gamma(static_cast<Eigen::Index>(k)) = -rhs / cj;
+    a_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(a) + d.loop_gamma(static_cast<Eigen::Index>(k));
+  }
+}
+
+}  // namespace modyn::detail

@@ -1,0 +1,29 @@
+#pragma once
+// Closed loops through connecting rods, solved analytically one dependent
+// joint at a time in Model::loops order (see loop_closure.cpp). Used by the
+// tree-coordinate expansion (coupling.hpp) and by compile (branches, lengths).
+#include "modyn/algorithms/kinematics.hpp"
+
+namespace modyn::detail {
+
+using RowVectorX = Eigen::Matrix<double, 1, Eigen::Dynamic>;
+
+// Distance of the rod's ends at data.q_tree. Overwrites data.liMi, data.oMi
+// on the two ends' support paths.
+double loopEndDistance(const Model& m, Data& d, const LoopClosure& l);
+
+// The dependent joint's value closing loop `l` given every other joint in
+// data.q_tree; the root `branch` (+1/-1), the other in *other_root. Throws
+// ClosureError when the rod cannot close the loop.
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root);
+
+// All loops in order: the dependent entries of data.q_tree (its independent and
+// mimic entries already set) and their rows of data.G_tree.
+void solveLoopPositions(const Model& m, Data& d);
+// Dependent entries of v_tree = G_tree v.
+void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_tree);
+// Dependent entries of a_tree = G_tree a + gamma, given v_tree (all entries)
+// in d.v_tree; fills d.loop_gamma.
+void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree);
+
+}  // namespace modyn::detail

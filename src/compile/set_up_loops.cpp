@@ -1,0 +1,64 @@
+// Model::loops from the loop analysis, then, at the initial configuration
+// (every joint at 0): the length of rods given without one, and the root of
+// each closure equation the model starts on (the one nearest the dependent
+// joint's 0), which the algorithms then keep.
+#include <cmath>
+
+#include "../algorithms/loop_closure.hpp"
+#include "modyn/compile/data.hpp"
+#include "modyn/errors.hpp"
+#include "phases.hpp"
+
+namespace modyn::detail {
+
+void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::vector<PendingLoop>& loops) {
+  model.loops.clear();
+  model.loop_of.assign(model.nbodies, -1);
+  for (const PendingLoop& p : loops) {
+    const PendingRod& r = rods[p.rod];
+    LoopClosure l;
+    l.rod = r.name.empty() ? r.what : r.name;
+    l.body_a = r.body_a;
+    l.body_b = r.body_b;
+    l.point_a = r.point_a;
+    l.point_b = r.point_b;
+    l.length = r.length;
+    l.joint = p.joint;
+    l.lca = p.lca;
+    l.path = p.path;
+    l.joint_side = -1;
+    for (int b = r.body_a; b > 0; b = model.parent[b])
+      if (b == p.joint) l.joint_side = 1;
+    model.loop_of[p.joint] = static_cast<int>(model.loops.size());
+    model.loops.push_back(std::move(l));
+  }
+  if (model.loops.empty()) return;
+
+  Data data(model);
+  data.q_tree.setZero();
+  for (int i = 1; i < model.nbodies; ++i)
+    if (model.joint_type[i] == JointType::FreeFlyer) data.q_tree(model.idx_q[i] + 6) = 1.0;
+  for (LoopClosure& l : model.loops) {
+    if (l.length <= 0.0) {
+      data.oMi[0] = Transform::Identity();
+      l.length = loopEndDistance(model, data, l);
+      if (!(l.length > 0.0))
+        throw ModelError("connecting rod '" + l.rod +
+                         "': its ends coincide at the initial configuration, so its length cannot be taken from it; "
+                         "give the length");
+    }
+    double other = 0.0;
+    double root = 0.0;
+    try {
+      root = solveLoopJoint(model, data, l, 1, &other);
+    } catch (const ClosureError& e) {
+      throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)");
+    }
+    const bool revolute = !isPrismatic(model.joint_type[l.joint]);
+    const auto distance = [&](double x) { return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x); };
+    l.branch = distance(root) <= distance(other) ? 1 : -1;
+    data.q_tree(model.idx_q[l.joint]) = l.branch > 0 ? root : other;
+  }
+}
+
+}  // namespace modyn::detail
