@@ -1,0 +1,35 @@
+#pragma once
+// The kinematic graph of an assembly (vertices: link modules, edges: joint
+// modules) and its spanning tree rooted at the base, with the checks that make
+// an AIM a valid tree-structured robot.
+#include <string>
+#include <vector>
+
+#include "modyn/modular/assembly_file.hpp"
+#include "modyn/modular/catalogue.hpp"
+
+namespace modyn::modular {
+
+struct KinematicGraph {
+  int base = 0;  // row of the base
+  // Per joint column: the link nearer the base (its input side), the other
+  // link (output side), and the ports (1-based) of each they are attached to.
+  std::vector<int> parent_link, child_link, parent_port, child_port;
+  // Per link row: the joint column towards the base (-1 for the base).
+  std::vector<int> parent_joint;
+  // Joint columns depth-first from the base, ports visited in increasing
+  // number: the order of q in the generated model.
+  std::vector<int> joint_order;
+  // Link rows in the same depth-first order, base first.
+  std::vector<int> link_order;
+};
+
+// Check the assembly against the catalogue and build its graph. Throws
+// ParseError at the line of the offending row, column or entry for: unknown
+// modules, a joint module in a row or a link module in a column, a base row
+// that is not a base module (or a base module elsewhere), a port the module
+// does not have, a port used twice, a joint attached to other than two links,
+// a cycle, a link module not connected to the base.
+KinematicGraph buildKinematicGraph(const Catalogue& catalogue, const AssemblySpec& assembly);
+
+}  // namespace modyn::modular

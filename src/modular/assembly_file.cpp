@@ -1,0 +1,136 @@
+// The assembly-file reader (docs/modular.md#the-assembly-file).
+#include "modyn/modular/assembly_file.hpp"
+
+#include <filesystem>
+
+#include "yaml_common.hpp"
+
+namespace modyn::modular {
+
+int AssemblySpec::linkIndex(const std::string& n) const {
+  for (int r = 0; r < rows(); ++r)
+    if (links[r].name == n) return r;
+  return -1;
+}
+
+int AssemblySpec::jointIndex(const std::string& n) const {
+  for (int c = 0; c < cols(); ++c)
+    if (joints[c].name == n) return c;
+  return -1;
+}
+
+namespace {
+
+using namespace yamlio;
+
+class AssemblyReader {
+ public:
+  explicit AssemblyReader(const std::string& source) : r_(source) {}
+
+  AssemblySpec read(const YAML::Node& root) {
+    AssemblySpec a;
+    a.source = r_.source();
+    const Fields top = r_.fields(root, "the assembly", {"name", "catalog", "base", "links", "joints", "aim"});
+    if (const Field* n = top.find("name")) a.name = r_.identifier(n->value, "assembly 'name'");
+    if (const Field* c = top.find("catalog")) {
+      a.catalog = r_.text(c->value, "assembly 'catalog'");
+      const std::filesystem::path p(a.catalog);
+      if (p.is_relative()) a.catalog = (std::filesystem::path(a.source).parent_path() / p).string();
+    }
+    a.links = instances(r_.require(top, "links", "the assembly"), "links");
+    a.joints = instances(r_.require(top, "joints", "the assembly"), "joints");
+    for (const auto* list : {&a.links, &a.joints})
+      for (const ModuleInstance& m : *list) checkUnique(a, m);
+    const YAML::Node& base = r_.require(top, "base", "the assembly");
+    a.base = r_.identifier(base, "assembly 'base'");
+    a.base_line = lineOf(base);
+    if (a.linkIndex(a.base) < 0)
+      r_.fail(base, "the base '" + a.base + "' is not one of the link modules (rows); " +
+                        suggestion(a.base, names(a.links)) + "rows: " + joinList(names(a.links)));
+    readAim(a, r_.require(top, "aim", "the assembly"));
+    return a;
+  }
+
+ private:
+  std::vector<ModuleInstance> instances(const YAML::Node& n, const std::string& key) const {
+    const std::string what = "assembly '" + key + "'";
+    if (!n.IsSequence() || n.size() == 0)
+      r_.fail(n, what + " must be a non-empty list of {name: .., module: ..}, got " + describeNode(n));
+    std::vector<ModuleInstance> out;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const Fields f = r_.fields(*it, what + " entry", {"name", "module"});
+      ModuleInstance m;
+      m.line = f.line();
+      m.name = r_.identifier(r_.require(f, "name", what + " entry"), what + " entry 'name'");
+      m.module = r_.identifier(r_.require(f, "module", what + " entry '" + m.name + "'"),
+                               "module of '" + m.name + "'");
+      out.push_back(m);
+    }
+    return out;
+  }
+
+  void checkUnique(const AssemblySpec& a, const ModuleInstance& m) const {
+    // Names are unique over rows and columns: they name the model's frames.
+    for (const auto* list : {&a.links, &a.joints})
+      for (const ModuleInstance& o : *list) {
+        if (&o == &m) return;
+        if (o.name == m.name)
+          r_.fail(m.line, "duplicate module instance name '" + m.name + "' (first defined at line " +
+                              std::to_string(o.line) + ")");
+      }
+  }
+
+  static std::vector<std::string> names(const std::vector<ModuleInstance>& v) {
+    std::vector<std::string> out;
+    for (const ModuleInstance& m : v) out.push_back(m.name);
+    return out;
+  }
+
+  void readAim(AssemblySpec& a, const YAML::Node& n) const {
+    const int rows = a.rows(), cols = a.cols();
+    a.aim_line_first = lineOf(n);
+    if (!n.IsSequence() || static_cast<int>(n.size()) != rows)
+      r_.fail(n, "'aim' must be a list of " + std::to_string(rows) + " rows, one per link module (" +
+                     joinList(names(a.links)) + "), got " + describeNode(n));
+    a.aim.setZero(rows, cols);
+    a.aim_line.setZero(rows, cols);
+    int r = 0;
+    for (auto row = n.begin(); row != n.end(); ++row, ++r) {
+      const std::string what = "'aim' row " + std::to_string(r + 1) + " (link module '" + a.links[r].name + "')";
+      if (!row->IsSequence() || static_cast<int>(row->size()) != cols)
+        r_.fail(*row, what + " must be a list of " + std::to_string(cols) + " port numbers, one per joint module (" +
+                          joinList(names(a.joints)) + "), got " + describeNode(*row));
+      int c = 0;
+      for (auto e = row->begin(); e != row->end(); ++e, ++c) {
+        int v = -1;
+        if (!e->IsScalar() || !YAML::convert<int>::decode(*e, v) || v < 0)
+          r_.fail(*e, what + " entry " + std::to_string(c + 1) + " (joint module '" + a.joints[c].name +
+                          "') must be a port number >= 1 or 0 (not attached), got " + describeNode(*e));
+        a.aim(r, c) = v;
+        a.aim_line(r, c) = lineOf(*e);
+      }
+    }
+  }
+
+  Reader r_;
+};
+
+}  // namespace
+
+AssemblySpec loadAssemblyString(const std::string& text, const std::string& source_name) {
+  return readYaml(text, source_name,
+                  [&](const YAML::Node& root) { return AssemblyReader(source_name).read(root); });
+}
+
+AssemblySpec loadAssembly(const std::string& path) { return loadAssemblyString(readTextFile(path), path); }
+
+bool isAssemblyFile(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::Load(readTextFile(path));
+    return root.IsMap() && root["aim"].IsDefined();
+  } catch (const std::exception&) {
+    return false;  // not YAML, or unreadable: not an assembly file
+  }
+}
+
+}  // namespace modyn::modular

@@ -1,0 +1,201 @@
+// The module catalogue reader (docs/modular.md#the-catalogue).
+#include "modyn/modular/catalogue.hpp"
+
+#include "modyn/errors.hpp"
+#include "modyn/math/inertia.hpp"
+#include "yaml_common.hpp"
+
+namespace modyn::modular {
+
+Transform mate() {
+  Matrix3 R;
+  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // exactly Rx(pi)
+  return Transform::Rotation(R);
+}
+
+const char* toString(LinkModuleKind k) {
+  switch (k) {
+    case LinkModuleKind::Base: return "base";
+    case LinkModuleKind::Link: return "link";
+    case LinkModuleKind::EndEffector: return "end_effector";
+  }
+  return "?";
+}
+
+const LinkModule* Catalogue::findLink(const std::string& n) const {
+  for (const LinkModule& m : links)
+    if (m.name == n) return &m;
+  return nullptr;
+}
+
+const JointModule* Catalogue::findJoint(const std::string& n) const {
+  for (const JointModule& m : joints)
+    if (m.name == n) return &m;
+  return nullptr;
+}
+
+std::vector<std::string> Catalogue::moduleNames() const {
+  std::vector<std::string> out;
+  for (const LinkModule& m : links) out.push_back(m.name);
+  for (const JointModule& m : joints) out.push_back(m.name);
+  return out;
+}
+
+namespace {
+
+using namespace yamlio;
+
+const std::vector<std::string> kTypes{"base", "link", "end_effector", "revolute", "prismatic"};
+
+class CatalogueReader {
+ public:
+  explicit CatalogueReader(const std::string& source) : r_(source) {}
+
+  Catalogue read(const YAML::Node& root) {
+    Catalogue c;
+    c.source = r_.source();
+    const Fields top = r_.fields(root, "the catalogue", {"name", "modules"});
+    c.name = "catalogue";
+    if (const Field* n = top.find("name")) c.name = r_.identifier(n->value, "catalogue 'name'");
+    const YAML::Node& modules = r_.require(top, "modules", "the catalogue");
+    const Fields mods = r_.fields(modules, "catalogue 'modules'");
+    if (mods.items().empty()) r_.fail(modules, "catalogue 'modules' is empty; define at least one module");
+    for (const Field& m : mods.items()) {
+      const std::string name = r_.identifier(m.key_node, "module name");
+      readModule(c, name, m.value);
+    }
+    return c;
+  }
+
+ private:
+  void readModule(Catalogue& c, const std::string& name, const YAML::Node& n) {
+    const std::string what = "module '" + name + "'";
+    const Fields f = r_.fields(n, what);
+    const YAML::Node& type_node = r_.require(f, "type", what);
+    const std::string type = r_.text(type_node, what + " 'type'");
+    if (type == "revolute" || type == "prismatic") {
+      r_.checkKeys(f, what, {"type", "axis", "input", "output", "housing", "rotor", "gear", "limits"});
+      JointModule j;
+      j.name = name;
+      j.line = f.line();
+      j.kind = type == "revolute" ? JointKind::Revolute : JointKind::Prismatic;
+      j.axis = axis(r_.require(f, "axis", what), what + " 'axis'");
+      j.input = r_.placement(r_.require(f, "input", what), what + " 'input'");
+      j.output = r_.placement(r_.require(f, "output", what), what + " 'output'");
+      if (const Field* h = f.find("housing")) j.housing = massProperties(h->value, what + " 'housing'");
+      if (const Field* h = f.find("rotor")) j.rotor = massProperties(h->value, what + " 'rotor'");
+      if (const Field* g = f.find("gear")) j.gear = gear(g->value, what + " 'gear'");
+      if (const Field* l = f.find("limits")) j.limits = limits(l->value, what + " 'limits'");
+      c.joints.push_back(j);
+      return;
+    }
+    LinkModule l;
+    l.name = name;
+    l.line = f.line();
+    if (type == "base") {
+      l.kind = LinkModuleKind::Base;
+    } else if (type == "link") {
+      l.kind = LinkModuleKind::Link;
+    } else if (type == "end_effector") {
+      l.kind = LinkModuleKind::EndEffector;
+    } else {
+      r_.fail(type_node, what + " has unknown type '" + type + "'; " + suggestion(type, kTypes) +
+                             "valid types: " + joinList(kTypes));
+    }
+    std::vector<std::string> keys{"type", "mass", "com", "inertia", "ports"};
+    if (l.kind == LinkModuleKind::EndEffector) keys.push_back("tool");
+    r_.checkKeys(f, what, keys);
+    l.mass = massProperties(f, what);
+    const YAML::Node& ports = r_.require(f, "ports", what);
+    if (!ports.IsSequence() || ports.size() == 0)
+      r_.fail(ports, what + " 'ports' must be a non-empty list of placements (port 1, port 2, ...), got " +
+                         describeNode(ports));
+    int k = 1;
+    for (auto it = ports.begin(); it != ports.end(); ++it, ++k)
+      l.ports.push_back(r_.placement(*it, what + " port " + std::to_string(k)));
+    if (l.kind == LinkModuleKind::EndEffector) {
+      if (l.ports.size() != 1)
+        r_.fail(ports, what + ": an end effector has exactly one port, got " + describeNode(ports));
+      l.tool = r_.placement(r_.require(f, "tool", what), what + " 'tool'");
+    }
+    c.links.push_back(l);
+  }
+
+  Vector3 axis(const YAML::Node& n, const std::string& what) const {
+    if (n.IsScalar()) {
+      const std::string s = n.Scalar();
+      const std::vector<std::pair<std::string, Vector3>> named{
+          {"x", Vector3::UnitX()},  {"y", Vector3::UnitY()},  {"z", Vector3::UnitZ()},
+          {"+x", Vector3::UnitX()}, {"+y", Vector3::UnitY()}, {"+z", Vector3::UnitZ()},
+          {"-x", -Vector3::UnitX()}, {"-y", -Vector3::UnitY()}, {"-z", -Vector3::UnitZ()}};
+      for (const auto& [k, v] : named)
+        if (s == k) return v;
+      r_.fail(n, what + " must be x, y, z, -x, -y, -z or a 3-vector, got " + describeNode(n));
+    }
+    const Vector3 v = r_.vector3(n, what);
+    if (!(v.norm() > 1e-12)) r_.fail(n, what + " has zero length; give a non-zero direction");
+    return v.normalized();
+  }
+
+  MassProperties massProperties(const YAML::Node& n, const std::string& what) const {
+    return massProperties(r_.fields(n, what, {"mass", "com", "inertia"}), what);
+  }
+  MassProperties massProperties(const Fields& f, const std::string& what) const {
+    MassProperties mp;
+    if (const Field* m = f.find("mass")) {
+      mp.mass = r_.number(m->value, what + " 'mass'");
+      if (mp.mass < 0.0) r_.fail(m->value, what + " 'mass' must be >= 0, got " + describeNode(m->value));
+    }
+    if (const Field* c = f.find("com")) mp.com = r_.vector3(c->value, what + " 'com'");
+    const Field* i = f.find("inertia");
+    if (i != nullptr) mp.inertia = r_.inertia(i->value, what + " 'inertia'");
+    const std::string bad = checkInertia(mp.mass, mp.inertia);
+    if (!bad.empty()) r_.fail(i != nullptr ? lineOf(i->value) : f.line(), what + ": " + bad);
+    return mp;
+  }
+
+  Gear gear(const YAML::Node& n, const std::string& what) const {
+    const Fields f = r_.fields(n, what, {"ratio", "rotor_inertia", "viscous", "coulomb"});
+    Gear g;
+    if (const Field* e = f.find("ratio")) {
+      g.ratio = r_.number(e->value, what + " 'ratio'");
+      if (g.ratio == 0.0) r_.fail(e->value, what + " 'ratio' must be non-zero");
+    }
+    const auto nonNegative = [&](const char* key, double& out) {
+      if (const Field* e = f.find(key)) {
+        out = r_.number(e->value, what + " '" + key + "'");
+        if (out < 0.0) r_.fail(e->value, what + " '" + key + "' must be >= 0, got " + describeNode(e->value));
+      }
+    };
+    nonNegative("rotor_inertia", g.rotor_inertia);
+    nonNegative("viscous", g.viscous);
+    nonNegative("coulomb", g.coulomb);
+    return g;
+  }
+
+  JointLimits limits(const YAML::Node& n, const std::string& what) const {
+    const Fields f = r_.fields(n, what, {"lower", "upper", "velocity", "effort"});
+    JointLimits l;
+    if (const Field* e = f.find("lower")) l.lower = r_.number(e->value, what + " 'lower'", true);
+    if (const Field* e = f.find("upper")) l.upper = r_.number(e->value, what + " 'upper'", true);
+    if (const Field* e = f.find("velocity")) l.velocity = r_.number(e->value, what + " 'velocity'", true);
+    if (const Field* e = f.find("effort")) l.effort = r_.number(e->value, what + " 'effort'", true);
+    if (!(l.lower <= l.upper) || (std::isinf(l.lower) && l.lower > 0) || (std::isinf(l.upper) && l.upper < 0))
+      r_.fail(f.line(), what + ": need lower <= upper, lower < +inf and upper > -inf");
+    if (l.velocity < 0.0 || l.effort < 0.0) r_.fail(f.line(), what + ": 'velocity' and 'effort' must be >= 0");
+    return l;
+  }
+
+  Reader r_;
+};
+
+}  // namespace
+
+Catalogue loadCatalogueString(const std::string& text, const std::string& source_name) {
+  return readYaml(text, source_name,
+                  [&](const YAML::Node& root) { return CatalogueReader(source_name).read(root); });
+}
+
+Catalogue loadCatalogue(const std::string& path) { return loadCatalogueString(readTextFile(path), path); }
+
+}  // namespace modyn::modular

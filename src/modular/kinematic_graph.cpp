@@ -1,0 +1,192 @@
+// Validation of an AIM and its spanning tree (docs/modular.md#validation).
+#include "modyn/modular/kinematic_graph.hpp"
+
+#include <functional>
+
+#include "modyn/errors.hpp"
+#include "yaml_common.hpp"
+
+namespace modyn::modular {
+
+namespace {
+
+using yamlio::joinList;
+using yamlio::suggestion;
+
+class GraphBuilder {
+ public:
+  GraphBuilder(const Catalogue& c, const AssemblySpec& a) : c_(c), a_(a) {}
+
+  KinematicGraph build() {
+    checkModules();
+    checkPorts();
+    checkColumns();
+    spanningTree();
+    return g_;
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& what) const { throw ParseError(a_.source, line, what); }
+
+  std::string row(int r) const { return "link module '" + a_.links[r].name + "' (row " + std::to_string(r + 1) + ")"; }
+  std::string col(int c) const {
+    return "joint module '" + a_.joints[c].name + "' (column " + std::to_string(c + 1) + ")";
+  }
+  int entryLine(int r, int c) const {
+    const int l = a_.aim_line.size() > 0 ? a_.aim_line(r, c) : 0;
+    return l > 0 ? l : a_.aim_line_first;
+  }
+
+  void checkModules() {
+    std::vector<std::string> link_names, joint_names;
+    for (const LinkModule& m : c_.links) link_names.push_back(m.name);
+    for (const JointModule& m : c_.joints) joint_names.push_back(m.name);
+    const int base = a_.linkIndex(a_.base);
+    if (base < 0) fail(a_.base_line, "the base '" + a_.base + "' is not one of the link modules (rows)");
+    g_.base = base;
+    links_.resize(a_.links.size());
+    for (int r = 0; r < a_.rows(); ++r) {
+      const ModuleInstance& m = a_.links[r];
+      const LinkModule* lm = c_.findLink(m.module);
+      if (lm == nullptr) {
+        if (c_.findJoint(m.module) != nullptr)
+          fail(m.line, row(r) + " is of module '" + m.module + "', a joint module; rows are link modules (" +
+                           joinList(link_names) + ")");
+        fail(m.line, row(r) + " has unknown module '" + m.module + "'; " + suggestion(m.module, link_names) +
+                         "link modules of catalogue '" + c_.name + "': " + joinList(link_names));
+      }
+      if (r == base && lm->kind != LinkModuleKind::Base)
+        fail(m.line, "the base " + row(r) + " is of module '" + m.module + "', a " + toString(lm->kind) +
+                         " module; the base row needs a module of type base");
+      if (r != base && lm->kind == LinkModuleKind::Base)
+        fail(m.line, row(r) + " is of module '" + m.module + "', a base module, but the base is '" + a_.base +
+                         "'; an assembly has one base");
+      links_[r] = lm;
+    }
+    for (int c = 0; c < a_.cols(); ++c) {
+      const ModuleInstance& m = a_.joints[c];
+      if (c_.findJoint(m.module) != nullptr) continue;
+      if (c_.findLink(m.module) != nullptr)
+        fail(m.line, col(c) + " is of module '" + m.module + "', a link module; columns are joint modules (" +
+                         joinList(joint_names) + ")");
+      fail(m.line, col(c) + " has unknown module '" + m.module + "'; " + suggestion(m.module, joint_names) +
+                       "joint modules of catalogue '" + c_.name + "': " + joinList(joint_names));
+    }
+  }
+
+  void checkPorts() {
+    for (int r = 0; r < a_.rows(); ++r) {
+      const int nports = static_cast<int>(links_[r]->ports.size());
+      for (int c = 0; c < a_.cols(); ++c) {
+        const int p = a_.aim(r, c);
+        if (p < 0)
+          fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is " + std::to_string(p) +
+                                    "; entries are port numbers >= 1, or 0");
+        if (p > nports)
+          fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is port " + std::to_string(p) +
+                                    ", but module '" + links_[r]->name + "' has " + std::to_string(nports) +
+                                    (nports == 1 ? " port (1)" : " ports (1 to " + std::to_string(nports) + ")"));
+        for (int c2 = 0; c2 < c && p > 0; ++c2)
+          if (a_.aim(r, c2) == p)
+            fail(entryLine(r, c), "port " + std::to_string(p) + " of " + row(r) + " is used twice: by " + col(c2) +
+                                      " and by " + col(c) + "; a port takes one joint module");
+      }
+    }
+  }
+
+  void checkColumns() {
+    const int cols = a_.cols();
+    ends_.assign(cols, {});
+    for (int c = 0; c < cols; ++c) {
+      for (int r = 0; r < a_.rows(); ++r)
+        if (a_.aim(r, c) != 0) ends_[c].push_back(r);
+      if (ends_[c].size() != 2) {
+        std::string attached = "no link module";
+        if (!ends_[c].empty()) {
+          attached.clear();
+          for (int r : ends_[c]) attached += (attached.empty() ? "" : ", ") + row(r);
+        }
+        fail(a_.joints[c].line, col(c) + " is attached to " + std::to_string(ends_[c].size()) +
+                                    " link modules (" + attached +
+                                    "); a joint module connects exactly two link modules, so its column "
+                                    "has exactly two non-zero entries");
+      }
+    }
+  }
+
+  // Depth-first from the base; a joint reaching a link already in the tree
+  // closes a cycle, a link never reached is disconnected.
+  void spanningTree() {
+    const int rows = a_.rows(), cols = a_.cols();
+    g_.parent_link.assign(cols, -1);
+    g_.child_link.assign(cols, -1);
+    g_.parent_port.assign(cols, 0);
+    g_.child_port.assign(cols, 0);
+    g_.parent_joint.assign(rows, -1);
+    std::vector<bool> seen(rows, false);
+    std::function<void(int)> visit = [&](int r) {
+      seen[r] = true;
+      g_.link_order.push_back(r);
+      const int nports = static_cast<int>(links_[r]->ports.size());
+      for (int p = 1; p <= nports; ++p) {
+        for (int c = 0; c < cols; ++c) {
+          if (a_.aim(r, c) != p || c == g_.parent_joint[r]) continue;
+          const int other = ends_[c][0] == r ? ends_[c][1] : ends_[c][0];
+          if (seen[other]) fail(a_.joints[c].line, "the assembly has a cycle: " + cycle(r, c, other));
+          g_.parent_link[c] = r;
+          g_.child_link[c] = other;
+          g_.parent_port[c] = p;
+          g_.child_port[c] = a_.aim(other, c);
+          g_.parent_joint[other] = c;
+          g_.joint_order.push_back(c);
+          visit(other);
+        }
+      }
+    };
+    visit(g_.base);
+    for (int r = 0; r < rows; ++r)
+      if (!seen[r])
+        fail(a_.links[r].line, row(r) + " is not connected to the base '" + a_.base +
+                                   "' through joint modules; attach it (AIM entries) or remove it");
+  }
+
+  // "a -j- b -k- c -l- a": the tree path from `to` up to the common ancestor
+  // and down to `from`, closed by joint `c`.
+  std::string cycle(int from, int c, int to) const {
+    const auto path = [&](int r) {
+      std::vector<int> p{r};
+      while (g_.parent_joint[p.back()] >= 0) p.push_back(g_.parent_link[g_.parent_joint[p.back()]]);
+      return p;
+    };
+    const std::vector<int> up = path(from), down = path(to);
+    int common = -1;
+    for (int r : up) {
+      for (int s : down)
+        if (r == s) common = r;
+      if (common >= 0) break;
+    }
+    std::string s = a_.links[to].name;
+    for (int r = to; r != common; r = g_.parent_link[g_.parent_joint[r]])
+      s += " -" + a_.joints[g_.parent_joint[r]].name + "- " + a_.links[g_.parent_link[g_.parent_joint[r]]].name;
+    std::vector<int> tail;
+    for (int r = from; r != common; r = g_.parent_link[g_.parent_joint[r]]) tail.push_back(r);
+    for (auto it = tail.rbegin(); it != tail.rend(); ++it)
+      s += " -" + a_.joints[g_.parent_joint[*it]].name + "- " + a_.links[*it].name;
+    s += " -" + a_.joints[c].name + "- " + a_.links[to].name;
+    return s + "; modular assemblies must be trees (closed loops are not supported), remove one of these joint modules";
+  }
+
+  const Catalogue& c_;
+  const AssemblySpec& a_;
+  KinematicGraph g_;
+  std::vector<const LinkModule*> links_;
+  std::vector<std::vector<int>> ends_;
+};
+
+}  // namespace
+
+KinematicGraph buildKinematicGraph(const Catalogue& catalogue, const AssemblySpec& assembly) {
+  return GraphBuilder(catalogue, assembly).build();
+}
+
+}  // namespace modyn::modular
