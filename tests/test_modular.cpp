@@ -163,3 +163,82 @@ TEST(ModularModel, TwoBranchAssemblyEqualsTheTwoBranchTree) {
                    {"right_slide", "right/slide"}},
                   rng);
 }
+
+namespace {
+
+std::vector<std::pair<std::string, std::string>> sameNames(const std::vector<std::string>& names) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& n : names) out.emplace_back(n, n);
+  return out;
+}
+std::vector<std::string> frameNames(const Model& m) {
+  std::vector<std::string> out;
+  for (const Frame& f : m.frames) out.push_back(f.name);
+  return out;
+}
+
+struct Example {
+  const char* catalogue;
+  const char* assembly;
+};
+const Example kExamples[] = {{"modules_catalog.yaml", "modular_6dof_assembly.yaml"},
+                             {"two_branch_catalog.yaml", "two_branch_aim_assembly.yaml"}};
+
+}  // namespace
+
+TEST(ModularExport, YamlModelReloadsToTheSameModel) {
+  std::mt19937_64 rng(11);
+  for (const Example& e : kExamples) {
+    const Catalogue cat = loadCatalogue(modelPath(e.catalogue));
+    const AssemblySpec spec = loadAssembly(modelPath(e.assembly));
+    const ComponentPlan plan = planComponents(cat, spec, buildKinematicGraph(cat, spec));
+    auto built = buildManipulator(plan);
+    auto reloaded = loadYamlString(toYaml(plan), {}, std::string("generated from ") + e.assembly);
+    const Model& a = built->model();
+    const Model& b = reloaded->model();
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(frameNames(a), frameNames(b));
+    EXPECT_EQ(a.armature, b.armature);
+    EXPECT_EQ(a.damping, b.damping);
+    EXPECT_EQ(a.coulomb, b.coulomb);
+    expectSameRobot(a, b, sameNames(frameNames(a)), sameNames(a.jointNamesInOrder()), rng);
+  }
+}
+
+// URDF has no drives (the writer leaves gears out), so the re-imported model's
+// M lacks the reflected rotor inertia and its tau the drive terms; the rest
+// (kinematics, every frame, the rigid-body dynamics) is the same.
+TEST(ModularExport, UrdfReimportsToTheSameModel) {
+  std::mt19937_64 rng(13);
+  for (const Example& e : kExamples) {
+    auto built = assemble(loadCatalogue(modelPath(e.catalogue)), loadAssembly(modelPath(e.assembly)));
+    const Model& a = built->model();
+    auto again = loadUrdfString(toUrdf(a), {}, std::string("exported ") + e.assembly);
+    const Model& b = again->model();
+    ASSERT_EQ(a.jointNamesInOrder(), b.jointNamesInOrder());
+    Data da(a), db(b);
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorX q = test::randomVector(rng, a.nq), v = test::randomVector(rng, a.nv),
+                    acc = test::randomVector(rng, a.nv);
+      forwardKinematics(a, da, q);
+      forwardKinematics(b, db, q);
+      for (const Frame& f : a.frames) {
+        ASSERT_TRUE(b.hasFrame(f.name)) << f.name;
+        const int ia = a.frameId(f.name), ib = b.frameId(f.name);
+        EXPECT_TRUE(updateFramePlacement(a, da, ia).isApprox(updateFramePlacement(b, db, ib), 1e-12)) << f.name;
+        EXPECT_LT(test::maxAbsDiff(frameJacobian(a, da, ia), frameJacobian(b, db, ib)), 1e-12) << f.name;
+      }
+      VectorX drive(a.nv);
+      MatrixX M_drive = MatrixX::Zero(a.nv, a.nv);
+      for (int i = 1; i < a.nbodies; ++i) {
+        const int k = a.idx_v[i];
+        drive[k] = a.armature[i] * acc[k] + a.damping[i] * v[k] + a.coulomb[i] * ((v[k] > 0) - (v[k] < 0));
+        M_drive(k, k) = a.armature[i];
+      }
+      const VectorX ta = rnea(a, da, q, v, acc) - drive;
+      EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)), 1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
+      const MatrixX Ma = crba(a, da, q) - M_drive;
+      EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)), 1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
+    }
+  }
+}

@@ -55,14 +55,16 @@ class GraphBuilder {
         fail(m.line, row(r) + " has unknown module '" + m.module + "'; " + suggestion(m.module, link_names) +
                          "link modules of catalogue '" + c_.name + "': " + joinList(link_names));
       }
-      if (r == base && lm->kind != LinkModuleKind::Base)
-        fail(m.line, "the base " + row(r) + " is of module '" + m.module + "', a " + toString(lm->kind) +
-                         " module; the base row needs a module of type base");
-      if (r != base && lm->kind == LinkModuleKind::Base)
-        fail(m.line, row(r) + " is of module '" + m.module + "', a base module, but the base is '" + a_.base +
-                         "'; an assembly has one base");
       links_[r] = lm;
     }
+    // The named base first: a base module elsewhere is then the second base.
+    if (links_[base]->kind != LinkModuleKind::Base)
+      fail(a_.links[base].line, "the base " + row(base) + " is of module '" + links_[base]->name + "', a " +
+                                    toString(links_[base]->kind) + " module; the base row needs a module of type base");
+    for (int r = 0; r < a_.rows(); ++r)
+      if (r != base && links_[r]->kind == LinkModuleKind::Base)
+        fail(a_.links[r].line, row(r) + " is of module '" + links_[r]->name + "', a base module, but the base is '" +
+                                   a_.base + "'; an assembly has one base");
     for (int c = 0; c < a_.cols(); ++c) {
       const ModuleInstance& m = a_.joints[c];
       if (c_.findJoint(m.module) != nullptr) continue;
