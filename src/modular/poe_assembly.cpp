@@ -1,0 +1,36 @@
+// Local POE parameters of an assembly from its modules' port geometry
+// (docs/modular.md#local-poe-kinematics).
+#include "modyn/modular/poe.hpp"
+
+namespace modyn::modular {
+
+PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly, const KinematicGraph& graph) {
+  PoeModel poe;
+  poe.base = Transform::Identity();  // the base module frame is the world
+  std::vector<int> index(static_cast<size_t>(assembly.cols()), -1);  // POE index of each column
+  for (size_t k = 0; k < graph.joint_order.size(); ++k) index[static_cast<size_t>(graph.joint_order[k])] = static_cast<int>(k);
+  for (const int c : graph.joint_order) {
+    const size_t cc = static_cast<size_t>(c);
+    const int parent_link = graph.parent_link[cc], child_link = graph.child_link[cc];
+    const LinkModule& P = *catalogue.findLink(assembly.links[static_cast<size_t>(parent_link)].module);
+    const LinkModule& C = *catalogue.findLink(assembly.links[static_cast<size_t>(child_link)].module);
+    const JointModule& J = *catalogue.findJoint(assembly.joints[cc].module);
+    // parent frame -> parent's port -> (mated) joint input port -> joint frame
+    const Transform parent_T_joint = P.ports[static_cast<size_t>(graph.parent_port[cc] - 1)] * mate() * J.input.inverse();
+    // joint frame -> output port -> (mated) child's port -> child frame
+    const Transform joint_T_child = J.output * mate() * C.ports[static_cast<size_t>(graph.child_port[cc] - 1)].inverse();
+    PoeJoint j;
+    j.name = assembly.joints[cc].name;
+    j.link_frame = assembly.links[static_cast<size_t>(child_link)].name + "_mount";
+    const int pj = graph.parent_joint[static_cast<size_t>(parent_link)];
+    j.parent = pj < 0 ? -1 : index[static_cast<size_t>(pj)];
+    j.prismatic = J.kind == JointKind::Prismatic;
+    j.T0 = parent_T_joint * joint_T_child;
+    const Motion s_joint = j.prismatic ? Motion(J.axis, Vector3::Zero()) : Motion(Vector3::Zero(), J.axis);
+    j.twist = actInv(joint_T_child, s_joint);  // the joint's twist seen from the child frame
+    poe.joints.push_back(j);
+  }
+  return poe;
+}
+
+}  // namespace modyn::modular
