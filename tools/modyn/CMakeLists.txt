@@ -33,6 +33,12 @@ if(MODYN_BUILD_TESTS)
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_ik ${case})
   endforeach()
+  # modyn assemble and modyn info on assembly files (tools/modyn/tests/modular_tests.py).
+  foreach(case assemble poe info_text errors)
+    add_test(NAME cli_modular_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/modular_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_modular ${case})
+  endforeach()
   # The hand-written YAML UR5 against the same reference values.
   add_test(NAME cli_compute_ur5_yaml COMMAND ${MODYN_CLI_TEST}
     --model ${PROJECT_SOURCE_DIR}/models/ur5.yaml compute_reference ur5)

@@ -5,12 +5,14 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "modyn/modular/model_builder.hpp"
 
 namespace modyn::cli {
 
 struct InfoOptions {
   ModelOptions model;
   bool json = false;
+  std::string catalogue_path;  // assembly files: overrides the file's 'catalog'
 };
 void runInfo(const InfoOptions& options, std::ostream& out);
 
@@ -42,5 +44,26 @@ struct SimulateOptions {
   std::string q0, v0;  // comma-separated, model order; default neutral / zero
 };
 void runSimulate(const SimulateOptions& options, std::ostream& out);
+
+// A modular assembly read and validated (assemble_command.cpp).
+struct ModularInput {
+  modular::Catalogue catalogue;
+  std::string catalogue_path;
+  modular::AssemblySpec assembly;
+  modular::KinematicGraph graph;
+  modular::ComponentPlan plan;
+};
+// The catalogue is catalogue_path, or the assembly's 'catalog' when empty.
+ModularInput loadModularInput(const std::string& assembly_path, const std::string& catalogue_path);
+
+struct AssembleOptions {
+  std::string catalogue_path;
+  std::string assembly_path;
+  std::string out_path;  // .yaml, .yml or .urdf
+};
+void runAssemble(const AssembleOptions& options, std::ostream& out);  // assemble_command.cpp
+
+// modyn info on an assembly file: AIM, kinematic graph, POE parameters (assembly_info.cpp).
+void runAssemblyInfo(const InfoOptions& options, std::ostream& out);
 
 }  // namespace modyn::cli

@@ -1,6 +1,7 @@
-// modyn info MODEL [--json]
+// modyn info MODEL [--json]  (assembly files: assembly_info.cpp)
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -167,6 +168,12 @@ void infoText(const Model& m, std::ostream& out) {
 }  // namespace
 
 void runInfo(const InfoOptions& options, std::ostream& out) {
+  // A YAML file with an 'aim' key is a modular assembly, not a model.
+  const std::string ext = std::filesystem::path(options.model.path).extension().string();
+  if ((ext == ".yaml" || ext == ".yml") && modular::isAssemblyFile(options.model.path))
+    return runAssemblyInfo(options, out);
+  if (!options.catalogue_path.empty())
+    throw InputError("--catalog is for assembly files; '" + options.model.path + "' is a model file");
   std::unique_ptr<Manipulator> robot = loadForCli(options.model);
   const Model& m = robot->model();
   if (options.json) {

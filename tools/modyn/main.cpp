@@ -3,6 +3,8 @@
 //   modyn compute MODEL --frame NAME --states FILE.json
 //   modyn ik MODEL --frame NAME --targets FILE.json [--timeout-ms T] [--seed S]
 //   modyn simulate MODEL --time T [--dt DT] --out FILE.csv
+//   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
+//   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
       "info", "Print dof, joints, bodies, frames, the tree, total mass and warnings of a model");
   addModelOptions(*info_cmd, info.model);
   info_cmd->add_flag("--json", info.json, "Print one JSON object instead of text");
+  info_cmd->add_option("--catalog", info.catalogue_path,
+                       "Assembly files: the module catalogue (default: the file's 'catalog' key)");
 
   ComputeOptions compute;
   bool pretty = false;
@@ -75,6 +79,13 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("--q0", simulate.q0, "Initial configuration, comma-separated, model order");
   simulate_cmd->add_option("--v0", simulate.v0, "Initial velocity, comma-separated, model order");
 
+  AssembleOptions assemble;
+  CLI::App* assemble_cmd = app.add_subcommand(
+      "assemble", "Generate the model of a modular robot from a module catalogue and an AIM assembly file");
+  assemble_cmd->add_option("catalogue", assemble.catalogue_path, "Module catalogue (.yaml)")->required();
+  assemble_cmd->add_option("assembly", assemble.assembly_path, "Assembly file with the AIM (.yaml)")->required();
+  assemble_cmd->add_option("--out,-o", assemble.out_path, "Model file to write: .yaml, .yml or .urdf")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,6 +100,8 @@ int main(int argc, char** argv) {
     } else if (ik_cmd->parsed()) {
       ik.indent = ik_pretty ? 2 : -1;
       runIk(ik, out);
+    } else if (assemble_cmd->parsed()) {
+      runAssemble(assemble, out);
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
     } else {

@@ -1,0 +1,182 @@
+// modyn info ASSEMBLY.yaml [--catalog FILE] [--json]: the AIM, the kinematic
+// graph and the local POE parameters of a modular assembly (docs/cli.md).
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "modyn/modular/poe.hpp"
+
+namespace modyn::cli {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+using namespace modular;
+
+std::string num(double x) {
+  if (std::abs(x) < 5e-13) x = 0.0;  // print rounding noise of pi rotations as 0
+  std::ostringstream s;
+  s << std::setprecision(6) << x;
+  return s.str();
+}
+std::string vec(const Vector3& v) {
+  std::ostringstream s;
+  s << "[" << num(v.x()) << ", " << num(v.y()) << ", " << num(v.z()) << "]";
+  return s.str();
+}
+ojson jmatrix(const Transform& T) {
+  ojson a = ojson::array();
+  const Matrix4 M = T.matrix();
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 4; ++k) a.push_back(M(i, k));
+  return a;
+}
+
+const char* jointType(const Catalogue& c, const ModuleInstance& j) {
+  return c.findJoint(j.module)->kind == JointKind::Prismatic ? "prismatic" : "revolute";
+}
+
+ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) {
+  const AssemblySpec& a = in.assembly;
+  const KinematicGraph& g = in.graph;
+  ojson j = ojson::object();
+  j["assembly"] = a.name;
+  j["catalogue"] = in.catalogue.name;
+  j["catalogue_file"] = in.catalogue_path;
+  j["base"] = a.base;
+  j["dof"] = m.nv;
+  j["total_mass"] = m.totalMass();
+  ojson links = ojson::array(), joints = ojson::array();
+  for (const ModuleInstance& l : a.links) {
+    const LinkModule& lm = *in.catalogue.findLink(l.module);
+    links.push_back({{"name", l.name}, {"module", l.module}, {"type", toString(lm.kind)}, {"ports", lm.ports.size()}});
+  }
+  for (const ModuleInstance& jm : a.joints)
+    joints.push_back({{"name", jm.name}, {"module", jm.module}, {"type", jointType(in.catalogue, jm)}});
+  j["links"] = std::move(links);
+  j["joints"] = std::move(joints);
+  ojson aim = ojson::array();
+  for (int r = 0; r < a.rows(); ++r) {
+    ojson row = ojson::array();
+    for (int c = 0; c < a.cols(); ++c) row.push_back(a.aim(r, c));
+    aim.push_back(std::move(row));
+  }
+  j["aim"] = std::move(aim);
+  ojson edges = ojson::array();
+  for (int c : g.joint_order) {
+    const size_t k = static_cast<size_t>(c);
+    edges.push_back({{"joint", a.joints[k].name},
+                     {"parent", a.links[static_cast<size_t>(g.parent_link[k])].name},
+                     {"parent_port", g.parent_port[k]},
+                     {"child", a.links[static_cast<size_t>(g.child_link[k])].name},
+                     {"child_port", g.child_port[k]}});
+  }
+  j["graph"] = {{"edges", std::move(edges)}, {"joint_order", m.jointNamesInOrder()}};
+  ojson p = ojson::array();
+  for (const PoeJoint& pj : poe.joints)
+    p.push_back({{"joint", pj.name},
+                 {"type", pj.prismatic ? "prismatic" : "revolute"},
+                 {"parent", pj.parent < 0 ? ojson(nullptr) : ojson(poe.joints[static_cast<size_t>(pj.parent)].name)},
+                 {"link_frame", pj.link_frame},
+                 {"T0", jmatrix(pj.T0)},
+                 {"twist", {pj.twist.v.x(), pj.twist.v.y(), pj.twist.v.z(), pj.twist.w.x(), pj.twist.w.y(),
+                            pj.twist.w.z()}}});
+  j["poe"] = {{"base", jmatrix(poe.base)}, {"joints", std::move(p)}};
+  return j;
+}
+
+void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {
+  std::vector<size_t> width;
+  for (const auto& r : rows)
+    for (size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  for (const auto& r : rows) {
+    std::string line = " ";
+    for (size_t c = 0; c < r.size(); ++c) {
+      line += " ";
+      line += r[c];
+      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size(), ' ');
+    }
+    out << line << "\n";
+  }
+}
+
+void printSubtree(const ModularInput& in, int row, int depth, std::ostream& out) {
+  const AssemblySpec& a = in.assembly;
+  const KinematicGraph& g = in.graph;
+  for (int c : g.joint_order) {
+    const size_t k = static_cast<size_t>(c);
+    if (g.parent_link[k] != row) continue;
+    const ModuleInstance& child = a.links[static_cast<size_t>(g.child_link[k])];
+    out << std::string(static_cast<size_t>(4 + 2 * depth), ' ') << "port " << g.parent_port[k] << " -> "
+        << a.joints[k].name << " (" << a.joints[k].module << ", " << jointType(in.catalogue, a.joints[k])
+        << ") -> port " << g.child_port[k] << " of " << child.name << " (" << child.module << ")\n";
+    printSubtree(in, g.child_link[k], depth + 1, out);
+  }
+}
+
+void assemblyText(const ModularInput& in, const Model& m, const PoeModel& poe, std::ostream& out) {
+  const AssemblySpec& a = in.assembly;
+  out << "assembly: " << a.name << "  (catalogue '" << in.catalogue.name << "', " << in.catalogue_path << ")\n";
+  out << "dof: " << m.nv << "  (" << a.rows() << " link modules, " << a.cols() << " joint modules, base '"
+      << a.base << "')\n";
+  out << "total mass: " << num(m.totalMass()) << " kg\n";
+
+  out << "\nlink modules (AIM rows):\n";
+  std::vector<std::vector<std::string>> rows{{"#", "name", "module", "type", "ports"}};
+  for (int r = 0; r < a.rows(); ++r) {
+    const LinkModule& lm = *in.catalogue.findLink(a.links[static_cast<size_t>(r)].module);
+    rows.push_back({std::to_string(r + 1), a.links[static_cast<size_t>(r)].name, lm.name, toString(lm.kind),
+                    std::to_string(lm.ports.size())});
+  }
+  printTable(rows, out);
+  out << "\njoint modules (AIM columns):\n";
+  rows = {{"#", "name", "module", "type"}};
+  for (int c = 0; c < a.cols(); ++c)
+    rows.push_back({std::to_string(c + 1), a.joints[static_cast<size_t>(c)].name,
+                    a.joints[static_cast<size_t>(c)].module, jointType(in.catalogue, a.joints[static_cast<size_t>(c)])});
+  printTable(rows, out);
+
+  out << "\nAIM (entry: the port of the row's module the column's joint module is attached to, 0: none):\n";
+  std::vector<std::string> header{""};
+  for (const ModuleInstance& j : a.joints) header.push_back(j.name);
+  rows = {header};
+  for (int r = 0; r < a.rows(); ++r) {
+    std::vector<std::string> row{a.links[static_cast<size_t>(r)].name};
+    for (int c = 0; c < a.cols(); ++c) row.push_back(std::to_string(a.aim(r, c)));
+    rows.push_back(row);
+  }
+  printTable(rows, out);
+
+  out << "\nkinematic graph (spanning tree from the base, joints in q order):\n";
+  out << "  " << a.base << " (" << a.links[static_cast<size_t>(in.graph.base)].module << ")\n";
+  printSubtree(in, in.graph.base, 0, out);
+
+  out << "\nlocal POE parameters (T_{p,i}(q) = T_{p,i}(0) exp(s_i q_i); link frame i is the module frame of the\n"
+         "link joint i carries, the frame '<link>_mount' of the model; s_i = [v; w] in link frame i):\n";
+  rows = {{"joint", "parent", "link frame", "T(0) xyz", "T(0) rpy", "twist v", "twist w"}};
+  for (const PoeJoint& pj : poe.joints)
+    rows.push_back({pj.name, pj.parent < 0 ? a.base : poe.joints[static_cast<size_t>(pj.parent)].name,
+                    pj.link_frame, vec(pj.T0.p), vec(rpyFromRotation(pj.T0.R)), vec(pj.twist.v), vec(pj.twist.w)});
+  printTable(rows, out);
+}
+
+}  // namespace
+
+void runAssemblyInfo(const InfoOptions& options, std::ostream& out) {
+  const ModularInput in = loadModularInput(options.model.path, options.catalogue_path);
+  const std::unique_ptr<Manipulator> robot = buildManipulator(in.plan);
+  const PoeModel poe = poeFromAssembly(in.catalogue, in.assembly, in.graph);
+  if (options.json) {
+    out << assemblyJson(in, robot->model(), poe).dump(2) << "\n";
+  } else {
+    std::ostringstream s;
+    assemblyText(in, robot->model(), poe, s);
+    out << s.str();
+  }
+}
+
+}  // namespace modyn::cli

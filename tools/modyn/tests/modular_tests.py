@@ -1,0 +1,206 @@
+#!/usr/bin/env python3
+"""Tests of `modyn assemble` and `modyn info` on assembly files, run by ctest
+(tools/modyn/CMakeLists.txt).
+
+  modular_tests.py --modyn EXE --source DIR --work DIR CASE
+
+CASE is one of: assemble, poe, info_text, errors. `poe` evaluates the POE
+parameters that `modyn info --json` prints with its own product of
+exponentials (below) and compares the link poses with `modyn compute` on the
+assembled model. Only the Python standard library is used.
+"""
+import argparse
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+
+
+def run(args, expect_ok=True):
+    p = subprocess.run([ARGS.modyn] + args, capture_output=True, text=True, timeout=300)
+    check(p.returncode >= 0, f"modyn {' '.join(args)} was killed by signal {-p.returncode}\n{p.stderr}")
+    if expect_ok:
+        check(p.returncode == 0, f"modyn {' '.join(args)} exited {p.returncode}:\n{p.stderr}")
+    return p
+
+
+def model(name):
+    return os.path.join(ARGS.source, "models", name)
+
+
+def work(name):
+    os.makedirs(ARGS.work, exist_ok=True)
+    return os.path.join(ARGS.work, name)
+
+
+def write(name, content):
+    path = work(name)
+    with open(path, "w") as f:
+        f.write(content if isinstance(content, str) else json.dumps(content))
+    return path
+
+
+EXAMPLES = [("modules_catalog.yaml", "modular_6dof_assembly.yaml", "gripper"),
+            ("two_branch_catalog.yaml", "two_branch_aim_assembly.yaml", "left_finger.p2")]
+
+
+def compute(path, frame, joint_names, qs):
+    states = write("states.json", {"joint_names": joint_names, "states": [{"q": q} for q in qs]})
+    return json.loads(run(["compute", path, "--frame", frame, "--states", states]).stdout)["states"]
+
+
+def max_diff(a, b):
+    check(len(a) == len(b), f"length {len(a)} != {len(b)}")
+    return max(abs(x - y) for x, y in zip(a, b))
+
+
+def case_assemble():
+    rng = random.Random(3)
+    for cat, asm, frame in EXAMPLES:
+        info = json.loads(run(["info", model(asm), "--json"]).stdout)
+        outs = {}
+        for ext in ("yaml", "urdf"):
+            out = work(asm.replace(".yaml", "." + ext))
+            p = run(["assemble", model(cat), model(asm), "--out", out])
+            check(f"wrote {out}: model '{info['assembly']}', {info['dof']} dof" in p.stdout, p.stdout)
+            if ext == "urdf" and cat == "modules_catalog.yaml":
+                check("URDF has no gears" in p.stderr, f"no warning about the drives:\n{p.stderr}")
+            m = json.loads(run(["info", out, "--json"]).stdout)
+            check(m["dof"] == info["dof"], f"{out}: dof {m['dof']} != {info['dof']}")
+            check(m["joint_names"] == info["graph"]["joint_order"], f"{out}: joint order {m['joint_names']}")
+            check(abs(m["total_mass"] - info["total_mass"]) < 1e-12, f"{out}: total mass {m['total_mass']}")
+            outs[ext] = out
+        names = info["graph"]["joint_order"]
+        qs = [[rng.uniform(-1, 1) for _ in names] for _ in range(5)]
+        a = compute(outs["yaml"], frame, names, qs)
+        b = compute(outs["urdf"], frame, names, qs)
+        for k, (x, y) in enumerate(zip(a, b)):
+            check(max_diff(x["pose"], y["pose"]) < 1e-12, f"{asm}: state {k}: .yaml and .urdf poses differ")
+            check(max_diff(x["jacobian"], y["jacobian"]) < 1e-12, f"{asm}: state {k}: Jacobians differ")
+
+
+# 4x4 matrices as lists of rows.
+def mul(a, b):
+    return [[sum(a[i][k] * b[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
+
+
+def exp_twist(s, q):
+    """exp([v; w] q) for a unit rotation (|w| = 1) or a translation (w = 0)."""
+    v, w = s[:3], s[3:]
+    if max(abs(x) for x in w) == 0.0:
+        return [[1, 0, 0, v[0] * q], [0, 1, 0, v[1] * q], [0, 0, 1, v[2] * q], [0, 0, 0, 1]]
+    c, sn = math.cos(q), math.sin(q)
+    W = [[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]
+    W2 = [[sum(W[i][k] * W[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    R = [[(i == j) + sn * W[i][j] + (1 - c) * W2[i][j] for j in range(3)] for i in range(3)]
+    # p = (I q + (1 - cos q) W + (q - sin q) W^2) v
+    G = [[(i == j) * q + (1 - c) * W[i][j] + (q - sn) * W2[i][j] for j in range(3)] for i in range(3)]
+    p = [sum(G[i][k] * v[k] for k in range(3)) for i in range(3)]
+    return [R[0] + [p[0]], R[1] + [p[1]], R[2] + [p[2]], [0, 0, 0, 1]]
+
+
+def case_poe():
+    rng = random.Random(5)
+    for cat, asm, _ in EXAMPLES:
+        info = json.loads(run(["info", model(asm), "--json"]).stdout)
+        out = work(asm.replace(".yaml", "_poe.yaml"))
+        run(["assemble", model(cat), model(asm), "--out", out])
+        joints = info["poe"]["joints"]
+        names = [j["joint"] for j in joints]
+        check(names == info["graph"]["joint_order"], f"{asm}: POE joints {names}")
+        base = [info["poe"]["base"][4 * i:4 * i + 4] for i in range(4)]
+        qs = [[rng.uniform(-1, 1) for _ in names] for _ in range(4)]
+        for j in joints:
+            got = compute(out, j["link_frame"], names, qs)
+            for k, q in enumerate(qs):
+                # T_0i = T_0p(i) T_{p(i),i}(0) exp(s_i q_i), up the chain of parents.
+                poses = {}
+                for i, jj in enumerate(joints):
+                    parent = base if jj["parent"] is None else poses[jj["parent"]]
+                    T0 = [jj["T0"][4 * r:4 * r + 4] for r in range(4)]
+                    poses[jj["joint"]] = mul(mul(parent, T0), exp_twist(jj["twist"], q[i]))
+                mine = [x for row in poses[j["joint"]] for x in row]
+                d = max_diff(mine, got[k]["pose"])
+                check(d < 1e-12, f"{asm}: state {k}: frame {j['link_frame']}: POE pose differs by {d:.3g}")
+
+
+def case_info_text():
+    out = run(["info", model("modular_6dof_assembly.yaml")]).stdout
+    for needle in ["assembly: modular_6dof  (catalogue 'modkit'",
+                   "dof: 6  (7 link modules, 6 joint modules, base 'plate')",
+                   "AIM (entry:", "kinematic graph", "local POE parameters",
+                   "port 5 -> j2 (RD80, revolute) -> port 1 of upper_arm (OFFSET300)"]:
+        check(needle in out, f"'{needle}' not in the output:\n{out}")
+    rows = [line.split() for line in out.splitlines() if line.startswith("  cube ")]
+    check(rows and rows[0][1:] == ["1", "5", "0", "0", "0", "0"], f"AIM row of 'cube': {rows}")
+    # --catalog overrides the file's catalogue, and the JSON has the file's AIM.
+    j = json.loads(run(["info", model("two_branch_aim_assembly.yaml"), "--catalog",
+                        model("two_branch_catalog.yaml"), "--json"]).stdout)
+    check(j["aim"][1] == [1, 2, 0, 0, 3, 0, 0], f"AIM row of the torso: {j['aim'][1]}")
+    check(j["dof"] == 7 and j["base"] == "base", f"dof {j['dof']}, base {j['base']}")
+
+
+def expect_error(args, *needles, code=1):
+    p = run(args, expect_ok=False)
+    check(p.returncode == code, f"modyn {' '.join(args)}: exit {p.returncode}, expected {code}\n{p.stderr}")
+    for n in needles:
+        check(n in p.stderr, f"modyn {' '.join(args)}: '{n}' not in stderr:\n{p.stderr}")
+    check(p.stdout == "", f"modyn {' '.join(args)}: output on failure:\n{p.stdout}")
+
+
+def case_errors():
+    cat, asm = model("modules_catalog.yaml"), model("modular_6dof_assembly.yaml")
+    expect_error(["assemble", cat, asm], "--out", code=2)
+    expect_error(["assemble", cat, asm, "--out", work("x.sdf")], "extension must be .yaml, .yml or .urdf")
+    expect_error(["assemble", cat, "/nonexistent/a.yaml", "--out", work("x.yaml")],
+                 "cannot open assembly file '/nonexistent/a.yaml'")
+    expect_error(["assemble", "/nonexistent/c.yaml", asm, "--out", work("x.yaml")],
+                 "cannot open catalogue file '/nonexistent/c.yaml'")
+    with open(asm) as f:
+        text = f.read()
+    # The cube's port 5 taken twice: by j2 and by j3.
+    bad = text.replace("  - [0, 1, 2, 0, 0, 0]   # upper_arm", "  - [0, 1, 0, 0, 0, 0]   # upper_arm").replace(
+        "  - [1, 5, 0, 0, 0, 0]   # cube", "  - [1, 5, 5, 0, 0, 0]   # cube")
+    check(bad != text, "the test's edit of the assembly did not apply")
+    path = write("bad_aim_assembly.yaml", bad)
+    line = bad.splitlines().index("  - [1, 5, 5, 0, 0, 0]   # cube") + 1
+    expect_error(["assemble", cat, path, "--out", work("x.yaml")],
+                 f"bad_aim_assembly.yaml:{line}: port 5 of link module 'cube' (row 2) is used twice")
+    expect_error(["info", path, "--catalog", cat], f"bad_aim_assembly.yaml:{line}:")
+    # No catalogue: neither in the file nor given.
+    nocat = write("nocat_assembly.yaml", text.replace("catalog: modules_catalog.yaml\n", ""))
+    expect_error(["info", nocat], "names no catalogue", "--catalog FILE")
+    expect_error(["info", model("ur5.yaml"), "--catalog", cat], "--catalog is for assembly files")
+    check(not os.path.exists(work("x.yaml")), "a model file was written despite the errors")
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--modyn", required=True)
+    ap.add_argument("--source", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("case", choices=["assemble", "poe", "info_text", "errors"])
+    ARGS = ap.parse_args()
+    try:
+        globals()["case_" + ARGS.case]()
+    except Failure as e:
+        print(f"FAIL {ARGS.case}: {e}")
+        return 1
+    print(f"ok {ARGS.case}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
