@@ -4,6 +4,10 @@
 
 namespace modyn::modular {
 
+namespace {
+Inertia toInertia(const MassProperties& m) { return Inertia(m.mass, m.com, m.inertia); }
+}  // namespace
+
 PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly, const KinematicGraph& graph) {
   PoeModel poe;
   poe.base = Transform::Identity();  // the base module frame is the world
@@ -28,6 +32,16 @@ PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembl
     j.T0 = parent_T_joint * joint_T_child;
     const Motion s_joint = j.prismatic ? Motion(J.axis, Vector3::Zero()) : Motion(Vector3::Zero(), J.axis);
     j.twist = actInv(joint_T_child, s_joint);  // the joint's twist seen from the child frame
+    // Link i carries its module, the rotor of joint i, and the housings of the
+    // joints on its ports (added below, when they are reached).
+    j.inertia = toInertia(C.mass) + toInertia(J.rotor).transformed(joint_T_child.inverse());
+    j.armature = J.gear.ratio * J.gear.ratio * J.gear.rotor_inertia;
+    j.damping = J.gear.viscous;
+    j.coulomb = J.gear.coulomb;
+    if (j.parent >= 0) {
+      PoeJoint& p = poe.joints[static_cast<size_t>(j.parent)];
+      p.inertia = p.inertia + toInertia(J.housing).transformed(parent_T_joint);
+    }
     poe.joints.push_back(j);
   }
   return poe;

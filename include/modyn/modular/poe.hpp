@@ -15,6 +15,7 @@
 
 #include "modyn/algorithms/kinematics.hpp"
 #include "modyn/ik/dh.hpp"
+#include "modyn/math/inertia.hpp"
 #include "modyn/modular/kinematic_graph.hpp"
 
 namespace modyn::modular {
@@ -26,10 +27,15 @@ struct PoeJoint {
   Transform T0;            // T_{p(i),i}(0): link frame i in its parent link frame at q = 0
   Motion twist;            // s_i in link frame i, [v; w]
   bool prismatic = false;
+  // For the dynamics (closed_form_dynamics.hpp): everything rigidly attached
+  // to link i, in link frame i, and the joint's drive and spring.
+  Inertia inertia;
+  double armature = 0.0, damping = 0.0, coulomb = 0.0, stiffness = 0.0, rest = 0.0;
 };
 
 struct PoeModel {
   Transform base;                // world_T_(base link frame)
+  Vector3 gravity{0.0, 0.0, -9.81};  // in the world
   std::vector<PoeJoint> joints;  // in q order, every parent before its children
   int size() const { return static_cast<int>(joints.size()); }
   // Whether joint i's parent is i - 1 for every i (a serial chain).
@@ -41,6 +47,12 @@ struct PoeModel {
 // (the model's frame "<link>_mount"), the base link frame is the world; joints
 // in the model's q order.
 PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly, const KinematicGraph& graph);
+
+// The POE form of a compiled Model whose joints all have one coordinate
+// (revolute, prismatic, screw): link frame i is body i's frame, T(0) its joint
+// placement, s_i its joint motion; inertias, drives, springs and gravity are
+// copied. Throws ArgumentError for free-flyers.
+PoeModel poeFromModel(const Model& model);
 
 // Workspace of the POE algorithms, sized once.
 struct PoeData {
