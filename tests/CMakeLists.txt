@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 # One executable per test file; tests read ../shared relative to the source tree.
 file(GLOB MODYN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_library(modyn_test_support STATIC support/test_models.cpp support/alloc_counter.cpp)
+add_library(modyn_test_support STATIC support/test_models.cpp support/alloc_counter.cpp support/random_assembly.cpp)
 target_include_directories(modyn_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(modyn_test_support PUBLIC modyn GTest::gtest)
 target_compile_definitions(modyn_test_support PUBLIC

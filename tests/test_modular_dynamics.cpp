@@ -7,6 +7,7 @@
 #include "modyn/modular/closed_form_dynamics.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
+#include "support/random_assembly.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -14,64 +15,12 @@ using namespace modyn::modular;
 
 namespace {
 
-// prefix + k, appended (GCC 12 warns falsely about "L" + std::to_string(k)).
-std::string named(const char* prefix, int k) { return std::string(prefix).append(std::to_string(k)); }
-
-// A random serial-or-branching assembly of random modules (as in test_modular_poe).
+// A random assembly's model and its POE form.
 std::unique_ptr<Manipulator> randomAssembly(std::mt19937_64& rng, int njoints, PoeModel& poe) {
-  Catalogue cat;
-  cat.name = "random";
-  LinkModule base;
-  base.name = "BASE";
-  base.kind = LinkModuleKind::Base;
-  base.ports = {test::randomTransform(rng), test::randomTransform(rng)};
-  cat.links.push_back(base);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int k = 0; k < 3; ++k) {
-    LinkModule l;
-    l.name = named("L", k);
-    l.mass = test::randomMassProperties(rng);
-    for (int p = 0; p < 3; ++p) l.ports.push_back(test::randomTransform(rng));
-    cat.links.push_back(l);
-    JointModule j;
-    j.name = named("J", k);
-    j.kind = k == 2 ? JointKind::Prismatic : JointKind::Revolute;
-    j.axis = test::randomTransform(rng).R.col(1);
-    j.input = test::randomTransform(rng);
-    j.output = test::randomTransform(rng);
-    j.housing = test::randomMassProperties(rng);
-    j.rotor = test::randomMassProperties(rng);
-    j.gear = Gear{1.0 + 50.0 * u(rng), 1e-4 * u(rng), 0.3 * u(rng), 0.2 * u(rng)};
-    cat.joints.push_back(j);
-  }
-  AssemblySpec spec;
-  spec.base = "b";
-  spec.links.push_back({"b", "BASE", 0});
-  std::vector<std::vector<bool>> used{{false, false}};
-  std::vector<std::array<int, 3>> edges;  // parent row, parent port, child port
-  for (int c = 0; c < njoints; ++c) {
-    std::vector<std::pair<int, int>> free;
-    for (size_t r = 0; r < used.size(); ++r)
-      for (size_t p = 0; p < used[r].size(); ++p)
-        if (!used[r][p]) free.emplace_back(static_cast<int>(r), static_cast<int>(p));
-    const auto [row, port] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
-    used[static_cast<size_t>(row)][static_cast<size_t>(port)] = true;
-    const int in = std::uniform_int_distribution<int>(0, 2)(rng);
-    std::vector<bool> mine(3, false);
-    mine[static_cast<size_t>(in)] = true;
-    used.push_back(mine);
-    spec.links.push_back({named("l", c), named("L", std::uniform_int_distribution<int>(0, 2)(rng)), 0});
-    spec.joints.push_back({named("j", c), named("J", std::uniform_int_distribution<int>(0, 2)(rng)), 0});
-    edges.push_back({row, port + 1, in + 1});
-  }
-  spec.aim.setZero(spec.rows(), spec.cols());
-  for (int c = 0; c < spec.cols(); ++c) {
-    spec.aim(edges[static_cast<size_t>(c)][0], c) = edges[static_cast<size_t>(c)][1];
-    spec.aim(c + 1, c) = edges[static_cast<size_t>(c)][2];
-  }
-  const KinematicGraph g = buildKinematicGraph(cat, spec);
-  poe = poeFromAssembly(cat, spec, g);
-  return buildManipulator(planComponents(cat, spec, g));
+  const test::RandomAssembly r = test::randomAssembly(rng, njoints);
+  const KinematicGraph g = buildKinematicGraph(r.catalogue, r.spec);
+  poe = poeFromAssembly(r.catalogue, r.spec, g);
+  return buildManipulator(planComponents(r.catalogue, r.spec, g));
 }
 
 // tau = M qdd + C qd + N + friction equals rnea, M equals crba, N the gravity.

@@ -9,6 +9,7 @@
 #include "modyn/modular/poe.hpp"
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/random_assembly.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -20,71 +21,6 @@ const double kPi = 3.14159265358979323846;
 
 // prefix + k, appended (GCC 12 warns falsely about "L" + std::to_string(k)).
 std::string named(const char* prefix, int k) { return std::string(prefix).append(std::to_string(k)); }
-
-// A random catalogue (random port placements, axes, masses) and a random tree
-// AIM over it: each new link module hangs from a free port of an earlier one.
-struct RandomAssembly {
-  Catalogue catalogue;
-  AssemblySpec spec;
-};
-RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
-  RandomAssembly r;
-  std::uniform_int_distribution<int> nports(1, 4);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  LinkModule base;
-  base.name = "BASE";
-  base.kind = LinkModuleKind::Base;
-  base.ports = {test::randomTransform(rng), test::randomTransform(rng)};
-  r.catalogue.links.push_back(base);
-  for (int k = 0; k < 3; ++k) {
-    LinkModule l;
-    l.name = named("L", k);
-    l.mass = test::randomMassProperties(rng);
-    for (int p = nports(rng) + 1; p > 0; --p) l.ports.push_back(test::randomTransform(rng));
-    r.catalogue.links.push_back(l);
-    JointModule j;
-    j.name = named("J", k);
-    j.kind = k == 2 ? JointKind::Prismatic : JointKind::Revolute;
-    j.axis = test::randomTransform(rng).R.col(0);
-    j.input = test::randomTransform(rng);
-    j.output = test::randomTransform(rng);
-    j.housing = test::randomMassProperties(rng);
-    j.rotor = test::randomMassProperties(rng);
-    j.gear = Gear{1.0 + 50.0 * u(rng), 1e-5 * u(rng), 0.1 * u(rng), 0.0};
-    r.catalogue.joints.push_back(j);
-  }
-  r.catalogue.name = "random";
-  r.spec.base = "b";
-  r.spec.links.push_back({"b", "BASE", 0});
-  std::vector<std::vector<bool>> used{std::vector<bool>(base.ports.size(), false)};
-  std::vector<std::pair<int, int>> edges;  // (parent row, port), child row = column + 1
-  std::vector<int> child_port;
-  for (int c = 0; c < njoints; ++c) {
-    std::vector<std::pair<int, int>> free;
-    for (size_t row = 0; row < used.size(); ++row)
-      for (size_t p = 0; p < used[row].size(); ++p)
-        if (!used[row][p]) free.emplace_back(static_cast<int>(row), static_cast<int>(p));
-    if (free.empty()) break;
-    const auto [row, port] = free[std::uniform_int_distribution<size_t>(0, free.size() - 1)(rng)];
-    used[static_cast<size_t>(row)][static_cast<size_t>(port)] = true;
-    const int module = std::uniform_int_distribution<int>(1, 3)(rng);
-    const LinkModule& lm = r.catalogue.links[static_cast<size_t>(module)];
-    const int in = std::uniform_int_distribution<int>(0, static_cast<int>(lm.ports.size()) - 1)(rng);
-    std::vector<bool> u2(lm.ports.size(), false);
-    u2[static_cast<size_t>(in)] = true;
-    used.push_back(u2);
-    r.spec.links.push_back({named("l", c), lm.name, 0});
-    r.spec.joints.push_back({named("j", c), "J" + std::to_string(std::uniform_int_distribution<int>(0, 2)(rng)), 0});
-    edges.emplace_back(row, port + 1);
-    child_port.push_back(in + 1);
-  }
-  r.spec.aim.setZero(r.spec.rows(), r.spec.cols());
-  for (int c = 0; c < r.spec.cols(); ++c) {
-    r.spec.aim(edges[static_cast<size_t>(c)].first, c) = edges[static_cast<size_t>(c)].second;
-    r.spec.aim(c + 1, c) = child_port[static_cast<size_t>(c)];
-  }
-  return r;
-}
 
 // POE link poses and Jacobians against the model's frames "<link>_mount".
 void expectPoeMatchesModel(const Catalogue& cat, const AssemblySpec& spec, std::mt19937_64& rng) {
@@ -129,7 +65,7 @@ TEST(ModularPoe, ExamplesMatchTheModel) {
 TEST(ModularPoe, RandomAssembliesMatchTheModel) {
   std::mt19937_64 rng(19);
   for (int k = 0; k < 30; ++k) {
-    const RandomAssembly r = randomAssembly(rng, 1 + k % 9);
+    const test::RandomAssembly r = test::randomAssembly(rng, 1 + k % 9);
     expectPoeMatchesModel(r.catalogue, r.spec, rng);
   }
 }
@@ -153,7 +89,7 @@ TEST(ModularPoe, SixDofParametersByHand) {
 
 TEST(ModularPoe, JacobianMatchesFiniteDifferences) {
   std::mt19937_64 rng(23);
-  const RandomAssembly r = randomAssembly(rng, 8);
+  const test::RandomAssembly r = test::randomAssembly(rng, 8);
   const PoeModel poe = poeFromAssembly(r.catalogue, r.spec, buildKinematicGraph(r.catalogue, r.spec));
   PoeData pd(poe), pp(poe);
   const double h = 1e-6;
@@ -181,7 +117,7 @@ TEST(ModularPoe, JacobianMatchesFiniteDifferences) {
 
 TEST(ModularPoe, KinematicsAllocateNothing) {
   std::mt19937_64 rng(29);
-  const RandomAssembly r = randomAssembly(rng, 9);
+  const test::RandomAssembly r = test::randomAssembly(rng, 9);
   const PoeModel poe = poeFromAssembly(r.catalogue, r.spec, buildKinematicGraph(r.catalogue, r.spec));
   PoeData pd(poe);
   const VectorX q = test::randomVector(rng, poe.size());
