@@ -1,6 +1,7 @@
 // Validation of an AIM and its spanning tree (docs/modular.md#validation).
 #include "modyn/modular/kinematic_graph.hpp"
 
+#include <algorithm>
 #include <functional>
 
 #include "modyn/errors.hpp"
@@ -77,8 +78,10 @@ class GraphBuilder {
   }
 
   void checkPorts() {
+    std::vector<int> user;  // per port of the row: the first column using it
     for (int r = 0; r < a_.rows(); ++r) {
       const int nports = static_cast<int>(links_[r]->ports.size());
+      user.assign(static_cast<size_t>(nports) + 1, -1);
       for (int c = 0; c < a_.cols(); ++c) {
         const int p = a_.aim(r, c);
         if (p < 0)
@@ -88,10 +91,12 @@ class GraphBuilder {
           fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is port " + std::to_string(p) +
                                     ", but module '" + links_[r]->name + "' has " + std::to_string(nports) +
                                     (nports == 1 ? " port (1)" : " ports (1 to " + std::to_string(nports) + ")"));
-        for (int c2 = 0; c2 < c && p > 0; ++c2)
-          if (a_.aim(r, c2) == p)
-            fail(entryLine(r, c), "port " + std::to_string(p) + " of " + row(r) + " is used twice: by " + col(c2) +
-                                      " and by " + col(c) + "; a port takes one joint module");
+        if (p == 0) continue;
+        const int c2 = user[static_cast<size_t>(p)];
+        if (c2 >= 0)
+          fail(entryLine(r, c), "port " + std::to_string(p) + " of " + row(r) + " is used twice: by " + col(c2) +
+                                    " and by " + col(c) + "; a port takes one joint module");
+        user[static_cast<size_t>(p)] = c;
       }
     }
   }
@@ -125,24 +130,30 @@ class GraphBuilder {
     g_.parent_port.assign(cols, 0);
     g_.child_port.assign(cols, 0);
     g_.parent_joint.assign(rows, -1);
+    g_.child_joints.assign(rows, {});
+    // The joints on each row's ports, by port number (each port holds one).
+    std::vector<std::vector<std::pair<int, int>>> on_ports(static_cast<size_t>(rows));
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c)
+        if (a_.aim(r, c) != 0) on_ports[static_cast<size_t>(r)].emplace_back(a_.aim(r, c), c);
+      std::sort(on_ports[static_cast<size_t>(r)].begin(), on_ports[static_cast<size_t>(r)].end());
+    }
     std::vector<bool> seen(rows, false);
     std::function<void(int)> visit = [&](int r) {
       seen[r] = true;
       g_.link_order.push_back(r);
-      const int nports = static_cast<int>(links_[r]->ports.size());
-      for (int p = 1; p <= nports; ++p) {
-        for (int c = 0; c < cols; ++c) {
-          if (a_.aim(r, c) != p || c == g_.parent_joint[r]) continue;
-          const int other = ends_[c][0] == r ? ends_[c][1] : ends_[c][0];
-          if (seen[other]) fail(a_.joints[c].line, "the assembly has a cycle: " + cycle(r, c, other));
-          g_.parent_link[c] = r;
-          g_.child_link[c] = other;
-          g_.parent_port[c] = p;
-          g_.child_port[c] = a_.aim(other, c);
-          g_.parent_joint[other] = c;
-          g_.joint_order.push_back(c);
-          visit(other);
-        }
+      for (const auto& [p, c] : on_ports[static_cast<size_t>(r)]) {
+        if (c == g_.parent_joint[r]) continue;
+        const int other = ends_[c][0] == r ? ends_[c][1] : ends_[c][0];
+        if (seen[other]) fail(a_.joints[c].line, "the assembly has a cycle: " + cycle(r, c, other));
+        g_.parent_link[c] = r;
+        g_.child_link[c] = other;
+        g_.parent_port[c] = p;
+        g_.child_port[c] = a_.aim(other, c);
+        g_.parent_joint[other] = c;
+        g_.child_joints[static_cast<size_t>(r)].push_back(c);
+        g_.joint_order.push_back(c);
+        visit(other);
       }
     };
     visit(g_.base);

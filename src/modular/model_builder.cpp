@@ -65,28 +65,24 @@ class Planner {
   // followed by its child link and that link's subtree (depth-first, as init()
   // numbers the joints).
   void visit(int r) {
-    const LinkModule& m = *c_.findLink(a_.links[r].module);
-    for (int p = 1; p <= static_cast<int>(m.ports.size()); ++p) {
-      for (int c = 0; c < a_.cols(); ++c) {
-        if (g_.parent_link[c] != r || g_.parent_port[c] != p) continue;
-        addJoint(c);
-        connect(a_.links[r].name, portName(p), a_.joints[c].name + "_mount");
-        const int child = g_.child_link[c];
-        const LinkModule& cm = *c_.findLink(a_.links[child].module);
-        PlannedComponent mount;
-        mount.type = Type::Fixed;
-        mount.name = a_.links[child].name + "_mount";
-        mount.placement = mate() * cm.ports[static_cast<size_t>(g_.child_port[c] - 1)].inverse();
-        add(mount, a_.links[child].line);
-        addLink(child);
-        const std::string& jn = a_.joints[c].name;
-        connect(jn + "_mount", "frame_b", jn + "_housing");
-        connect(jn + "_housing", "frame_b", jn);
-        connect(jn, "frame_b", jn + "_output");
-        connect(jn + "_output", "frame_b", mount.name);
-        connect(mount.name, "frame_b", a_.links[child].name);
-        visit(child);
-      }
+    for (const int c : g_.child_joints[static_cast<size_t>(r)]) {
+      addJoint(c);
+      connect(a_.links[r].name, portName(g_.parent_port[c]), a_.joints[c].name + "_mount");
+      const int child = g_.child_link[c];
+      const LinkModule& cm = *c_.findLink(a_.links[child].module);
+      PlannedComponent mount;
+      mount.type = Type::Fixed;
+      mount.name = a_.links[child].name + "_mount";
+      mount.placement = mate() * cm.ports[static_cast<size_t>(g_.child_port[c] - 1)].inverse();
+      add(mount, a_.links[child].line);
+      addLink(child);
+      const std::string& jn = a_.joints[c].name;
+      connect(jn + "_mount", "frame_b", jn + "_housing");
+      connect(jn + "_housing", "frame_b", jn);
+      connect(jn, "frame_b", jn + "_output");
+      connect(jn + "_output", "frame_b", mount.name);
+      connect(mount.name, "frame_b", a_.links[child].name);
+      visit(child);
     }
   }
 

@@ -15,8 +15,10 @@ struct KinematicGraph {
   // Per joint column: the link nearer the base (its input side), the other
   // link (output side), and the ports (1-based) of each they are attached to.
   std::vector<int> parent_link, child_link, parent_port, child_port;
-  // Per link row: the joint column towards the base (-1 for the base).
+  // Per link row: the joint column towards the base (-1 for the base), and
+  // the joint columns on its other ports, in increasing port number.
   std::vector<int> parent_joint;
+  std::vector<std::vector<int>> child_joints;
   // Joint columns depth-first from the base, ports visited in increasing
   // number: the order of q in the generated model.
   std::vector<int> joint_order;
