@@ -8,6 +8,7 @@ foreach(src ${MODYN_EXAMPLE_SOURCES})
 endforeach()
 target_compile_definitions(two_branch_release PRIVATE
   MODYN_EXAMPLE_MODEL="${PROJECT_SOURCE_DIR}/models/two_branch_tree.yaml")
+target_compile_definitions(modular_arm PRIVATE MODYN_EXAMPLE_DIR="${PROJECT_SOURCE_DIR}")
 # The demo checks its own Jacobian against finite differences.
 if(MODYN_BUILD_TESTS)
   enable_testing()  # this directory is added before the top level enables testing
@@ -15,4 +16,5 @@ if(MODYN_BUILD_TESTS)
   add_test(NAME example_two_branch_release
            COMMAND two_branch_release ${PROJECT_SOURCE_DIR}/models/two_branch_tree.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/two_branch_release_output 0.2)
+  add_test(NAME example_modular_arm COMMAND modular_arm)
 endif()
