@@ -249,3 +249,36 @@ TEST(ModularPoeDh, Errors) {
   EXPECT_THROW(poeForwardKinematics(bad, d, VectorX::Zero(3)), ArgumentError);
   EXPECT_THROW(poeJacobian(bad, d, 2), ArgumentError);
 }
+
+// The D-H parameters of the 6-DOF arm from its POE parameters are those the
+// model gives (dhFromModel reads the same axes; only d_1 depends on where on
+// the first axis frame 0 is put), and give the model's tool pose.
+TEST(ModularPoeDh, SixDofArmAgreesWithTheModel) {
+  const Catalogue cat = loadCatalogue(test::sourcePath("models/modules_catalog.yaml"));
+  const AssemblySpec spec = loadAssembly(test::sourcePath("models/modular_6dof_assembly.yaml"));
+  const KinematicGraph g = buildKinematicGraph(cat, spec);
+  auto robot = buildManipulator(planComponents(cat, spec, g));
+  const Model& m = robot->model();
+  const PoeModel poe = poeFromAssembly(cat, spec, g);
+  const DhChain a = dhFromPoe(poe, cat.findLink("GRIPPER")->tool);
+  const DhChain b = dhFromModel(m, m.frameId("gripper"));
+  ASSERT_EQ(a.size(), 6);
+  ASSERT_EQ(b.size(), 6);
+  for (int k = 0; k < 6; ++k) {
+    const DhJoint &x = a.joints[static_cast<size_t>(k)], &y = b.joints[static_cast<size_t>(k)];
+    EXPECT_NEAR(x.theta, y.theta, 1e-12) << k;
+    EXPECT_NEAR(x.a, y.a, 1e-12) << k;
+    EXPECT_NEAR(x.alpha, y.alpha, 1e-12) << k;
+    if (k > 0) {
+      EXPECT_NEAR(x.d, y.d, 1e-12) << k;
+    }
+  }
+  std::mt19937_64 rng(61);
+  Data d(m);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VectorX q = 2.0 * test::randomVector(rng, 6);
+    const Transform& T = framePlacement(m, d, q, m.frameId("gripper"));
+    EXPECT_TRUE(a.pose(q.data()).isApprox(T, 1e-12));
+    EXPECT_TRUE(b.pose(q.data()).isApprox(T, 1e-12));
+  }
+}
