@@ -31,9 +31,10 @@ int main(int argc, char** argv) {
     const PoeModel poe = poeFromAssembly(cat, spec, graph);
     std::printf("%s: %d dof, %.3f kg\n", m.name.c_str(), m.nv, m.totalMass());
     for (const PoeJoint& j : poe.joints)
-      std::printf("  %-4s T0 p = [% .3f % .3f % .3f]  s = [% .3f % .3f % .3f | % .3f % .3f % .3f]\n", j.name.c_str(),
-                  j.T0.p.x(), j.T0.p.y(), j.T0.p.z(), j.twist.v.x(), j.twist.v.y(), j.twist.v.z(), j.twist.w.x(),
-                  j.twist.w.y(), j.twist.w.z());
+      std::printf(
+          "  %-4s T0 p = [% .3f % .3f % .3f]  s = [% .3f % .3f % .3f | % .3f % .3f % .3f]\n",
+          j.name.c_str(), j.T0.p.x(), j.T0.p.y(), j.T0.p.z(), j.twist.v.x(), j.twist.v.y(),
+          j.twist.v.z(), j.twist.w.x(), j.twist.w.y(), j.twist.w.z());
 
     VectorX q(m.nq), qd(m.nv), qdd(m.nv);
     q << 0.3, -0.8, 1.1, -0.4, 0.7, 0.2;

@@ -35,7 +35,8 @@ void tryAssemble(const std::string& catalogue, const std::string& assembly) {
     auto robot = buildManipulator(plan);
     const PoeModel poe = poeFromAssembly(cat, spec, g);
     if (poe.size() <= 16)  // dense 6n x 6n matrices: keep the fuzzer's memory small
-      (void)closedFormDynamics(poe, modyn::VectorX::Zero(poe.size()), modyn::VectorX::Ones(poe.size()));
+      (void)closedFormDynamics(poe, modyn::VectorX::Zero(poe.size()),
+                               modyn::VectorX::Ones(poe.size()));
     (void)toYaml(plan);
   } catch (const modyn::Error&) {
     // Rejected with a message: the expected outcome for most inputs.

@@ -12,14 +12,17 @@ using namespace modyn::modular;
 
 namespace {
 
-std::string modelPath(const std::string& name) { return test::sourcePath("models/" + name); }
+std::string modelPath(const std::string& name) {
+  return test::sourcePath("models/" + name);
+}
 
 // Same joint order (through `joint_map`, b's name of each of a's joints), and
 // at random states the same poses and world-aligned Jacobians of the frame
 // pairs, the same rnea torques and crba mass matrices.
-void expectSameRobot(const Model& a, const Model& b, const std::vector<std::pair<std::string, std::string>>& frames,
-                     const std::vector<std::pair<std::string, std::string>>& joint_map, std::mt19937_64& rng,
-                     double tol = 1e-12) {
+void expectSameRobot(const Model& a, const Model& b,
+                     const std::vector<std::pair<std::string, std::string>>& frames,
+                     const std::vector<std::pair<std::string, std::string>>& joint_map,
+                     std::mt19937_64& rng, double tol = 1e-12) {
   ASSERT_EQ(a.nq, b.nq);
   ASSERT_EQ(a.nv, b.nv);
   const std::vector<std::string> ja = a.jointNamesInOrder(), jb = b.jointNamesInOrder();
@@ -38,13 +41,16 @@ void expectSameRobot(const Model& a, const Model& b, const std::vector<std::pair
     for (const auto& [fa, fb] : frames) {
       const int ia = a.frameId(fa), ib = b.frameId(fb);
       const Transform Ta = updateFramePlacement(a, da, ia), Tb = updateFramePlacement(b, db, ib);
-      EXPECT_TRUE(Ta.isApprox(Tb, tol)) << fa << " vs " << fb << "\n" << Ta.matrix() << "\n" << Tb.matrix();
+      EXPECT_TRUE(Ta.isApprox(Tb, tol)) << fa << " vs " << fb << "\n"
+                                        << Ta.matrix() << "\n"
+                                        << Tb.matrix();
       const Matrix6X Ja = frameJacobian(a, da, ia), Jb = frameJacobian(b, db, ib);
       EXPECT_LT(test::maxAbsDiff(Ja, Jb), tol) << fa << " vs " << fb;
     }
     const VectorX ta = rnea(a, da, q, v, acc), tb = rnea(b, db, q, v, acc);
-    EXPECT_LT(test::maxAbsDiff(ta, tb), tol * std::max(1.0, ta.cwiseAbs().maxCoeff())) << ta.transpose() << "\n"
-                                                                                         << tb.transpose();
+    EXPECT_LT(test::maxAbsDiff(ta, tb), tol * std::max(1.0, ta.cwiseAbs().maxCoeff()))
+        << ta.transpose() << "\n"
+        << tb.transpose();
     const MatrixX Ma = crba(a, da, q), Mb = crba(b, db, q);
     EXPECT_LT(test::maxAbsDiff(Ma, Mb), tol * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
   }
@@ -61,24 +67,28 @@ struct HandArm {
     B << 0, 0, 1, -1, 0, 0, 0, -1, 0;
     C << -1, 0, 0, 0, 0, -1, 0, -1, 0;
     const Matrix3 I = Matrix3::Identity();
-    const auto W = [](const Matrix3& R, double x, double y, double z) { return Transform(R, Vector3(x, y, z)); };
+    const auto W = [](const Matrix3& R, double x, double y, double z) {
+      return Transform(R, Vector3(x, y, z));
+    };
     // Module frames in the world at q = 0: plate, then per joint its frame and its child link's.
     const Transform plate = W(I, 0, 0, 0);
-    const std::vector<Transform> joint{W(I, 0, 0, 0.07),       W(A, 0, 0.10, 0.17),   W(A, 0.3, 0.19, 0.17),
-                                       W(A, 0.55, 0.27, 0.17), W(B, 0.66, 0.38, 0.17), W(C, 0.77, 0.27, 0.17)};
-    const std::vector<Transform> link{W(I, 0, 0, 0.17),       W(A, 0, 0.15, 0.17),    W(A, 0.3, 0.23, 0.17),
-                                      W(A, 0.55, 0.31, 0.17), W(B, 0.70, 0.38, 0.17), W(C, 0.77, 0.23, 0.17)};
+    const std::vector<Transform> joint{W(I, 0, 0, 0.07),       W(A, 0, 0.10, 0.17),
+                                       W(A, 0.3, 0.19, 0.17),  W(A, 0.55, 0.27, 0.17),
+                                       W(B, 0.66, 0.38, 0.17), W(C, 0.77, 0.27, 0.17)};
+    const std::vector<Transform> link{W(I, 0, 0, 0.17),       W(A, 0, 0.15, 0.17),
+                                      W(A, 0.3, 0.23, 0.17),  W(A, 0.55, 0.31, 0.17),
+                                      W(B, 0.70, 0.38, 0.17), W(C, 0.77, 0.23, 0.17)};
     const Transform tool = W(C, 0.77, 0.11, 0.17);
     const auto box = [](double m, Vector3 c, double ixx, double iyy, double izz) {
       return MassProperties{m, c, Inertia::Tensor(ixx, 0, 0, iyy, 0, izz)};
     };
     const MassProperties link_mass[6] = {
-        box(0.8, {0, 0, 0}, 0.0012, 0.0012, 0.0012),        // cube
-        box(1.4, {0.15, 0, 0}, 0.0008, 0.011, 0.011),       // upper arm
-        box(1.1, {0.125, 0, 0}, 0.0006, 0.0058, 0.0058),    // forearm
+        box(0.8, {0, 0, 0}, 0.0012, 0.0012, 0.0012),          // cube
+        box(1.4, {0.15, 0, 0}, 0.0008, 0.011, 0.011),         // upper arm
+        box(1.1, {0.125, 0, 0}, 0.0006, 0.0058, 0.0058),      // forearm
         box(0.5, {0.025, 0, 0.025}, 0.0004, 0.0006, 0.0004),  // elbows
         box(0.5, {0.025, 0, 0.025}, 0.0004, 0.0006, 0.0004),
-        box(0.7, {0, 0, 0.05}, 0.0008, 0.0008, 0.0004)};    // gripper
+        box(0.7, {0, 0, 0.05}, 0.0008, 0.0008, 0.0004)};  // gripper
     const MassProperties h80 = box(1.6, {0, 0, -0.01}, 0.0019, 0.0019, 0.0013),
                          r80 = box(0.3, {0, 0, 0.035}, 0.00012, 0.00012, 0.0002),
                          h60 = box(0.9, {0, 0, -0.008}, 0.00075, 0.00075, 0.0005),
@@ -88,19 +98,24 @@ struct HandArm {
 
     Base& base = robot.add<Base>("world");
     connect(robot, base);
-    Link& p = robot.add<Link>(plate.inverseTimes(joint[0]), box(5.0, {0, 0, 0.01}, 0.0565, 0.0565, 0.1125), "plate");
+    Link& p = robot.add<Link>(plate.inverseTimes(joint[0]),
+                              box(5.0, {0, 0, 0.01}, 0.0565, 0.0565, 0.1125), "plate");
     connect(base.frame_b, p.frame_a);
     Connector* prev = &p.frame_b;
     for (int k = 0; k < 6; ++k) {
       const bool big = k < 2;
-      const std::string id = std::to_string(k + 1);  // names built by append: GCC 12 -Wrestrict false positive
+      const std::string id =
+          std::to_string(k + 1);  // names built by append: GCC 12 -Wrestrict false positive
       const std::string n = std::string("j").append(id);
-      Link& h = robot.add<Link>(Transform::Identity(), big ? h80 : h60, std::string("h").append(id));
+      Link& h =
+          robot.add<Link>(Transform::Identity(), big ? h80 : h60, std::string("h").append(id));
       auto& j = robot.add<RevoluteJoint>(Axis::Z, n);
       j.setGear(big ? g80 : g60).setLimits(big ? l80 : l60);
-      Link& r = robot.add<Link>(joint[k].inverseTimes(link[k]), big ? r80 : r60, std::string("r").append(id));
+      Link& r = robot.add<Link>(joint[k].inverseTimes(link[k]), big ? r80 : r60,
+                                std::string("r").append(id));
       const Transform next = k < 5 ? joint[k + 1] : tool;
-      Link& l = robot.add<Link>(link[k].inverseTimes(next), link_mass[k], std::string("m").append(id));
+      Link& l =
+          robot.add<Link>(link[k].inverseTimes(next), link_mass[k], std::string("m").append(id));
       connect(*prev, h.frame_a);
       connect(h.frame_b, j.frame_a);
       connect(j.frame_b, r.frame_a);
@@ -119,11 +134,19 @@ TEST(ModularModel, SixDofArmEqualsTheHandWrittenArm) {
   auto robot = assemble(cat, spec);
   HandArm hand;
   std::mt19937_64 rng(5);
-  expectSameRobot(robot->model(), hand.robot.model(),
-                  {{"gripper", "m6"}, {"gripper_mount", "r6"}, {"cube", "r1"}, {"upper_arm", "r2"},
-                   {"forearm", "r3"}, {"wrist_elbow1", "r4"}, {"wrist_elbow2", "r5"}, {"j1", "j1"},
-                   {"j4_housing", "h4"}, {"j6", "j6"}},
-                  {{"j1", "j1"}, {"j2", "j2"}, {"j3", "j3"}, {"j4", "j4"}, {"j5", "j5"}, {"j6", "j6"}}, rng);
+  expectSameRobot(
+      robot->model(), hand.robot.model(),
+      {{"gripper", "m6"},
+       {"gripper_mount", "r6"},
+       {"cube", "r1"},
+       {"upper_arm", "r2"},
+       {"forearm", "r3"},
+       {"wrist_elbow1", "r4"},
+       {"wrist_elbow2", "r5"},
+       {"j1", "j1"},
+       {"j4_housing", "h4"},
+       {"j6", "j6"}},
+      {{"j1", "j1"}, {"j2", "j2"}, {"j3", "j3"}, {"j4", "j4"}, {"j5", "j5"}, {"j6", "j6"}}, rng);
   // The catalogue's drives reach the model: reflected rotor inertia and friction.
   const Model& m = robot->model();
   const int b1 = m.jointId("j1"), b6 = m.jointId("j6");
@@ -211,7 +234,8 @@ TEST(ModularExport, YamlModelReloadsToTheSameModel) {
 TEST(ModularExport, UrdfReimportsToTheSameModel) {
   std::mt19937_64 rng(13);
   for (const Example& e : kExamples) {
-    auto built = assemble(loadCatalogue(modelPath(e.catalogue)), loadAssembly(modelPath(e.assembly)));
+    auto built =
+        assemble(loadCatalogue(modelPath(e.catalogue)), loadAssembly(modelPath(e.assembly)));
     const Model& a = built->model();
     auto again = loadUrdfString(toUrdf(a), {}, std::string("exported ") + e.assembly);
     const Model& b = again->model();
@@ -225,20 +249,26 @@ TEST(ModularExport, UrdfReimportsToTheSameModel) {
       for (const Frame& f : a.frames) {
         ASSERT_TRUE(b.hasFrame(f.name)) << f.name;
         const int ia = a.frameId(f.name), ib = b.frameId(f.name);
-        EXPECT_TRUE(updateFramePlacement(a, da, ia).isApprox(updateFramePlacement(b, db, ib), 1e-12)) << f.name;
-        EXPECT_LT(test::maxAbsDiff(frameJacobian(a, da, ia), frameJacobian(b, db, ib)), 1e-12) << f.name;
+        EXPECT_TRUE(
+            updateFramePlacement(a, da, ia).isApprox(updateFramePlacement(b, db, ib), 1e-12))
+            << f.name;
+        EXPECT_LT(test::maxAbsDiff(frameJacobian(a, da, ia), frameJacobian(b, db, ib)), 1e-12)
+            << f.name;
       }
       VectorX drive(a.nv);
       MatrixX M_drive = MatrixX::Zero(a.nv, a.nv);
       for (int i = 1; i < a.nbodies; ++i) {
         const int k = a.idx_v[i];
-        drive[k] = a.armature[i] * acc[k] + a.damping[i] * v[k] + a.coulomb[i] * ((v[k] > 0) - (v[k] < 0));
+        drive[k] =
+            a.armature[i] * acc[k] + a.damping[i] * v[k] + a.coulomb[i] * ((v[k] > 0) - (v[k] < 0));
         M_drive(k, k) = a.armature[i];
       }
       const VectorX ta = rnea(a, da, q, v, acc) - drive;
-      EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)), 1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
+      EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)),
+                1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
       const MatrixX Ma = crba(a, da, q) - M_drive;
-      EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)), 1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
+      EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)),
+                1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
     }
   }
 }

@@ -36,7 +36,8 @@ void expectEqualsRnea(const Model& m, const PoeModel& poe, std::mt19937_64& rng)
     const VectorX tau = rnea(m, d, q, qd, qdd);
     const VectorX mine = cf.M * qdd + cf.C * qd + cf.N + cf.friction;
     EXPECT_LT(test::maxAbsDiff(mine, tau), 1e-12 * std::max(1.0, tau.cwiseAbs().maxCoeff()))
-        << mine.transpose() << "\n" << tau.transpose();
+        << mine.transpose() << "\n"
+        << tau.transpose();
     const VectorX g = computeGeneralizedGravity(m, d, q);
     EXPECT_LT(test::maxAbsDiff(cf.N, g), 1e-12 * std::max(1.0, g.cwiseAbs().maxCoeff()));
   }
@@ -65,8 +66,9 @@ TEST(ModularClosedForm, RandomAssembliesEqualRneaAndCrba) {
 
 TEST(ModularClosedForm, ExamplesEqualRneaAndCrba) {
   std::mt19937_64 rng(53);
-  for (const auto& [c, a] : {std::pair{"modules_catalog.yaml", "modular_6dof_assembly.yaml"},
-                             std::pair{"two_branch_catalog.yaml", "two_branch_aim_assembly.yaml"}}) {
+  for (const auto& [c, a] :
+       {std::pair{"modules_catalog.yaml", "modular_6dof_assembly.yaml"},
+        std::pair{"two_branch_catalog.yaml", "two_branch_aim_assembly.yaml"}}) {
     const Catalogue cat = loadCatalogue(test::sourcePath(std::string("models/") + c));
     const AssemblySpec spec = loadAssembly(test::sourcePath(std::string("models/") + a));
     const KinematicGraph g = buildKinematicGraph(cat, spec);
@@ -86,7 +88,8 @@ TEST(ModularClosedForm, MdotMinusTwoCIsSkewSymmetric) {
     const VectorX q = test::randomVector(rng, n), qd = test::randomVector(rng, n);
     const double h = 1e-6;
     const MatrixX Mdot =
-        (closedFormDynamics(poe, q + h * qd, qd).M - closedFormDynamics(poe, q - h * qd, qd).M) / (2 * h);
+        (closedFormDynamics(poe, q + h * qd, qd).M - closedFormDynamics(poe, q - h * qd, qd).M) /
+        (2 * h);
     const MatrixX C = closedFormDynamics(poe, q, qd).C;
     const MatrixX K = Mdot - 2 * C;
     const double scale = std::max(1.0, Mdot.cwiseAbs().maxCoeff());
@@ -108,7 +111,7 @@ TEST(ModularClosedForm, AccessibilityMatrixOfTheTwoBranchTree) {
   const Catalogue cat = loadCatalogue(test::sourcePath("models/two_branch_catalog.yaml"));
   const AssemblySpec spec = loadAssembly(test::sourcePath("models/two_branch_aim_assembly.yaml"));
   const PoeModel poe = poeFromAssembly(cat, spec, buildKinematicGraph(cat, spec));
-  Eigen::MatrixXi A(7, 7);  // lift, left yaw/pitch/slide, right yaw/pitch/slide
+  Eigen::MatrixXi A(7, 7);   // lift, left yaw/pitch/slide, right yaw/pitch/slide
   A << 1, 0, 0, 0, 0, 0, 0,  //
       1, 1, 0, 0, 0, 0, 0,   //
       1, 1, 1, 0, 0, 0, 0,   //

@@ -20,7 +20,9 @@ namespace {
 const double kPi = 3.14159265358979323846;
 
 // prefix + k, appended (GCC 12 warns falsely about "L" + std::to_string(k)).
-std::string named(const char* prefix, int k) { return std::string(prefix).append(std::to_string(k)); }
+std::string named(const char* prefix, int k) {
+  return std::string(prefix).append(std::to_string(k));
+}
 
 // POE link poses and Jacobians against the model's frames "<link>_mount".
 void expectPoeMatchesModel(const Catalogue& cat, const AssemblySpec& spec, std::mt19937_64& rng) {
@@ -29,7 +31,9 @@ void expectPoeMatchesModel(const Catalogue& cat, const AssemblySpec& spec, std::
   auto robot = buildManipulator(planComponents(cat, spec, g));
   const Model& m = robot->model();
   ASSERT_EQ(poe.size(), m.nv);
-  for (int i = 0; i < poe.size(); ++i) EXPECT_EQ(poe.joints[static_cast<size_t>(i)].name, m.jointNamesInOrder()[static_cast<size_t>(i)]);
+  for (int i = 0; i < poe.size(); ++i)
+    EXPECT_EQ(poe.joints[static_cast<size_t>(i)].name,
+              m.jointNamesInOrder()[static_cast<size_t>(i)]);
   Data d(m);
   PoeData pd(poe);
   for (int trial = 0; trial < 10; ++trial) {
@@ -39,15 +43,18 @@ void expectPoeMatchesModel(const Catalogue& cat, const AssemblySpec& spec, std::
     for (int i = 0; i < poe.size(); ++i) {
       const PoeJoint& j = poe.joints[static_cast<size_t>(i)];
       const int f = m.frameId(j.link_frame);
-      EXPECT_TRUE(pd.oMi[static_cast<size_t>(i)].isApprox(updateFramePlacement(m, d, f), 1e-12)) << j.link_frame;
+      EXPECT_TRUE(pd.oMi[static_cast<size_t>(i)].isApprox(updateFramePlacement(m, d, f), 1e-12))
+          << j.link_frame;
       const Transform offset = test::randomTransform(rng);  // any frame fixed to the link
       const Matrix6X Jp = poeJacobian(poe, pd, i, offset);
       Model copy = m;  // a frame at the same offset on the model's side
       copy.frames.push_back(Frame{"probe", copy.frames[static_cast<size_t>(f)].body,
-                                  copy.frames[static_cast<size_t>(f)].placement * offset, FrameKind::Other});
+                                  copy.frames[static_cast<size_t>(f)].placement * offset,
+                                  FrameKind::Other});
       Data dc(copy);
       forwardKinematics(copy, dc, q);
-      EXPECT_LT(test::maxAbsDiff(Jp, frameJacobian(copy, dc, copy.frameId("probe"))), 1e-12) << j.link_frame;
+      EXPECT_LT(test::maxAbsDiff(Jp, frameJacobian(copy, dc, copy.frameId("probe"))), 1e-12)
+          << j.link_frame;
     }
   }
 }
@@ -83,14 +90,17 @@ TEST(ModularPoe, SixDofParametersByHand) {
   EXPECT_LT((j2.twist.v - Vector3(0, 0, -0.05).cross(Vector3::UnitZ())).norm(), 1e-15);
   Matrix3 A;
   A << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-  EXPECT_TRUE(j2.T0.isApprox(Transform(A, Vector3(0, 0.15, 0)), 1e-15));  // upper arm in the cube's frame
-  EXPECT_TRUE(poe.joints[0].T0.isApprox(Transform::Translation({0, 0, 0.17}), 1e-15));  // cube on the plate
+  EXPECT_TRUE(
+      j2.T0.isApprox(Transform(A, Vector3(0, 0.15, 0)), 1e-15));  // upper arm in the cube's frame
+  EXPECT_TRUE(
+      poe.joints[0].T0.isApprox(Transform::Translation({0, 0, 0.17}), 1e-15));  // cube on the plate
 }
 
 TEST(ModularPoe, JacobianMatchesFiniteDifferences) {
   std::mt19937_64 rng(23);
   const test::RandomAssembly r = test::randomAssembly(rng, 8);
-  const PoeModel poe = poeFromAssembly(r.catalogue, r.spec, buildKinematicGraph(r.catalogue, r.spec));
+  const PoeModel poe =
+      poeFromAssembly(r.catalogue, r.spec, buildKinematicGraph(r.catalogue, r.spec));
   PoeData pd(poe), pp(poe);
   const double h = 1e-6;
   for (int trial = 0; trial < 10; ++trial) {
@@ -107,7 +117,8 @@ TEST(ModularPoe, JacobianMatchesFiniteDifferences) {
         poeForwardKinematics(poe, pp, qm);
         const Transform Tm = pp.oMi[static_cast<size_t>(i)];
         const Vector3 v = (Tp.p - Tm.p) / (2 * h);
-        const Vector3 w = logSO3(Tp.R * Tm.R.transpose()) / (2 * h);  // world-aligned angular velocity
+        const Vector3 w =
+            logSO3(Tp.R * Tm.R.transpose()) / (2 * h);  // world-aligned angular velocity
         EXPECT_LT((J.col(k).head<3>() - v).norm(), 1e-8);
         EXPECT_LT((J.col(k).tail<3>() - w).norm(), 1e-8);
       }
@@ -118,7 +129,8 @@ TEST(ModularPoe, JacobianMatchesFiniteDifferences) {
 TEST(ModularPoe, KinematicsAllocateNothing) {
   std::mt19937_64 rng(29);
   const test::RandomAssembly r = test::randomAssembly(rng, 9);
-  const PoeModel poe = poeFromAssembly(r.catalogue, r.spec, buildKinematicGraph(r.catalogue, r.spec));
+  const PoeModel poe =
+      poeFromAssembly(r.catalogue, r.spec, buildKinematicGraph(r.catalogue, r.spec));
   PoeData pd(poe);
   const VectorX q = test::randomVector(rng, poe.size());
   poeForwardKinematics(poe, pd, q);
@@ -152,8 +164,8 @@ PoeModel randomPoeChain(std::mt19937_64& rng, int n) {
 }
 
 DhChain randomDh(std::mt19937_64& rng, int n) {
-  std::uniform_real_distribution<double> angle(-kPi + 0.01, kPi - 0.01), len(0.05, 0.5), off(-0.4, 0.4),
-      twist(0.2, 2.9), sign(-1.0, 1.0);
+  std::uniform_real_distribution<double> angle(-kPi + 0.01, kPi - 0.01), len(0.05, 0.5),
+      off(-0.4, 0.4), twist(0.2, 2.9), sign(-1.0, 1.0);
   DhChain dh;
   dh.base = test::randomTransform(rng);
   dh.tool = test::randomTransform(rng);
@@ -164,14 +176,16 @@ DhChain randomDh(std::mt19937_64& rng, int n) {
     j.d = off(rng);
     j.a = len(rng);
     j.alpha = twist(rng) * (sign(rng) < 0 ? -1.0 : 1.0);  // no parallel axes: unique parameters
-    if (k == n - 1) j.theta = j.d = j.a = j.alpha = 0.0;  // the last frame is frame n-1 turned by the joint
+    if (k == n - 1)
+      j.theta = j.d = j.a = j.alpha = 0.0;  // the last frame is frame n-1 turned by the joint
     dh.joints.push_back(j);
   }
   return dh;
 }
 
 // World-aligned pose and Jacobian of the tool of a serial POE chain.
-void poeTool(const PoeModel& poe, const Transform& tool, const VectorX& q, Transform& T, Matrix6X& J) {
+void poeTool(const PoeModel& poe, const Transform& tool, const VectorX& q, Transform& T,
+             Matrix6X& J) {
   PoeData d(poe);
   poeForwardKinematics(poe, d, q);
   T = d.oMi.back() * tool;
@@ -188,7 +202,9 @@ TEST(ModularPoeDh, PoeToDhGivesTheSameKinematics) {
     const Transform tool = test::randomTransform(rng);
     const DhChain dh = dhFromPoe(poe, tool);
     ASSERT_EQ(dh.size(), n);
-    for (int i = 0; i < n; ++i) EXPECT_EQ(dh.joints[static_cast<size_t>(i)].prismatic, poe.joints[static_cast<size_t>(i)].prismatic);
+    for (int i = 0; i < n; ++i)
+      EXPECT_EQ(dh.joints[static_cast<size_t>(i)].prismatic,
+                poe.joints[static_cast<size_t>(i)].prismatic);
     // ... and back: the POE chain of those D-H parameters, with their tool.
     const PoeModel again = poeFromDh(dh);
     for (int k = 0; k < 5; ++k) {
@@ -219,7 +235,8 @@ TEST(ModularPoeDh, DhToPoeToDhRoundTrips) {
     const DhChain back = dhFromPoe(poe, dh.tool);
     ASSERT_EQ(back.size(), n);
     for (int k = 0; k < n; ++k) {
-      const DhJoint &a = dh.joints[static_cast<size_t>(k)], &b = back.joints[static_cast<size_t>(k)];
+      const DhJoint &a = dh.joints[static_cast<size_t>(k)],
+                    &b = back.joints[static_cast<size_t>(k)];
       EXPECT_EQ(a.prismatic, b.prismatic);
       EXPECT_NEAR(a.a, b.a, 1e-12) << "joint " << k;
       EXPECT_NEAR(a.alpha, b.alpha, 1e-12) << "joint " << k;

@@ -30,7 +30,8 @@ class AssemblyReader {
   AssemblySpec read(const YAML::Node& root) {
     AssemblySpec a;
     a.source = r_.source();
-    const Fields top = r_.fields(root, "the assembly", {"name", "catalog", "base", "links", "joints", "aim"});
+    const Fields top =
+        r_.fields(root, "the assembly", {"name", "catalog", "base", "links", "joints", "aim"});
     if (const Field* n = top.find("name")) a.name = r_.identifier(n->value, "assembly 'name'");
     if (const Field* c = top.find("catalog")) {
       a.catalog = r_.text(c->value, "assembly 'catalog'");
@@ -55,7 +56,8 @@ class AssemblyReader {
   std::vector<ModuleInstance> instances(const YAML::Node& n, const std::string& key) const {
     const std::string what = "assembly '" + key + "'";
     if (!n.IsSequence() || n.size() == 0)
-      r_.fail(n, what + " must be a non-empty list of {name: .., module: ..}, got " + describeNode(n));
+      r_.fail(n,
+              what + " must be a non-empty list of {name: .., module: ..}, got " + describeNode(n));
     std::vector<ModuleInstance> out;
     for (auto it = n.begin(); it != n.end(); ++it) {
       const Fields f = r_.fields(*it, what + " entry", {"name", "module"});
@@ -75,8 +77,8 @@ class AssemblyReader {
       for (const ModuleInstance& o : *list) {
         if (&o == &m) return;
         if (o.name == m.name)
-          r_.fail(m.line, "duplicate module instance name '" + m.name + "' (first defined at line " +
-                              std::to_string(o.line) + ")");
+          r_.fail(m.line, "duplicate module instance name '" + m.name +
+                              "' (first defined at line " + std::to_string(o.line) + ")");
       }
   }
 
@@ -90,22 +92,26 @@ class AssemblyReader {
     const int rows = a.rows(), cols = a.cols();
     a.aim_line_first = lineOf(n);
     if (!n.IsSequence() || static_cast<int>(n.size()) != rows)
-      r_.fail(n, "'aim' must be a list of " + std::to_string(rows) + " rows, one per link module (" +
-                     joinList(names(a.links)) + "), got " + describeNode(n));
+      r_.fail(n, "'aim' must be a list of " + std::to_string(rows) +
+                     " rows, one per link module (" + joinList(names(a.links)) + "), got " +
+                     describeNode(n));
     a.aim.setZero(rows, cols);
     a.aim_line.setZero(rows, cols);
     int r = 0;
     for (auto row = n.begin(); row != n.end(); ++row, ++r) {
-      const std::string what = "'aim' row " + std::to_string(r + 1) + " (link module '" + a.links[r].name + "')";
+      const std::string what =
+          "'aim' row " + std::to_string(r + 1) + " (link module '" + a.links[r].name + "')";
       if (!row->IsSequence() || static_cast<int>(row->size()) != cols)
-        r_.fail(*row, what + " must be a list of " + std::to_string(cols) + " port numbers, one per joint module (" +
-                          joinList(names(a.joints)) + "), got " + describeNode(*row));
+        r_.fail(*row, what + " must be a list of " + std::to_string(cols) +
+                          " port numbers, one per joint module (" + joinList(names(a.joints)) +
+                          "), got " + describeNode(*row));
       int c = 0;
       for (auto e = row->begin(); e != row->end(); ++e, ++c) {
         int v = -1;
         if (!e->IsScalar() || !YAML::convert<int>::decode(*e, v) || v < 0)
-          r_.fail(*e, what + " entry " + std::to_string(c + 1) + " (joint module '" + a.joints[c].name +
-                          "') must be a port number >= 1 or 0 (not attached), got " + describeNode(*e));
+          r_.fail(*e,
+                  what + " entry " + std::to_string(c + 1) + " (joint module '" + a.joints[c].name +
+                      "') must be a port number >= 1 or 0 (not attached), got " + describeNode(*e));
         a.aim(r, c) = v;
         a.aim_line(r, c) = lineOf(*e);
       }
@@ -122,7 +128,9 @@ AssemblySpec loadAssemblyString(const std::string& text, const std::string& sour
                   [&](const YAML::Node& root) { return AssemblyReader(source_name).read(root); });
 }
 
-AssemblySpec loadAssembly(const std::string& path) { return loadAssemblyString(readTextFile(path), path); }
+AssemblySpec loadAssembly(const std::string& path) {
+  return loadAssemblyString(readTextFile(path), path);
+}
 
 bool isAssemblyFile(const std::string& path) {
   try {

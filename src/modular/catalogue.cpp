@@ -15,9 +15,12 @@ Transform mate() {
 
 const char* toString(LinkModuleKind k) {
   switch (k) {
-    case LinkModuleKind::Base: return "base";
-    case LinkModuleKind::Link: return "link";
-    case LinkModuleKind::EndEffector: return "end_effector";
+    case LinkModuleKind::Base:
+      return "base";
+    case LinkModuleKind::Link:
+      return "link";
+    case LinkModuleKind::EndEffector:
+      return "end_effector";
   }
   return "?";
 }
@@ -59,7 +62,8 @@ class CatalogueReader {
     if (const Field* n = top.find("name")) c.name = r_.identifier(n->value, "catalogue 'name'");
     const YAML::Node& modules = r_.require(top, "modules", "the catalogue");
     const Fields mods = r_.fields(modules, "catalogue 'modules'");
-    if (mods.items().empty()) r_.fail(modules, "catalogue 'modules' is empty; define at least one module");
+    if (mods.items().empty())
+      r_.fail(modules, "catalogue 'modules' is empty; define at least one module");
     for (const Field& m : mods.items()) {
       const std::string name = r_.identifier(m.key_node, "module name");
       readModule(c, name, m.value);
@@ -74,7 +78,8 @@ class CatalogueReader {
     const YAML::Node& type_node = r_.require(f, "type", what);
     const std::string type = r_.text(type_node, what + " 'type'");
     if (type == "revolute" || type == "prismatic") {
-      r_.checkKeys(f, what, {"type", "axis", "input", "output", "housing", "rotor", "gear", "limits"});
+      r_.checkKeys(f, what,
+                   {"type", "axis", "input", "output", "housing", "rotor", "gear", "limits"});
       JointModule j;
       j.name = name;
       j.line = f.line();
@@ -82,7 +87,8 @@ class CatalogueReader {
       j.axis = axis(r_.require(f, "axis", what), what + " 'axis'");
       j.input = r_.placement(r_.require(f, "input", what), what + " 'input'");
       j.output = r_.placement(r_.require(f, "output", what), what + " 'output'");
-      if (const Field* h = f.find("housing")) j.housing = massProperties(h->value, what + " 'housing'");
+      if (const Field* h = f.find("housing"))
+        j.housing = massProperties(h->value, what + " 'housing'");
       if (const Field* h = f.find("rotor")) j.rotor = massProperties(h->value, what + " 'rotor'");
       if (const Field* g = f.find("gear")) j.gear = gear(g->value, what + " 'gear'");
       if (const Field* l = f.find("limits")) j.limits = limits(l->value, what + " 'limits'");
@@ -108,8 +114,9 @@ class CatalogueReader {
     l.mass = massProperties(f, what);
     const YAML::Node& ports = r_.require(f, "ports", what);
     if (!ports.IsSequence() || ports.size() == 0)
-      r_.fail(ports, what + " 'ports' must be a non-empty list of placements (port 1, port 2, ...), got " +
-                         describeNode(ports));
+      r_.fail(ports,
+              what + " 'ports' must be a non-empty list of placements (port 1, port 2, ...), got " +
+                  describeNode(ports));
     int k = 1;
     for (auto it = ports.begin(); it != ports.end(); ++it, ++k)
       l.ports.push_back(r_.placement(*it, what + " port " + std::to_string(k)));
@@ -125,8 +132,8 @@ class CatalogueReader {
     if (n.IsScalar()) {
       const std::string s = n.Scalar();
       const std::vector<std::pair<std::string, Vector3>> named{
-          {"x", Vector3::UnitX()},  {"y", Vector3::UnitY()},  {"z", Vector3::UnitZ()},
-          {"+x", Vector3::UnitX()}, {"+y", Vector3::UnitY()}, {"+z", Vector3::UnitZ()},
+          {"x", Vector3::UnitX()},   {"y", Vector3::UnitY()},   {"z", Vector3::UnitZ()},
+          {"+x", Vector3::UnitX()},  {"+y", Vector3::UnitY()},  {"+z", Vector3::UnitZ()},
           {"-x", -Vector3::UnitX()}, {"-y", -Vector3::UnitY()}, {"-z", -Vector3::UnitZ()}};
       for (const auto& [k, v] : named)
         if (s == k) return v;
@@ -144,7 +151,8 @@ class CatalogueReader {
     MassProperties mp;
     if (const Field* m = f.find("mass")) {
       mp.mass = r_.number(m->value, what + " 'mass'");
-      if (mp.mass < 0.0) r_.fail(m->value, what + " 'mass' must be >= 0, got " + describeNode(m->value));
+      if (mp.mass < 0.0)
+        r_.fail(m->value, what + " 'mass' must be >= 0, got " + describeNode(m->value));
     }
     if (const Field* c = f.find("com")) mp.com = r_.vector3(c->value, what + " 'com'");
     const Field* i = f.find("inertia");
@@ -164,7 +172,8 @@ class CatalogueReader {
     const auto nonNegative = [&](const char* key, double& out) {
       if (const Field* e = f.find(key)) {
         out = r_.number(e->value, what + " '" + key + "'");
-        if (out < 0.0) r_.fail(e->value, what + " '" + key + "' must be >= 0, got " + describeNode(e->value));
+        if (out < 0.0)
+          r_.fail(e->value, what + " '" + key + "' must be >= 0, got " + describeNode(e->value));
       }
     };
     nonNegative("rotor_inertia", g.rotor_inertia);
@@ -178,11 +187,14 @@ class CatalogueReader {
     JointLimits l;
     if (const Field* e = f.find("lower")) l.lower = r_.number(e->value, what + " 'lower'", true);
     if (const Field* e = f.find("upper")) l.upper = r_.number(e->value, what + " 'upper'", true);
-    if (const Field* e = f.find("velocity")) l.velocity = r_.number(e->value, what + " 'velocity'", true);
+    if (const Field* e = f.find("velocity"))
+      l.velocity = r_.number(e->value, what + " 'velocity'", true);
     if (const Field* e = f.find("effort")) l.effort = r_.number(e->value, what + " 'effort'", true);
-    if (!(l.lower <= l.upper) || (std::isinf(l.lower) && l.lower > 0) || (std::isinf(l.upper) && l.upper < 0))
+    if (!(l.lower <= l.upper) || (std::isinf(l.lower) && l.lower > 0) ||
+        (std::isinf(l.upper) && l.upper < 0))
       r_.fail(f.line(), what + ": need lower <= upper, lower < +inf and upper > -inf");
-    if (l.velocity < 0.0 || l.effort < 0.0) r_.fail(f.line(), what + ": 'velocity' and 'effort' must be >= 0");
+    if (l.velocity < 0.0 || l.effort < 0.0)
+      r_.fail(f.line(), what + ": 'velocity' and 'effort' must be >= 0");
     return l;
   }
 
@@ -196,6 +208,8 @@ Catalogue loadCatalogueString(const std::string& text, const std::string& source
                   [&](const YAML::Node& root) { return CatalogueReader(source_name).read(root); });
 }
 
-Catalogue loadCatalogue(const std::string& path) { return loadCatalogueString(readTextFile(path), path); }
+Catalogue loadCatalogue(const std::string& path) {
+  return loadCatalogueString(readTextFile(path), path);
+}
 
 }  // namespace modyn::modular

@@ -17,8 +17,9 @@ Eigen::MatrixXi accessibilityMatrix(const PoeModel& poe) {
 ClosedFormDynamics closedFormDynamics(const PoeModel& poe, ConstVectorRef q, ConstVectorRef qd) {
   const int n = poe.size();
   if (q.size() != n || qd.size() != n)
-    throw ArgumentError("closedFormDynamics: q and qd need " + std::to_string(n) + " entries, got " +
-                        std::to_string(q.size()) + " and " + std::to_string(qd.size()));
+    throw ArgumentError("closedFormDynamics: q and qd need " + std::to_string(n) +
+                        " entries, got " + std::to_string(q.size()) + " and " +
+                        std::to_string(qd.size()));
   for (int i = 0; i < n; ++i)
     if (poe.joints[static_cast<size_t>(i)].parent >= i)
       throw ArgumentError("closedFormDynamics: joint '" + poe.joints[static_cast<size_t>(i)].name +
@@ -31,26 +32,32 @@ ClosedFormDynamics closedFormDynamics(const PoeModel& poe, ConstVectorRef q, Con
     const PoeJoint& j = poe.joints[static_cast<size_t>(i)];
     local[static_cast<size_t>(i)] = j.T0 * expSE3(j.twist * q[i]);
     world[static_cast<size_t>(i)] =
-        (j.parent < 0 ? poe.base : world[static_cast<size_t>(j.parent)]) * local[static_cast<size_t>(i)];
+        (j.parent < 0 ? poe.base : world[static_cast<size_t>(j.parent)]) *
+        local[static_cast<size_t>(i)];
   }
   const auto blk = [](MatrixX& X, int i, int j) { return X.block<6, 6>(6 * i, 6 * j); };
-  MatrixX S = MatrixX::Zero(6 * n, n), I = MatrixX::Zero(6 * n, 6 * n), P = MatrixX::Zero(6 * n, 6 * n);
+  MatrixX S = MatrixX::Zero(6 * n, n), I = MatrixX::Zero(6 * n, 6 * n),
+          P = MatrixX::Zero(6 * n, 6 * n);
   MatrixX adSqd = MatrixX::Zero(6 * n, 6 * n);
   out.G = MatrixX::Zero(6 * n, 6 * n);
   VectorX Ba0 = VectorX::Zero(6 * n);
-  const Motion a0(-poe.base.R.transpose() * poe.gravity, Vector3::Zero());  // base frame: gravity as acceleration
+  const Motion a0(-poe.base.R.transpose() * poe.gravity,
+                  Vector3::Zero());  // base frame: gravity as acceleration
   for (int i = 0; i < n; ++i) {
     const PoeJoint& j = poe.joints[static_cast<size_t>(i)];
     S.block<6, 1>(6 * i, i) = j.twist.vector();
     blk(I, i, i) = j.inertia.matrix();
     blk(adSqd, i, i) = crossMatrix(j.twist * qd[i]);
-    const Matrix6 X = adjoint(local[static_cast<size_t>(i)].inverse());  // parent motion seen from link i
+    const Matrix6 X =
+        adjoint(local[static_cast<size_t>(i)].inverse());  // parent motion seen from link i
     if (j.parent >= 0)
       blk(P, i, j.parent) = X;
     else
       Ba0.segment<6>(6 * i) = X * a0.vector();
     for (int k = 0; k < n; ++k)  // G from the accessibility matrix
-      if (out.A(i, k) != 0) blk(out.G, i, k) = adjoint(world[static_cast<size_t>(i)].inverse() * world[static_cast<size_t>(k)]);
+      if (out.A(i, k) != 0)
+        blk(out.G, i, k) =
+            adjoint(world[static_cast<size_t>(i)].inverse() * world[static_cast<size_t>(k)]);
   }
   const MatrixX GS = out.G * S;
   const VectorX V = GS * qd;  // link twists, link frames

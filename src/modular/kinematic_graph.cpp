@@ -27,9 +27,13 @@ class GraphBuilder {
   }
 
  private:
-  [[noreturn]] void fail(int line, const std::string& what) const { throw ParseError(a_.source, line, what); }
+  [[noreturn]] void fail(int line, const std::string& what) const {
+    throw ParseError(a_.source, line, what);
+  }
 
-  std::string row(int r) const { return "link module '" + a_.links[r].name + "' (row " + std::to_string(r + 1) + ")"; }
+  std::string row(int r) const {
+    return "link module '" + a_.links[r].name + "' (row " + std::to_string(r + 1) + ")";
+  }
   std::string col(int c) const {
     return "joint module '" + a_.joints[c].name + "' (column " + std::to_string(c + 1) + ")";
   }
@@ -43,7 +47,8 @@ class GraphBuilder {
     for (const LinkModule& m : c_.links) link_names.push_back(m.name);
     for (const JointModule& m : c_.joints) joint_names.push_back(m.name);
     const int base = a_.linkIndex(a_.base);
-    if (base < 0) fail(a_.base_line, "the base '" + a_.base + "' is not one of the link modules (rows)");
+    if (base < 0)
+      fail(a_.base_line, "the base '" + a_.base + "' is not one of the link modules (rows)");
     g_.base = base;
     links_.resize(a_.links.size());
     for (int r = 0; r < a_.rows(); ++r) {
@@ -51,29 +56,35 @@ class GraphBuilder {
       const LinkModule* lm = c_.findLink(m.module);
       if (lm == nullptr) {
         if (c_.findJoint(m.module) != nullptr)
-          fail(m.line, row(r) + " is of module '" + m.module + "', a joint module; rows are link modules (" +
-                           joinList(link_names) + ")");
-        fail(m.line, row(r) + " has unknown module '" + m.module + "'; " + suggestion(m.module, link_names) +
-                         "link modules of catalogue '" + c_.name + "': " + joinList(link_names));
+          fail(m.line, row(r) + " is of module '" + m.module +
+                           "', a joint module; rows are link modules (" + joinList(link_names) +
+                           ")");
+        fail(m.line, row(r) + " has unknown module '" + m.module + "'; " +
+                         suggestion(m.module, link_names) + "link modules of catalogue '" +
+                         c_.name + "': " + joinList(link_names));
       }
       links_[r] = lm;
     }
     // The named base first: a base module elsewhere is then the second base.
     if (links_[base]->kind != LinkModuleKind::Base)
-      fail(a_.links[base].line, "the base " + row(base) + " is of module '" + links_[base]->name + "', a " +
-                                    toString(links_[base]->kind) + " module; the base row needs a module of type base");
+      fail(a_.links[base].line, "the base " + row(base) + " is of module '" + links_[base]->name +
+                                    "', a " + toString(links_[base]->kind) +
+                                    " module; the base row needs a module of type base");
     for (int r = 0; r < a_.rows(); ++r)
       if (r != base && links_[r]->kind == LinkModuleKind::Base)
-        fail(a_.links[r].line, row(r) + " is of module '" + links_[r]->name + "', a base module, but the base is '" +
-                                   a_.base + "'; an assembly has one base");
+        fail(a_.links[r].line, row(r) + " is of module '" + links_[r]->name +
+                                   "', a base module, but the base is '" + a_.base +
+                                   "'; an assembly has one base");
     for (int c = 0; c < a_.cols(); ++c) {
       const ModuleInstance& m = a_.joints[c];
       if (c_.findJoint(m.module) != nullptr) continue;
       if (c_.findLink(m.module) != nullptr)
-        fail(m.line, col(c) + " is of module '" + m.module + "', a link module; columns are joint modules (" +
-                         joinList(joint_names) + ")");
-      fail(m.line, col(c) + " has unknown module '" + m.module + "'; " + suggestion(m.module, joint_names) +
-                       "joint modules of catalogue '" + c_.name + "': " + joinList(joint_names));
+        fail(m.line, col(c) + " is of module '" + m.module +
+                         "', a link module; columns are joint modules (" + joinList(joint_names) +
+                         ")");
+      fail(m.line, col(c) + " has unknown module '" + m.module + "'; " +
+                       suggestion(m.module, joint_names) + "joint modules of catalogue '" +
+                       c_.name + "': " + joinList(joint_names));
     }
   }
 
@@ -85,17 +96,19 @@ class GraphBuilder {
       for (int c = 0; c < a_.cols(); ++c) {
         const int p = a_.aim(r, c);
         if (p < 0)
-          fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is " + std::to_string(p) +
-                                    "; entries are port numbers >= 1, or 0");
+          fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is " +
+                                    std::to_string(p) + "; entries are port numbers >= 1, or 0");
         if (p > nports)
-          fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is port " + std::to_string(p) +
-                                    ", but module '" + links_[r]->name + "' has " + std::to_string(nports) +
-                                    (nports == 1 ? " port (1)" : " ports (1 to " + std::to_string(nports) + ")"));
+          fail(entryLine(r, c),
+               "AIM entry (" + row(r) + ", " + col(c) + ") is port " + std::to_string(p) +
+                   ", but module '" + links_[r]->name + "' has " + std::to_string(nports) +
+                   (nports == 1 ? " port (1)" : " ports (1 to " + std::to_string(nports) + ")"));
         if (p == 0) continue;
         const int c2 = user[static_cast<size_t>(p)];
         if (c2 >= 0)
-          fail(entryLine(r, c), "port " + std::to_string(p) + " of " + row(r) + " is used twice: by " + col(c2) +
-                                    " and by " + col(c) + "; a port takes one joint module");
+          fail(entryLine(r, c), "port " + std::to_string(p) + " of " + row(r) +
+                                    " is used twice: by " + col(c2) + " and by " + col(c) +
+                                    "; a port takes one joint module");
         user[static_cast<size_t>(p)] = c;
       }
     }
@@ -113,10 +126,11 @@ class GraphBuilder {
           attached.clear();
           for (int r : ends_[c]) attached += (attached.empty() ? "" : ", ") + row(r);
         }
-        fail(a_.joints[c].line, col(c) + " is attached to " + std::to_string(ends_[c].size()) +
-                                    " link modules (" + attached +
-                                    "); a joint module connects exactly two link modules, so its column "
-                                    "has exactly two non-zero entries");
+        fail(a_.joints[c].line,
+             col(c) + " is attached to " + std::to_string(ends_[c].size()) +
+                 (ends_[c].size() == 1 ? " link module (" : " link modules (") + attached +
+                 "); a joint module connects exactly two link modules, so its column "
+                 "has exactly two non-zero entries");
       }
     }
   }
@@ -180,13 +194,16 @@ class GraphBuilder {
     }
     std::string s = a_.links[to].name;
     for (int r = to; r != common; r = g_.parent_link[g_.parent_joint[r]])
-      s += " -" + a_.joints[g_.parent_joint[r]].name + "- " + a_.links[g_.parent_link[g_.parent_joint[r]]].name;
+      s += " -" + a_.joints[g_.parent_joint[r]].name + "- " +
+           a_.links[g_.parent_link[g_.parent_joint[r]]].name;
     std::vector<int> tail;
     for (int r = from; r != common; r = g_.parent_link[g_.parent_joint[r]]) tail.push_back(r);
     for (auto it = tail.rbegin(); it != tail.rend(); ++it)
       s += " -" + a_.joints[g_.parent_joint[*it]].name + "- " + a_.links[*it].name;
     s += " -" + a_.joints[c].name + "- " + a_.links[to].name;
-    return s + "; modular assemblies must be trees (closed loops are not supported), remove one of these joint modules";
+    return s +
+           "; modular assemblies must be trees (closed loops are not supported), remove one of "
+           "these joint modules";
   }
 
   const Catalogue& c_;

@@ -21,7 +21,8 @@ std::string portName(int k) {
 
 class Planner {
  public:
-  Planner(const Catalogue& c, const AssemblySpec& a, const KinematicGraph& g) : c_(c), a_(a), g_(g) {}
+  Planner(const Catalogue& c, const AssemblySpec& a, const KinematicGraph& g)
+      : c_(c), a_(a), g_(g) {}
 
   ComponentPlan plan() {
     plan_.name = a_.name;
@@ -39,11 +40,12 @@ class Planner {
   void add(PlannedComponent pc, int line) {
     const auto [it, fresh] = lines_.emplace(pc.name, line);
     if (!fresh)
-      throw ParseError(a_.source, line,
-                       "the model generated from the assembly needs a component named '" + pc.name +
-                           "', which the module instance at line " + std::to_string(it->second) +
-                           " also names; rename one of them ('world' and the suffixes _mount, _housing, "
-                           "_output are used by the generated components)");
+      throw ParseError(
+          a_.source, line,
+          "the model generated from the assembly needs a component named '" + pc.name +
+              "', which the module instance at line " + std::to_string(it->second) +
+              " also names; rename one of them ('world' and the suffixes _mount, _housing, "
+              "_output are used by the generated components)");
     plan_.components.push_back(std::move(pc));
   }
   void connect(const std::string& from, const std::string& connector, const std::string& to) {
@@ -57,7 +59,8 @@ class Planner {
     l.name = a_.links[r].name;
     l.mass = m.mass;
     l.placement = m.tool;
-    for (size_t k = 0; k < m.ports.size(); ++k) l.ports.emplace_back(portName(static_cast<int>(k) + 1), m.ports[k]);
+    for (size_t k = 0; k < m.ports.size(); ++k)
+      l.ports.emplace_back(portName(static_cast<int>(k) + 1), m.ports[k]);
     add(l, a_.links[r].line);
   }
 
@@ -150,13 +153,15 @@ std::string placement(const Transform& T) {
 }
 std::string massKeys(const MassProperties& m) {
   const Matrix3& I = m.inertia;
-  return "mass: " + num(m.mass) + ", com: " + vec(m.com) + ", inertia: [" + num(I(0, 0)) + ", " + num(I(0, 1)) +
-         ", " + num(I(0, 2)) + ", " + num(I(1, 1)) + ", " + num(I(1, 2)) + ", " + num(I(2, 2)) + "]";
+  return "mass: " + num(m.mass) + ", com: " + vec(m.com) + ", inertia: [" + num(I(0, 0)) + ", " +
+         num(I(0, 1)) + ", " + num(I(0, 2)) + ", " + num(I(1, 1)) + ", " + num(I(1, 2)) + ", " +
+         num(I(2, 2)) + "]";
 }
 
 }  // namespace
 
-ComponentPlan planComponents(const Catalogue& catalogue, const AssemblySpec& assembly, const KinematicGraph& graph) {
+ComponentPlan planComponents(const Catalogue& catalogue, const AssemblySpec& assembly,
+                             const KinematicGraph& graph) {
   return Planner(catalogue, assembly, graph).plan();
 }
 
@@ -172,7 +177,9 @@ std::unique_ptr<Manipulator> buildManipulator(const ComponentPlan& plan) {
         made = &b;
         break;
       }
-      case Type::Fixed: made = &robot->add<FixedJoint>(pc.placement, pc.name); break;
+      case Type::Fixed:
+        made = &robot->add<FixedJoint>(pc.placement, pc.name);
+        break;
       case Type::Link: {
         Link& l = robot->add<Link>(pc.placement, pc.mass, pc.name);
         for (const auto& [name, T] : pc.ports) l.addPort(name, T);
@@ -180,10 +187,14 @@ std::unique_ptr<Manipulator> buildManipulator(const ComponentPlan& plan) {
         break;
       }
       case Type::Revolute:
-        made = &robot->add<RevoluteJoint>(pc.axis, DRIVEN, pc.name).setLimits(pc.limits).setGear(pc.gear);
+        made = &robot->add<RevoluteJoint>(pc.axis, DRIVEN, pc.name)
+                    .setLimits(pc.limits)
+                    .setGear(pc.gear);
         break;
       case Type::Prismatic:
-        made = &robot->add<PrismaticJoint>(pc.axis, DRIVEN, pc.name).setLimits(pc.limits).setGear(pc.gear);
+        made = &robot->add<PrismaticJoint>(pc.axis, DRIVEN, pc.name)
+                    .setLimits(pc.limits)
+                    .setGear(pc.gear);
         break;
     }
     byName[pc.name] = made;
@@ -206,8 +217,12 @@ std::string toYaml(const ComponentPlan& plan) {
   for (const PlannedComponent& pc : plan.components) {
     out << "  - {name: " << pc.name << ", type: ";
     switch (pc.type) {
-      case Type::Base: out << "base"; break;
-      case Type::Fixed: out << "fixed, placement: " << placement(pc.placement); break;
+      case Type::Base:
+        out << "base";
+        break;
+      case Type::Fixed:
+        out << "fixed, placement: " << placement(pc.placement);
+        break;
       case Type::Link:
         out << "link, placement: " << placement(pc.placement) << ", " << massKeys(pc.mass);
         if (!pc.ports.empty()) {
@@ -224,8 +239,9 @@ std::string toYaml(const ComponentPlan& plan) {
         out << ",\n     limits: {lower: " << num(l.lower) << ", upper: " << num(l.upper)
             << ", velocity: " << num(l.velocity) << ", effort: " << num(l.effort) << "}";
         const Gear& g = pc.gear;
-        out << ",\n     gear: {ratio: " << num(g.ratio) << ", rotor_inertia: " << num(g.rotor_inertia)
-            << ", viscous: " << num(g.viscous) << ", coulomb: " << num(g.coulomb) << "}";
+        out << ",\n     gear: {ratio: " << num(g.ratio)
+            << ", rotor_inertia: " << num(g.rotor_inertia) << ", viscous: " << num(g.viscous)
+            << ", coulomb: " << num(g.coulomb) << "}";
         break;
       }
     }
@@ -233,13 +249,14 @@ std::string toYaml(const ComponentPlan& plan) {
   }
   out << "connect:\n";
   for (const PlannedConnection& c : plan.connections)
-    out << "  - [" << c.from << (c.from_connector == "frame_b" ? "" : "." + c.from_connector) << ", " << c.to
-        << "]\n";
+    out << "  - [" << c.from << (c.from_connector == "frame_b" ? "" : "." + c.from_connector)
+        << ", " << c.to << "]\n";
   return out.str();
 }
 
 std::unique_ptr<Manipulator> assemble(const Catalogue& catalogue, const AssemblySpec& assembly) {
-  return buildManipulator(planComponents(catalogue, assembly, buildKinematicGraph(catalogue, assembly)));
+  return buildManipulator(
+      planComponents(catalogue, assembly, buildKinematicGraph(catalogue, assembly)));
 }
 
 }  // namespace modyn::modular

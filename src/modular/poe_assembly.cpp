@@ -5,24 +5,32 @@
 namespace modyn::modular {
 
 namespace {
-Inertia toInertia(const MassProperties& m) { return Inertia(m.mass, m.com, m.inertia); }
+Inertia toInertia(const MassProperties& m) {
+  return Inertia(m.mass, m.com, m.inertia);
+}
 }  // namespace
 
-PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly, const KinematicGraph& graph) {
+PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly,
+                         const KinematicGraph& graph) {
   PoeModel poe;
   poe.base = Transform::Identity();  // the base module frame is the world
   std::vector<int> index(static_cast<size_t>(assembly.cols()), -1);  // POE index of each column
-  for (size_t k = 0; k < graph.joint_order.size(); ++k) index[static_cast<size_t>(graph.joint_order[k])] = static_cast<int>(k);
+  for (size_t k = 0; k < graph.joint_order.size(); ++k)
+    index[static_cast<size_t>(graph.joint_order[k])] = static_cast<int>(k);
   for (const int c : graph.joint_order) {
     const size_t cc = static_cast<size_t>(c);
     const int parent_link = graph.parent_link[cc], child_link = graph.child_link[cc];
-    const LinkModule& P = *catalogue.findLink(assembly.links[static_cast<size_t>(parent_link)].module);
-    const LinkModule& C = *catalogue.findLink(assembly.links[static_cast<size_t>(child_link)].module);
+    const LinkModule& P =
+        *catalogue.findLink(assembly.links[static_cast<size_t>(parent_link)].module);
+    const LinkModule& C =
+        *catalogue.findLink(assembly.links[static_cast<size_t>(child_link)].module);
     const JointModule& J = *catalogue.findJoint(assembly.joints[cc].module);
     // parent frame -> parent's port -> (mated) joint input port -> joint frame
-    const Transform parent_T_joint = P.ports[static_cast<size_t>(graph.parent_port[cc] - 1)] * mate() * J.input.inverse();
+    const Transform parent_T_joint =
+        P.ports[static_cast<size_t>(graph.parent_port[cc] - 1)] * mate() * J.input.inverse();
     // joint frame -> output port -> (mated) child's port -> child frame
-    const Transform joint_T_child = J.output * mate() * C.ports[static_cast<size_t>(graph.child_port[cc] - 1)].inverse();
+    const Transform joint_T_child =
+        J.output * mate() * C.ports[static_cast<size_t>(graph.child_port[cc] - 1)].inverse();
     PoeJoint j;
     j.name = assembly.joints[cc].name;
     j.link_frame = assembly.links[static_cast<size_t>(child_link)].name + "_mount";
@@ -30,7 +38,8 @@ PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembl
     j.parent = pj < 0 ? -1 : index[static_cast<size_t>(pj)];
     j.prismatic = J.kind == JointKind::Prismatic;
     j.T0 = parent_T_joint * joint_T_child;
-    const Motion s_joint = j.prismatic ? Motion(J.axis, Vector3::Zero()) : Motion(Vector3::Zero(), J.axis);
+    const Motion s_joint =
+        j.prismatic ? Motion(J.axis, Vector3::Zero()) : Motion(Vector3::Zero(), J.axis);
     j.twist = actInv(joint_T_child, s_joint);  // the joint's twist seen from the child frame
     // Link i carries its module, the rotor of joint i, and the housings of the
     // joints on its ports (added below, when they are reached).

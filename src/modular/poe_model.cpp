@@ -10,8 +10,9 @@ PoeModel poeFromModel(const Model& m) {
   for (int i = 1; i < m.nbodies; ++i) {
     const JointType t = m.joint_type[i];
     if (m.nv_joint[i] != 1 || m.idx_v[i] != i - 1)
-      throw ArgumentError("poeFromModel: joint '" + m.joint_names[i] + "' of model '" + m.name + "' is of type " +
-                          toString(t) + "; only one-coordinate joints have a POE twist here");
+      throw ArgumentError("poeFromModel: joint '" + m.joint_names[i] + "' of model '" + m.name +
+                          "' is of type " + toString(t) +
+                          "; only one-coordinate joints have a POE twist here");
     PoeJoint j;
     j.name = m.joint_names[i];
     j.link_frame = m.body_names[i];
@@ -19,8 +20,9 @@ PoeModel poeFromModel(const Model& m) {
     j.T0 = m.placement[i];
     const Vector3& a = m.axis[i];
     j.prismatic = isPrismatic(t);
-    j.twist = j.prismatic ? Motion(a, Vector3::Zero())
-                          : Motion(t == JointType::Screw ? Vector3(m.pitch[i] * a) : Vector3::Zero(), a);
+    j.twist = j.prismatic
+                  ? Motion(a, Vector3::Zero())
+                  : Motion(t == JointType::Screw ? Vector3(m.pitch[i] * a) : Vector3::Zero(), a);
     j.inertia = m.inertia[i];
     j.armature = m.armature[i];
     j.damping = m.damping[i];

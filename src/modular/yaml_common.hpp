@@ -24,8 +24,9 @@ inline std::string readTextFile(const std::string& path) {
 template <class Read>
 auto readYaml(const std::string& text, const std::string& source, Read read) {
   if (text.size() > kMaxInputBytes)
-    throw ParseError(source, 0, "the file has " + std::to_string(text.size()) + " bytes; at most " +
-                                    std::to_string(kMaxInputBytes) + " are read");
+    throw ParseError(source, 0,
+                     "the file has " + std::to_string(text.size()) + " bytes; at most " +
+                         std::to_string(kMaxInputBytes) + " are read");
   try {
     return read(YAML::Load(text));
   } catch (const YAML::Exception& e) {

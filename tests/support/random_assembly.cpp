@@ -6,7 +6,9 @@ namespace modyn::test {
 
 namespace {
 // prefix + k, appended (GCC 12 warns falsely about "L" + std::to_string(k)).
-std::string named(const char* prefix, int k) { return std::string(prefix).append(std::to_string(k)); }
+std::string named(const char* prefix, int k) {
+  return std::string(prefix).append(std::to_string(k));
+}
 }  // namespace
 
 RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
@@ -53,12 +55,14 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
     used[static_cast<size_t>(row)][static_cast<size_t>(port)] = true;
     const int module = std::uniform_int_distribution<int>(1, 3)(rng);
     const LinkModule& lm = r.catalogue.links[static_cast<size_t>(module)];
-    const int in = std::uniform_int_distribution<int>(0, static_cast<int>(lm.ports.size()) - 1)(rng);
+    const int in =
+        std::uniform_int_distribution<int>(0, static_cast<int>(lm.ports.size()) - 1)(rng);
     std::vector<bool> mine(lm.ports.size(), false);
     mine[static_cast<size_t>(in)] = true;
     used.push_back(mine);
     r.spec.links.push_back({named("l", c), lm.name, 0});
-    r.spec.joints.push_back({named("j", c), named("J", std::uniform_int_distribution<int>(0, 2)(rng)), 0});
+    r.spec.joints.push_back(
+        {named("j", c), named("J", std::uniform_int_distribution<int>(0, 2)(rng)), 0});
     edges.push_back({row, port + 1, in + 1});
   }
   r.spec.aim.setZero(r.spec.rows(), r.spec.cols());

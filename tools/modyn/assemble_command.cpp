@@ -13,7 +13,9 @@ namespace {
 
 bool hasDrives(const Model& m) {
   for (int b = 1; b < m.nbodies; ++b)
-    if (m.armature[b] != 0.0 || m.damping[b] != 0.0 || m.coulomb[b] != 0.0 || m.gear_ratio[b] != 1.0) return true;
+    if (m.armature[b] != 0.0 || m.damping[b] != 0.0 || m.coulomb[b] != 0.0 ||
+        m.gear_ratio[b] != 1.0)
+      return true;
   return false;
 }
 
@@ -25,7 +27,9 @@ ModularInput loadModularInput(const std::string& assembly_path, const std::strin
   in.assembly = modular::loadAssembly(assembly_path);
   const std::string cat = !catalogue_path.empty() ? catalogue_path : in.assembly.catalog;
   if (cat.empty())
-    throw InputError(assembly_path + ": the assembly names no catalogue (key 'catalog'); give one with --catalog FILE");
+    throw InputError(
+        assembly_path +
+        ": the assembly names no catalogue (key 'catalog'); give one with --catalog FILE");
   readFile(cat, "catalogue file");
   in.catalogue = modular::loadCatalogue(cat);
   in.catalogue_path = cat;
@@ -37,14 +41,16 @@ ModularInput loadModularInput(const std::string& assembly_path, const std::strin
 void runAssemble(const AssembleOptions& options, std::ostream& out) {
   const std::string ext = std::filesystem::path(options.out_path).extension().string();
   if (ext != ".yaml" && ext != ".yml" && ext != ".urdf")
-    throw InputError("--out '" + options.out_path + "': the extension must be .yaml, .yml or .urdf");
+    throw InputError("--out '" + options.out_path +
+                     "': the extension must be .yaml, .yml or .urdf");
   const ModularInput in = loadModularInput(options.assembly_path, options.catalogue_path);
   const std::unique_ptr<Manipulator> robot = modular::buildManipulator(in.plan);
   const Model& m = robot->model();
   const std::string text = ext == ".urdf" ? toUrdf(m) : modular::toYaml(in.plan);
   if (ext == ".urdf" && hasDrives(m))
     std::cerr << "modyn: warning: " << options.out_path
-              << ": URDF has no gears: the drives of the joint modules (gear ratio, rotor inertia, friction) "
+              << ": URDF has no gears: the drives of the joint modules (gear ratio, rotor inertia, "
+                 "friction) "
                  "are not written; write .yaml to keep them\n";
   std::ofstream file(options.out_path, std::ios::binary);
   if (!file) throw InputError("cannot open '" + options.out_path + "' for writing");
@@ -52,8 +58,8 @@ void runAssemble(const AssembleOptions& options, std::ostream& out) {
   file.close();
   if (!file) throw InputError("error while writing '" + options.out_path + "'");
   out << "wrote " << options.out_path << ": model '" << m.name << "', " << m.nv << " dof, "
-      << in.assembly.rows() << " link modules, " << in.assembly.cols() << " joint modules from catalogue '"
-      << in.catalogue.name << "'\n";
+      << in.assembly.rows() << " link modules, " << in.assembly.cols()
+      << " joint modules from catalogue '" << in.catalogue.name << "'\n";
 }
 
 }  // namespace modyn::cli

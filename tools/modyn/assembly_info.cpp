@@ -50,10 +50,14 @@ ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) 
   ojson links = ojson::array(), joints = ojson::array();
   for (const ModuleInstance& l : a.links) {
     const LinkModule& lm = *in.catalogue.findLink(l.module);
-    links.push_back({{"name", l.name}, {"module", l.module}, {"type", toString(lm.kind)}, {"ports", lm.ports.size()}});
+    links.push_back({{"name", l.name},
+                     {"module", l.module},
+                     {"type", toString(lm.kind)},
+                     {"ports", lm.ports.size()}});
   }
   for (const ModuleInstance& jm : a.joints)
-    joints.push_back({{"name", jm.name}, {"module", jm.module}, {"type", jointType(in.catalogue, jm)}});
+    joints.push_back(
+        {{"name", jm.name}, {"module", jm.module}, {"type", jointType(in.catalogue, jm)}});
   j["links"] = std::move(links);
   j["joints"] = std::move(joints);
   ojson aim = ojson::array();
@@ -77,11 +81,13 @@ ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) 
   for (const PoeJoint& pj : poe.joints)
     p.push_back({{"joint", pj.name},
                  {"type", pj.prismatic ? "prismatic" : "revolute"},
-                 {"parent", pj.parent < 0 ? ojson(nullptr) : ojson(poe.joints[static_cast<size_t>(pj.parent)].name)},
+                 {"parent", pj.parent < 0 ? ojson(nullptr)
+                                          : ojson(poe.joints[static_cast<size_t>(pj.parent)].name)},
                  {"link_frame", pj.link_frame},
                  {"T0", jmatrix(pj.T0)},
-                 {"twist", {pj.twist.v.x(), pj.twist.v.y(), pj.twist.v.z(), pj.twist.w.x(), pj.twist.w.y(),
-                            pj.twist.w.z()}}});
+                 {"twist",
+                  {pj.twist.v.x(), pj.twist.v.y(), pj.twist.v.z(), pj.twist.w.x(), pj.twist.w.y(),
+                   pj.twist.w.z()}}});
   j["poe"] = {{"base", jmatrix(poe.base)}, {"joints", std::move(p)}};
   return j;
 }
@@ -111,36 +117,40 @@ void printSubtree(const ModularInput& in, int row, int depth, std::ostream& out)
     const size_t k = static_cast<size_t>(c);
     if (g.parent_link[k] != row) continue;
     const ModuleInstance& child = a.links[static_cast<size_t>(g.child_link[k])];
-    out << std::string(static_cast<size_t>(4 + 2 * depth), ' ') << "port " << g.parent_port[k] << " -> "
-        << a.joints[k].name << " (" << a.joints[k].module << ", " << jointType(in.catalogue, a.joints[k])
-        << ") -> port " << g.child_port[k] << " of " << child.name << " (" << child.module << ")\n";
+    out << std::string(static_cast<size_t>(4 + 2 * depth), ' ') << "port " << g.parent_port[k]
+        << " -> " << a.joints[k].name << " (" << a.joints[k].module << ", "
+        << jointType(in.catalogue, a.joints[k]) << ") -> port " << g.child_port[k] << " of "
+        << child.name << " (" << child.module << ")\n";
     printSubtree(in, g.child_link[k], depth + 1, out);
   }
 }
 
 void assemblyText(const ModularInput& in, const Model& m, const PoeModel& poe, std::ostream& out) {
   const AssemblySpec& a = in.assembly;
-  out << "assembly: " << a.name << "  (catalogue '" << in.catalogue.name << "', " << in.catalogue_path << ")\n";
-  out << "dof: " << m.nv << "  (" << a.rows() << " link modules, " << a.cols() << " joint modules, base '"
-      << a.base << "')\n";
+  out << "assembly: " << a.name << "  (catalogue '" << in.catalogue.name << "', "
+      << in.catalogue_path << ")\n";
+  out << "dof: " << m.nv << "  (" << a.rows() << " link modules, " << a.cols()
+      << " joint modules, base '" << a.base << "')\n";
   out << "total mass: " << num(m.totalMass()) << " kg\n";
 
   out << "\nlink modules (AIM rows):\n";
   std::vector<std::vector<std::string>> rows{{"#", "name", "module", "type", "ports"}};
   for (int r = 0; r < a.rows(); ++r) {
     const LinkModule& lm = *in.catalogue.findLink(a.links[static_cast<size_t>(r)].module);
-    rows.push_back({std::to_string(r + 1), a.links[static_cast<size_t>(r)].name, lm.name, toString(lm.kind),
-                    std::to_string(lm.ports.size())});
+    rows.push_back({std::to_string(r + 1), a.links[static_cast<size_t>(r)].name, lm.name,
+                    toString(lm.kind), std::to_string(lm.ports.size())});
   }
   printTable(rows, out);
   out << "\njoint modules (AIM columns):\n";
   rows = {{"#", "name", "module", "type"}};
   for (int c = 0; c < a.cols(); ++c)
     rows.push_back({std::to_string(c + 1), a.joints[static_cast<size_t>(c)].name,
-                    a.joints[static_cast<size_t>(c)].module, jointType(in.catalogue, a.joints[static_cast<size_t>(c)])});
+                    a.joints[static_cast<size_t>(c)].module,
+                    jointType(in.catalogue, a.joints[static_cast<size_t>(c)])});
   printTable(rows, out);
 
-  out << "\nAIM (entry: the port of the row's module the column's joint module is attached to, 0: none):\n";
+  out << "\nAIM (entry: the port of the row's module the column's joint module is attached to, 0: "
+         "none):\n";
   std::vector<std::string> header{""};
   for (const ModuleInstance& j : a.joints) header.push_back(j.name);
   rows = {header};
@@ -155,12 +165,16 @@ void assemblyText(const ModularInput& in, const Model& m, const PoeModel& poe, s
   out << "  " << a.base << " (" << a.links[static_cast<size_t>(in.graph.base)].module << ")\n";
   printSubtree(in, in.graph.base, 0, out);
 
-  out << "\nlocal POE parameters (T_{p,i}(q) = T_{p,i}(0) exp(s_i q_i); link frame i is the module frame of the\n"
-         "link joint i carries, the frame '<link>_mount' of the model; s_i = [v; w] in link frame i):\n";
+  out << "\nlocal POE parameters (T_{p,i}(q) = T_{p,i}(0) exp(s_i q_i); link frame i is the module "
+         "frame of the\n"
+         "link joint i carries, the frame '<link>_mount' of the model; s_i = [v; w] in link frame "
+         "i):\n";
   rows = {{"joint", "parent", "link frame", "T(0) xyz", "T(0) rpy", "twist v", "twist w"}};
   for (const PoeJoint& pj : poe.joints)
-    rows.push_back({pj.name, pj.parent < 0 ? a.base : poe.joints[static_cast<size_t>(pj.parent)].name,
-                    pj.link_frame, vec(pj.T0.p), vec(rpyFromRotation(pj.T0.R)), vec(pj.twist.v), vec(pj.twist.w)});
+    rows.push_back({pj.name,
+                    pj.parent < 0 ? a.base : poe.joints[static_cast<size_t>(pj.parent)].name,
+                    pj.link_frame, vec(pj.T0.p), vec(rpyFromRotation(pj.T0.R)), vec(pj.twist.v),
+                    vec(pj.twist.w)});
   printTable(rows, out);
 }
 

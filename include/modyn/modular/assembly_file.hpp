@@ -18,9 +18,9 @@ struct ModuleInstance {
 
 struct AssemblySpec {
   std::string name = "modular_robot";
-  std::string source;          // file name (for messages)
-  std::string catalog;         // the 'catalog' key, resolved relative to the file ("" if absent)
-  std::string base;            // name of the row that is the base module
+  std::string source;   // file name (for messages)
+  std::string catalog;  // the 'catalog' key, resolved relative to the file ("" if absent)
+  std::string base;     // name of the row that is the base module
   int base_line = 0;
   std::vector<ModuleInstance> links;   // rows
   std::vector<ModuleInstance> joints;  // columns
@@ -38,7 +38,8 @@ struct AssemblySpec {
 // files: wrong keys, names, row or column counts, entries that are not
 // non-negative integers, duplicate instance names.
 AssemblySpec loadAssembly(const std::string& path);
-AssemblySpec loadAssemblyString(const std::string& text, const std::string& source_name = "<string>");
+AssemblySpec loadAssemblyString(const std::string& text,
+                                const std::string& source_name = "<string>");
 
 // Whether a YAML file is an assembly file (a mapping with an 'aim' key).
 bool isAssemblyFile(const std::string& path);

@@ -23,10 +23,10 @@ const char* toString(LinkModuleKind k);
 struct LinkModule {
   std::string name;
   LinkModuleKind kind = LinkModuleKind::Link;
-  MassProperties mass;         // in the module frame
+  MassProperties mass;           // in the module frame
   std::vector<Transform> ports;  // port k (1-based in the AIM) is ports[k-1], module_T_port
-  Transform tool;              // end effectors: module_T_tool (identity otherwise)
-  int line = 0;                // line of the definition in the catalogue
+  Transform tool;                // end effectors: module_T_tool (identity otherwise)
+  int line = 0;                  // line of the definition in the catalogue
 };
 
 // An actuator module. Its frame is the joint frame at q = 0: the axis passes

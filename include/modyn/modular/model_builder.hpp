@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "modyn/modular/kinematic_graph.hpp"
 #include "modyn/model/manipulator.hpp"
+#include "modyn/modular/kinematic_graph.hpp"
 
 namespace modyn::modular {
 
@@ -25,8 +25,8 @@ struct PlannedComponent {
   enum class Type { Base, Fixed, Link, Revolute, Prismatic };
   Type type = Type::Fixed;
   std::string name;
-  Transform placement;  // fixed, link: frame_b in frame_a
-  MassProperties mass;  // link
+  Transform placement;                                   // fixed, link: frame_b in frame_a
+  MassProperties mass;                                   // link
   std::vector<std::pair<std::string, Transform>> ports;  // link: name, frame_a_T_port
   Vector3 axis = Vector3::UnitZ();                       // joints, in frame_a
   JointLimits limits;

@@ -34,9 +34,9 @@ struct PoeJoint {
 };
 
 struct PoeModel {
-  Transform base;                // world_T_(base link frame)
+  Transform base;                    // world_T_(base link frame)
   Vector3 gravity{0.0, 0.0, -9.81};  // in the world
-  std::vector<PoeJoint> joints;  // in q order, every parent before its children
+  std::vector<PoeJoint> joints;      // in q order, every parent before its children
   int size() const { return static_cast<int>(joints.size()); }
   // Whether joint i's parent is i - 1 for every i (a serial chain).
   bool isSerial() const;
@@ -46,7 +46,8 @@ struct PoeModel {
 // link frame i is the module frame of the link module that joint i carries
 // (the model's frame "<link>_mount"), the base link frame is the world; joints
 // in the model's q order.
-PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly, const KinematicGraph& graph);
+PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly,
+                         const KinematicGraph& graph);
 
 // The POE form of a compiled Model whose joints all have one coordinate
 // (revolute, prismatic, screw): link frame i is body i's frame, T(0) its joint
