@@ -84,6 +84,7 @@ class AssemblyReader {
 
   static std::vector<std::string> names(const std::vector<ModuleInstance>& v) {
     std::vector<std::string> out;
+    out.reserve(v.size());
     for (const ModuleInstance& m : v) out.push_back(m.name);
     return out;
   }

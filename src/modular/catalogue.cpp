@@ -109,7 +109,7 @@ class CatalogueReader {
                              "valid types: " + joinList(kTypes));
     }
     std::vector<std::string> keys{"type", "mass", "com", "inertia", "ports"};
-    if (l.kind == LinkModuleKind::EndEffector) keys.push_back("tool");
+    if (l.kind == LinkModuleKind::EndEffector) keys.emplace_back("tool");
     r_.checkKeys(f, what, keys);
     l.mass = massProperties(f, what);
     const YAML::Node& ports = r_.require(f, "ports", what);
@@ -130,7 +130,7 @@ class CatalogueReader {
 
   Vector3 axis(const YAML::Node& n, const std::string& what) const {
     if (n.IsScalar()) {
-      const std::string s = n.Scalar();
+      const std::string& s = n.Scalar();
       const std::vector<std::pair<std::string, Vector3>> named{
           {"x", Vector3::UnitX()},   {"y", Vector3::UnitY()},   {"z", Vector3::UnitZ()},
           {"+x", Vector3::UnitX()},  {"+y", Vector3::UnitY()},  {"+z", Vector3::UnitZ()},

@@ -24,6 +24,8 @@ ClosedFormDynamics closedFormDynamics(const PoeModel& poe, ConstVectorRef q, Con
     if (poe.joints[static_cast<size_t>(i)].parent >= i)
       throw ArgumentError("closedFormDynamics: joint '" + poe.joints[static_cast<size_t>(i)].name +
                           "' comes before its parent; order the joints parents first");
+  const Eigen::Index n6 = Eigen::Index{6} * n;
+  const auto at = [](int i) { return Eigen::Index{6} * i; };  // first row of link i's block
   ClosedFormDynamics out;
   out.A = accessibilityMatrix(poe);
   // Link poses: T_{p(i),i}(q) and the world poses.
@@ -35,17 +37,16 @@ ClosedFormDynamics closedFormDynamics(const PoeModel& poe, ConstVectorRef q, Con
         (j.parent < 0 ? poe.base : world[static_cast<size_t>(j.parent)]) *
         local[static_cast<size_t>(i)];
   }
-  const auto blk = [](MatrixX& X, int i, int j) { return X.block<6, 6>(6 * i, 6 * j); };
-  MatrixX S = MatrixX::Zero(6 * n, n), I = MatrixX::Zero(6 * n, 6 * n),
-          P = MatrixX::Zero(6 * n, 6 * n);
-  MatrixX adSqd = MatrixX::Zero(6 * n, 6 * n);
-  out.G = MatrixX::Zero(6 * n, 6 * n);
-  VectorX Ba0 = VectorX::Zero(6 * n);
+  const auto blk = [&at](MatrixX& X, int i, int j) { return X.block<6, 6>(at(i), at(j)); };
+  MatrixX S = MatrixX::Zero(n6, n), I = MatrixX::Zero(n6, n6), P = MatrixX::Zero(n6, n6);
+  MatrixX adSqd = MatrixX::Zero(n6, n6);
+  out.G = MatrixX::Zero(n6, n6);
+  VectorX Ba0 = VectorX::Zero(n6);
   const Motion a0(-poe.base.R.transpose() * poe.gravity,
                   Vector3::Zero());  // base frame: gravity as acceleration
   for (int i = 0; i < n; ++i) {
     const PoeJoint& j = poe.joints[static_cast<size_t>(i)];
-    S.block<6, 1>(6 * i, i) = j.twist.vector();
+    S.block<6, 1>(at(i), i) = j.twist.vector();
     blk(I, i, i) = j.inertia.matrix();
     blk(adSqd, i, i) = crossMatrix(j.twist * qd[i]);
     const Matrix6 X =
@@ -53,7 +54,7 @@ ClosedFormDynamics closedFormDynamics(const PoeModel& poe, ConstVectorRef q, Con
     if (j.parent >= 0)
       blk(P, i, j.parent) = X;
     else
-      Ba0.segment<6>(6 * i) = X * a0.vector();
+      Ba0.segment<6>(at(i)) = X * a0.vector();
     for (int k = 0; k < n; ++k)  // G from the accessibility matrix
       if (out.A(i, k) != 0)
         blk(out.G, i, k) =
@@ -61,9 +62,9 @@ ClosedFormDynamics closedFormDynamics(const PoeModel& poe, ConstVectorRef q, Con
   }
   const MatrixX GS = out.G * S;
   const VectorX V = GS * qd;  // link twists, link frames
-  MatrixX Cb = MatrixX::Zero(6 * n, 6 * n);
+  MatrixX Cb = MatrixX::Zero(n6, n6);
   for (int i = 0; i < n; ++i) {
-    const Matrix6 ad = crossMatrix(Motion::FromVector(V.segment<6>(6 * i)));
+    const Matrix6 ad = crossMatrix(Motion::FromVector(V.segment<6>(at(i))));
     const Matrix6 Ii = blk(I, i, i);
     blk(Cb, i, i) = Ii * ad - ad.transpose() * Ii;
   }

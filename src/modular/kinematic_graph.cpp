@@ -198,8 +198,8 @@ class GraphBuilder {
            a_.links[g_.parent_link[g_.parent_joint[r]]].name;
     std::vector<int> tail;
     for (int r = from; r != common; r = g_.parent_link[g_.parent_joint[r]]) tail.push_back(r);
-    for (auto it = tail.rbegin(); it != tail.rend(); ++it)
-      s += " -" + a_.joints[g_.parent_joint[*it]].name + "- " + a_.links[*it].name;
+    for (size_t k = tail.size(); k-- > 0;)  // down from the common ancestor
+      s += " -" + a_.joints[g_.parent_joint[tail[k]]].name + "- " + a_.links[tail[k]].name;
     s += " -" + a_.joints[c].name + "- " + a_.links[to].name;
     return s +
            "; modular assemblies must be trees (closed loops are not supported), remove one of "

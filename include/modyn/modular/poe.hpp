@@ -83,6 +83,6 @@ DhChain dhFromPoe(const PoeModel& chain, const Transform& link_T_tool = Transfor
 // frame is frame 0, at dh.base), so T_{i-1,i}(0) = A_i(0) and s_i = Ad(A_i(0)^-1) z,
 // the joint's z axis seen from frame i. dh.tool is not part of the result: the
 // tool is link_T_tool = dh.tool on the last link.
-PoeModel poeFromDh(const DhChain& dh);
+PoeModel poeFromDh(const DhChain& chain);
 
 }  // namespace modyn::modular
