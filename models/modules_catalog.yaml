@@ -1,7 +1,7 @@
 # A small catalogue of modules for modular arms (docs/modular.md): an 80 mm
 # and a 60 mm revolute drive, a linear axis with 300 mm stroke, a cubic link
-# with a port on every face, a 90-degree elbow, two arm tubes with parallel
-# end faces, a base plate and a gripper. Masses and inertias are those of
+# with a port on every face, a straight extension, a 90-degree elbow, two arm
+# tubes with parallel end faces, a base plate and a gripper. Masses and inertias are those of
 # aluminium housings of these sizes; gears those of harmonic drives (revolute)
 # and a 4 mm lead screw (linear, 2 pi / 0.004 motor rad per m).
 #
@@ -61,6 +61,15 @@ modules:
       - {xyz: [-0.05, 0, 0], rpy: [0, -1.5707963267948966, 0]}  # 4: -x face
       - {xyz: [0, 0.05, 0], rpy: [-1.5707963267948966, 0, 0]}   # 5: +y face
       - {xyz: [0, -0.05, 0], rpy: [1.5707963267948966, 0, 0]}   # 6: -y face
+
+  EXT150:                          # straight 150 mm extension, e.g. after the linear axis
+    type: link
+    mass: 0.45
+    com: [0, 0, 0.075]
+    inertia: {ixx: 0.0009, iyy: 0.0009, izz: 0.0001}
+    ports:
+      - {rpy: [3.141592653589793, 0, 0]}                        # 1: one end
+      - {xyz: [0, 0, 0.15]}                                     # 2: the other
 
   ELBOW90:                         # 90-degree elbow: in along -z, out along +x
     type: link

@@ -272,3 +272,67 @@ TEST(ModularExport, UrdfReimportsToTheSameModel) {
     }
   }
 }
+
+// Every module of the shipped catalogue in one assembly (a branching robot on
+// a linear axis): the joint order follows the port numbers, the mass is the
+// catalogue's, a drive sits where its port puts it, and the YAML twin is the
+// same model.
+TEST(ModularModel, EveryCatalogueModuleAssembles) {
+  const std::string text = R"(name: every_module
+base: plate
+links:
+  - {name: plate, module: BASE_PLATE}
+  - {name: ext, module: EXT150}
+  - {name: cube, module: CUBE100}
+  - {name: elbow, module: ELBOW90}
+  - {name: tube_a, module: OFFSET300}
+  - {name: tube_b, module: OFFSET250}
+  - {name: hand, module: GRIPPER}
+joints:
+  - {name: slide, module: LA300}
+  - {name: yaw, module: RD80}
+  - {name: side, module: RD60}
+  - {name: pitch, module: RD60}
+  - {name: wrist, module: RD60}
+  - {name: reach, module: RD60}
+aim:
+  #  slide yaw side pitch wrist reach
+  - [1,    0,  0,   0,    0,    0]   # plate
+  - [1,    2,  0,   0,    0,    0]   # ext
+  - [0,    1,  3,   6,    0,    0]   # cube
+  - [0,    0,  1,   0,    2,    0]   # elbow
+  - [0,    0,  0,   1,    0,    2]   # tube_a
+  - [0,    0,  0,   0,    0,    1]   # tube_b
+  - [0,    0,  0,   0,    1,    0]   # hand
+)";
+  const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
+  const AssemblySpec spec = loadAssemblyString(text, "every_module_assembly.yaml");
+  // Ports in increasing number: the cube's 3 (+x, 'side') before its 6 (-y, 'pitch').
+  const KinematicGraph g = buildKinematicGraph(cat, spec);
+  const std::vector<std::string> order{"slide", "yaw", "side", "wrist", "pitch", "reach"};
+  ASSERT_EQ(g.joint_order.size(), order.size());
+  for (size_t k = 0; k < order.size(); ++k)
+    EXPECT_EQ(spec.joints[static_cast<size_t>(g.joint_order[k])].name, order[k]);
+  const ComponentPlan plan = planComponents(cat, spec, g);
+  auto robot = buildManipulator(plan);
+  const Model& m = robot->model();
+  EXPECT_EQ(m.jointNamesInOrder(), order);
+  EXPECT_EQ(m.joint_type[m.jointId("slide")], JointType::PrismaticZ);
+  double mass = 0.0;
+  for (const LinkModule& l : cat.links)
+    if (l.kind != LinkModuleKind::Base && l.name != "ELBOW90" && l.name != "OFFSET300" &&
+        l.name != "OFFSET250")
+      mass += l.mass.mass;        // ext, cube, hand
+  mass += 0.5 + 1.4 + 1.1 + 5.0;  // elbow, the tubes, the plate
+  mass += (3.2 + 0.8) + (1.6 + 0.3) + 4 * (0.9 + 0.18);
+  EXPECT_NEAR(m.totalMass(), mass, 1e-12);
+  // At q = 0 the 'side' drive sits on the cube's +x face: 0.05 + 0.04 out along +x.
+  Data d(m);
+  const Transform& cube = framePlacement(m, d, VectorX::Zero(m.nq), m.frameId("cube"));
+  const Transform& side = framePlacement(m, d, VectorX::Zero(m.nq), m.frameId("side"));
+  EXPECT_TRUE(cube.inverseTimes(side).p.isApprox(Vector3(0.09, 0, 0), 1e-15));
+  EXPECT_TRUE((cube.R.transpose() * side.R * Vector3::UnitZ()).isApprox(Vector3::UnitX(), 1e-15));
+  auto reloaded = loadYamlString(toYaml(plan), {}, "generated");
+  std::mt19937_64 rng(67);
+  expectSameRobot(m, reloaded->model(), sameNames(frameNames(m)), sameNames(order), rng);
+}
