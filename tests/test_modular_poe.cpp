@@ -265,6 +265,22 @@ TEST(ModularPoeDh, Errors) {
   PoeData d(bad);
   EXPECT_THROW(poeForwardKinematics(bad, d, VectorX::Zero(3)), ArgumentError);
   EXPECT_THROW(poeJacobian(bad, d, 2), ArgumentError);
+  PoeData other(tree);  // made for a model of 3 joints
+  EXPECT_THROW(poeForwardKinematics(bad, other, VectorX::Zero(2)), ArgumentError);
+  EXPECT_THROW(poeJacobian(bad, other, 1), ArgumentError);
+  PoeModel loop = randomPoeChain(rng, 3);
+  loop.joints[1].parent = 2;  // a parent after its child (here: a cycle 1 -> 2 -> 1)
+  loop.joints[2].parent = 1;
+  PoeData dl(loop);
+  try {
+    poeForwardKinematics(loop, dl, VectorX::Zero(3));
+    ADD_FAILURE() << "no error";
+  } catch (const ArgumentError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "poeForwardKinematics: joint 'q1' has parent 2, not an earlier joint; list every "
+              "parent before its children");
+  }
+  EXPECT_THROW(poeJacobian(loop, dl, 2), ArgumentError);
 }
 
 // The D-H parameters of the 6-DOF arm from its POE parameters are those the
