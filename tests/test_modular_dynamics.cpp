@@ -79,11 +79,17 @@ TEST(ModularClosedForm, ExamplesEqualRneaAndCrba) {
 
 TEST(ModularClosedForm, MdotMinusTwoCIsSkewSymmetric) {
   std::mt19937_64 rng(59);
-  for (int k = 0; k < 20; ++k) {
-    test::RandomTreeOptions o;
-    o.joints = 2 + k % 8;
-    auto robot = test::randomTree(rng, o);
-    const PoeModel poe = poeFromModel(robot->model());
+  for (int k = 0; k < 30; ++k) {
+    PoeModel poe;
+    std::unique_ptr<Manipulator> robot;
+    if (k % 3 == 2) {  // every third a random assembly (with drives), else a random tree
+      robot = randomAssembly(rng, 2 + k % 7, poe);
+    } else {
+      test::RandomTreeOptions o;
+      o.joints = 2 + k % 8;
+      robot = test::randomTree(rng, o);
+      poe = poeFromModel(robot->model());
+    }
     const int n = poe.size();
     const VectorX q = test::randomVector(rng, n), qd = test::randomVector(rng, n);
     const double h = 1e-6;

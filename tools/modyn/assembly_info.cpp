@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "modyn/modular/closed_form_dynamics.hpp"
 #include "modyn/modular/poe.hpp"
 
 namespace modyn::cli {
@@ -76,7 +77,16 @@ ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) 
                      {"child", a.links[static_cast<size_t>(g.child_link[k])].name},
                      {"child_port", g.child_port[k]}});
   }
-  j["graph"] = {{"edges", std::move(edges)}, {"joint_order", m.jointNamesInOrder()}};
+  ojson access = ojson::array();
+  const Eigen::MatrixXi A = accessibilityMatrix(poe);
+  for (int r = 0; r < A.rows(); ++r) {
+    ojson row = ojson::array();
+    for (int c = 0; c < A.cols(); ++c) row.push_back(A(r, c));
+    access.push_back(std::move(row));
+  }
+  j["graph"] = {{"edges", std::move(edges)},
+                {"joint_order", m.jointNamesInOrder()},
+                {"accessibility", std::move(access)}};
   ojson p = ojson::array();
   for (const PoeJoint& pj : poe.joints)
     p.push_back({{"joint", pj.name},
@@ -164,6 +174,19 @@ void assemblyText(const ModularInput& in, const Model& m, const PoeModel& poe, s
   out << "\nkinematic graph (spanning tree from the base, joints in q order):\n";
   out << "  " << a.base << " (" << a.links[static_cast<size_t>(in.graph.base)].module << ")\n";
   printSubtree(in, in.graph.base, 0, out);
+
+  out << "\naccessibility matrix (row i: the joints on the path from the base to the link that "
+         "joint i moves):\n";
+  std::vector<std::string> names{""};
+  for (const PoeJoint& pj : poe.joints) names.push_back(pj.name);
+  rows = {names};
+  const Eigen::MatrixXi A = accessibilityMatrix(poe);
+  for (int r = 0; r < A.rows(); ++r) {
+    std::vector<std::string> row{poe.joints[static_cast<size_t>(r)].name};
+    for (int c = 0; c < A.cols(); ++c) row.push_back(std::to_string(A(r, c)));
+    rows.push_back(row);
+  }
+  printTable(rows, out);
 
   out << "\nlocal POE parameters (T_{p,i}(q) = T_{p,i}(0) exp(s_i q_i); link frame i is the module "
          "frame of the\n"

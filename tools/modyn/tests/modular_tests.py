@@ -149,6 +149,10 @@ def case_info_text():
                         model("two_branch_catalog.yaml"), "--json"]).stdout)
     check(j["aim"][1] == [1, 2, 0, 0, 3, 0, 0], f"AIM row of the torso: {j['aim'][1]}")
     check(j["dof"] == 7 and j["base"] == "base", f"dof {j['dof']}, base {j['base']}")
+    # Accessibility: the right branch (joints 4-6) does not see the left (1-3).
+    acc = j["graph"]["accessibility"]
+    check(acc[6] == [1, 0, 0, 0, 1, 1, 1] and acc[3] == [1, 1, 1, 1, 0, 0, 0], f"accessibility {acc}")
+    check("accessibility matrix" in out, "no accessibility matrix in the text output")
 
 
 def expect_error(args, *needles, code=1):
