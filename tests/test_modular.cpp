@@ -336,3 +336,57 @@ aim:
   std::mt19937_64 rng(67);
   expectSameRobot(m, reloaded->model(), sameNames(frameNames(m)), sameNames(order), rng);
 }
+
+// A drive mounted the other way round (its output on the base plate, its
+// housing carried by the joint): the same motion, the masses swapped. The
+// hand-written twin: the RD80's frame 0.07 above the floor, upside down, so its
+// housing's centre of mass is 0.01 above the joint frame and the extension's
+// 0.125; the rotor stays with the plate.
+TEST(ModularModel, ReversedJointModule) {
+  const std::string text = R"(base: plate
+links:
+  - {name: plate, module: BASE_PLATE}
+  - {name: ext, module: EXT150}
+joints:
+  - {name: yaw, module: RD80}
+aim:
+  - [-1]
+  - [1]
+)";
+  const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
+  auto robot = assemble(cat, loadAssemblyString(text, "reversed_assembly.yaml"));
+  Manipulator hand("hand");
+  Base& base = hand.add<Base>("world");
+  connect(hand, base);
+  auto& offset = hand.add<FixedJoint>(Transform::Translation({0, 0, 0.07}));
+  auto& yaw = hand.add<RevoluteJoint>(Axis::Z, "yaw");
+  yaw.setGear({100, 3.3e-5, 0.8, 1.5}).setLimits({-2.967, 2.967, 2.1, 120});
+  auto& housing = hand.add<Link>(
+      Transform::Translation({0, 0, 0.05}),
+      MassProperties{1.6, {0, 0, 0.01}, Inertia::Tensor(0.0019, 0, 0, 0.0019, 0, 0.0013)}, "h");
+  auto& ext = hand.add<Link>(
+      Transform::Identity(),
+      MassProperties{0.45, {0, 0, 0.075}, Inertia::Tensor(0.0009, 0, 0, 0.0009, 0, 0.0001)}, "e");
+  auto& fixed_mass = hand.add<Link>(  // the plate and the rotor: fixed, only in the total mass
+      Transform::Identity(), MassProperties{5.3, {0, 0, 0.01}, Matrix3::Identity() * 0.1}, "f");
+  connect(base.frame_b, fixed_mass.frame_a);
+  connect(base.frame_b, offset.frame_a);
+  connect(offset.frame_b, yaw.frame_a);
+  connect(yaw.frame_b, housing.frame_a);
+  connect(housing.frame_b, ext.frame_a);
+  hand.init();
+  std::mt19937_64 rng(71);
+  expectSameRobot(robot->model(), hand.model(), {{"ext", "e"}, {"yaw_housing", "h"}},
+                  {{"yaw", "yaw"}}, rng);
+  // Mounted normally the same link moves the same way but carries the rotor.
+  auto normal = assemble(
+      cat, loadAssemblyString(text.substr(0, text.find("aim:")) + "aim:\n  - [1]\n  - [1]\n",
+                              "normal_assembly.yaml"));
+  Data a(robot->model()), b(normal->model());
+  const VectorX q = VectorX::Constant(1, 0.4);
+  const MatrixX Ma = crba(robot->model(), a, q), Mb = crba(normal->model(), b, q);
+  EXPECT_GT(std::abs(Ma(0, 0) - Mb(0, 0)), 1e-4);
+  EXPECT_TRUE(
+      framePlacement(robot->model(), a, q, robot->model().frameId("ext"))
+          .isApprox(framePlacement(normal->model(), b, q, normal->model().frameId("ext")), 1e-15));
+}

@@ -97,6 +97,20 @@ TEST(ModularErrors, JointAttachedToNothing) {
             "connects exactly two link modules, so its column has exactly two non-zero entries");
 }
 
+TEST(ModularErrors, JointOutputOnBothLinks) {
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, -2]\n  - [0, 1]\n")).message, "no error");
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, -2]\n  - [0, -1]\n")).message,
+            "t.yaml:9: joint module 'j2' (column 2) has its output on both link modules (link "
+            "module 'l1' (row 2) and link module 'l2' (row 3) have negative entries); at most one "
+            "entry of a column is negative, the link module holding the joint's output");
+  // A negative port is checked against the module's ports like a positive one.
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, -3]\n  - [0, 1]\n")).message,
+            "t.yaml:12: AIM entry (link module 'l1' (row 2), joint module 'j2' (column 2)) is port "
+            "3, but module 'L2' has 2 ports (1 to 2)");
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [-1, -1]\n  - [0, 1]\n")).message.substr(0, 50),
+            "t.yaml:12: port 1 of link module 'l1' (row 2) is u");
+}
+
 TEST(ModularErrors, PortUsedTwice) {
   const Failure f = failure(assembly("  - [1, 0]\n  - [1, 1]\n  - [0, 1]\n"));
   EXPECT_EQ(f.message,
@@ -203,14 +217,16 @@ TEST(ModularErrors, MalformedAssemblyFiles) {
             "t.yaml:12: 'aim' row 2 (link module 'l1') must be a list of 2 port numbers, one per "
             "joint module (j1, "
             "j2), got a list of 3 items");
-  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, -2]\n  - [0, 1]\n")).message,
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, x]\n  - [0, 1]\n")).message,
             "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2') must be a port "
-            "number >= 1 or 0 "
-            "(not attached), got '-2'");
+            "number p (or -p: the joint module's output on port p), or 0 (not attached), got 'x'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, 1.5]\n  - [0, 1]\n")).message,
             "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2') must be a port "
-            "number >= 1 or 0 "
-            "(not attached), got '1.5'");
+            "number p (or -p: the joint module's output on port p), or 0 (not attached), got "
+            "'1.5'");
+  EXPECT_EQ(
+      failure(assembly("  - [1, 0]\n  - [1, -2147483648]\n  - [0, 1]\n")).message.substr(0, 47),
+      "t.yaml:12: 'aim' row 2 (link module 'l1') entry");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, 2]\n  - [0, 1]\n", "L2", "{name: l1, module: R}"))
                 .message,
             "t.yaml:9: duplicate module instance name 'l1' (first defined at line 5)");

@@ -2,6 +2,7 @@
 #include "modyn/modular/assembly_file.hpp"
 
 #include <filesystem>
+#include <limits>
 
 #include "yaml_common.hpp"
 
@@ -109,10 +110,14 @@ class AssemblyReader {
       int c = 0;
       for (auto e = row->begin(); e != row->end(); ++e, ++c) {
         int v = -1;
-        if (!e->IsScalar() || !YAML::convert<int>::decode(*e, v) || v < 0)
-          r_.fail(*e,
-                  what + " entry " + std::to_string(c + 1) + " (joint module '" + a.joints[c].name +
-                      "') must be a port number >= 1 or 0 (not attached), got " + describeNode(*e));
+        // -p: the joint module's output on port p (docs/modular.md#reversed-joint-modules).
+        if (!e->IsScalar() || !YAML::convert<int>::decode(*e, v) ||
+            v == std::numeric_limits<int>::min())
+          r_.fail(*e, what + " entry " + std::to_string(c + 1) + " (joint module '" +
+                          a.joints[c].name +
+                          "') must be a port number p (or -p: the joint module's output on port "
+                          "p), or 0 (not attached), got " +
+                          describeNode(*e));
         a.aim(r, c) = v;
         a.aim_line(r, c) = lineOf(*e);
       }

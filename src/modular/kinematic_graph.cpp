@@ -2,6 +2,7 @@
 #include "modyn/modular/kinematic_graph.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <functional>
 
 #include "modyn/errors.hpp"
@@ -94,10 +95,7 @@ class GraphBuilder {
       const int nports = static_cast<int>(links_[r]->ports.size());
       user.assign(static_cast<size_t>(nports) + 1, -1);
       for (int c = 0; c < a_.cols(); ++c) {
-        const int p = a_.aim(r, c);
-        if (p < 0)
-          fail(entryLine(r, c), "AIM entry (" + row(r) + ", " + col(c) + ") is " +
-                                    std::to_string(p) + "; entries are port numbers >= 1, or 0");
+        const int p = std::abs(a_.aim(r, c));  // -p: the joint's output on port p
         if (p > nports)
           fail(entryLine(r, c),
                "AIM entry (" + row(r) + ", " + col(c) + ") is port " + std::to_string(p) +
@@ -132,6 +130,11 @@ class GraphBuilder {
                  "); a joint module connects exactly two link modules, so its column "
                  "has exactly two non-zero entries");
       }
+      if (a_.aim(ends_[c][0], c) < 0 && a_.aim(ends_[c][1], c) < 0)
+        fail(a_.joints[c].line, col(c) + " has its output on both link modules (" +
+                                    row(ends_[c][0]) + " and " + row(ends_[c][1]) +
+                                    " have negative entries); at most one entry of a column is "
+                                    "negative, the link module holding the joint's output");
     }
   }
 
@@ -143,13 +146,15 @@ class GraphBuilder {
     g_.child_link.assign(cols, -1);
     g_.parent_port.assign(cols, 0);
     g_.child_port.assign(cols, 0);
+    g_.reversed.assign(cols, false);
     g_.parent_joint.assign(rows, -1);
     g_.child_joints.assign(rows, {});
     // The joints on each row's ports, by port number (each port holds one).
     std::vector<std::vector<std::pair<int, int>>> on_ports(static_cast<size_t>(rows));
     for (int r = 0; r < rows; ++r) {
       for (int c = 0; c < cols; ++c)
-        if (a_.aim(r, c) != 0) on_ports[static_cast<size_t>(r)].emplace_back(a_.aim(r, c), c);
+        if (a_.aim(r, c) != 0)
+          on_ports[static_cast<size_t>(r)].emplace_back(std::abs(a_.aim(r, c)), c);
       std::sort(on_ports[static_cast<size_t>(r)].begin(), on_ports[static_cast<size_t>(r)].end());
     }
     std::vector<bool> seen(rows, false);
@@ -163,7 +168,8 @@ class GraphBuilder {
         g_.parent_link[c] = r;
         g_.child_link[c] = other;
         g_.parent_port[c] = p;
-        g_.child_port[c] = a_.aim(other, c);
+        g_.child_port[c] = std::abs(a_.aim(other, c));
+        g_.reversed[c] = a_.aim(r, c) < 0;  // the output on the side of the base
         g_.parent_joint[other] = c;
         g_.child_joints[static_cast<size_t>(r)].push_back(c);
         g_.joint_order.push_back(c);

@@ -79,43 +79,51 @@ class Planner {
       mount.placement = mate() * cm.ports[static_cast<size_t>(g_.child_port[c] - 1)].inverse();
       add(mount, a_.links[child].line);
       addLink(child);
+      // Base side first: housing then output, or output then housing when reversed.
       const std::string& jn = a_.joints[c].name;
-      connect(jn + "_mount", "frame_b", jn + "_housing");
-      connect(jn + "_housing", "frame_b", jn);
-      connect(jn, "frame_b", jn + "_output");
-      connect(jn + "_output", "frame_b", mount.name);
+      const std::string first = jn + (g_.reversed[c] ? "_output" : "_housing");
+      const std::string second = jn + (g_.reversed[c] ? "_housing" : "_output");
+      connect(jn + "_mount", "frame_b", first);
+      connect(first, "frame_b", jn);
+      connect(jn, "frame_b", second);
+      connect(second, "frame_b", mount.name);
       connect(mount.name, "frame_b", a_.links[child].name);
       visit(child);
     }
   }
 
+  // Normal: mated port -> input port -> module frame (housing) -> joint ->
+  // output port (rotor). Reversed: mated port -> output port -> module frame
+  // (rotor) -> joint turning the other way -> input port (housing).
   void addJoint(int c) {
     const JointModule& m = *c_.findJoint(a_.joints[c].module);
+    const bool reversed = g_.reversed[static_cast<size_t>(c)];
     const std::string& n = a_.joints[c].name;
     const int line = a_.joints[c].line;
     PlannedComponent mount;
     mount.type = Type::Fixed;
     mount.name = n + "_mount";
-    mount.placement = mate() * m.input.inverse();  // mated port -> module (joint) frame
+    mount.placement = mate() * (reversed ? m.output : m.input).inverse();  // to the module frame
     add(mount, line);
     PlannedComponent housing;
     housing.type = Type::Link;
     housing.name = n + "_housing";
     housing.mass = m.housing;
-    add(housing, line);
+    if (reversed) housing.placement = m.input;
     PlannedComponent joint;
     joint.type = m.kind == JointKind::Prismatic ? Type::Prismatic : Type::Revolute;
     joint.name = n;
-    joint.axis = m.axis;
+    joint.axis = reversed ? Vector3(-m.axis) : m.axis;  // q stays the module's own coordinate
     joint.limits = m.limits;
     joint.gear = m.gear;
-    add(joint, line);
     PlannedComponent output;
     output.type = Type::Link;
     output.name = n + "_output";
-    output.placement = m.output;
     output.mass = m.rotor;
-    add(output, line);
+    if (!reversed) output.placement = m.output;
+    add(reversed ? output : housing, line);
+    add(joint, line);
+    add(reversed ? housing : output, line);
   }
 
   const Catalogue& c_;

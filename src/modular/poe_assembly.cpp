@@ -26,11 +26,17 @@ PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembl
         *catalogue.findLink(assembly.links[static_cast<size_t>(child_link)].module);
     const JointModule& J = *catalogue.findJoint(assembly.joints[cc].module);
     // parent frame -> parent's port -> (mated) joint input port -> joint frame
-    const Transform parent_T_joint =
-        P.ports[static_cast<size_t>(graph.parent_port[cc] - 1)] * mate() * J.input.inverse();
-    // joint frame -> output port -> (mated) child's port -> child frame
+    // -> output port -> (mated) child's port -> child frame; input and output
+    // swapped, and the motion reversed, for a joint mounted the other way round.
+    const bool reversed = graph.reversed[cc];
+    const Transform parent_T_joint = P.ports[static_cast<size_t>(graph.parent_port[cc] - 1)] *
+                                     mate() * (reversed ? J.output : J.input).inverse();
     const Transform joint_T_child =
-        J.output * mate() * C.ports[static_cast<size_t>(graph.child_port[cc] - 1)].inverse();
+        (reversed ? J.input : J.output) * mate() *
+        C.ports[static_cast<size_t>(graph.child_port[cc] - 1)].inverse();
+    const MassProperties& parent_side = reversed ? J.rotor : J.housing;
+    const MassProperties& child_side = reversed ? J.housing : J.rotor;
+    const Vector3 axis = reversed ? Vector3(-J.axis) : J.axis;
     PoeJoint j;
     j.name = assembly.joints[cc].name;
     j.link_frame = assembly.links[static_cast<size_t>(child_link)].name + "_mount";
@@ -39,17 +45,17 @@ PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembl
     j.prismatic = J.kind == JointKind::Prismatic;
     j.T0 = parent_T_joint * joint_T_child;
     const Motion s_joint =
-        j.prismatic ? Motion(J.axis, Vector3::Zero()) : Motion(Vector3::Zero(), J.axis);
+        j.prismatic ? Motion(axis, Vector3::Zero()) : Motion(Vector3::Zero(), axis);
     j.twist = actInv(joint_T_child, s_joint);  // the joint's twist seen from the child frame
-    // Link i carries its module, the rotor of joint i, and the housings of the
-    // joints on its ports (added below, when they are reached).
-    j.inertia = toInertia(C.mass) + toInertia(J.rotor).transformed(joint_T_child.inverse());
+    // Link i carries its module, the moving side of joint i, and the fixed sides
+    // of the joints on its ports (added below, when they are reached).
+    j.inertia = toInertia(C.mass) + toInertia(child_side).transformed(joint_T_child.inverse());
     j.armature = J.gear.ratio * J.gear.ratio * J.gear.rotor_inertia;
     j.damping = J.gear.viscous;
     j.coulomb = J.gear.coulomb;
     if (j.parent >= 0) {
       PoeJoint& p = poe.joints[static_cast<size_t>(j.parent)];
-      p.inertia = p.inertia + toInertia(J.housing).transformed(parent_T_joint);
+      p.inertia = p.inertia + toInertia(parent_side).transformed(parent_T_joint);
     }
     poe.joints.push_back(j);
   }

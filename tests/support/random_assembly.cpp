@@ -68,8 +68,11 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
   r.spec.aim.setZero(r.spec.rows(), r.spec.cols());
   for (int c = 0; c < r.spec.cols(); ++c) {
     const Edge& e = edges[static_cast<size_t>(c)];
-    r.spec.aim(e.parent_row, c) = e.parent_port;
-    r.spec.aim(c + 1, c) = e.child_port;
+    // A quarter of the joints mounted the other way round (their output on the
+    // parent: a negative entry); some normal ones say so explicitly (-child port).
+    const double mount = u(rng);
+    r.spec.aim(e.parent_row, c) = mount < 0.25 ? -e.parent_port : e.parent_port;
+    r.spec.aim(c + 1, c) = mount > 0.85 ? -e.child_port : e.child_port;
   }
   return r;
 }

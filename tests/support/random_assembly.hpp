@@ -15,7 +15,8 @@ struct RandomAssembly {
 
 // `njoints` joint modules; each new link module hangs from a free port of an
 // earlier one (the base has two ports, link modules 2 to 5). Joint modules
-// J0, J1 are revolute, J2 prismatic, with random gears.
+// J0, J1 are revolute, J2 prismatic, with random gears; about a quarter of
+// the joint modules are mounted reversed (output on the parent link).
 RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints);
 
 }  // namespace modyn::test

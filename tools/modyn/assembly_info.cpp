@@ -75,7 +75,8 @@ ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) 
                      {"parent", a.links[static_cast<size_t>(g.parent_link[k])].name},
                      {"parent_port", g.parent_port[k]},
                      {"child", a.links[static_cast<size_t>(g.child_link[k])].name},
-                     {"child_port", g.child_port[k]}});
+                     {"child_port", g.child_port[k]},
+                     {"reversed", static_cast<bool>(g.reversed[k])}});
   }
   ojson access = ojson::array();
   const Eigen::MatrixXi A = accessibilityMatrix(poe);
@@ -129,8 +130,8 @@ void printSubtree(const ModularInput& in, int row, int depth, std::ostream& out)
     const ModuleInstance& child = a.links[static_cast<size_t>(g.child_link[k])];
     out << std::string(static_cast<size_t>(4 + 2 * depth), ' ') << "port " << g.parent_port[k]
         << " -> " << a.joints[k].name << " (" << a.joints[k].module << ", "
-        << jointType(in.catalogue, a.joints[k]) << ") -> port " << g.child_port[k] << " of "
-        << child.name << " (" << child.module << ")\n";
+        << jointType(in.catalogue, a.joints[k]) << (g.reversed[k] ? ", reversed" : "")
+        << ") -> port " << g.child_port[k] << " of " << child.name << " (" << child.module << ")\n";
     printSubtree(in, g.child_link[k], depth + 1, out);
   }
 }

@@ -2,7 +2,8 @@
 // An assembly of catalogue modules, described by its assembly incidence matrix
 // (AIM): rows are link-module instances (the base and end effectors among them),
 // columns joint-module instances; entry (r, c) is the number of the port of
-// link module r that joint module c is attached to, 0 where it is not attached.
+// link module r that joint module c is attached to, 0 where it is not attached;
+// -p says that the joint module's output (not its input) is on port p.
 // Reading checks the file's form; buildKinematicGraph() checks the assembly.
 #include <Eigen/Core>
 #include <string>

@@ -15,6 +15,9 @@ struct KinematicGraph {
   // Per joint column: the link nearer the base (its input side), the other
   // link (output side), and the ports (1-based) of each they are attached to.
   std::vector<int> parent_link, child_link, parent_port, child_port;
+  // Per joint column: mounted the other way round, its output on the parent
+  // link and its input (housing) on the child (a negative entry in the parent's row).
+  std::vector<bool> reversed;
   // Per link row: the joint column towards the base (-1 for the base), and
   // the joint columns on its other ports, in increasing port number.
   std::vector<int> parent_joint;
@@ -30,7 +33,8 @@ struct KinematicGraph {
 // ParseError at the line of the offending row, column or entry for: unknown
 // modules, a joint module in a row or a link module in a column, a base row
 // that is not a base module (or a base module elsewhere), a port the module
-// does not have, a port used twice, a joint attached to other than two links,
+// does not have, a port used twice, a joint attached to other than two links
+// or with its output on both,
 // a cycle, a link module not connected to the base.
 KinematicGraph buildKinematicGraph(const Catalogue& catalogue, const AssemblySpec& assembly);
 

@@ -153,6 +153,17 @@ def case_info_text():
     acc = j["graph"]["accessibility"]
     check(acc[6] == [1, 0, 0, 0, 1, 1, 1] and acc[3] == [1, 1, 1, 1, 0, 0, 0], f"accessibility {acc}")
     check("accessibility matrix" in out, "no accessibility matrix in the text output")
+    check(not any(e["reversed"] for e in j["graph"]["edges"]), "a joint of the two-branch tree is reversed")
+    # A joint module mounted the other way round (a negative entry on the base side).
+    with open(model("modular_6dof_assembly.yaml")) as f:
+        text = f.read().replace("  - [1, 5, 0, 0, 0, 0]   # cube", "  - [1, -5, 0, 0, 0, 0]   # cube")
+    rev = write("reversed_assembly.yaml", text.replace("catalog: modules_catalog.yaml",
+                                                        "catalog: " + model("modules_catalog.yaml")))
+    out = run(["info", rev]).stdout
+    check("port 5 -> j2 (RD80, revolute, reversed) -> port 1 of upper_arm" in out, out)
+    j = json.loads(run(["info", rev, "--json"]).stdout)
+    check([e["reversed"] for e in j["graph"]["edges"]] == [False, True, False, False, False, False],
+          f"reversed flags {j['graph']['edges']}")
 
 
 def expect_error(args, *needles, code=1):
