@@ -15,9 +15,11 @@
 
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/expect_error.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
+using modyn::test::expectInitError;
 
 namespace {
 
@@ -32,7 +34,7 @@ Vector3 dir(double x) { return {std::cos(x), std::sin(x), 0.0}; }
 struct FourBarVariant {
   JointMode crank = DRIVEN, rocker = DEPENDENT;
   bool rod_ends_on_crank = false;
-  std::function<void(Manipulator&, Base&)> extra;
+  std::function<void(Manipulator&, Base&)> extra = nullptr;
 };
 
 // Four-bar in the vertical x-y plane (gravity -y): ground pivots O2 = 0 and
@@ -42,6 +44,7 @@ struct FourBarVariant {
 struct FourBar {
   double a = 0.2, c = 0.4, d = 0.5, alpha0 = 1.0, phi0 = 1.8;
   double m2 = 1.5, Izz2 = 0.004, m4 = 2.5, Izz4 = 0.03;
+  double mc = 0.0;  // coupler (rod) mass: a uniform slender rod
 
   Vector3 A(double t2) const { return a * dir(t2 + alpha0); }
   Vector3 O4() const { return {d, 0.0, 0.0}; }
@@ -69,14 +72,22 @@ struct FourBar {
   double dratio(double t2) const { return (ratio(t2 + 1e-5) - ratio(t2 - 1e-5)) / 2e-5; }
   double I2() const { return Izz2 + m2 * a * a / 4.0; }
   double I4() const { return Izz4 + m4 * c * c / 4.0; }
-  double M(double t2) const { return I2() + I4() * ratio(t2) * ratio(t2); }
+  // T = M qd^2 / 2 with the coupler's m/6 (|dA|^2 + |dB|^2 + dA . dB), dA = a perp(.) qd,
+  // dB = c perp(.) g qd.
+  double M(double t2) const {
+    const double g = ratio(t2), t = t4(t2);
+    return I2() + I4() * g * g + mc / 3.0 * (a * a + c * c * g * g + a * c * g * std::cos(t + phi0 - t2 - alpha0));
+  }
   double V(double t2) const {
-    return kG * (m2 * a / 2.0 * std::sin(t2 + alpha0) + m4 * c / 2.0 * std::sin(t4(t2) + phi0));
+    const double yA = a * std::sin(t2 + alpha0), yB = c * std::sin(t4(t2) + phi0);
+    return kG * (m2 * yA / 2.0 + m4 * yB / 2.0 + mc * (yA + yB) / 2.0);
   }
   double tau(double t2, double qd, double qdd) const {
     const double g = ratio(t2);
-    const double dV = kG * (m2 * a / 2.0 * std::cos(t2 + alpha0) + m4 * c / 2.0 * std::cos(t4(t2) + phi0) * g);
-    return M(t2) * qdd + I4() * g * dratio(t2) * qd * qd + dV;
+    const double dyA = a * std::cos(t2 + alpha0), dyB = c * std::cos(t4(t2) + phi0) * g;
+    const double dV = kG * (m2 * dyA / 2.0 + m4 * dyB / 2.0 + mc * (dyA + dyB) / 2.0);
+    const double dM = (M(t2 + 1e-5) - M(t2 - 1e-5)) / 2e-5;
+    return M(t2) * qdd + 0.5 * dM * qd * qd + dV;
   }
 
   std::unique_ptr<Manipulator> build(const FourBarVariant& variant = {}) const {
@@ -92,7 +103,7 @@ struct FourBar {
     auto& rocker = robot->add<Link>(Transform::Translation({c, 0, 0}),
                                     MassProperties{m4, Vector3(c / 2, 0, 0), Vector3(Izz4, Izz4, Izz4).asDiagonal()},
                                     "rocker");
-    auto& coupler = robot->add<ConnectingRod>(0.0, 0.0, "coupler");
+    auto& coupler = robot->add<ConnectingRod>(0.0, mc, "coupler");
     connect(base.frame_b, crank_mount.frame_a);
     connect(crank_mount.frame_b, crank_joint.frame_a);
     connect(crank_joint.frame_b, crank.frame_a);
@@ -182,8 +193,11 @@ TEST(ClosedLoops, FourBarJacobianAndAccelerationMatchFiniteDifferences) {
   }
 }
 
-TEST(ClosedLoops, FourBarDynamicsMatchTheLagrangian) {
-  const FourBar fb;
+class FourBarDynamics : public ::testing::TestWithParam<double> {};
+
+TEST_P(FourBarDynamics, MatchTheLagrangian) {
+  FourBar fb;
+  fb.mc = GetParam();
   auto robot = fb.build();
   robot->init();
   const Model& m = robot->model();
@@ -207,8 +221,9 @@ TEST(ClosedLoops, FourBarDynamicsMatchTheLagrangian) {
   }
 }
 
-TEST(ClosedLoops, FourBarPowerBalanceAndPassiveSimulation) {
-  const FourBar fb;
+TEST_P(FourBarDynamics, PowerBalanceAndPassiveSimulation) {
+  FourBar fb;
+  fb.mc = GetParam();
   auto robot = fb.build();
   robot->init();
   const Model& m = robot->model();
@@ -240,6 +255,10 @@ TEST(ClosedLoops, FourBarPowerBalanceAndPassiveSimulation) {
   EXPECT_GT(hi - lo, 0.1);
   EXPECT_NEAR(e1, e0, 1e-8 * (1 + std::abs(e0)));
 }
+
+// A massless coupler, and one of 1.2 kg (a uniform slender rod).
+INSTANTIATE_TEST_SUITE_P(CouplerMass, FourBarDynamics, ::testing::Values(0.0, 1.2),
+                         [](const auto& info) { return info.param > 0 ? std::string("Massive") : std::string("Massless"); });
 
 // Slider-crank: crank r from the origin at absolute angle t + alpha0; the slider
 // moves along x at height e, its pin at x0 + s; connecting rod from the zero
@@ -336,16 +355,6 @@ TEST(ClosedLoops, AlgorithmsAllocateNothing) {
 }
 
 // --- errors ---
-
-template <class E = ModelError>
-void expectInitError(Manipulator& robot, const std::string& part) {
-  try {
-    robot.init();
-    ADD_FAILURE() << "init() accepted the model; expected an error containing: " << part;
-  } catch (const E& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 TEST(ClosedLoopErrors, ClosureThatCannotCloseIsAClosureError) {
   // A long crank (not a Grashof crank-rocker): pointing away from the rocker

@@ -16,9 +16,11 @@
 #include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/expect_error.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
+using modyn::test::expectInitError;
 
 namespace {
 
@@ -419,15 +421,6 @@ struct ChainRobot {
     connect(robot, base);
   }
 };
-
-void expectInitError(Manipulator& robot, const std::string& part) {
-  try {
-    robot.init();
-    ADD_FAILURE() << "init() accepted the model; expected an error containing: " << part;
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
-}
 
 TEST(Coupling, ChainsResolveToTheIndependentJoint) {
   ChainRobot c;

@@ -489,20 +489,29 @@ TEST(YamlClosedLoops, DependentJointWithoutLoopIsReported) {
               "joint 'r1' is DEPENDENT but lies on no loop closed by a connecting rod");
 }
 
-TEST(YamlClosedLoops, RodWithMassIsReportedAtItsLine) {
+TEST(YamlClosedLoops, RodWithMassPutsAThirdOnItsEnds) {
   const std::string text = R"(name: t
 components:
   - {name: base, type: base}
   - {name: j, type: revolute, axis: z}
   - {name: l, type: link, placement: {xyz: [0.1, 0, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
+  - {name: off, type: fixed, placement: {xyz: [0.3, 0, 0]}}
   - {name: k, type: revolute, axis: z, mode: dependent}
-  - {name: l2, type: link, placement: {xyz: [0.1, 0, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
+  - {name: l2, type: link, placement: {xyz: [0.1, 0.1, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
   - {name: rod, type: connecting_rod, mass: 0.5}
 connect:
   - [base, j, l, rod.frame_a1]
-  - [base, k, l2, rod.frame_a2]
+  - [base, off, k, l2, rod.frame_a2]
 )";
-  expectError(text, 8, "connecting rod 'rod': rods with mass are not supported yet");
+  auto robot = loadYamlString(text);
+  const Model& m = robot->model();
+  ASSERT_EQ(m.loops.size(), 1u);
+  EXPECT_EQ(m.loops[0].mass, 0.5);
+  // A sixth of the rod at each end, on the end bodies; the middle two thirds
+  // are a term of their own in the algorithms.
+  EXPECT_NEAR(m.inertia[m.jointId("j")].mass, 1.0 + 0.5 / 6.0, 1e-15);
+  EXPECT_NEAR(m.inertia[m.jointId("k")].mass, 1.0 + 0.5 / 6.0, 1e-15);
+  expectError(replaced(text, "mass: 0.5}", "mass: -1}"), 9, "connecting_rod 'rod' 'mass' must be >= 0 kg");
 }
 
 // ---------------------------------------------------------------------------

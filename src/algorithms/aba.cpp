@@ -5,6 +5,7 @@
 
 #include "force_elements.hpp"
 #include "joint_kernels.hpp"
+#include "mass_matrix_solve.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
 namespace modyn {
@@ -33,14 +34,7 @@ const VectorX& abaCoupled(const Model& model, Data& data, ConstVectorRef q, Cons
                           ConstVectorRef tau, const BodyForces* fext) {
   data.ddq.setZero();
   data.nle = fext != nullptr ? rnea(model, data, q, v, data.ddq, *fext) : rnea(model, data, q, v, data.ddq);
-  crba(model, data, q);
-  data.llt.compute(data.M);
-  if (data.llt.info() != Eigen::Success)
-    throw ArgumentError("aba: the inertia matrix of model '" + model.name +
-                        "' is not positive definite at this configuration (a massless subtree?)");
-  data.ddq = tau - data.nle;
-  data.llt.solveInPlace(data.ddq);
-  return data.ddq;
+  return detail::solveWithMassMatrix(model, data, q, tau, "aba");
 }
 
 const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,

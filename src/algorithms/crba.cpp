@@ -1,6 +1,7 @@
 // Composite-rigid-body algorithm: M(q) column by column, upper triangle, mirrored.
 #include "coupling.hpp"
 #include "joint_kernels.hpp"
+#include "mass_matrix_solve.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
 namespace modyn {
@@ -41,24 +42,32 @@ const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
   if (!coupled)
     for (int c = 0; c < model.nv; ++c)
       for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
+  if (model.hasMassiveRods()) detail::addRodMiddleInertia(model, data, M);
   for (int i = 1; i < model.nbodies; ++i)  // reflected rotor inertia of the drives
     if (model.nv_joint[i] == 1) M(model.idx_v[i], model.idx_v[i]) += model.armature[i];
   if (coupled) detail::foldMatrix(model, data, data.M_tree, data.M);
   return data.M;
 }
 
-const VectorX& forwardDynamicsCholesky(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
-                                       ConstVectorRef tau) {
-  checkVelocity(model, tau, "tau");
-  nonLinearEffects(model, data, q, v);
+namespace detail {
+const VectorX& solveWithMassMatrix(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef tau,
+                                   const char* who) {
   crba(model, data, q);
   data.llt.compute(data.M);
   if (data.llt.info() != Eigen::Success)
-    throw ArgumentError("forwardDynamicsCholesky: the inertia matrix of model '" + model.name +
+    throw ArgumentError(std::string(who) + ": the inertia matrix of model '" + model.name +
                         "' is not positive definite at this configuration (a massless subtree?)");
   data.ddq = tau - data.nle;
   data.llt.solveInPlace(data.ddq);
   return data.ddq;
+}
+}  // namespace detail
+
+const VectorX& forwardDynamicsCholesky(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                       ConstVectorRef tau) {
+  checkVelocity(model, tau, "tau");
+  nonLinearEffects(model, data, q, v);
+  return detail::solveWithMassMatrix(model, data, q, tau, "forwardDynamicsCholesky");
 }
 
 }  // namespace modyn

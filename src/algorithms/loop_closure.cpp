@@ -134,6 +134,72 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
   return roots[branch > 0 ? 0 : 1];
 }
 
+namespace {
+// Velocity (world) of a point r fixed to `body` (body axes), from data.v.
+Vector3 pointVelocity(const Data& d, int body, const Vector3& r) {
+  const Motion& v = d.v[body];
+  return d.oMi[body].R * (v.v + v.w.cross(r));
+}
+}  // namespace
+
+void addRodMiddleForces(const Model& m, Data& d) {
+  for (const LoopClosure& l : m.loops) {
+    if (l.mass <= 0.0) continue;
+    // Classical accelerations of the ends minus gravity, world axes.
+    const auto acc = [&](int body, const Vector3& r) -> Vector3 {
+      const Motion& v = d.v[body];
+      const Motion& a = d.a[body];
+      return d.oMi[body].R * (a.v + a.w.cross(r) + v.w.cross(v.v + v.w.cross(r)));
+    };
+    const Vector3 half = (2.0 * l.mass / 3.0) * 0.5 * (acc(l.body_a, l.point_a) + acc(l.body_b, l.point_b)) * 0.5;
+    for (int side = 0; side < 2; ++side) {
+      const int body = side == 0 ? l.body_a : l.body_b;
+      const Vector3& r = side == 0 ? l.point_a : l.point_b;
+      const Vector3 f = d.oMi[body].R.transpose() * half;
+      d.f[body] += Force(f, r.cross(f));
+    }
+  }
+}
+
+void addRodMiddleInertia(const Model& m, Data& d, MatrixX& M_tree) {
+  d.oMi[0] = Transform::Identity();
+  for (int i = 1; i < m.nbodies; ++i) d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
+  for (const LoopClosure& l : m.loops) {
+    if (l.mass <= 0.0) continue;
+    d.Jrod.setZero();
+    for (int side = 0; side < 2; ++side) {
+      const int body = side == 0 ? l.body_a : l.body_b;
+      const Vector3 p = d.oMi[body].act(side == 0 ? l.point_a : l.point_b);
+      for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
+        const int j = m.support[k];
+        for (int c = 0; c < m.nv_joint[j]; ++c) {
+          const Motion S = jointAxisMotion(m, j, c);
+          const Transform& T = d.oMi[j];
+          d.Jrod.col(m.idx_v[j] + c) += 0.5 * (T.R * S.v + (T.R * S.w).cross(p - T.p));
+        }
+      }
+    }
+    M_tree.noalias() += (2.0 * l.mass / 3.0) * d.Jrod.transpose().lazyProduct(d.Jrod);
+  }
+}
+
+double rodMiddleKineticEnergy(const Model& m, const Data& d) {
+  double T = 0.0;
+  for (const LoopClosure& l : m.loops)
+    if (l.mass > 0.0)
+      T += 0.5 * (2.0 * l.mass / 3.0) *
+           (0.5 * (pointVelocity(d, l.body_a, l.point_a) + pointVelocity(d, l.body_b, l.point_b))).squaredNorm();
+  return T;
+}
+
+double rodMiddlePotentialEnergy(const Model& m, const Data& d) {
+  double V = 0.0;
+  for (const LoopClosure& l : m.loops)
+    if (l.mass > 0.0)
+      V -= (2.0 * l.mass / 3.0) * m.gravity.dot(0.5 * (d.oMi[l.body_a].act(l.point_a) + d.oMi[l.body_b].act(l.point_b)));
+  return V;
+}
+
 void solveLoopPositions(const Model& m, Data& d) {
   for (size_t k = 0; k < m.loops.size(); ++k) {
     const LoopClosure& l = m.loops[k];

@@ -26,4 +26,15 @@ void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_
 // in d.v_tree; fills d.loop_gamma.
 void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree);
 
+// The middle third of massive rods (2 m / 3 at the mean of the ends; the end
+// thirds are in the end bodies' inertias):
+// RNEA: its d'Alembert force, half at each end, added to data.f (body axes),
+// from the body twists and accelerations (with -gravity) in data.v, data.a.
+void addRodMiddleForces(const Model& m, Data& d);
+// CRBA: (2 m / 3) Jc^T Jc added to M_tree, from data.liMi (fills data.oMi).
+void addRodMiddleInertia(const Model& m, Data& d, MatrixX& M_tree);
+// Energies from data.oMi and data.v (after forwardKinematics).
+double rodMiddleKineticEnergy(const Model& m, const Data& d);
+double rodMiddlePotentialEnergy(const Model& m, const Data& d);
+
 }  // namespace modyn::detail

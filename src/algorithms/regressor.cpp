@@ -90,6 +90,10 @@ void setInertialParameters(Model& model, const VectorX& pi) {
 
 const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                                     ConstVectorRef a) {
+  if (model.hasMassiveRods())
+    throw ArgumentError("jointTorqueRegressor: model '" + model.name +
+                        "' has connecting rods with mass; the middle third of a rod moves with no body, so it is "
+                        "not among the body parameters and tau = Y pi would not hold");
   forwardPass(model, data, q, v, a);
   const bool coupled = model.hasCouplings();
   MatrixX& Y = coupled ? data.Y_tree : data.Y;  // rows over the tree coordinates

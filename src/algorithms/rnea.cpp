@@ -17,6 +17,7 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
     throw ArgumentError("rnea: external forces need one wrench per body (" + std::to_string(model.nbodies) +
                         "), got " + std::to_string(fext->size()));
   const bool elements = model.hasBodyForceElements();
+  const bool rods = model.hasMassiveRods();
   const bool coupled = model.hasCouplings();
   const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   const detail::TreeRef vt = detail::treeVelocity(model, data, v);
@@ -29,7 +30,7 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
     const int iv = model.idx_v[i];
     detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     const Transform& X = data.liMi[i];
-    if (elements) data.oMi[i] = data.oMi[model.parent[i]] * X;
+    if (elements || rods) data.oMi[i] = data.oMi[model.parent[i]] * X;
     const Motion vj = detail::jointMotion(model, i, vt.data() + iv);
     data.v[i] = actInv(X, data.v[model.parent[i]]) + vj;
     data.a[i] = actInv(X, data.a[model.parent[i]]) + detail::jointMotion(model, i, at.data() + iv) +
@@ -43,6 +44,7 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
     detail::addBodyElementForces(model, data, data.fel);
     for (int i = 1; i < model.nbodies; ++i) data.f[i] -= data.fel[i];
   }
+  if (rods) detail::addRodMiddleForces(model, data);
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int iv = model.idx_v[i];
     detail::jointForce(model, i, data.f[i], tau.data() + iv);
@@ -97,6 +99,7 @@ double kineticEnergy(const Model& model, Data& data, ConstVectorRef q, ConstVect
     T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
     if (model.nv_joint[i] == 1) T += 0.5 * model.armature[i] * vt(model.idx_v[i]) * vt(model.idx_v[i]);
   }
+  if (model.hasMassiveRods()) T += detail::rodMiddleKineticEnergy(model, data);
   return T;
 }
 
@@ -111,6 +114,7 @@ double potentialEnergy(const Model& model, Data& data, ConstVectorRef q) {
     }
   }
   data.oMi[0] = Transform::Identity();
+  if (model.hasMassiveRods()) V += detail::rodMiddlePotentialEnergy(model, data);
   for (const SpringElement& s : model.springs) {
     const double L = (data.oMi[s.body_b].act(s.point_b) - data.oMi[s.body_a].act(s.point_a)).norm();
     V += 0.5 * s.stiffness * (L - s.rest_length) * (L - s.rest_length);

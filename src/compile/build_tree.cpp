@@ -160,9 +160,6 @@ class TreeBuilder {
         if (!std::isfinite(rod.length()) || !(rod.mass() >= 0.0) || !std::isfinite(rod.mass()))
           throw ModelError(c.describe() + ": length must be finite (<= 0: taken from the initial configuration) "
                                           "and mass finite and >= 0");
-        if (rod.mass() > 0.0)
-          throw ModelError(c.describe() + ": rods with mass are not supported yet; put the rod's mass on the "
-                                          "bodies at its ends (a massless rod)");
         auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
         if (fresh) rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(), Vector3::Zero(),
                                               rod.length(), rod.mass()});

@@ -42,6 +42,7 @@ Data::Data(const Model& model)
   for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
   loop_gamma = VectorX::Zero(static_cast<Eigen::Index>(model.loops.size()));
   MG_tree = MatrixX::Zero(nt, model.nv);
+  if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
 }
 
 }  // namespace modyn

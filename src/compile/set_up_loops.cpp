@@ -23,6 +23,11 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
     l.point_a = r.point_a;
     l.point_b = r.point_b;
     l.length = r.length;
+    l.mass = r.mass;
+    if (r.mass > 0.0) {  // the ends' thirds, as point masses on the end bodies
+      model.inertia[r.body_a] = model.inertia[r.body_a] + Inertia(r.mass / 6.0, r.point_a, Matrix3::Zero());
+      model.inertia[r.body_b] = model.inertia[r.body_b] + Inertia(r.mass / 6.0, r.point_b, Matrix3::Zero());
+    }
     l.joint = p.joint;
     l.lca = p.lca;
     l.path = p.path;

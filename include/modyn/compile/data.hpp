@@ -63,6 +63,7 @@ struct Data {
   MatrixX G_tree;
   VectorX loop_gamma;
   MatrixX MG_tree;
+  Eigen::Matrix3Xd Jrod;  // velocity of a rod's middle per tree rate (3 x nv_tree; massive rods only)
 };
 
 }  // namespace modyn

@@ -97,6 +97,10 @@ struct LoopClosure {
   int lca = 0;             // lowest common ancestor of body_a and body_b
   std::vector<int> path;   // bodies of the loop: body_a and body_b up to the lca (excluded)
   int branch = 1;          // which root of the closure equation (chosen at the initial configuration)
+  // A uniform slender rod of `mass` is three point masses: mass/6 at each end
+  // (added to body_a's and body_b's inertia) and 2 mass/3 at its middle, which
+  // moves with the mean of the ends (this term, in the algorithms).
+  double mass = 0.0;       // kg
 };
 
 struct Model {
@@ -154,6 +158,11 @@ struct Model {
   // The body's joint has no entry in q: coupled to another, or solved by a loop.
   bool isCoupled(int body) const { return body > 0 && idx_v[body] >= nv; }
   bool isDependent(int body) const { return body > 0 && loop_of[body] >= 0; }
+  bool hasMassiveRods() const {
+    for (const LoopClosure& l : loops)
+      if (l.mass > 0.0) return true;
+    return false;
+  }
 
   // --- records ---
   std::vector<MimicRecord> mimics;  // as written, coupled or not (URDF export)
