@@ -14,28 +14,16 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
+
+from clitest import Failure, check, run_modyn
 
 TOL = 1e-9
 
 
-class Failure(Exception):
-    pass
-
-
-def check(cond, what):
-    if not cond:
-        raise Failure(what)
-
-
 def run(args, expect_ok=True):
-    p = subprocess.run([ARGS.modyn] + args, capture_output=True, text=True, timeout=300)
-    check(p.returncode >= 0, f"modyn {' '.join(args)} was killed by signal {-p.returncode}\n{p.stderr}")
-    if expect_ok:
-        check(p.returncode == 0, f"modyn {' '.join(args)} exited {p.returncode}:\n{p.stderr}")
-    return p
+    return run_modyn(ARGS.modyn, args, expect_ok)
 
 
 def robot_path(robot):

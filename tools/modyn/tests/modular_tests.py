@@ -14,25 +14,13 @@ import json
 import math
 import os
 import random
-import subprocess
 import sys
 
-
-class Failure(Exception):
-    pass
-
-
-def check(cond, what):
-    if not cond:
-        raise Failure(what)
+from clitest import Failure, check, run_modyn
 
 
 def run(args, expect_ok=True):
-    p = subprocess.run([ARGS.modyn] + args, capture_output=True, text=True, timeout=300)
-    check(p.returncode >= 0, f"modyn {' '.join(args)} was killed by signal {-p.returncode}\n{p.stderr}")
-    if expect_ok:
-        check(p.returncode == 0, f"modyn {' '.join(args)} exited {p.returncode}:\n{p.stderr}")
-    return p
+    return run_modyn(ARGS.modyn, args, expect_ok)
 
 
 def model(name):
