@@ -8,7 +8,7 @@ find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 pkg_check_modules(BENCH_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 pkg_check_modules(BENCH_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
-set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp)
+set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp modyn_loops.cpp)
 set(BENCH_KDL_SOURCES kdl_kinematics.cpp kdl_dynamics.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
 set(BENCH_MUJOCO_SOURCES mujoco_kinematics.cpp mujoco_dynamics.cpp mujoco_model.cpp)
 

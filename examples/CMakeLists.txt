@@ -17,4 +17,5 @@ if(MODYN_BUILD_TESTS)
            COMMAND two_branch_release ${PROJECT_SOURCE_DIR}/models/two_branch_tree.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/two_branch_release_output 0.2)
   add_test(NAME example_modular_arm COMMAND modular_arm)
+  add_test(NAME example_palletizer COMMAND palletizer)
 endif()

@@ -1,0 +1,104 @@
+// Closed loops: the palletizer (models/palletizer.yaml: 4 independent joints,
+// two parallelogram loops solved for R6 and R4, massive rods) next to an open
+// chain with the same 4 independent joints (the palletizer's primary chain
+// without the wrist joint, the elbow plate and the rods). Forward kinematics
+// of the flange and inverse dynamics, each from q (and v, a).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "../examples/palletizer.hpp"
+#include "modyn/modyn.hpp"
+
+namespace modyn::bench {
+
+namespace {
+
+std::unique_ptr<Manipulator> openChain() {
+  auto robot = std::make_unique<Manipulator>("open_chain");
+  auto inertia = [](double ixx, double iyy, double izz) -> Matrix3 { return Vector3(ixx, iyy, izz).asDiagonal(); };
+  auto& base = robot->add<Base>("base");
+  auto& r1 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "R1");
+  auto& turret = robot->add<Link>(Transform::Translation({0.35, 0, 0.75}),
+                                  MassProperties{350.0, {0.10, 0, 0.40}, inertia(38.0, 42.0, 30.0)}, "turret");
+  auto& r2 = robot->add<RevoluteJoint>(Axis::Y, DRIVEN, "R2");
+  auto& lower = robot->add<Link>(Transform::Translation({0, 0, 1.25}),
+                                 MassProperties{90.0, {0, 0, 0.625}, inertia(12.0, 12.0, 0.6)}, "lower_arm");
+  auto& r3 = robot->add<RevoluteJoint>(Axis::Y, DRIVEN, "R3");
+  auto& upper = robot->add<Link>(Transform::Translation({1.40, 0, -0.25}),
+                                 MassProperties{95.0, {0.70, 0, 0}, inertia(0.8, 14.0, 14.0)}, "upper_arm");
+  auto& r5 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "R5");
+  auto& flange = robot->add<Link>(Transform::Identity(), MassProperties{8.0, {0, 0, -0.05}, inertia(0.05, 0.05, 0.08)},
+                                  "flange");
+  connect(base.frame_b, r1.frame_a);
+  connect(r1.frame_b, turret.frame_a);
+  connect(turret.frame_b, r2.frame_a);
+  connect(r2.frame_b, lower.frame_a);
+  connect(lower.frame_b, r3.frame_a);
+  connect(r3.frame_b, upper.frame_a);
+  connect(upper.frame_b, r5.frame_a);
+  connect(r5.frame_b, flange.frame_a);
+  connect(*robot, base);
+  robot->init();
+  return robot;
+}
+
+struct LoopCase {
+  std::unique_ptr<Manipulator> robot;
+  std::unique_ptr<Data> data;
+  int flange = 0;
+  std::vector<VectorX> q, v, a;
+};
+
+LoopCase makeCase(std::unique_ptr<Manipulator> robot) {
+  LoopCase c;
+  c.robot = std::move(robot);
+  const Model& m = c.robot->model();
+  c.data = std::make_unique<Data>(m);
+  c.flange = m.frameId("flange");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> mid(-0.5, 0.5);
+  for (int k = 0; k < 64; ++k) {
+    VectorX q(4), v(4), a(4);
+    for (int j = 0; j < 4; ++j) q(j) = mid(rng), v(j) = mid(rng), a(j) = mid(rng);
+    c.q.push_back(q);
+    c.v.push_back(v);
+    c.a.push_back(a);
+  }
+  return c;
+}
+
+LoopCase& palletizer() {
+  static LoopCase c = makeCase(examples::buildPalletizer());
+  return c;
+}
+LoopCase& chain() {
+  static LoopCase c = makeCase(openChain());
+  return c;
+}
+
+void flangePose(benchmark::State& st, LoopCase& (*get)()) {
+  LoopCase& c = get();
+  size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(framePlacement(c.robot->model(), *c.data, c.q[k & 63], c.flange).p.data());
+    ++k;
+  }
+}
+void inverseDynamics(benchmark::State& st, LoopCase& (*get)()) {
+  LoopCase& c = get();
+  size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(rnea(c.robot->model(), *c.data, c.q[k & 63], c.v[k & 63], c.a[k & 63]).data());
+    ++k;
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_Palletizer, &palletizer);
+BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_OpenChain4, &chain);
+BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Palletizer, &palletizer);
+BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_OpenChain4, &chain);
+
+}  // namespace modyn::bench

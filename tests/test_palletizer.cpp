@@ -1,0 +1,130 @@
+// The 4-axis palletizer (models/palletizer.yaml, examples/palletizer.hpp): two
+// coupled parallelogram loops, R6 solved from the lower one, then R4 from the
+// upper one. Checked: the C++ and YAML models are the same; over 10,000 random
+// independent configurations the rods close to 1e-12, the flange's z axis stays
+// vertical to 1e-12 and the dependent angles equal the parallelogram's closed
+// form (R6 = -R2, R4 = -R2 - R3); Jacobians against finite differences; the
+// dynamics by the power balance and ABA inverting RNEA.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../examples/palletizer.hpp"
+#include "modyn/modyn.hpp"
+#include "support/test_models.hpp"
+
+using namespace modyn;
+
+namespace {
+
+std::unique_ptr<Manipulator> loadPalletizer() { return loadYaml(test::sourcePath("models/palletizer.yaml")); }
+
+// q = [R1, R2, R3, R5]: R1, R5 any angle, R2 and R3 within +-0.5 rad of the zero pose.
+VectorX randomPose(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> any(-M_PI, M_PI), mid(-0.5, 0.5);
+  VectorX q(4);
+  q << any(rng), mid(rng), mid(rng), any(rng);
+  return q;
+}
+
+TEST(Palletizer, LoopsAndSolutionOrder) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  EXPECT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"R1", "R2", "R3", "R5"}));
+  ASSERT_EQ(m.loops.size(), 2u);
+  EXPECT_EQ(m.loops[0].rod, "lower_rod");
+  EXPECT_EQ(m.joint_names[m.loops[0].joint], "R6");  // loop 1 gives R6,
+  EXPECT_EQ(m.loops[1].rod, "upper_rod");
+  EXPECT_EQ(m.joint_names[m.loops[1].joint], "R4");  // then loop 2 gives R4
+  EXPECT_NEAR(m.loops[0].length, 1.25, 1e-15);
+  EXPECT_NEAR(m.loops[1].length, 1.40, 1e-15);
+  EXPECT_TRUE(m.hasFrame("flange"));
+}
+
+TEST(Palletizer, CppAndYamlAreTheSameModel) {
+  const auto yaml = loadPalletizer();
+  const auto cpp = examples::buildPalletizer();
+  const Model& a = yaml->model();
+  const Model& b = cpp->model();
+  ASSERT_EQ(a.jointNamesInOrder(), b.jointNamesInOrder());
+  Data da(a), db(b);
+  std::mt19937_64 rng(1);
+  for (int t = 0; t < 20; ++t) {
+    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4), acc = test::randomVector(rng, 4);
+    forwardKinematics(a, da, q);
+    forwardKinematics(b, db, q);
+    updateFramePlacements(a, da);
+    updateFramePlacements(b, db);
+    for (size_t f = 0; f < a.frames.size(); ++f) {
+      if (!b.hasFrame(a.frames[f].name)) continue;
+      const int fb = b.frameId(a.frames[f].name);
+      EXPECT_LT((da.oMf[f].matrix() - db.oMf[fb].matrix()).norm(), 1e-12) << a.frames[f].name;
+    }
+    EXPECT_LT((rnea(a, da, q, v, acc) - rnea(b, db, q, v, acc)).norm(), 1e-9);
+    EXPECT_LT(test::maxAbsDiff(crba(a, da, q), crba(b, db, q)), 1e-10);
+  }
+}
+
+TEST(Palletizer, TenThousandPosesCloseWithTheFlangeLevel) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  Data d(m);
+  const int flange = m.frameId("flange");
+  const int R2 = m.jointId("R2"), R3 = m.jointId("R3"), R4 = m.jointId("R4"), R6 = m.jointId("R6");
+  std::mt19937_64 rng(2);
+  double residual = 0.0, level = 0.0, r6 = 0.0, r4 = 0.0;
+  for (int t = 0; t < 10000; ++t) {
+    const VectorX q = randomPose(rng);
+    forwardKinematics(m, d, q);
+    for (const LoopClosure& l : m.loops) {
+      const double L = (d.oMi[l.body_a].act(l.point_a) - d.oMi[l.body_b].act(l.point_b)).norm();
+      residual = std::max(residual, std::abs(L - l.length));
+    }
+    const Transform& T = updateFramePlacement(m, d, flange);
+    level = std::max(level, (T.R.col(2) - Vector3::UnitZ()).norm());
+    const double q2 = d.q_tree(m.idx_q[R2]), q3 = d.q_tree(m.idx_q[R3]);
+    r6 = std::max(r6, std::abs(std::remainder(d.q_tree(m.idx_q[R6]) + q2, 2 * M_PI)));
+    r4 = std::max(r4, std::abs(std::remainder(d.q_tree(m.idx_q[R4]) + q2 + q3, 2 * M_PI)));
+  }
+  EXPECT_LT(residual, 1e-12);
+  EXPECT_LT(level, 1e-12);
+  EXPECT_LT(r6, 1e-12);
+  EXPECT_LT(r4, 1e-12);
+  std::printf("palletizer, 10000 poses: rod residual %.1e m, flange z tilt %.1e, R6 %.1e, R4 %.1e rad\n", residual,
+              level, r6, r4);
+}
+
+TEST(Palletizer, JacobianAndDynamics) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  Data d(m);
+  const int flange = m.frameId("flange");
+  std::mt19937_64 rng(3);
+  for (int t = 0; t < 10; ++t) {
+    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4), a = test::randomVector(rng, 4);
+    const MatrixX J = computeFrameJacobian(m, d, q, flange);
+    for (int k = 0; k < 4; ++k) {
+      const double h = 1e-6;
+      VectorX qp = q, qm = q;
+      qp(k) += h;
+      qm(k) -= h;
+      const Vector3 pp = framePlacement(m, d, qp, flange).p;  // a copy: the next call overwrites data.oMf
+      const Vector3 pm = framePlacement(m, d, qm, flange).p;
+      const Vector3 dp = (pp - pm) / (2 * h);
+      EXPECT_LT((J.col(k).head<3>() - dp).norm(), 1e-7) << "column " << k;
+    }
+    // The flange turns about z only.
+    EXPECT_LT(J.block(3, 0, 2, 4).norm(), 1e-12);
+    const VectorX tau = rnea(m, d, q, v, a);
+    EXPECT_LT((aba(m, d, q, v, tau) - a).norm(), 1e-9);
+    // Power balance along q(s) = q + v s + a s^2 / 2 at s = 0.
+    const auto energy = [&](double s) {
+      const VectorX qs = q + v * s + 0.5 * a * s * s, vs = v + a * s;
+      return kineticEnergy(m, d, qs, vs) + potentialEnergy(m, d, qs);
+    };
+    const double h = 1e-5, dE = (energy(h) - energy(-h)) / (2 * h);
+    EXPECT_NEAR(tau.dot(v), dE, 1e-6 * (1 + std::abs(dE)));
+  }
+}
+
+}  // namespace
