@@ -218,6 +218,14 @@ TEST_P(FourBarDynamics, MatchTheLagrangian) {
     const double tau_m = rnea(m, d, vec1(t2), vec1(1.1), vec1(-0.6))(0);
     EXPECT_NEAR(aba(m, d, vec1(t2), vec1(1.1), vec1(tau_m))(0), -0.6, 1e-12);
     EXPECT_NEAR(forwardDynamicsCholesky(m, d, vec1(t2), vec1(1.1), vec1(tau_m))(0), -0.6, 1e-12);
+    // The torque regressor over the independent coordinate: tau = Y pi (massless
+    // coupler); with a massive one the rod's middle is no body's parameter.
+    if (fb.mc == 0.0) {
+      const MatrixX& Y = jointTorqueRegressor(m, d, vec1(t2), vec1(1.1), vec1(-0.6));
+      EXPECT_NEAR((Y * inertialParameters(m))(0), tau_m, 1e-10 * (1 + std::abs(tau_m)));
+    } else {
+      EXPECT_THROW(jointTorqueRegressor(m, d, vec1(t2), vec1(1.1), vec1(-0.6)), ArgumentError);
+    }
   }
 }
 
