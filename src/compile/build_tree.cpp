@@ -1,5 +1,6 @@
 #include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "modyn/errors.hpp"
 #include "modyn/model/assembly.hpp"
@@ -62,13 +63,36 @@ class TreeBuilder {
     visited_.insert(&base);
     addFrame(base, 0, base.placement(), FrameKind::Base);
     walk(base.frame_b, 0, base.placement());
+    // Depth-first with an explicit stack (deep chains would overflow the call
+    // stack, under ASan already at a few hundred joints). A visit records its
+    // children in order; they go on the stack reversed, so the first child's
+    // subtree is finished before the second child: the same pre-order as a
+    // recursive walk, and so the same body and joint order.
+    flushChildren();
+    while (!stack_.empty()) {
+      const Pending p = stack_.back();
+      stack_.pop_back();
+      visit(*p.in, p.body, p.bodyTin);
+      flushChildren();
+    }
   }
 
   bool visited(const Component* c) const { return visited_.count(c) != 0; }
 
  private:
+  struct Pending {
+    Connector* in;
+    int body;
+    Transform bodyTin;
+  };
+
+  // Children of the component being visited: everything attached to `out`.
   void walk(Connector& out, int body, const Transform& bodyTout) {
-    for (Connector* child : out.resolve().peers()) visit(*child, body, bodyTout);
+    for (Connector* child : out.resolve().peers()) children_.push_back({child, body, bodyTout});
+  }
+  void flushChildren() {
+    for (auto it = children_.rbegin(); it != children_.rend(); ++it) stack_.push_back(*it);
+    children_.clear();
   }
 
   void visit(Connector& in, int body, const Transform& bodyTin) {
@@ -264,6 +288,8 @@ class TreeBuilder {
   const CompileOptions& options_;
   Model& model_;
   std::unordered_set<const Component*> visited_;
+  std::vector<Pending> stack_;     // components still to visit, next on top
+  std::vector<Pending> children_;  // children found by the current visit, in order
   std::unordered_map<const Joint*, int> joint_body_;        // body of each one-coordinate joint
   std::vector<std::pair<int, const Joint*>> coupled_;      // joints with Joint::couple set, by body
   std::vector<int> dependent_;                             // bodies of DEPENDENT joints

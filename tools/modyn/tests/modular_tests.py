@@ -196,6 +196,8 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("case", choices=["assemble", "poe", "info_text", "errors"])
     ARGS = ap.parse_args()
+    # One work directory per case: ctest runs the cases in parallel.
+    ARGS.work = os.path.join(ARGS.work, ARGS.case)
     try:
         globals()["case_" + ARGS.case]()
     except Failure as e:
