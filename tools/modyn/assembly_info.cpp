@@ -103,24 +103,6 @@ ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) 
   return j;
 }
 
-void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {
-  std::vector<size_t> width;
-  for (const auto& r : rows)
-    for (size_t c = 0; c < r.size(); ++c) {
-      if (width.size() <= c) width.push_back(0);
-      width[c] = std::max(width[c], r[c].size());
-    }
-  for (const auto& r : rows) {
-    std::string line = " ";
-    for (size_t c = 0; c < r.size(); ++c) {
-      line += " ";
-      line += r[c];
-      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size(), ' ');
-    }
-    out << line << "\n";
-  }
-}
-
 void printSubtree(const ModularInput& in, int row, int depth, std::ostream& out) {
   const AssemblySpec& a = in.assembly;
   const KinematicGraph& g = in.graph;

@@ -1,5 +1,6 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -39,6 +40,24 @@ std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options) {
   for (const std::string& w : robot->model().warnings)
     std::cerr << "modyn: warning: " << options.path << ": " << w << "\n";
   return robot;
+}
+
+void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {
+  std::vector<size_t> width;
+  for (const auto& r : rows)
+    for (size_t c = 0; c < r.size(); ++c) {
+      if (width.size() <= c) width.push_back(0);
+      width[c] = std::max(width[c], r[c].size());
+    }
+  for (const auto& r : rows) {
+    std::string line = " ";
+    for (size_t c = 0; c < r.size(); ++c) {
+      line += " ";
+      line += r[c];
+      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size(), ' ');
+    }
+    out << line << "\n";
+  }
 }
 
 }  // namespace modyn::cli

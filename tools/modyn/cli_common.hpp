@@ -2,8 +2,10 @@
 // Shared pieces of the `modyn` command-line tool: its error type, model loading
 // with warnings on stderr, and file reading.
 #include <memory>
+#include <ostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "modyn/io/load.hpp"
 
@@ -28,5 +30,8 @@ std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options);
 
 // Whole content of a file; throws InputError naming `what` and the path.
 std::string readFile(const std::string& path, const std::string& what);
+
+// Rows of cells printed as left-aligned columns, indented by two spaces.
+void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out);
 
 }  // namespace modyn::cli

@@ -126,22 +126,6 @@ void printTree(const Model& m, const std::vector<std::vector<int>>& children, in
   for (int c : children[static_cast<size_t>(b)]) printTree(m, children, c, depth + 1, out);
 }
 
-// Rows of cells printed as left-aligned columns, indented by two spaces.
-void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {
-  std::vector<size_t> width;
-  for (const auto& r : rows)
-    for (size_t c = 0; c < r.size(); ++c) {
-      if (width.size() <= c) width.push_back(0);
-      width[c] = std::max(width[c], r[c].size());
-    }
-  for (const auto& r : rows) {
-    std::string line = " ";
-    for (size_t c = 0; c < r.size(); ++c)
-      line += " " + (c + 1 < r.size() ? r[c] + std::string(width[c] - r[c].size(), ' ') : r[c]);
-    out << line << "\n";
-  }
-}
-
 void infoText(const Model& m, std::ostream& out) {
   out << "model: " << m.name << "\n";
   out << "dof: " << m.nv << "  (nq " << m.nq << ", nv " << m.nv << ", " << m.njoints()
