@@ -228,18 +228,29 @@ TEST(ModularExport, YamlModelReloadsToTheSameModel) {
   }
 }
 
-// URDF has no drives (the writer leaves gears out), so the re-imported model's
-// M lacks the reflected rotor inertia and its tau the drive terms; the rest
-// (kinematics, every frame, the rigid-body dynamics) is the same.
+// The exported URDF carries the drives too (<transmission> with the gear ratio
+// and modyn's rotor inertia, <dynamics> with the friction), so the re-imported
+// model is the same: kinematics, every frame, M and tau with the drive terms.
 TEST(ModularExport, UrdfReimportsToTheSameModel) {
   std::mt19937_64 rng(13);
+  int geared_examples = 0;
   for (const Example& e : kExamples) {
     auto built =
         assemble(loadCatalogue(modelPath(e.catalogue)), loadAssembly(modelPath(e.assembly)));
     const Model& a = built->model();
-    auto again = loadUrdfString(toUrdf(a), {}, std::string("exported ") + e.assembly);
+    const std::string urdf = toUrdf(a);
+    auto again = loadUrdfString(urdf, {}, std::string("exported ") + e.assembly);
     const Model& b = again->model();
     ASSERT_EQ(a.jointNamesInOrder(), b.jointNamesInOrder());
+    bool geared = false;
+    for (int i = 1; i < a.nbodies; ++i) {
+      geared = geared || (a.armature[i] > 0.0 && a.gear_ratio[i] != 1.0 && a.coulomb[i] > 0.0);
+      EXPECT_EQ(a.gear_ratio[i], b.gear_ratio[i]) << a.joint_names[i];
+      EXPECT_NEAR(a.armature[i], b.armature[i], 1e-15 * a.armature[i]) << a.joint_names[i];
+      EXPECT_EQ(a.damping[i], b.damping[i]) << a.joint_names[i];
+      EXPECT_EQ(a.coulomb[i], b.coulomb[i]) << a.joint_names[i];
+    }
+    geared_examples += geared;
     Data da(a), db(b);
     for (int trial = 0; trial < 20; ++trial) {
       const VectorX q = test::randomVector(rng, a.nq), v = test::randomVector(rng, a.nv),
@@ -255,22 +266,16 @@ TEST(ModularExport, UrdfReimportsToTheSameModel) {
         EXPECT_LT(test::maxAbsDiff(frameJacobian(a, da, ia), frameJacobian(b, db, ib)), 1e-12)
             << f.name;
       }
-      VectorX drive(a.nv);
-      MatrixX M_drive = MatrixX::Zero(a.nv, a.nv);
-      for (int i = 1; i < a.nbodies; ++i) {
-        const int k = a.idx_v[i];
-        drive[k] =
-            a.armature[i] * acc[k] + a.damping[i] * v[k] + a.coulomb[i] * ((v[k] > 0) - (v[k] < 0));
-        M_drive(k, k) = a.armature[i];
-      }
-      const VectorX ta = rnea(a, da, q, v, acc) - drive;
+      const VectorX ta = rnea(a, da, q, v, acc);
       EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)),
                 1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
-      const MatrixX Ma = crba(a, da, q) - M_drive;
+      const MatrixX Ma = crba(a, da, q);
       EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)),
                 1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
     }
   }
+  // The drives are there to compare: the shipped catalogue gives its joint modules one.
+  EXPECT_GE(geared_examples, 1);
 }
 
 // Every module of the shipped catalogue in one assembly (a branching robot on

@@ -253,6 +253,92 @@ TEST(UrdfInertia, NotPositiveDefiniteWarnsOrRejects) {
 }
 
 // ----------------------------------------------------------------------------
+// Drives: <transmission>, <dynamics> and <modyn:spring>
+// ----------------------------------------------------------------------------
+
+// A pendulum (point mass m at distance l below a y-axis joint, plus a
+// rod inertia about its centre) on a geared drive with friction and a spring.
+std::string pendulum(const std::string& joint_extra, const std::string& robot_extra) {
+  return R"(<robot name="pendulum" xmlns:modyn="urn:modyn:urdf">
+  <link name="base"/>
+  <link name="arm">
+    <inertial><origin xyz="0 0 -0.4"/><mass value="2"/>
+      <inertia ixx="0.03" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.005"/></inertial>
+  </link>
+  <joint name="swing" type="revolute">
+    <parent link="base"/><child link="arm"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3"/>)" +
+         joint_extra + R"(
+  </joint>)" + robot_extra +
+         "\n</robot>";
+}
+
+TEST(UrdfDrives, TransmissionDynamicsAndSpringMakeTheDrive) {
+  const std::string xml = pendulum(
+      R"(<dynamics damping="0.7" friction="0.25"/><modyn:spring stiffness="12" rest="0.1"/>)",
+      R"(<transmission name="swing_trans">
+    <type>transmission_interface/SimpleTransmission</type>
+    <joint name="swing"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>
+    <actuator name="swing_motor">
+      <mechanicalReduction>-40</mechanicalReduction>
+      <modyn:rotorInertia>2.5e-5</modyn:rotorInertia>
+    </actuator>
+  </transmission>)");
+  auto robot = loadUrdfString(xml, {}, "pendulum.urdf");
+  const Model& m = robot->model();
+  ASSERT_EQ(m.nv, 1);
+  EXPECT_EQ(m.gear_ratio[1], -40.0);
+  EXPECT_DOUBLE_EQ(m.armature[1], 1600 * 2.5e-5);
+  EXPECT_EQ(m.damping[1], 0.7);
+  EXPECT_EQ(m.coulomb[1], 0.25);
+  EXPECT_EQ(m.stiffness[1], 12.0);
+  EXPECT_EQ(m.rest[1], 0.1);
+  EXPECT_TRUE(m.warnings.empty());
+  // Closed form: (m l^2 + Iyy + r^2 J) qdd + m g l sin q + damping qd +
+  // friction sign(qd) + stiffness (q - rest) = tau.
+  Data d(m);
+  const double mass = 2, l = 0.4, I = 0.03 + mass * l * l + 1600 * 2.5e-5, g = 9.81;
+  for (const double q : {-1.2, 0.0, 0.4, 2.0})
+    for (const double v : {-0.8, 0.6}) {
+      const double a = 1.3 - q;
+      const double tau = I * a + mass * g * l * std::sin(q) + 0.7 * v + 0.25 * (v > 0 ? 1 : -1) + 12 * (q - 0.1);
+      const VectorX tq = rnea(m, d, VectorX::Constant(1, q), VectorX::Constant(1, v), VectorX::Constant(1, a));
+      EXPECT_NEAR(tq[0], tau, 1e-12) << q << " " << v;
+      EXPECT_NEAR(crba(m, d, VectorX::Constant(1, q))(0, 0), I, 1e-14);
+    }
+}
+
+// ROS 1's old format: type attribute, <mechanicalReduction> under <transmission>.
+TEST(UrdfDrives, OldStyleTransmission) {
+  auto robot = loadUrdfString(pendulum("", R"(
+  <transmission name="t" type="pr2_mechanism_model/SimpleTransmission">
+    <joint name="swing"/><actuator name="motor"/>
+    <mechanicalReduction>80</mechanicalReduction>
+  </transmission>)"));
+  EXPECT_EQ(robot->model().gear_ratio[1], 80.0);
+  EXPECT_EQ(robot->model().armature[1], 0.0);  // no rotor inertia given: a ratio alone adds none
+}
+
+// Differentials and other multi-joint transmissions are not modelled: the model
+// loads without them and says so in Model::warnings, naming file and line.
+TEST(UrdfDrives, OtherTransmissionsAreWarnings) {
+  auto robot = loadUrdfString(pendulum("", R"(
+  <transmission name="wrist">
+    <type>transmission_interface/DifferentialTransmission</type>
+    <joint name="swing"/><joint name="swing"/>
+    <actuator name="m1"><mechanicalReduction>10</mechanicalReduction></actuator>
+    <actuator name="m2"><mechanicalReduction>10</mechanicalReduction></actuator>
+  </transmission>)"),
+                              {}, "diff.urdf");
+  const Model& m = robot->model();
+  EXPECT_EQ(m.gear_ratio[1], 1.0);
+  ASSERT_EQ(m.warnings.size(), 1u);
+  EXPECT_EQ(m.warnings[0],
+            "diff.urdf:11: transmission 'wrist' (transmission_interface/DifferentialTransmission, 2 joints, 2 "
+            "actuators) is not a simple transmission; modyn ignores it (no gear on its joints)");
+}
+
+// ----------------------------------------------------------------------------
 // Errors: each ParseError names the file, the line and the element
 // ----------------------------------------------------------------------------
 
@@ -363,7 +449,42 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"NegativeMass",
                   robot("<link name=\"a\"><inertial>\n<mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
                         "iyz=\"0\" izz=\"1\"/></inertial></link>"),
-                  3, {"<mass> of link 'a' is -2 kg; a mass must be >= 0"}}),
+                  3, {"<mass> of link 'a' is -2 kg; a mass must be >= 0"}},
+        ErrorCase{"NegativeDamping", ab(joint(kRev, kPC + kLim + "\n<dynamics damping=\"-0.1\"/>")), 5,
+                  {"<dynamics> of joint 'j' damping is -0.1; it must be >= 0"}},
+        ErrorCase{"NonNumericFriction", ab(joint(kRev, kPC + kLim + "\n<dynamics friction=\"some\"/>")), 5,
+                  {"<dynamics> of joint 'j'", "'some' is not a number"}},
+        ErrorCase{"NegativeSpringStiffness", ab(joint(kRev, kPC + kLim + "\n<modyn:spring stiffness=\"-5\"/>")), 5,
+                  {"<modyn:spring> of joint 'j' stiffness is -5; it must be >= 0"}},
+        ErrorCase{"TransmissionOfUnknownJoint",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\">\n<joint name=\"nobody\"/></transmission>"), 6,
+                  {"transmission 't' names joint 'nobody', which is not defined"}},
+        ErrorCase{"TransmissionJointWithoutName",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\">\n<joint/></transmission>"), 6,
+                  {"<joint> of transmission 't' has no 'name' attribute"}},
+        ErrorCase{"TransmissionOfFixedJoint",
+                  ab(joint("name=\"j\" type=\"fixed\"", kPC) + "\n<transmission>\n<joint name=\"j\"/></transmission>"), 6,
+                  {"<transmission> at line 5 drives joint 'j' (fixed)", "revolute, continuous or prismatic"}},
+        ErrorCase{"JointDrivenTwice",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t1\"><joint name=\"j\"/></transmission>" +
+                     "\n<transmission name=\"t2\"><joint name=\"j\"/></transmission>"),
+                  6, {"transmission 't2' drives joint 'j', which the transmission at line 5 already drives"}},
+        ErrorCase{"ZeroReduction",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
+                     "\n<mechanicalReduction>0</mechanicalReduction></actuator></transmission>"),
+                  6, {"<mechanicalReduction> of transmission 't' is 0; a gear ratio must be non-zero"}},
+        ErrorCase{"NonNumericReduction",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
+                     "\n<mechanicalReduction>fifty</mechanicalReduction></actuator></transmission>"),
+                  6, {"<mechanicalReduction> of transmission 't' \"fifty\": 'fifty' is not a number"}},
+        ErrorCase{"EmptyReduction",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
+                     "\n<mechanicalReduction/></actuator></transmission>"),
+                  6, {"<mechanicalReduction> of transmission 't' has 0 numbers; expected one"}},
+        ErrorCase{"NegativeRotorInertia",
+                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
+                     "\n<modyn:rotorInertia>-1e-5</modyn:rotorInertia></actuator></transmission>"),
+                  6, {"<modyn:rotorInertia> of transmission 't' is -1e-05; it must be >= 0"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(UrdfErrorFiles, MessagesNameTheFileAndLine) {
@@ -447,6 +568,12 @@ void expectSameModel(const Model& a, const Model& b, std::mt19937_64& rng, bool 
     EXPECT_EQ(a.limits[i].upper, b.limits[i].upper);
     EXPECT_EQ(a.limits[i].effort, b.limits[i].effort);
     EXPECT_EQ(a.limits[i].velocity, b.limits[i].velocity);
+    EXPECT_EQ(a.gear_ratio[i], b.gear_ratio[i]) << a.joint_names[i];
+    EXPECT_NEAR(a.armature[i], b.armature[i], 1e-15 * a.armature[i]) << a.joint_names[i];
+    EXPECT_EQ(a.damping[i], b.damping[i]) << a.joint_names[i];
+    EXPECT_EQ(a.coulomb[i], b.coulomb[i]) << a.joint_names[i];
+    EXPECT_EQ(a.stiffness[i], b.stiffness[i]) << a.joint_names[i];
+    EXPECT_EQ(a.rest[i], b.rest[i]) << a.joint_names[i];
   }
   ASSERT_EQ(a.mimics.size(), b.mimics.size());
   for (size_t k = 0; k < a.mimics.size(); ++k) {
@@ -480,6 +607,12 @@ void expectSameModel(const Model& a, const Model& b, std::mt19937_64& rng, bool 
       const Matrix6X Jb = computeFrameJacobian(b, db, q, map[f]);
       EXPECT_LT(test::maxAbsDiff(Ja, Jb), 1e-12) << a.frames[f].name;
     }
+    // The dynamics, drives included.
+    const VectorX v = test::randomVector(rng, a.nv), acc = test::randomVector(rng, a.nv);
+    const VectorX ta = rnea(a, da, q, v, acc);
+    EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)), 1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
+    const MatrixX Ma = crba(a, da, q);
+    EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)), 1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
   }
 }
 
@@ -552,6 +685,10 @@ TEST(UrdfRoundTrip, HandBuiltModelKeepsJointOrder) {
   connect(l2.frame_b, ff.frame_a);
   connect(ff.frame_b, drone.frame_a);
   robot.options().mimics.push_back({"beta", "alpha", 0.5, -0.1});
+  // Drives of every kind URDF can carry: a gear with rotor inertia, friction, a spring.
+  zeta.setGear({.ratio = 101.0, .rotor_inertia = 3.3e-5, .viscous = 0.4, .coulomb = 1.5});
+  yank.setGear({.ratio = -7.0}).setSpring({.stiffness = 250.0, .rest = 0.05, .damping = 0.3});
+  alpha.setGear({.ratio = 1.0, .rotor_inertia = 0.01});
   robot.init();
   const Model& m = robot.model();
   // beta follows alpha (coupled): not in q.
@@ -564,6 +701,49 @@ TEST(UrdfRoundTrip, HandBuiltModelKeepsJointOrder) {
   EXPECT_EQ(again->model().mimics.size(), 1u);
   ASSERT_EQ(again->model().couplings.size(), 1u);
   EXPECT_EQ(again->model().joint_names[again->model().couplings[0].body], "beta");
+  EXPECT_NE(xml.find("<mechanicalReduction>101</mechanicalReduction>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<dynamics damping=\"0.4\" friction=\"1.5\"/>"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<dynamics damping=\"0.3\" friction=\"0\"/>"), std::string::npos) << xml;  // the spring's
+  EXPECT_NE(xml.find("<modyn:spring stiffness=\"250\" rest=\"0.05\"/>"), std::string::npos) << xml;
+}
+
+// What URDF cannot hold is refused with the reason, never dropped.
+TEST(UrdfRoundTrip, RefusesLoopsSpringsAndLoads) {
+  auto refusal = [](const Model& m) -> std::string {
+    try {
+      toUrdf(m);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "exported";
+  };
+  auto palletizer = loadModel(test::sourcePath("models/palletizer.yaml"));
+  EXPECT_NE(refusal(palletizer->model()).find("closed loops (connecting rod '"), std::string::npos)
+      << refusal(palletizer->model());
+
+  for (int variant = 0; variant < 2; ++variant) {
+    Manipulator robot("sprung");
+    Base& base = robot.add<Base>("world");
+    connect(robot, base);
+    auto& j = robot.add<RevoluteJoint>(Axis::Z, "j");
+    auto& l = robot.add<Link>(Transform::Translation(Vector3(0.5, 0, 0)), MassProperties{1.0, Vector3::Zero(), Matrix3::Identity() * 0.01},
+                              "l");
+    connect(base.frame_b, j.frame_a);
+    connect(j.frame_b, l.frame_a);
+    if (variant == 0) {
+      auto& s = robot.add<Spring>(10.0, 0.2, 0.0, "tendon");
+      connect(base.frame_b, s.frame_a1);
+      connect(l.frame_b, s.frame_a2);
+    } else {
+      auto& f = robot.add<ExtForce>(Vector3(0, 1, 0), ExternalLoad::Axes::World, "push");
+      connect(l.frame_b, f.frame_a);
+    }
+    robot.init();
+    EXPECT_EQ(refusal(robot.model()),
+              variant == 0 ? "toUrdf: model 'sprung' has spring 'tendon' between two bodies, which URDF cannot "
+                             "express"
+                           : "toUrdf: model 'sprung' has external load 'push', which URDF cannot express");
+  }
 }
 
 // Random trees (joint names j<k> are not in depth-first byte order) round-trip;

@@ -9,6 +9,7 @@ Model compile(Base& base, const CompileOptions& options) {
   model.name = options.name;
   model.gravity = options.gravity;
   model.mimics = options.mimics;
+  model.warnings = options.source_warnings;
   const std::vector<Component*> components = detail::collectComponents(base, options);
   detail::TreeExtras extras;
   detail::buildTree(base, components, options, model, extras);

@@ -52,6 +52,20 @@ struct UrdfJoint {
   JointLimits limits;
   bool has_mimic = false;
   UrdfMimic mimic;
+  // <dynamics damping friction>, <modyn:spring>, and the <transmission> on it.
+  Gear gear;
+  JointSpring spring;
+  int transmission_line = 0;  // 0: no transmission drives the joint
+};
+
+// A <transmission> as written; applied to its joint once all joints are read.
+struct UrdfTransmission {
+  std::string name;
+  int line = 0;
+  std::string joint;
+  int joint_line = 0;
+  double reduction = 1.0;
+  double rotor_inertia = 0.0;
 };
 
 const char* typeName(UrdfJointType t) {
@@ -90,10 +104,12 @@ class Reader {
       const std::string tag = e->Name();
       if (tag == "link") parseLink(*e);
       else if (tag == "joint") parseJoint(*e);
-      // Everything else (material, transmission, gazebo, ...) is not kinematics; ignored.
+      else if (tag == "transmission") parseTransmission(*e);
+      // Everything else (material, gazebo, ...) is neither kinematics nor dynamics; ignored.
     }
     if (links_.empty()) fail(robot->GetLineNum(), "<robot> has no <link>; a URDF model has at least one link");
     checkJoints();
+    applyTransmissions();
   }
 
   std::unique_ptr<Manipulator> build(const UrdfOptions& options) {
@@ -133,14 +149,14 @@ class Reader {
           case UrdfJointType::Revolute:
           case UrdfJointType::Continuous: {
             auto& r = robot->add<RevoluteJoint>(j.axis, DRIVEN, j.name);
-            r.setLimits(j.limits);
+            r.setLimits(j.limits).setGear(j.gear).setSpring(j.spring);
             connect(offset.frame_b, r.frame_a);
             out = &r.frame_b;
             break;
           }
           case UrdfJointType::Prismatic: {
             auto& p = robot->add<PrismaticJoint>(j.axis, DRIVEN, j.name);
-            p.setLimits(j.limits);
+            p.setLimits(j.limits).setGear(j.gear).setSpring(j.spring);
             connect(offset.frame_b, p.frame_a);
             out = &p.frame_b;
             break;
@@ -158,6 +174,7 @@ class Reader {
     }
     robot->options().inertia = options.strict_inertia ? InertiaCheck::Reject : InertiaCheck::Warn;
     robot->options().couple_mimics = options.couple_mimics;
+    robot->options().source_warnings = warnings_;
     for (const UrdfJoint& j : joints_)
       if (j.has_mimic) robot->options().mimics.push_back({j.name, j.mimic.joint, j.mimic.multiplier, j.mimic.offset});
     robot->init();
@@ -191,7 +208,7 @@ class Reader {
   }
 
   int attrLine(const XMLElement& e, const char* attr) const {
-    const XMLAttribute* a = e.FindAttribute(attr);
+    const XMLAttribute* a = attr != nullptr ? e.FindAttribute(attr) : nullptr;
     return a != nullptr ? a->GetLineNum() : e.GetLineNum();
   }
 
@@ -200,6 +217,9 @@ class Reader {
                               bool allow_infinite = false) const {
     std::vector<double> out;
     const std::string s = text;
+    // attr == nullptr: the numbers are the element's text.
+    const std::string what = attr != nullptr ? where(e, owner) + " " + attr + "=\"" + s + "\""
+                                             : where(e, owner) + " \"" + s + "\"";
     size_t i = 0;
     while (i < s.size()) {
       while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
@@ -213,12 +233,11 @@ class Reader {
       double x = 0.0;
       const auto r = std::from_chars(b, end, x);
       if (r.ec == std::errc::result_out_of_range)
-        fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + s + "\": '" + tok + "' is out of range");
+        fail(attrLine(e, attr), what + ": '" + tok + "' is out of range");
       if (r.ec != std::errc() || r.ptr != end || std::isnan(x))
-        fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + s + "\": '" + tok + "' is not a number");
+        fail(attrLine(e, attr), what + ": '" + tok + "' is not a number");
       if (!allow_infinite && !std::isfinite(x))
-        fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + s + "\": '" + tok +
-                                    "' is not finite");
+        fail(attrLine(e, attr), what + ": '" + tok + "' is not finite");
       out.push_back(x);
       i = j;
     }
@@ -251,6 +270,21 @@ class Reader {
   double scalarOr(const XMLElement& e, const char* attr, const std::string& owner, double dflt,
                   bool allow_infinite = false) const {
     return e.Attribute(attr) == nullptr ? dflt : scalar(e, attr, owner, allow_infinite);
+  }
+
+  // The element's text as one finite number (e.g. <mechanicalReduction>50</mechanicalReduction>).
+  double textScalar(const XMLElement& e, const std::string& owner) const {
+    const char* text = e.GetText();
+    const std::vector<double> v = numbers(e, nullptr, text != nullptr ? text : "", owner);
+    if (v.size() != 1)
+      fail(e.GetLineNum(), where(e, owner) + " has " + std::to_string(v.size()) + " numbers; expected one");
+    return v[0];
+  }
+  // An optional attribute that must be a finite number >= 0.
+  double nonNegative(const XMLElement& e, const char* attr, const std::string& owner) const {
+    const double x = scalarOr(e, attr, owner, 0.0);
+    if (x < 0.0) fail(attrLine(e, attr), where(e, owner) + " " + attr + " is " + number(x) + "; it must be >= 0");
+    return x;
   }
 
   Transform origin(const XMLElement* parent, const std::string& owner) const {
@@ -345,6 +379,18 @@ class Reader {
       if (j.limits.effort < 0.0 || j.limits.velocity < 0.0)
         fail(lim->GetLineNum(), "<limit> of " + owner + ": effort and velocity must be >= 0");
     }
+    // Joint-side friction (URDF <dynamics>) and modyn's joint spring extension;
+    // both mean nothing on fixed and floating joints.
+    if (isMoving(j.type)) {
+      if (const XMLElement* d = e.FirstChildElement("dynamics")) {
+        j.gear.viscous = nonNegative(*d, "damping", owner);
+        j.gear.coulomb = nonNegative(*d, "friction", owner);
+      }
+      if (const XMLElement* sp = e.FirstChildElement("modyn:spring")) {
+        j.spring.stiffness = nonNegative(*sp, "stiffness", owner);
+        j.spring.rest = scalarOr(*sp, "rest", owner, 0.0);
+      }
+    }
     if (const XMLElement* m = e.FirstChildElement("mimic")) {
       j.has_mimic = true;
       j.mimic.line = m->GetLineNum();
@@ -354,6 +400,77 @@ class Reader {
     }
     joint_index_[j.name] = joints_.size();
     joints_.push_back(std::move(j));
+  }
+
+  // <transmission name>: <type> (element, or an attribute in the old format),
+  // <joint name>, <actuator name> with <mechanicalReduction> (also directly
+  // under <transmission> in the old format) and modyn's <modyn:rotorInertia>.
+  // A simple transmission (one joint, one actuator) is a Gear on its joint;
+  // others (differentials, four-bar transmissions) are recorded as warnings.
+  void parseTransmission(const XMLElement& e) {
+    UrdfTransmission t;
+    t.line = e.GetLineNum();
+    if (const char* n = e.Attribute("name")) t.name = n;
+    const std::string owner = t.name.empty() ? "<transmission> at line " + std::to_string(t.line)
+                                             : "transmission '" + t.name + "'";
+    std::string type;
+    if (const XMLElement* ty = e.FirstChildElement("type"); ty != nullptr && ty->GetText() != nullptr)
+      type = ty->GetText();
+    else if (const char* a = e.Attribute("type"))
+      type = a;
+    int njoints = 0, nactuators = 0;
+    const XMLElement* actuator = nullptr;
+    for (const XMLElement* c = e.FirstChildElement(); c != nullptr; c = c->NextSiblingElement()) {
+      const std::string tag = c->Name();
+      if (tag == "joint") {
+        ++njoints;
+        t.joint = required(*c, "name", owner);
+        t.joint_line = c->GetLineNum();
+      } else if (tag == "actuator") {
+        ++nactuators;
+        actuator = c;
+      }
+    }
+    const bool simple = type.empty() || type.find("SimpleTransmission") != std::string::npos;
+    if (!simple || njoints != 1 || nactuators > 1) {
+      warnings_.push_back(source_ + ":" + std::to_string(t.line) + ": " + owner + " (" +
+                          (type.empty() ? "no type" : type) + ", " + std::to_string(njoints) + " joint" +
+                          (njoints == 1 ? "" : "s") + ", " + std::to_string(nactuators) + " actuator" +
+                          (nactuators == 1 ? "" : "s") +
+                          ") is not a simple transmission; modyn ignores it (no gear on its joints)");
+      return;
+    }
+    const XMLElement* red = actuator != nullptr ? actuator->FirstChildElement("mechanicalReduction") : nullptr;
+    if (red == nullptr) red = e.FirstChildElement("mechanicalReduction");
+    if (red != nullptr) {
+      t.reduction = textScalar(*red, owner);
+      if (t.reduction == 0.0) fail(red->GetLineNum(), "<mechanicalReduction> of " + owner + " is 0; a gear ratio must be non-zero");
+    }
+    if (const XMLElement* ri = actuator != nullptr ? actuator->FirstChildElement("modyn:rotorInertia") : nullptr) {
+      t.rotor_inertia = textScalar(*ri, owner);
+      if (t.rotor_inertia < 0.0)
+        fail(ri->GetLineNum(), "<modyn:rotorInertia> of " + owner + " is " + number(t.rotor_inertia) + "; it must be >= 0");
+    }
+    transmissions_.push_back(std::move(t));
+  }
+
+  void applyTransmissions() {
+    for (const UrdfTransmission& t : transmissions_) {
+      const std::string owner = t.name.empty() ? "<transmission> at line " + std::to_string(t.line)
+                                               : "transmission '" + t.name + "'";
+      auto it = joint_index_.find(t.joint);
+      if (it == joint_index_.end()) fail(t.joint_line, owner + " names joint '" + t.joint + "', which is not defined");
+      UrdfJoint& j = joints_[it->second];
+      if (!isMoving(j.type))
+        fail(t.joint_line, owner + " drives joint '" + j.name + "' (" + typeName(j.type) +
+                               "); a transmission drives a revolute, continuous or prismatic joint");
+      if (j.transmission_line != 0)
+        fail(t.line, owner + " drives joint '" + j.name + "', which the transmission at line " +
+                         std::to_string(j.transmission_line) + " already drives");
+      j.transmission_line = t.line;
+      j.gear.ratio = t.reduction;
+      j.gear.rotor_inertia = t.rotor_inertia;
+    }
   }
 
   static bool isMoving(UrdfJointType t) {
@@ -469,6 +586,8 @@ class Reader {
   std::string robot_name_;
   std::vector<UrdfLink> links_;
   std::vector<UrdfJoint> joints_;
+  std::vector<UrdfTransmission> transmissions_;
+  std::vector<std::string> warnings_;
   std::unordered_map<std::string, size_t> link_index_;
   std::unordered_map<std::string, size_t> joint_index_;
   std::vector<std::vector<int>> children_;

@@ -25,6 +25,10 @@ std::string num(double x) {
 }
 std::string num3(const Vector3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
 
+// Declared on <robot> for modyn's extension elements (<modyn:spring>,
+// <modyn:rotorInertia>), which other URDF readers skip.
+constexpr const char* kModynNamespace = "urn:modyn:urdf";
+
 bool isIdentity(const Transform& T) { return T.R == Matrix3::Identity() && T.p == Vector3::Zero(); }
 bool equal(const Transform& a, const Transform& b) { return a.R == b.R && a.p == b.p; }
 
@@ -44,10 +48,21 @@ class Writer {
   }
 
   std::string write() {
+    const std::string model = "toUrdf: model '" + m_.name + "'";
     for (int b = 1; b < m_.nbodies; ++b)
       if (m_.joint_type[b] == JointType::Screw)
-        throw Error("toUrdf: joint '" + m_.joint_names[b] + "' of model '" + m_.name +
-                    "' is a screw joint, which URDF cannot express");
+        throw Error(model + ": joint '" + m_.joint_names[b] + "' is a screw joint, which URDF cannot express");
+    // URDF describes trees of rigid bodies; what it cannot hold is refused
+    // rather than dropped, so that the file always re-imports to the same model.
+    if (!m_.loops.empty())
+      throw Error(model + " has " + std::to_string(m_.loops.size()) + " closed loop" + (m_.loops.size() == 1 ? "" : "s") +
+                  " (connecting rod '" + m_.loops.front().rod + "'), which URDF cannot express");
+    if (!m_.springs.empty())
+      throw Error(model + " has spring '" + m_.springs.front().name +
+                  "' between two bodies, which URDF cannot express");
+    if (!m_.loads.empty())
+      throw Error(model + " has external load '" + m_.loads.front().name +
+                  "', which URDF cannot express");
     chooseBodyLinks();
     collectFixedChildren();
     attachJoints();
@@ -231,11 +246,41 @@ class Writer {
     return j;
   }
 
+  // Joint friction as URDF <dynamics>, a joint spring as <modyn:spring>, and a
+  // gear (ratio, reflected rotor inertia) as a simple <transmission>, written
+  // after all links and joints.
+  void addDrive(tinyxml2::XMLElement* joint, int b) {
+    if (m_.damping[b] != 0.0 || m_.coulomb[b] != 0.0) {
+      auto* d = add(joint, "dynamics");
+      d->SetAttribute("damping", num(m_.damping[b]).c_str());
+      d->SetAttribute("friction", num(m_.coulomb[b]).c_str());
+    }
+    if (m_.stiffness[b] != 0.0 || m_.rest[b] != 0.0) {
+      auto* sp = add(joint, "modyn:spring");
+      sp->SetAttribute("stiffness", num(m_.stiffness[b]).c_str());
+      sp->SetAttribute("rest", num(m_.rest[b]).c_str());
+    }
+    if (m_.gear_ratio[b] == 1.0 && m_.armature[b] == 0.0) return;
+    auto* t = doc_.NewElement("transmission");
+    t->SetAttribute("name", fresh(joint_name_[b] + "_transmission").c_str());
+    add(t, "type")->SetText("transmission_interface/SimpleTransmission");
+    auto* tj = add(t, "joint");
+    tj->SetAttribute("name", joint_name_[b].c_str());
+    add(tj, "hardwareInterface")->SetText("hardware_interface/EffortJointInterface");
+    auto* a = add(t, "actuator");
+    a->SetAttribute("name", fresh(joint_name_[b] + "_motor").c_str());
+    add(a, "mechanicalReduction")->SetText(num(m_.gear_ratio[b]).c_str());
+    const double r = m_.gear_ratio[b];
+    if (m_.armature[b] != 0.0) add(a, "modyn:rotorInertia")->SetText(num(m_.armature[b] / (r * r)).c_str());
+    transmissions_.push_back(t);
+  }
+
   std::string emit() {
     doc_.InsertEndChild(doc_.NewDeclaration());
     doc_.InsertEndChild(doc_.NewComment(" Written by modyn::toUrdf "));
     auto* robot = add(&doc_, "robot");
     robot->SetAttribute("name", m_.name.c_str());
+    robot->SetAttribute("xmlns:modyn", kModynNamespace);
     std::unordered_map<std::string, const MimicRecord*> mimic;
     for (const MimicRecord& r : m_.mimics) mimic[r.joint] = &r;
     std::unordered_map<std::string, std::string> exported;  // model joint name -> URDF joint name
@@ -283,7 +328,9 @@ class Writer {
         mm->SetAttribute("multiplier", num(it->second->multiplier).c_str());
         mm->SetAttribute("offset", num(it->second->offset).c_str());
       }
+      addDrive(j, b);
     }
+    for (auto* t : transmissions_) robot->InsertEndChild(t);
     tinyxml2::XMLPrinter printer;
     doc_.Print(&printer);
     return printer.CStr();
@@ -296,6 +343,7 @@ class Writer {
   std::vector<std::string> body_link_, joint_name_;
   std::vector<std::vector<FixedChild>> fixed_;
   std::vector<int> attach_;
+  std::vector<tinyxml2::XMLElement*> transmissions_;
   int base_frame_ = -1;  // fixed child of the parent body a joint hangs from, -1: the body link
 };
 

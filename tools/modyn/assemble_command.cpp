@@ -1,25 +1,12 @@
 // modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 
 #include "commands.hpp"
 #include "modyn/io/urdf.hpp"
 #include "modyn/modular/model_builder.hpp"
 
 namespace modyn::cli {
-
-namespace {
-
-bool hasDrives(const Model& m) {
-  for (int b = 1; b < m.nbodies; ++b)
-    if (m.armature[b] != 0.0 || m.damping[b] != 0.0 || m.coulomb[b] != 0.0 ||
-        m.gear_ratio[b] != 1.0)
-      return true;
-  return false;
-}
-
-}  // namespace
 
 ModularInput loadModularInput(const std::string& assembly_path, const std::string& catalogue_path) {
   readFile(assembly_path, "assembly file");
@@ -47,11 +34,6 @@ void runAssemble(const AssembleOptions& options, std::ostream& out) {
   const std::unique_ptr<Manipulator> robot = modular::buildManipulator(in.plan);
   const Model& m = robot->model();
   const std::string text = ext == ".urdf" ? toUrdf(m) : modular::toYaml(in.plan);
-  if (ext == ".urdf" && hasDrives(m))
-    std::cerr << "modyn: warning: " << options.out_path
-              << ": URDF has no gears: the drives of the joint modules (gear ratio, rotor inertia, "
-                 "friction) "
-                 "are not written; write .yaml to keep them\n";
   std::ofstream file(options.out_path, std::ios::binary);
   if (!file) throw InputError("cannot open '" + options.out_path + "' for writing");
   file << text;

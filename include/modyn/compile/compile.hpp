@@ -29,6 +29,9 @@ struct CompileOptions {
   bool couple_mimics = true;
   // Gravity of the model (copied into Model::gravity).
   Vector3 gravity{0.0, 0.0, -9.81};
+  // Findings of the file the model came from (e.g. a URDF transmission modyn
+  // does not model); they open Model::warnings.
+  std::vector<std::string> source_warnings;
 };
 
 Model compile(Base& base, const CompileOptions& options = {});

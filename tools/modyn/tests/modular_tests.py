@@ -43,8 +43,11 @@ EXAMPLES = [("modules_catalog.yaml", "modular_6dof_assembly.yaml", "gripper"),
             ("two_branch_catalog.yaml", "two_branch_aim_assembly.yaml", "left_finger.p2")]
 
 
-def compute(path, frame, joint_names, qs):
-    states = write("states.json", {"joint_names": joint_names, "states": [{"q": q} for q in qs]})
+def compute(path, frame, joint_names, qs, vs=None, accs=None):
+    states = [{"q": q} for q in qs]
+    for s, v, a in zip(states, vs or [], accs or []):
+        s["v"], s["a"] = v, a
+    states = write("states.json", {"joint_names": joint_names, "states": states})
     return json.loads(run(["compute", path, "--frame", frame, "--states", states]).stdout)["states"]
 
 
@@ -62,20 +65,29 @@ def case_assemble():
             out = work(asm.replace(".yaml", "." + ext))
             p = run(["assemble", model(cat), model(asm), "--out", out])
             check(f"wrote {out}: model '{info['assembly']}', {info['dof']} dof" in p.stdout, p.stdout)
+            check(p.stderr == "", f"{out}: unexpected messages:\n{p.stderr}")
             if ext == "urdf" and cat == "modules_catalog.yaml":
-                check("URDF has no gears" in p.stderr, f"no warning about the drives:\n{p.stderr}")
+                # The catalogue's drives are written (gear ratio, rotor inertia, friction).
+                text = open(out).read()
+                check("<mechanicalReduction>100</mechanicalReduction>" in text and
+                      "<modyn:rotorInertia>" in text and "<dynamics damping=" in text,
+                      f"{out}: the drives are not in the URDF")
             m = json.loads(run(["info", out, "--json"]).stdout)
             check(m["dof"] == info["dof"], f"{out}: dof {m['dof']} != {info['dof']}")
             check(m["joint_names"] == info["graph"]["joint_order"], f"{out}: joint order {m['joint_names']}")
             check(abs(m["total_mass"] - info["total_mass"]) < 1e-12, f"{out}: total mass {m['total_mass']}")
             outs[ext] = out
         names = info["graph"]["joint_order"]
-        qs = [[rng.uniform(-1, 1) for _ in names] for _ in range(5)]
-        a = compute(outs["yaml"], frame, names, qs)
-        b = compute(outs["urdf"], frame, names, qs)
+        qs, vs, accs = ([[rng.uniform(-1, 1) for _ in names] for _ in range(5)] for _ in range(3))
+        a = compute(outs["yaml"], frame, names, qs, vs, accs)
+        b = compute(outs["urdf"], frame, names, qs, vs, accs)
         for k, (x, y) in enumerate(zip(a, b)):
             check(max_diff(x["pose"], y["pose"]) < 1e-12, f"{asm}: state {k}: .yaml and .urdf poses differ")
             check(max_diff(x["jacobian"], y["jacobian"]) < 1e-12, f"{asm}: state {k}: Jacobians differ")
+            # The same dynamics, drives included.
+            for key in ("tau", "mass_matrix"):
+                scale = max(1.0, max(abs(t) for t in x[key]))
+                check(max_diff(x[key], y[key]) < 1e-12 * scale, f"{asm}: state {k}: {key} differs")
 
 
 # 4x4 matrices as lists of rows.
