@@ -20,10 +20,14 @@ namespace modyn::detail {
 
 namespace {
 
-// Poses of the bodies supporting `body` (root first) from data.q_tree.
-void supportPoses(const Model& m, Data& d, int body) {
+// Poses of the bodies supporting `body` (root first) from data.q_tree; with
+// `from`, only that supporting body and those after it (the others' are current).
+void supportPoses(const Model& m, Data& d, int body, int from = -1) {
   d.oMi[0] = Transform::Identity();
-  for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
+  int k = m.support_begin[body];
+  if (from >= 0)
+    while (m.support[k] != from) ++k;
+  for (; k < m.support_begin[body + 1]; ++k) {
     const int i = m.support[k];
     jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
     d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
@@ -56,13 +60,11 @@ std::string describeLoop(const Model& m, const LoopClosure& l) {
 
 double wrapAngle(double x) { return std::remainder(x, 2.0 * M_PI); }
 
-// Coefficient of joint j's rate in e . (v_a - v_b).
-double rateCoefficient(const Model& m, const Data& d, const LoopClosure& l, int j, const Vector3& pa,
-                       const Vector3& pb, const Vector3& e) {
-  // j is on the path of exactly one end: the side whose support contains it.
-  bool side_a = false;
-  for (int k = m.support_begin[l.body_a]; k < m.support_begin[l.body_a + 1]; ++k) side_a |= m.support[k] == j;
-  return side_a ? e.dot(pointJacobianColumn(m, d, j, pa)) : -e.dot(pointJacobianColumn(m, d, j, pb));
+// Coefficient of joint j's rate in e . (v_a - v_b); j is on end a's path
+// (side > 0) or end b's.
+double rateCoefficient(const Model& m, const Data& d, int j, int side, const Vector3& pa, const Vector3& pb,
+                       const Vector3& e) {
+  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, pa)) : -e.dot(pointJacobianColumn(m, d, j, pb));
 }
 
 // row += scale * (d q_tree[j] / d q): joint j independent, coupled, or solved
@@ -204,21 +206,23 @@ void solveLoopPositions(const Model& m, Data& d) {
   for (size_t k = 0; k < m.loops.size(); ++k) {
     const LoopClosure& l = m.loops[k];
     d.q_tree(m.idx_q[l.joint]) = solveLoopJoint(m, d, l, l.branch, nullptr);
+    // The solve left the far end's poses current (the joint is not on its
+    // path) and the near end's up to the joint: update those from the joint on.
+    supportPoses(m, d, l.joint_side > 0 ? l.body_a : l.body_b, l.joint);
     // Rate row: e . (v_a - v_b) = sum_j c_j v_j = 0 solved for v_joint.
-    supportPoses(m, d, l.body_a);
     const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
-    supportPoses(m, d, l.body_b);
     const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
-    supportPoses(m, d, l.body_a);  // both sides' poses are current now (disjoint below the LCA)
     const Vector3 e = pa - pb;
-    const double cj = rateCoefficient(m, d, l, l.joint, pa, pb, e);
+    const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
     if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
       throw ClosureError(describeLoop(m, l) + " is singular at this configuration: the dependent joint cannot move "
                          "the rod's ends along the rod, so its rate is not determined");
     const Eigen::Index row = m.idx_v[l.joint];
     d.G_tree.row(row).setZero();
-    for (int b : l.path)
-      if (b != l.joint) addJointRow(m, d, b, -rateCoefficient(m, d, l, b, pa, pb, e) / cj, row);
+    for (size_t p = 0; p < l.path.size(); ++p) {
+      const int b = l.path[p];
+      if (b != l.joint) addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) / cj, row);
+    }
   }
 }
 
@@ -251,10 +255,12 @@ void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& 
     // Poses of side b are still current (supportPoses(a) touched only a's path
     // and the common ancestors, which it recomputed to the same values).
     double rhs = de.squaredNorm() + e.dot(aa - ab);
-    for (int b : l.path)
+    for (size_t p = 0; p < l.path.size(); ++p) {
+      const int b = l.path[p];
       if (b != l.joint && m.loop_of[b] >= 0)
-        rhs += rateCoefficient(m, d, l, b, pa, pb, e) * d.loop_gamma(m.loop_of[b]);
-    const double cj = rateCoefficient(m, d, l, l.joint, pa, pb, e);
+        rhs += rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) * d.loop_gamma(m.loop_of[b]);
+    }
+    const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
     d.loop_gamma(static_cast<Eigen::Index>(k)) = -rhs / cj;
     a_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(a) + d.loop_gamma(static_cast<Eigen::Index>(k));
   }

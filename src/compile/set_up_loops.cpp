@@ -31,9 +31,15 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
     l.joint = p.joint;
     l.lca = p.lca;
     l.path = p.path;
-    l.joint_side = -1;
-    for (int b = r.body_a; b > 0; b = model.parent[b])
-      if (b == p.joint) l.joint_side = 1;
+    // Below the lca the two ends' paths are disjoint: a path body is on end
+    // a's side when it supports body_a.
+    for (int b : l.path) {
+      int side = -1;
+      for (int s = r.body_a; s > 0; s = model.parent[s])
+        if (s == b) side = 1;
+      l.path_side.push_back(side);
+      if (b == p.joint) l.joint_side = side;
+    }
     model.loop_of[p.joint] = static_cast<int>(model.loops.size());
     model.loops.push_back(std::move(l));
   }

@@ -96,6 +96,7 @@ struct LoopClosure {
   int joint_side = 1;      // +1: the joint moves end a (it supports body_a), -1: end b
   int lca = 0;             // lowest common ancestor of body_a and body_b
   std::vector<int> path;   // bodies of the loop: body_a and body_b up to the lca (excluded)
+  std::vector<int> path_side;  // per path body: +1 on end a's side, -1 on end b's
   int branch = 1;          // which root of the closure equation (chosen at the initial configuration)
   // A uniform slender rod of `mass` is three point masses: mass/6 at each end
   // (added to body_a's and body_b's inertia) and 2 mass/3 at its middle, which
