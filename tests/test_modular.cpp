@@ -5,6 +5,7 @@
 
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
+#include "support/random_assembly.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -347,6 +348,92 @@ aim:
 // hand-written twin: the RD80's frame 0.07 above the floor, upside down, so its
 // housing's centre of mass is 0.01 above the joint frame and the extension's
 // 0.125; the rotor stays with the plate.
+// Turning a module by t about the port it sits on is the same as that port
+// of the link module being turned by Rz(t) about its own z axis (mate(t) =
+// Rz(t) mate(0), its own inverse): built the second way, with a copy of the
+// link module per instance and no turns, the two models are the same.
+void expectTurnsAreRotatedPorts(const Catalogue& cat, const AssemblySpec& spec, std::mt19937_64& rng) {
+  Catalogue cat2 = cat;
+  AssemblySpec spec2 = spec;
+  spec2.aim_turn.setZero(spec.rows(), spec.cols());
+  int turned = 0;
+  for (int r = 0; r < spec.rows(); ++r) {
+    LinkModule copy = *cat.findLink(spec.links[static_cast<size_t>(r)].module);
+    copy.name = "turned_" + spec.links[static_cast<size_t>(r)].name;
+    for (int c = 0; c < spec.cols(); ++c) {
+      const double t = spec.turn(r, c);
+      if (t == 0.0) continue;
+      ++turned;
+      Transform& port = copy.ports[static_cast<size_t>(std::abs(spec.aim(r, c)) - 1)];
+      port = port * Transform::Rotation(Eigen::AngleAxisd(t, Vector3::UnitZ()).toRotationMatrix());
+    }
+    cat2.links.push_back(copy);
+    spec2.links[static_cast<size_t>(r)].module = copy.name;
+  }
+  ASSERT_GT(turned, 0);
+  auto a = assemble(cat, spec), b = assemble(cat2, spec2);
+  std::vector<std::pair<std::string, std::string>> frames;
+  // Every frame but the turned ports themselves (turned by construction on one side).
+  for (const Frame& f : a->model().frames)
+    if (f.kind != FrameKind::Base && f.kind != FrameKind::Port) frames.emplace_back(f.name, f.name);
+  std::vector<std::pair<std::string, std::string>> joints;
+  for (const std::string& n : a->model().jointNamesInOrder()) joints.emplace_back(n, n);
+  expectSameRobot(a->model(), b->model(), frames, joints, rng);
+}
+
+TEST(ModularModel, TurnedModulesAreRotatedPorts) {
+  std::mt19937_64 rng(73);
+  const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
+  AssemblySpec spec = loadAssembly(modelPath("modular_6dof_assembly.yaml"));
+  spec.aim_turn.setZero(spec.rows(), spec.cols());
+  // Every attachment turned: parent and child sides, quarter turns and others.
+  const double turns[] = {M_PI / 2, -0.3, M_PI, 1.1, -M_PI / 2, 2.5};
+  for (int r = 0, k = 0; r < spec.rows(); ++r)
+    for (int c = 0; c < spec.cols(); ++c)
+      if (spec.aim(r, c) != 0) spec.aim_turn(r, c) = turns[k++ % 6];
+  expectTurnsAreRotatedPorts(cat, spec, rng);
+  for (int k = 0; k < 20; ++k) {
+    const test::RandomAssembly ra = test::randomAssembly(rng, 1 + k % 8);
+    if (ra.spec.aim_turn.cwiseAbs().maxCoeff() > 0.0) expectTurnsAreRotatedPorts(ra.catalogue, ra.spec, rng);
+  }
+}
+
+// In the file: [port, degrees]; a quarter turn is exact, and a turn about the
+// axis of the joint it carries only turns the frames after it.
+TEST(ModularModel, TurnedModuleInTheAssemblyFile) {
+  const std::string head = R"(base: plate
+links:
+  - {name: plate, module: BASE_PLATE}
+  - {name: ext, module: EXT150}
+joints:
+  - {name: yaw, module: RD80}
+aim:
+)";
+  const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
+  const AssemblySpec spec = loadAssemblyString(head + "  - [[1, 90]]\n  - [[-1, -45]]\n", "turned_assembly.yaml");
+  EXPECT_EQ(spec.aim(0, 0), 1);
+  EXPECT_EQ(spec.aim(1, 0), -1);
+  EXPECT_NEAR(spec.aim_turn(0, 0), M_PI / 2, 1e-15);
+  EXPECT_NEAR(spec.aim_turn(1, 0), -M_PI / 4, 1e-15);
+  Matrix3 quarter;
+  quarter << 0, 1, 0, 1, 0, 0, 0, 0, -1;  // Rz(pi/2) Rx(pi), exactly
+  EXPECT_EQ(mate(M_PI / 2).R, quarter);
+  EXPECT_EQ(mate(-3 * M_PI / 2).R, quarter);
+  EXPECT_TRUE((mate(0.7) * mate(0.7)).isApprox(Transform::Identity(), 1e-15));
+  // The yaw drive's axis is the port axis: turning it about that axis moves
+  // the link after it as a joint angle would: ext(q) turned = ext(q + t) plain,
+  // where t is the sum of both turns (the child's is seen from the other side).
+  auto turned = assemble(cat, spec);
+  auto plain = assemble(cat, loadAssemblyString(head + "  - [1]\n  - [1]\n", "plain_assembly.yaml"));
+  Data a(turned->model()), b(plain->model());
+  for (const double q : {-1.0, 0.0, 0.6}) {
+    const Transform Ta = framePlacement(turned->model(), a, VectorX::Constant(1, q), turned->model().frameId("ext"));
+    const Transform Tb =
+        framePlacement(plain->model(), b, VectorX::Constant(1, q + M_PI / 2 - M_PI / 4), plain->model().frameId("ext"));
+    EXPECT_TRUE(Ta.isApprox(Tb, 1e-14)) << q;
+  }
+}
+
 TEST(ModularModel, ReversedJointModule) {
   const std::string text = R"(base: plate
 links:

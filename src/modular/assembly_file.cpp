@@ -1,6 +1,7 @@
 // The assembly-file reader (docs/modular.md#the-assembly-file).
 #include "modyn/modular/assembly_file.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -99,6 +100,7 @@ class AssemblyReader {
                      describeNode(n));
     a.aim.setZero(rows, cols);
     a.aim_line.setZero(rows, cols);
+    a.aim_turn.setZero(rows, cols);
     int r = 0;
     for (auto row = n.begin(); row != n.end(); ++row, ++r) {
       const std::string what =
@@ -109,15 +111,31 @@ class AssemblyReader {
                           "), got " + describeNode(*row));
       int c = 0;
       for (auto e = row->begin(); e != row->end(); ++e, ++c) {
+        const std::string entry =
+            what + " entry " + std::to_string(c + 1) + " (joint module '" + a.joints[c].name + "')";
+        // [p, deg]: mounted turned about the port axis (docs/modular.md#turned-modules).
+        const bool turned = e->IsSequence();
+        if (turned && e->size() != 2)
+          r_.fail(*e, entry + ": a turned attachment is [port, degrees], got " + describeNode(*e));
+        const YAML::Node port = turned ? (*e)[0] : *e;
         int v = -1;
         // -p: the joint module's output on port p (docs/modular.md#reversed-joint-modules).
-        if (!e->IsScalar() || !YAML::convert<int>::decode(*e, v) ||
+        if (!port.IsScalar() || !YAML::convert<int>::decode(port, v) ||
             v == std::numeric_limits<int>::min())
-          r_.fail(*e, what + " entry " + std::to_string(c + 1) + " (joint module '" +
-                          a.joints[c].name +
-                          "') must be a port number p (or -p: the joint module's output on port "
-                          "p), or 0 (not attached), got " +
-                          describeNode(*e));
+          r_.fail(*e, entry +
+                          " must be a port number p (or -p: the joint module's output on port "
+                          "p, or [p, degrees]: turned about the port axis), or 0 (not attached), "
+                          "got " +
+                          describeNode(port));
+        if (turned) {
+          if (v == 0)
+            r_.fail(*e, entry + " turns an attachment that is not there (port 0); a turn needs a port");
+          double deg = 0.0;
+          const YAML::Node turn = (*e)[1];
+          if (!turn.IsScalar() || !YAML::convert<double>::decode(turn, deg) || !std::isfinite(deg))
+            r_.fail(*e, entry + ": the turn must be a finite number of degrees, got " + describeNode(turn));
+          a.aim_turn(r, c) = deg * (M_PI / 180.0);
+        }
         a.aim(r, c) = v;
         a.aim_line(r, c) = lineOf(*e);
       }

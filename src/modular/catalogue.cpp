@@ -1,15 +1,26 @@
 // The module catalogue reader (docs/modular.md#the-catalogue).
 #include "modyn/modular/catalogue.hpp"
 
+#include <cmath>
+
 #include "modyn/errors.hpp"
 #include "modyn/math/inertia.hpp"
 #include "yaml_common.hpp"
 
 namespace modyn::modular {
 
-Transform mate() {
+Transform mate(double turn) {
+  // Rz(turn) Rx(pi); quarter turns (what flanges are made for) exactly.
+  double c = std::cos(turn), s = std::sin(turn);
+  const double quarters = turn / (M_PI / 2.0);
+  if (std::abs(quarters - std::round(quarters)) < 1e-12) {
+    const long k = std::lround(quarters) % 4;
+    const int kk = static_cast<int>(k < 0 ? k + 4 : k);
+    c = kk == 0 ? 1.0 : kk == 2 ? -1.0 : 0.0;
+    s = kk == 1 ? 1.0 : kk == 3 ? -1.0 : 0.0;
+  }
   Matrix3 R;
-  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // exactly Rx(pi)
+  R << c, s, 0, s, -c, 0, 0, 0, -1;
   return Transform::Rotation(R);
 }
 

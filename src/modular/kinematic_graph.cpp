@@ -147,6 +147,8 @@ class GraphBuilder {
     g_.parent_port.assign(cols, 0);
     g_.child_port.assign(cols, 0);
     g_.reversed.assign(cols, false);
+    g_.parent_turn.assign(cols, 0.0);
+    g_.child_turn.assign(cols, 0.0);
     g_.parent_joint.assign(rows, -1);
     g_.child_joints.assign(rows, {});
     // The joints on each row's ports, by port number (each port holds one).
@@ -170,6 +172,8 @@ class GraphBuilder {
         g_.parent_port[c] = p;
         g_.child_port[c] = std::abs(a_.aim(other, c));
         g_.reversed[c] = a_.aim(r, c) < 0;  // the output on the side of the base
+        g_.parent_turn[c] = a_.turn(r, c);
+        g_.child_turn[c] = a_.turn(other, c);
         g_.parent_joint[other] = c;
         g_.child_joints[static_cast<size_t>(r)].push_back(c);
         g_.joint_order.push_back(c);

@@ -76,7 +76,8 @@ class Planner {
       PlannedComponent mount;
       mount.type = Type::Fixed;
       mount.name = a_.links[child].name + "_mount";
-      mount.placement = mate() * cm.ports[static_cast<size_t>(g_.child_port[c] - 1)].inverse();
+      mount.placement =
+          mate(g_.child_turn[c]) * cm.ports[static_cast<size_t>(g_.child_port[c] - 1)].inverse();
       add(mount, a_.links[child].line);
       addLink(child);
       // Base side first: housing then output, or output then housing when reversed.
@@ -103,7 +104,8 @@ class Planner {
     PlannedComponent mount;
     mount.type = Type::Fixed;
     mount.name = n + "_mount";
-    mount.placement = mate() * (reversed ? m.output : m.input).inverse();  // to the module frame
+    // to the module frame
+    mount.placement = mate(g_.parent_turn[c]) * (reversed ? m.output : m.input).inverse();
     add(mount, line);
     PlannedComponent housing;
     housing.type = Type::Link;

@@ -30,9 +30,10 @@ PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembl
     // swapped, and the motion reversed, for a joint mounted the other way round.
     const bool reversed = graph.reversed[cc];
     const Transform parent_T_joint = P.ports[static_cast<size_t>(graph.parent_port[cc] - 1)] *
-                                     mate() * (reversed ? J.output : J.input).inverse();
+                                     mate(graph.parent_turn[cc]) *
+                                     (reversed ? J.output : J.input).inverse();
     const Transform joint_T_child =
-        (reversed ? J.input : J.output) * mate() *
+        (reversed ? J.input : J.output) * mate(graph.child_turn[cc]) *
         C.ports[static_cast<size_t>(graph.child_port[cc] - 1)].inverse();
     const MassProperties& parent_side = reversed ? J.rotor : J.housing;
     const MassProperties& child_side = reversed ? J.housing : J.rotor;

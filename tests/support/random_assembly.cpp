@@ -1,5 +1,7 @@
 #include "support/random_assembly.hpp"
 
+#include <cmath>
+
 #include "support/test_models.hpp"
 
 namespace modyn::test {
@@ -66,6 +68,13 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
     edges.push_back({row, port + 1, in + 1});
   }
   r.spec.aim.setZero(r.spec.rows(), r.spec.cols());
+  r.spec.aim_turn.setZero(r.spec.rows(), r.spec.cols());
+  // A third of the attachments turned about their port axis: quarter turns or any angle.
+  const auto turn = [&]() {
+    const double t = u(rng);
+    if (t > 1.0 / 3.0) return 0.0;
+    return t < 1.0 / 6.0 ? (1.0 + std::floor(3.0 * u(rng))) * (M_PI / 2.0) : 2.0 * M_PI * (u(rng) - 0.5);
+  };
   for (int c = 0; c < r.spec.cols(); ++c) {
     const Edge& e = edges[static_cast<size_t>(c)];
     // A quarter of the joints mounted the other way round (their output on the
@@ -73,6 +82,8 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
     const double mount = u(rng);
     r.spec.aim(e.parent_row, c) = mount < 0.25 ? -e.parent_port : e.parent_port;
     r.spec.aim(c + 1, c) = mount > 0.85 ? -e.child_port : e.child_port;
+    r.spec.aim_turn(e.parent_row, c) = turn();
+    r.spec.aim_turn(c + 1, c) = turn();
   }
   return r;
 }

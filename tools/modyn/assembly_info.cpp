@@ -1,5 +1,6 @@
 // modyn info ASSEMBLY.yaml [--catalog FILE] [--json]: the AIM, the kinematic
 // graph and the local POE parameters of a modular assembly (docs/cli.md).
+#include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -32,6 +33,15 @@ ojson jmatrix(const Transform& T) {
   for (int i = 0; i < 4; ++i)
     for (int k = 0; k < 4; ++k) a.push_back(M(i, k));
   return a;
+}
+
+// An AIM entry as written in the file: p, -p, or [p, degrees] when turned.
+std::string aimEntry(const AssemblySpec& a, int r, int c) {
+  const double t = a.turn(r, c);
+  if (t == 0.0) return std::to_string(a.aim(r, c));
+  std::ostringstream s;  // (not "[" + ...: GCC 12 warns falsely about that)
+  s << "[" << a.aim(r, c) << ", " << num(t * (180.0 / M_PI)) << "]";
+  return s.str();
 }
 
 const char* jointType(const Catalogue& c, const ModuleInstance& j) {
@@ -68,6 +78,14 @@ ojson assemblyJson(const ModularInput& in, const Model& m, const PoeModel& poe) 
     aim.push_back(std::move(row));
   }
   j["aim"] = std::move(aim);
+  // Turns of the attachments about their port axes, degrees (0: not turned).
+  ojson turns = ojson::array();
+  for (int r = 0; r < a.rows(); ++r) {
+    ojson row = ojson::array();
+    for (int c = 0; c < a.cols(); ++c) row.push_back(a.turn(r, c) * (180.0 / M_PI));
+    turns.push_back(std::move(row));
+  }
+  j["aim_turns_deg"] = std::move(turns);
   ojson edges = ojson::array();
   for (int c : g.joint_order) {
     const size_t k = static_cast<size_t>(c);
@@ -149,7 +167,7 @@ void assemblyText(const ModularInput& in, const Model& m, const PoeModel& poe, s
   rows = {header};
   for (int r = 0; r < a.rows(); ++r) {
     std::vector<std::string> row{a.links[static_cast<size_t>(r)].name};
-    for (int c = 0; c < a.cols(); ++c) row.push_back(std::to_string(a.aim(r, c)));
+    for (int c = 0; c < a.cols(); ++c) row.push_back(aimEntry(a, r, c));
     rows.push_back(row);
   }
   printTable(rows, out);

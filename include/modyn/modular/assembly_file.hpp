@@ -3,7 +3,9 @@
 // (AIM): rows are link-module instances (the base and end effectors among them),
 // columns joint-module instances; entry (r, c) is the number of the port of
 // link module r that joint module c is attached to, 0 where it is not attached;
-// -p says that the joint module's output (not its input) is on port p.
+// -p says that the joint module's output (not its input) is on port p, and an
+// entry [p, deg] that the module is mounted turned by deg degrees about the
+// port's axis (see mate()).
 // Reading checks the file's form; buildKinematicGraph() checks the assembly.
 #include <Eigen/Core>
 #include <string>
@@ -27,10 +29,13 @@ struct AssemblySpec {
   std::vector<ModuleInstance> joints;  // columns
   Eigen::MatrixXi aim;                 // links.size() x joints.size()
   Eigen::MatrixXi aim_line;            // line of each entry (0: none)
+  Eigen::MatrixXd aim_turn;            // turn of each attachment about its port axis, rad
   int aim_line_first = 0;              // line of the 'aim' key's value
 
   int rows() const { return static_cast<int>(links.size()); }
   int cols() const { return static_cast<int>(joints.size()); }
+  // Turn of entry (r, c); 0 when aim_turn is left empty (assemblies built in code).
+  double turn(int r, int c) const { return aim_turn.size() == 0 ? 0.0 : aim_turn(r, c); }
   int linkIndex(const std::string& name) const;   // -1 if none
   int jointIndex(const std::string& name) const;  // -1 if none
 };

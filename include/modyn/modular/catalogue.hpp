@@ -13,8 +13,11 @@
 namespace modyn::modular {
 
 // The rotation that takes a port frame to the frame of the port mated to it:
-// pi about x, so that the two z axes point into each other's module.
-Transform mate();
+// pi about x, so that the two z axes point into each other's module, after
+// the mated module is turned by `turn` (rad) about the port's z axis. It is
+// its own inverse (a half turn about an axis in the port plane), so the turn
+// means the same seen from either port.
+Transform mate(double turn = 0.0);
 
 enum class LinkModuleKind { Base, Link, EndEffector };
 const char* toString(LinkModuleKind k);

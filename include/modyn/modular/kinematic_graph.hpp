@@ -15,6 +15,8 @@ struct KinematicGraph {
   // Per joint column: the link nearer the base (its input side), the other
   // link (output side), and the ports (1-based) of each they are attached to.
   std::vector<int> parent_link, child_link, parent_port, child_port;
+  // Per joint column: the turns (rad) of its two attachments about their port axes.
+  std::vector<double> parent_turn, child_turn;
   // Per joint column: mounted the other way round, its output on the parent
   // link and its input (housing) on the child (a negative entry in the parent's row).
   std::vector<bool> reversed;

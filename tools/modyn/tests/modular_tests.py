@@ -164,6 +164,15 @@ def case_info_text():
     j = json.loads(run(["info", rev, "--json"]).stdout)
     check([e["reversed"] for e in j["graph"]["edges"]] == [False, True, False, False, False, False],
           f"reversed flags {j['graph']['edges']}")
+    # A module turned about its port: shown as written, with the turns in the JSON.
+    turned = write("turned_assembly.yaml", text.replace("  - [1, -5, 0, 0, 0, 0]   # cube",
+                                                        "  - [1, [5, 90], 0, 0, 0, 0]   # cube")
+                   .replace("catalog: modules_catalog.yaml", "catalog: " + model("modules_catalog.yaml")))
+    rows = [line.split(None, 1) for line in run(["info", turned]).stdout.splitlines()
+            if line.startswith("  cube ")]
+    check(rows and rows[0][1].split()[:3] == ["1", "[5,", "90]"], f"AIM row of 'cube': {rows}")
+    j = json.loads(run(["info", turned, "--json"]).stdout)
+    check(j["aim"][1][1] == 5 and j["aim_turns_deg"][1] == [0, 90, 0, 0, 0, 0], f"turns {j['aim_turns_deg']}")
 
 
 def expect_error(args, *needles, code=1):
