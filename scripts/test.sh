@@ -47,9 +47,12 @@ cmake --build "$TMP/consumer" -j "$JOBS"
 echo "installed modyn tool: ok"
 
 if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
-  phase "configure ASan+UBSan (RelWithDebInfo) in $ASAN_BUILD"
-  cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMODYN_SANITIZE=ON \
-    -DMODYN_BUILD_BENCH=OFF
+  # -O1 -g1 without NDEBUG: half the compile time of RelWithDebInfo's -O2 -g,
+  # line numbers in the reports, and Eigen's own assertions (index bounds,
+  # sizes) switched on as a third checker.
+  phase "configure ASan+UBSan (-O1 -g1, assertions on) in $ASAN_BUILD"
+  cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_BENCH=OFF
   phase "build (sanitizers)"
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"
