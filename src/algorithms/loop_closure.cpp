@@ -20,27 +20,38 @@ namespace modyn::detail {
 
 namespace {
 
-// Poses of the bodies supporting `body` (root first) from data.q_tree; with
-// `from`, only that supporting body and those after it (the others' are current).
-void supportPoses(const Model& m, Data& d, int body, int from = -1) {
+// Poses of the bodies supporting `body` (root first) from data.q_tree.
+void supportPoses(const Model& m, Data& d, int body) {
   d.oMi[0] = Transform::Identity();
-  int k = m.support_begin[body];
-  if (from >= 0)
-    while (m.support[k] != from) ++k;
-  for (; k < m.support_begin[body + 1]; ++k) {
+  for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
     const int i = m.support[k];
     jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
     d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
   }
 }
 
-// Body twists (body axes) and bias accelerations (zero joint accelerations)
-// of the bodies supporting `body`, from data.v_tree.
+// The same from the placements already in data.liMi (no joint kernels); with
+// `from`, only that supporting body and those after it.
+void composeSupport(const Model& m, Data& d, int body, int from = -1) {
+  d.oMi[0] = Transform::Identity();
+  int k = m.support_begin[body];
+  if (from >= 0)
+    while (m.support[k] != from) ++k;
+  for (; k < m.support_begin[body + 1]; ++k) {
+    const int i = m.support[k];
+    d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
+  }
+}
+
+// Poses (from data.liMi), body twists (body axes) and bias accelerations (zero
+// joint accelerations) of the bodies supporting `body`, from data.v_tree.
 void supportMotions(const Model& m, Data& d, int body) {
+  d.oMi[0] = Transform::Identity();
   d.v[0] = Motion::Zero();
   d.a[0] = Motion::Zero();
   for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
     const int i = m.support[k];
+    d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
     const Motion vj = jointMotion(m, i, d.v_tree.data() + m.idx_v[i]);
     d.v[i] = actInv(d.liMi[i], d.v[m.parent[i]]) + vj;
     d.a[i] = actInv(d.liMi[i], d.a[m.parent[i]]) + d.v[i].cross(vj);
@@ -82,18 +93,22 @@ double loopEndDistance(const Model& m, Data& d, const LoopClosure& l) {
   return (pa - d.oMi[l.body_b].act(l.point_b)).norm();
 }
 
-double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root) {
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root,
+                      bool placements_current) {
   const int j = l.joint;
   // Pose of the dependent joint's frame and its body's placement of the near end.
   const bool joint_on_a = l.joint_side > 0;
   const int near_body = joint_on_a ? l.body_a : l.body_b, far_body = joint_on_a ? l.body_b : l.body_a;
   const Vector3& near_point = joint_on_a ? l.point_a : l.point_b;
   const Vector3& far_point = joint_on_a ? l.point_b : l.point_a;
-  supportPoses(m, d, near_body);
+  // The dependent joint's own placement may be stale: x below does not depend on it.
+  if (placements_current) composeSupport(m, d, near_body);
+  else supportPoses(m, d, near_body);
   // x: the near end in the dependent joint's body frame (independent of q_j).
   const Vector3 x = d.oMi[j].actInv(d.oMi[near_body].act(near_point));
   const Transform joint_frame = d.oMi[m.parent[j]] * m.placement[j];
-  supportPoses(m, d, far_body);
+  if (placements_current) composeSupport(m, d, far_body);
+  else supportPoses(m, d, far_body);
   const Vector3 u = joint_frame.actInv(d.oMi[far_body].act(far_point));
   const Vector3& a = m.axis[j];
   const double L2 = l.length * l.length;
@@ -203,12 +218,18 @@ double rodMiddlePotentialEnergy(const Model& m, const Data& d) {
 }
 
 void solveLoopPositions(const Model& m, Data& d) {
+  // The placement of every joint whose coordinate is known, once; each
+  // dependent joint's follows as its loop is solved.
+  for (int i = 1; i < m.nbodies; ++i)
+    if (!m.isDependent(i)) jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
   for (size_t k = 0; k < m.loops.size(); ++k) {
     const LoopClosure& l = m.loops[k];
-    d.q_tree(m.idx_q[l.joint]) = solveLoopJoint(m, d, l, l.branch, nullptr);
+    const double qj = solveLoopJoint(m, d, l, l.branch, nullptr, true);
+    d.q_tree(m.idx_q[l.joint]) = qj;
+    jointPlacement(m, l.joint, &qj, d.liMi[l.joint]);
     // The solve left the far end's poses current (the joint is not on its
     // path) and the near end's up to the joint: update those from the joint on.
-    supportPoses(m, d, l.joint_side > 0 ? l.body_a : l.body_b, l.joint);
+    composeSupport(m, d, l.joint_side > 0 ? l.body_a : l.body_b, l.joint);
     // Rate row: e . (v_a - v_b) = sum_j c_j v_j = 0 solved for v_joint.
     const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
     const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
@@ -234,7 +255,6 @@ void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& 
   for (size_t k = 0; k < m.loops.size(); ++k) {
     const LoopClosure& l = m.loops[k];
     // With all joint accelerations zero: the ends' velocities and bias accelerations.
-    supportPoses(m, d, l.body_b);
     supportMotions(m, d, l.body_b);
     const auto point = [&](int body, const Vector3& r, Vector3& p, Vector3& vel, Vector3& acc) {
       const Transform& T = d.oMi[body];
@@ -247,12 +267,11 @@ void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& 
     };
     Vector3 pb, vb, ab;
     point(l.body_b, l.point_b, pb, vb, ab);
-    supportPoses(m, d, l.body_a);
     supportMotions(m, d, l.body_a);
     Vector3 pa, va, aa;
     point(l.body_a, l.point_a, pa, va, aa);
     const Vector3 e = pa - pb, de = va - vb;
-    // Poses of side b are still current (supportPoses(a) touched only a's path
+    // Poses of side b are still current (supportMotions(a) touched only a's path
     // and the common ancestors, which it recomputed to the same values).
     double rhs = de.squaredNorm() + e.dot(aa - ab);
     for (size_t p = 0; p < l.path.size(); ++p) {

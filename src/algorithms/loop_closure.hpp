@@ -14,16 +14,22 @@ double loopEndDistance(const Model& m, Data& d, const LoopClosure& l);
 
 // The dependent joint's value closing loop `l` given every other joint in
 // data.q_tree; the root `branch` (+1/-1), the other in *other_root. Throws
-// ClosureError when the rod cannot close the loop.
-double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root);
+// ClosureError when the rod cannot close the loop. `placements_current`: the
+// loop's other joints' placements are in data.liMi already.
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root,
+                      bool placements_current = false);
 
 // All loops in order: the dependent entries of data.q_tree (its independent and
-// mimic entries already set) and their rows of data.G_tree.
+// mimic entries already set) and their rows of data.G_tree. Leaves every
+// joint's placement in data.liMi.
 void solveLoopPositions(const Model& m, Data& d);
 // Dependent entries of v_tree = G_tree v.
 void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_tree);
 // Dependent entries of a_tree = G_tree a + gamma, given v_tree (all entries)
-// in d.v_tree; fills d.loop_gamma.
+// in d.v_tree and the placements of solveLoopPositions in d.liMi (callers
+// expand the configuration, velocities and accelerations in that order, with
+// nothing in between that sets d.liMi from another configuration); fills
+// d.loop_gamma.
 void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree);
 
 // The middle third of massive rods (2 m / 3 at the mean of the ends; the end
