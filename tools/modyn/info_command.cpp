@@ -40,6 +40,16 @@ std::vector<std::vector<int>> childrenOf(const Model& m) {
   return children;
 }
 
+bool hasDrive(const Model& m, int b) {
+  return m.gear_ratio[b] != 1.0 || m.armature[b] != 0.0 || m.damping[b] != 0.0 || m.coulomb[b] != 0.0 ||
+         m.stiffness[b] != 0.0;
+}
+bool hasDrives(const Model& m) {
+  for (int b = 1; b < m.nbodies; ++b)
+    if (hasDrive(m, b)) return true;
+  return false;
+}
+
 ojson infoJson(const Model& m) {
   ojson j = ojson::object();
   j["name"] = m.name;
@@ -61,7 +71,13 @@ ojson infoJson(const Model& m) {
                       {"lower", limit(l.lower)},
                       {"upper", limit(l.upper)},
                       {"velocity", limit(l.velocity)},
-                      {"effort", limit(l.effort)}});
+                      {"effort", limit(l.effort)},
+                      {"gear_ratio", m.gear_ratio[b]},
+                      {"armature", m.armature[b]},
+                      {"damping", m.damping[b]},
+                      {"coulomb", m.coulomb[b]},
+                      {"stiffness", m.stiffness[b]},
+                      {"rest", m.rest[b]}});
   }
   j["joints"] = std::move(joints);
   ojson frames = ojson::array();
@@ -142,6 +158,16 @@ void infoText(const Model& m, std::ostream& out) {
                     limited ? interval(l.lower, l.upper) : std::string("none")});
   }
   printTable(rows, out);
+
+  if (hasDrives(m)) {
+    out << "\ndrives (joints with a gear, friction or a spring):\n";
+    rows = {{"name", "gear ratio", "armature", "damping", "coulomb", "stiffness", "rest"}};
+    for (int b = 1; b < m.nbodies; ++b)
+      if (hasDrive(m, b))
+        rows.push_back({m.joint_names[b], num(m.gear_ratio[b]), num(m.armature[b]), num(m.damping[b]),
+                        num(m.coulomb[b]), num(m.stiffness[b]), num(m.rest[b])});
+    printTable(rows, out);
+  }
 
   out << "\nbodies:\n";
   rows = {{"name", "parent", "joint", "joint type", "mass [kg]"}};

@@ -73,6 +73,12 @@ def case_assemble():
                       "<modyn:rotorInertia>" in text and "<dynamics damping=" in text,
                       f"{out}: the drives are not in the URDF")
             m = json.loads(run(["info", out, "--json"]).stdout)
+            if cat == "modules_catalog.yaml":
+                # j1 is an RD80: gear {ratio: 100, rotor_inertia: 3.3e-5, viscous: 0.8, coulomb: 1.5}.
+                j1 = m["joints"][0]
+                check(j1["gear_ratio"] == 100 and abs(j1["armature"] - 100**2 * 3.3e-5) < 1e-15 and
+                      j1["damping"] == 0.8 and j1["coulomb"] == 1.5, f"{out}: drive of j1 {j1}")
+                check("drives (joints with a gear" in run(["info", out]).stdout, f"{out}: no drives table")
             check(m["dof"] == info["dof"], f"{out}: dof {m['dof']} != {info['dof']}")
             check(m["joint_names"] == info["graph"]["joint_order"], f"{out}: joint order {m['joint_names']}")
             check(abs(m["total_mass"] - info["total_mass"]) < 1e-12, f"{out}: total mass {m['total_mass']}")
