@@ -215,8 +215,16 @@ void infoText(const Model& m, std::ostream& out) {
 void runInfo(const InfoOptions& options, std::ostream& out) {
   // A YAML file with an 'aim' key is a modular assembly, not a model.
   const std::string ext = std::filesystem::path(options.model.path).extension().string();
-  if ((ext == ".yaml" || ext == ".yml") && modular::isAssemblyFile(options.model.path))
+  if ((ext == ".yaml" || ext == ".yml") && modular::isAssemblyFile(options.model.path)) {
+    // The generated model has the base module as its fixed base and the
+    // catalogue's inertias checked strictly; these options would change nothing.
+    if (options.model.floating_base || options.model.strict_inertia)
+      throw InputError(std::string(options.model.floating_base ? "--floating-base" : "--strict-inertia") +
+                       " is for model files; '" + options.model.path +
+                       "' is an assembly file (its base module is the fixed base, and the catalogue's "
+                       "inertias are always checked strictly)");
     return runAssemblyInfo(options, out);
+  }
   if (!options.catalogue_path.empty())
     throw InputError("--catalog is for assembly files; '" + options.model.path + "' is a model file");
   std::unique_ptr<Manipulator> robot = loadForCli(options.model);

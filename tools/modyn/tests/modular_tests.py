@@ -192,6 +192,8 @@ def expect_error(args, *needles, code=1):
 def case_errors():
     cat, asm = model("modules_catalog.yaml"), model("modular_6dof_assembly.yaml")
     expect_error(["assemble", cat, asm], "--out", code=2)
+    for flag in ("--floating-base", "--strict-inertia"):
+        expect_error(["info", asm, flag], f"{flag} is for model files; '{asm}' is an assembly file")
     expect_error(["assemble", cat, asm, "--out", work("x.sdf")], "extension must be .yaml, .yml or .urdf")
     expect_error(["assemble", cat, "/nonexistent/a.yaml", "--out", work("x.yaml")],
                  "cannot open assembly file '/nonexistent/a.yaml'")
