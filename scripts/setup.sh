@@ -11,7 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev
   clang libclang-rt-14-dev
-  python3
+  python3 python3-dev python3-numpy pybind11-dev
 )
 
 missing=()

@@ -45,14 +45,19 @@ cmake --build "$TMP/consumer" -j "$JOBS"
 "$TMP/prefix/bin/modyn" --version
 "$TMP/prefix/bin/modyn" info ../shared/robots/ur5.urdf --json > "$TMP/ur5_info.json"
 echo "installed modyn tool: ok"
+# The installed Python module finds the installed library on its own too.
+PYTHONPATH="$(echo "$TMP"/prefix/lib*/python3/dist-packages)" /usr/bin/python3 -c \
+  "import modyn; m = modyn.load('../shared/robots/ur5.urdf').model; assert m.nv == 6; print('installed Python module: ok,', m)"
 
 if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
   # -O1 -g1 without NDEBUG: half the compile time of RelWithDebInfo's -O2 -g,
   # line numbers in the reports, and Eigen's own assertions (index bounds,
-  # sizes) switched on as a third checker.
+  # sizes) switched on as a third checker. No Python module there: an
+  # instrumented extension needs the ASan runtime preloaded into python3.
   phase "configure ASan+UBSan (-O1 -g1, assertions on) in $ASAN_BUILD"
   cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_BENCH=OFF
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_BENCH=OFF \
+    -DMODYN_BUILD_PYTHON=OFF
   phase "build (sanitizers)"
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"

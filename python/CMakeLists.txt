@@ -1,0 +1,28 @@
+# The Python module `modyn` (pybind11, Debian's pybind11-dev and python3-numpy).
+# Debian's interpreter by default (its numpy is python3-numpy), not whatever
+# python3 comes first on PATH (pyenv, conda).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG REQUIRED)
+
+# NO_EXTRAS: no LTO or stripping (keeps the build short; the work is in libmodyn).
+pybind11_add_module(modyn_python NO_EXTRAS modyn_python.cpp)
+set_target_properties(modyn_python PROPERTIES
+  OUTPUT_NAME modyn
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  # Installed beside the library's directory: <prefix>/lib/python3/dist-packages.
+  INSTALL_RPATH "$ORIGIN/../..")
+target_link_libraries(modyn_python PRIVATE modyn)
+target_compile_options(modyn_python PRIVATE ${MODYN_WARNINGS})
+target_compile_definitions(modyn_python PRIVATE MODYN_VERSION_STRING="${PROJECT_VERSION}")
+install(TARGETS modyn_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+
+if(MODYN_BUILD_TESTS)
+  add_test(NAME python_bindings
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_python.py
+            ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared)
+  set_tests_properties(python_bindings PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}")
+endif()

@@ -1,0 +1,150 @@
+"""The Python module against independent values: the reference data of
+../shared/robots/reference (Pinocchio), finite differences, and the
+identities tau = M a + h and aba(rnea(a)) = a; and every error path.
+
+Usage: test_python.py SOURCE_DIR SHARED_DIR (ctest passes both; the module
+is found on PYTHONPATH)."""
+import json
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+import modyn
+
+SOURCE, SHARED = sys.argv[1], sys.argv[2]
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+        print("FAIL", what)
+
+
+def expect_raises(kind, needle, fn, *args):
+    try:
+        fn(*args)
+    except kind as e:
+        check(needle in str(e), f"{kind.__name__}: '{needle}' not in '{e}'")
+        return e
+    except Exception as e:  # noqa: BLE001 - any other kind is the failure
+        check(False, f"expected {kind.__name__} containing '{needle}', got {type(e).__name__}: {e}")
+        return None
+    check(False, f"expected {kind.__name__} containing '{needle}', nothing raised")
+    return None
+
+
+def rel(x, ref):
+    return np.max(np.abs(np.asarray(x) - np.asarray(ref))) / (1.0 + np.max(np.abs(ref)))
+
+
+def reference_robots():
+    for name in ["ur5", "panda", "iiwa14", "solo12", "romeo_small"]:
+        ref = json.load(open(os.path.join(SHARED, "robots", "reference", name + ".json")))
+        robot = modyn.load(os.path.join(SHARED, "robots", name + ".urdf"))
+        m = robot.model
+        d = modyn.Data(m)
+        check(m.joint_names == ref["joint_names"], f"{name}: joint order {m.joint_names}")
+        n = m.nv
+        ee = ref["end_effector_link"]
+        for k, s in enumerate(ref["states"]):
+            q, v, a = (np.array(s[key]) for key in ("q", "v", "a"))
+            T = modyn.frame_placement(m, d, q, ee)
+            check(np.max(np.abs(T - np.array(s["ee_pose"]).reshape(4, 4))) < 1e-9, f"{name} {k}: pose")
+            J = modyn.frame_jacobian(m, d, q, ee)
+            check(J.shape == (6, n), f"{name}: Jacobian shape {J.shape}")
+            check(np.max(np.abs(J - np.array(s["ee_jacobian"]).reshape(6, n))) < 1e-9, f"{name} {k}: Jacobian")
+            tau = modyn.rnea(m, d, q, v, a)
+            check(rel(tau, s["tau_rnea"]) < 1e-8, f"{name} {k}: rnea")
+            M = modyn.crba(m, d, q)
+            check(rel(M, np.array(s["mass_matrix"]).reshape(n, n)) < 1e-8, f"{name} {k}: crba")
+            check(rel(modyn.aba(m, d, q, v, np.array(s["tau_rnea"])), s["aba_ddq"]) < 1e-8, f"{name} {k}: aba")
+            # tau = M a + h, with h = nonlinear_effects.
+            check(rel(M @ a + modyn.nonlinear_effects(m, d, q, v), tau) < 1e-10, f"{name} {k}: M a + h")
+        print(f"{name}: {len(ref['states'])} reference states")
+
+
+def jacobian_by_differences():
+    m = modyn.load(os.path.join(SHARED, "robots", "panda.urdf")).model
+    d = modyn.Data(m)
+    q = modyn.random_configuration(m, 5)
+    frame = m.frame_names[-1]
+    J = modyn.frame_jacobian(m, d, q, frame)
+    h = 1e-6
+    for i in range(m.nv):
+        dq = np.zeros(m.nv)
+        dq[i] = h
+        Tp, Tm = modyn.frame_placement(m, d, q + dq, frame), modyn.frame_placement(m, d, q - dq, frame)
+        lin = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
+        check(np.max(np.abs(lin - J[:3, i])) < 1e-8, f"panda: dp/dq_{i} {lin} vs {J[:3, i]}")
+        # Angular: the skew part of dR R^T.
+        W = (Tp[:3, :3] - Tm[:3, :3]) / (2 * h) @ modyn.frame_placement(m, d, q, frame)[:3, :3].T
+        w = np.array([W[2, 1], W[0, 2], W[1, 0]])
+        check(np.max(np.abs(w - J[3:, i])) < 1e-8, f"panda: dR/dq_{i}")
+    # The energies: d(T)/dt balance is the C++ tests' job; here T = v^T M v / 2.
+    v = np.linspace(-1, 1, m.nv)
+    check(abs(modyn.kinetic_energy(m, d, q, v) - 0.5 * v @ modyn.crba(m, d, q) @ v) < 1e-10, "panda: T")
+    Y = modyn.joint_torque_regressor(m, d, q, v, v[::-1])
+    check(rel(Y @ modyn.inertial_parameters(m), modyn.rnea(m, d, q, v, v[::-1])) < 1e-10, "panda: Y pi")
+
+
+def modular_and_loops():
+    models = os.path.join(SOURCE, "models")
+    arm = modyn.assemble(os.path.join(models, "modules_catalog.yaml"),
+                         os.path.join(models, "modular_6dof_assembly.yaml"))
+    m = arm.model
+    check(m.nv == 6 and m.joint_names == ["j1", "j2", "j3", "j4", "j5", "j6"], f"modular arm: {m.joint_names}")
+    # The exported URDF (drives included) loads as the same model.
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "arm.urdf")
+        with open(path, "w") as f:
+            f.write(modyn.to_urdf(m))
+        again = modyn.load(path).model
+    d, d2 = modyn.Data(m), modyn.Data(again)
+    q, v, a = np.full(6, 0.3), np.linspace(-1, 1, 6), np.linspace(1, -0.5, 6)
+    check(rel(modyn.rnea(again, d2, q, v, a), modyn.rnea(m, d, q, v, a)) < 1e-12, "modular arm: URDF round trip")
+    # A closed-loop model: 4 independent of 6 joints; M is symmetric positive definite.
+    p = modyn.load(os.path.join(models, "palletizer.yaml")).model
+    dp = modyn.Data(p)
+    check(p.nq == 4 and p.loop_count == 2, f"palletizer: nq {p.nq}, loops {p.loop_count}")
+    q = np.array([0.3, 0.2, -0.1, 0.5])
+    M = modyn.crba(p, dp, q)
+    check(np.allclose(M, M.T, atol=1e-12) and np.all(np.linalg.eigvalsh(M) > 0), "palletizer: M")
+    acc = np.array([0.5, -0.2, 0.1, 1.0])
+    tau = modyn.rnea(p, dp, q, v[:4], acc)
+    check(rel(modyn.aba(p, dp, q, v[:4], tau), acc) < 1e-9, "palletizer: aba(rnea(a)) = a")
+
+
+def errors():
+    expect_raises(modyn.ParseError, "/nonexistent/robot.urdf", modyn.load, "/nonexistent/robot.urdf")
+    bad = os.path.join(SOURCE, "tests", "data", "urdf", "bad_number.urdf")
+    e = expect_raises(modyn.ParseError, "bad_number.urdf:", modyn.load, bad)
+    check(isinstance(e, modyn.Error), "ParseError is a modyn.Error")
+    m = modyn.load(os.path.join(SHARED, "robots", "ur5.urdf")).model
+    d = modyn.Data(m)
+    e = expect_raises(modyn.ArgumentError, "q has 3 entries", modyn.rnea, m, d, np.zeros(3), np.zeros(6), np.zeros(6))
+    check(isinstance(e, ValueError), "ArgumentError is a ValueError")
+    expect_raises(modyn.ArgumentError, "has no frame 'nose'", modyn.frame_placement, m, d, np.zeros(6), "nose")
+    expect_raises(modyn.ArgumentError, "unknown reference frame 'global'", modyn.frame_jacobian, m, d,
+                  np.zeros(6), "tool0", "global")
+    other = modyn.load(os.path.join(SHARED, "robots", "panda.urdf")).model
+    expect_raises(modyn.ArgumentError, "the Data was made for model 'ur5'", modyn.crba, other, d, np.zeros(other.nq))
+    expect_raises(TypeError, "", modyn.rnea, m, d, "zeros", np.zeros(6), np.zeros(6))
+    check(modyn.__version__.count(".") == 2, f"version {modyn.__version__}")
+    print("errors: checked")
+
+
+def main():
+    reference_robots()
+    jacobian_by_differences()
+    modular_and_loops()
+    errors()
+    if failures:
+        print(f"{len(failures)} failure(s)")
+        sys.exit(1)
+    print("python bindings: all checks passed")
+
+
+main()
