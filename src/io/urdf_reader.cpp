@@ -480,8 +480,8 @@ class Reader {
   void checkJoints() {
     for (const UrdfJoint& j : joints_) {
       const std::string owner = "joint '" + j.name + "'";
-      if (link_index_.count(j.parent) == 0) fail(j.line, owner + ": parent link '" + j.parent + "' is not defined");
-      if (link_index_.count(j.child) == 0) fail(j.line, owner + ": child link '" + j.child + "' is not defined");
+      if (!link_index_.contains(j.parent)) fail(j.line, owner + ": parent link '" + j.parent + "' is not defined");
+      if (!link_index_.contains(j.child)) fail(j.line, owner + ": child link '" + j.child + "' is not defined");
       if (j.parent == j.child) fail(j.line, owner + " has link '" + j.child + "' as both parent and child");
       if (auto it = link_index_.find(j.name); it != link_index_.end())
         fail(j.line, owner + " has the name of the link defined at line " + std::to_string(links_[it->second].line) +
@@ -577,8 +577,8 @@ class Reader {
   // "world" unless a link or joint already has that name.
   std::string uniqueName(const std::string& wanted) const {
     std::string n = wanted;
-    if (wanted == "world" && (link_index_.count(n) || joint_index_.count(n))) n = "__world__";
-    while (link_index_.count(n) || joint_index_.count(n)) n += "_";
+    if (wanted == "world" && (link_index_.contains(n) || joint_index_.contains(n))) n = "__world__";
+    while (link_index_.contains(n) || joint_index_.contains(n)) n += "_";
     return n;
   }
 

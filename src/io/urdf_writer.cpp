@@ -79,7 +79,7 @@ class Writer {
   // A name that no frame or joint of the model has and none written so far.
   std::string fresh(const std::string& wanted) {
     std::string n = wanted;
-    for (int k = 2; reserved_.count(n) || emitted_.count(n); ++k) n = wanted + "_" + std::to_string(k);
+    for (int k = 2; reserved_.contains(n) || emitted_.contains(n); ++k) n = wanted + "_" + std::to_string(k);
     emitted_.insert(n);
     return n;
   }
@@ -200,8 +200,8 @@ class Writer {
   void keepBaseFrame() {
     if (base_frame_ < 0) return;
     std::string n = "world";
-    if (emitted_.count(n)) n = "__world__";
-    while (emitted_.count(n)) n += "_";
+    if (emitted_.contains(n)) n = "__world__";
+    while (emitted_.contains(n)) n += "_";
     const std::string& name = m_.frames[base_frame_].name;
     if (n == name) return;
     const std::string link = own(name);
