@@ -23,6 +23,8 @@ if(MODYN_BUILD_TESTS)
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_python.py
             ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared)
-  set_tests_properties(python_bindings PROPERTIES
+  add_test(NAME python_example_quickstart
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/quickstart.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_bindings python_example_quickstart PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}")
 endif()
