@@ -6,8 +6,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <random>
 
+#include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modyn.hpp"
 #include "modyn/modular/model_builder.hpp"
 
@@ -40,6 +42,28 @@ ReferenceFrame referenceFrame(const std::string& name) {
 }
 
 Matrix4 matrix(const Transform& T) { return T.matrix(); }
+
+// A 4x4 homogeneous matrix as a Transform; anything else is an ArgumentError.
+Transform transform(const Eigen::MatrixXd& T, const char* what) {
+  if (T.rows() != 4 || T.cols() != 4)
+    throw ArgumentError(std::string(what) + " must be a 4x4 homogeneous matrix, got " + std::to_string(T.rows()) +
+                        "x" + std::to_string(T.cols()));
+  const Matrix3 R = T.topLeftCorner<3, 3>();
+  const double err = (R * R.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff();
+  const bool last_row = T(3, 0) == 0.0 && T(3, 1) == 0.0 && T(3, 2) == 0.0 && T(3, 3) == 1.0;
+  if (!T.allFinite() || !(err <= 1e-9) || !(R.determinant() > 0.0) || !last_row)
+    throw ArgumentError(std::string(what) +
+                        " is not a rigid transform (its rotation must be orthonormal with determinant +1 "
+                        "to 1e-9, its last row 0 0 0 1)");
+  return Transform(R, T.topRightCorner<3, 1>());
+}
+
+// The solver and the model it keeps a reference to.
+struct PyIk {
+  PyIk(const Model& m, const std::string& frame, const IkOptions& o) : ik(m, frame, o) { result.q.resize(m.nq); }
+  NumericalIk ik;
+  IkResult result;
+};
 
 }  // namespace
 
@@ -197,4 +221,42 @@ PYBIND11_MODULE(modyn, m) {
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), "Y with tau = Y pi");
   m.def("inertial_parameters", &inertialParameters, py::arg("model"), "pi: 10 per body");
+
+  // Numerical inverse kinematics (docs/ik.md).
+  py::class_<IkResult>(m, "IkResult")
+      .def_readonly("success", &IkResult::success)
+      .def_property_readonly("status", [](const IkResult& r) { return std::string(toString(r.status)); })
+      .def_readonly("q", &IkResult::q)
+      .def_readonly("position_error", &IkResult::position_error)
+      .def_readonly("orientation_error", &IkResult::orientation_error)
+      .def_readonly("iterations", &IkResult::iterations)
+      .def_readonly("restarts", &IkResult::restarts)
+      .def_readonly("time_us", &IkResult::time_us)
+      .def_property_readonly("message", &IkResult::message);
+  py::class_<PyIk>(m, "NumericalIk", "Damped least squares IK of one frame, with limits and random restarts")
+      .def(py::init([](const Model& model, const std::string& frame, bool position_only, double position_tolerance,
+                       double orientation_tolerance, double time_budget_ms, int max_restarts, unsigned long long seed) {
+             if (!(time_budget_ms > 0.0) || !std::isfinite(time_budget_ms))
+               throw ArgumentError("time_budget_ms must be a positive number of milliseconds");
+             if (!(position_tolerance > 0.0) || !(orientation_tolerance > 0.0))
+               throw ArgumentError("the tolerances must be positive");
+             IkOptions o;
+             o.target = position_only ? IkTarget::Position : IkTarget::Pose;
+             o.position_tolerance = position_tolerance;
+             o.orientation_tolerance = orientation_tolerance;
+             o.time_budget = std::chrono::microseconds(static_cast<long long>(time_budget_ms * 1000.0));
+             o.max_restarts = max_restarts;
+             o.seed = seed;
+             return std::make_unique<PyIk>(model, frame, o);
+           }),
+           py::arg("model"), py::arg("frame"), py::arg("position_only") = false, py::arg("position_tolerance") = 1e-6,
+           py::arg("orientation_tolerance") = 1e-6, py::arg("time_budget_ms") = 5.0, py::arg("max_restarts") = -1,
+           py::arg("seed") = 42, py::keep_alive<1, 2>())
+      .def(
+          "solve",
+          [](PyIk& s, const Eigen::MatrixXd& target, const VectorX& q0) {
+            s.ik.solve(transform(target, "target"), q0, s.result);
+            return s.result;  // a copy: the next solve reuses the solver's
+          },
+          py::arg("target"), py::arg("q0"), "an IkResult; result.q is the best configuration found");
 }

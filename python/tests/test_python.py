@@ -90,6 +90,37 @@ def jacobian_by_differences():
     check(rel(Y @ modyn.inertial_parameters(m), modyn.rnea(m, d, q, v, v[::-1])) < 1e-10, "panda: Y pi")
 
 
+def inverse_kinematics():
+    m = modyn.load(os.path.join(SHARED, "robots", "ur5.urdf")).model
+    d = modyn.Data(m)
+    # Bounded by restarts, not by time, so that a slow machine gives the same answer.
+    ik = modyn.NumericalIk(m, "tool0", time_budget_ms=60000.0, max_restarts=50, seed=3)
+    solved = 0
+    for k in range(10):
+        target = modyn.frame_placement(m, d, modyn.random_configuration(m, 100 + k), "tool0")
+        r = ik.solve(target, np.zeros(m.nq))
+        if r.success:
+            solved += 1
+            # Re-checked here by forward kinematics, not by the solver's own numbers.
+            T = modyn.frame_placement(m, d, r.q, "tool0")
+            check(np.max(np.abs(T[:3, 3] - target[:3, 3])) < 1e-5, f"ik {k}: position")
+            check(np.max(np.abs(T[:3, :3] - target[:3, :3])) < 1e-5, f"ik {k}: orientation")
+            check(r.status == "success" and r.message != "", f"ik {k}: status {r.status}")
+    check(solved == 10, f"ik: {solved} of 10 reachable targets solved")
+    far = np.eye(4)
+    far[:3, 3] = [5.0, 0.0, 0.0]  # 5 m away: out of the UR5's reach
+    r = modyn.NumericalIk(m, "tool0", time_budget_ms=60000.0, max_restarts=3).solve(far, np.zeros(6))
+    check(not r.success and r.status == "unreachable within budget" and len(r.q) == 6, f"ik far: {r.status}")
+    bad = np.eye(4)
+    bad[0, 0] = 2.0
+    expect_raises(modyn.ArgumentError, "target is not a rigid transform", ik.solve, bad, np.zeros(6))
+    expect_raises(modyn.ArgumentError, "target must be a 4x4", ik.solve, np.eye(3), np.zeros(6))
+    expect_raises(modyn.ArgumentError, "q has 2 entries", ik.solve, np.eye(4), np.zeros(2))
+    expect_raises(modyn.ArgumentError, "time_budget_ms must be a positive", modyn.NumericalIk, m, "tool0",
+                  False, 1e-6, 1e-6, -1.0)
+    print(f"ik: {solved} of 10 solved")
+
+
 def modular_and_loops():
     models = os.path.join(SOURCE, "models")
     arm = modyn.assemble(os.path.join(models, "modules_catalog.yaml"),
@@ -139,6 +170,7 @@ def errors():
 def main():
     reference_robots()
     jacobian_by_differences()
+    inverse_kinematics()
     modular_and_loops()
     errors()
     if failures:
