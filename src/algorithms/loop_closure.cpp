@@ -20,18 +20,8 @@ namespace modyn::detail {
 
 namespace {
 
-// Poses of the bodies supporting `body` (root first) from data.q_tree.
-void supportPoses(const Model& m, Data& d, int body) {
-  d.oMi[0] = Transform::Identity();
-  for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
-    const int i = m.support[k];
-    jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
-    d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
-  }
-}
-
-// The same from the placements already in data.liMi (no joint kernels); with
-// `from`, only that supporting body and those after it.
+// Poses of the bodies supporting `body` (root first) from the placements in
+// data.liMi; with `from`, only that supporting body and those after it.
 void composeSupport(const Model& m, Data& d, int body, int from = -1) {
   d.oMi[0] = Transform::Identity();
   int k = m.support_begin[body];
@@ -87,14 +77,13 @@ void addJointRow(const Model& m, Data& d, int j, double scale, Eigen::Index row)
 }  // namespace
 
 double loopEndDistance(const Model& m, Data& d, const LoopClosure& l) {
-  supportPoses(m, d, l.body_a);
+  composeSupport(m, d, l.body_a);
   const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
-  supportPoses(m, d, l.body_b);
+  composeSupport(m, d, l.body_b);
   return (pa - d.oMi[l.body_b].act(l.point_b)).norm();
 }
 
-double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root,
-                      bool placements_current) {
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root) {
   const int j = l.joint;
   // Pose of the dependent joint's frame and its body's placement of the near end.
   const bool joint_on_a = l.joint_side > 0;
@@ -102,13 +91,11 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
   const Vector3& near_point = joint_on_a ? l.point_a : l.point_b;
   const Vector3& far_point = joint_on_a ? l.point_b : l.point_a;
   // The dependent joint's own placement may be stale: x below does not depend on it.
-  if (placements_current) composeSupport(m, d, near_body);
-  else supportPoses(m, d, near_body);
+  composeSupport(m, d, near_body);
   // x: the near end in the dependent joint's body frame (independent of q_j).
   const Vector3 x = d.oMi[j].actInv(d.oMi[near_body].act(near_point));
   const Transform joint_frame = d.oMi[m.parent[j]] * m.placement[j];
-  if (placements_current) composeSupport(m, d, far_body);
-  else supportPoses(m, d, far_body);
+  composeSupport(m, d, far_body);
   const Vector3 u = joint_frame.actInv(d.oMi[far_body].act(far_point));
   const Vector3& a = m.axis[j];
   const double L2 = l.length * l.length;
@@ -217,6 +204,11 @@ double rodMiddlePotentialEnergy(const Model& m, const Data& d) {
   return V;
 }
 
+void setLoopJoint(const Model& m, Data& d, const LoopClosure& l, double q) {
+  d.q_tree(m.idx_q[l.joint]) = q;
+  jointPlacement(m, l.joint, &q, d.liMi[l.joint]);
+}
+
 void solveLoopPositions(const Model& m, Data& d) {
   // The placement of every joint whose coordinate is known, once; each
   // dependent joint's follows as its loop is solved.
@@ -224,9 +216,7 @@ void solveLoopPositions(const Model& m, Data& d) {
     if (!m.isDependent(i)) jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
   for (size_t k = 0; k < m.loops.size(); ++k) {
     const LoopClosure& l = m.loops[k];
-    const double qj = solveLoopJoint(m, d, l, l.branch, nullptr, true);
-    d.q_tree(m.idx_q[l.joint]) = qj;
-    jointPlacement(m, l.joint, &qj, d.liMi[l.joint]);
+    setLoopJoint(m, d, l, solveLoopJoint(m, d, l, l.branch, nullptr));
     // The solve left the far end's poses current (the joint is not on its
     // path) and the near end's up to the joint: update those from the joint on.
     composeSupport(m, d, l.joint_side > 0 ? l.body_a : l.body_b, l.joint);

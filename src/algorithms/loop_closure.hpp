@@ -8,16 +8,17 @@ namespace modyn::detail {
 
 using RowVectorX = Eigen::Matrix<double, 1, Eigen::Dynamic>;
 
-// Distance of the rod's ends at data.q_tree. Overwrites data.liMi, data.oMi
-// on the two ends' support paths.
+// Both take the joint placements from data.liMi (every joint of the loop's
+// support paths; for solveLoopJoint, the dependent joint's may be stale) and
+// overwrite data.oMi on the two ends' support paths.
+// Distance of the rod's ends.
 double loopEndDistance(const Model& m, Data& d, const LoopClosure& l);
-
-// The dependent joint's value closing loop `l` given every other joint in
-// data.q_tree; the root `branch` (+1/-1), the other in *other_root. Throws
-// ClosureError when the rod cannot close the loop. `placements_current`: the
-// loop's other joints' placements are in data.liMi already.
-double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root,
-                      bool placements_current = false);
+// The dependent joint's value closing loop `l` given every other joint; the
+// root `branch` (+1/-1), the other in *other_root. Throws ClosureError when
+// the rod cannot close the loop.
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root);
+// The loop's dependent joint set to q: its entry of data.q_tree and its placement.
+void setLoopJoint(const Model& m, Data& d, const LoopClosure& l, double q);
 
 // All loops in order: the dependent entries of data.q_tree (its independent and
 // mimic entries already set) and their rows of data.G_tree. Leaves every

@@ -4,6 +4,7 @@
 // joint's 0), which the algorithms then keep.
 #include <cmath>
 
+#include "../algorithms/joint_kernels.hpp"
 #include "../algorithms/loop_closure.hpp"
 #include "modyn/compile/data.hpp"
 #include "modyn/errors.hpp"
@@ -49,9 +50,10 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
   data.q_tree.setZero();
   for (int i = 1; i < model.nbodies; ++i)
     if (model.joint_type[i] == JointType::FreeFlyer) data.q_tree(model.idx_q[i] + 6) = 1.0;
+  for (int i = 1; i < model.nbodies; ++i)
+    jointPlacement(model, i, data.q_tree.data() + model.idx_q[i], data.liMi[i]);
   for (LoopClosure& l : model.loops) {
     if (l.length <= 0.0) {
-      data.oMi[0] = Transform::Identity();
       l.length = loopEndDistance(model, data, l);
       if (!(l.length > 0.0))
         throw ModelError("connecting rod '" + l.rod +
@@ -68,7 +70,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
     const bool revolute = !isPrismatic(model.joint_type[l.joint]);
     const auto distance = [&](double x) { return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x); };
     l.branch = distance(root) <= distance(other) ? 1 : -1;
-    data.q_tree(model.idx_q[l.joint]) = l.branch > 0 ? root : other;
+    setLoopJoint(model, data, l, l.branch > 0 ? root : other);
   }
 }
 
