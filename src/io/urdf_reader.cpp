@@ -60,7 +60,7 @@ struct UrdfJoint {
 
 // A <transmission> as written; applied to its joint once all joints are read.
 struct UrdfTransmission {
-  std::string name;
+  std::string owner;  // for messages: "transmission 'name'" or "<transmission> at line N"
   int line = 0;
   std::string joint;
   int joint_line = 0;
@@ -410,9 +410,10 @@ class Reader {
   void parseTransmission(const XMLElement& e) {
     UrdfTransmission t;
     t.line = e.GetLineNum();
-    if (const char* n = e.Attribute("name")) t.name = n;
-    const std::string owner = t.name.empty() ? "<transmission> at line " + std::to_string(t.line)
-                                             : "transmission '" + t.name + "'";
+    const char* name = e.Attribute("name");
+    t.owner = name != nullptr && *name != '\0' ? "transmission '" + std::string(name) + "'"
+                                               : "<transmission> at line " + std::to_string(t.line);
+    const std::string& owner = t.owner;
     std::string type;
     if (const XMLElement* ty = e.FirstChildElement("type"); ty != nullptr && ty->GetText() != nullptr)
       type = ty->GetText();
@@ -456,8 +457,7 @@ class Reader {
 
   void applyTransmissions() {
     for (const UrdfTransmission& t : transmissions_) {
-      const std::string owner = t.name.empty() ? "<transmission> at line " + std::to_string(t.line)
-                                               : "transmission '" + t.name + "'";
+      const std::string& owner = t.owner;
       auto it = joint_index_.find(t.joint);
       if (it == joint_index_.end()) fail(t.joint_line, owner + " names joint '" + t.joint + "', which is not defined");
       UrdfJoint& j = joints_[it->second];
