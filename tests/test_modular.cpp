@@ -398,10 +398,8 @@ TEST(ModularModel, TurnedModulesAreRotatedPorts) {
   }
 }
 
-// In the file: [port, degrees]; a quarter turn is exact, and a turn about the
-// axis of the joint it carries only turns the frames after it.
-TEST(ModularModel, TurnedModuleInTheAssemblyFile) {
-  const std::string head = R"(base: plate
+// A yaw drive between the base plate and an extension; the AIM rows follow.
+const std::string kPlateYawExtension = R"(base: plate
 links:
   - {name: plate, module: BASE_PLATE}
   - {name: ext, module: EXT150}
@@ -409,6 +407,11 @@ joints:
   - {name: yaw, module: RD80}
 aim:
 )";
+
+// In the file: [port, degrees]; a quarter turn is exact, and a turn about the
+// axis of the joint it carries only turns the frames after it.
+TEST(ModularModel, TurnedModuleInTheAssemblyFile) {
+  const std::string& head = kPlateYawExtension;
   const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
   const AssemblySpec spec = loadAssemblyString(head + "  - [[1, 90]]\n  - [[-1, -45]]\n", "turned_assembly.yaml");
   EXPECT_EQ(spec.aim(0, 0), 1);
@@ -435,16 +438,7 @@ aim:
 }
 
 TEST(ModularModel, ReversedJointModule) {
-  const std::string text = R"(base: plate
-links:
-  - {name: plate, module: BASE_PLATE}
-  - {name: ext, module: EXT150}
-joints:
-  - {name: yaw, module: RD80}
-aim:
-  - [-1]
-  - [1]
-)";
+  const std::string text = kPlateYawExtension + "  - [-1]\n  - [1]\n";
   const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
   auto robot = assemble(cat, loadAssemblyString(text, "reversed_assembly.yaml"));
   Manipulator hand("hand");
@@ -472,8 +466,7 @@ aim:
                   {{"yaw", "yaw"}}, rng);
   // Mounted normally the same link moves the same way but carries the rotor.
   auto normal = assemble(
-      cat, loadAssemblyString(text.substr(0, text.find("aim:")) + "aim:\n  - [1]\n  - [1]\n",
-                              "normal_assembly.yaml"));
+      cat, loadAssemblyString(kPlateYawExtension + "  - [1]\n  - [1]\n", "normal_assembly.yaml"));
   Data a(robot->model()), b(normal->model());
   const VectorX q = VectorX::Constant(1, 0.4);
   const MatrixX Ma = crba(robot->model(), a, q), Mb = crba(normal->model(), b, q);

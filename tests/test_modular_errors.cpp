@@ -217,29 +217,27 @@ TEST(ModularErrors, MalformedAssemblyFiles) {
             "t.yaml:12: 'aim' row 2 (link module 'l1') must be a list of 2 port numbers, one per "
             "joint module (j1, "
             "j2), got a list of 3 items");
+  // Entry (2, 2): row 2 is on line 12.
+  const std::string entry22 = "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2')";
   const std::string must_be =
-      "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2') must be a port "
-      "number p (or -p: the joint module's output on port p, or [p, degrees]: turned about the "
+      entry22 +
+      " must be a port number p (or -p: the joint module's output on port p, or [p, degrees]: turned about the "
       "port axis), or 0 (not attached), got ";
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, x]\n  - [0, 1]\n")).message, must_be + "'x'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, 1.5]\n  - [0, 1]\n")).message, must_be + "'1.5'");
   // Turned attachments: [port, degrees].
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [x, 90]]\n  - [0, 1]\n")).message, must_be + "'x'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2]]\n  - [0, 1]\n")).message,
-            "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2'): a turned "
-            "attachment is [port, degrees], got a list of 1 item");
+            entry22 + ": a turned attachment is [port, degrees], got a list of 1 item");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2, 90, 0]]\n  - [0, 1]\n")).message,
-            "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2'): a turned "
-            "attachment is [port, degrees], got a list of 3 items");
+            entry22 + ": a turned attachment is [port, degrees], got a list of 3 items");
   EXPECT_EQ(failure(assembly("  - [1, [0, 90]]\n  - [1, 2]\n  - [0, 1]\n")).message,
             "t.yaml:11: 'aim' row 1 (link module 'b') entry 2 (joint module 'j2') turns an "
             "attachment that is not there (port 0); a turn needs a port");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2, quarter]]\n  - [0, 1]\n")).message,
-            "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2'): the turn must "
-            "be a finite number of degrees, got 'quarter'");
+            entry22 + ": the turn must be a finite number of degrees, got 'quarter'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2, .nan]]\n  - [0, 1]\n")).message,
-            "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2'): the turn must "
-            "be a finite number of degrees, got '.nan'");
+            entry22 + ": the turn must be a finite number of degrees, got '.nan'");
   EXPECT_EQ(failure(assembly("  - [[1, 180], 0]\n  - [[1, -90], [2, 30]]\n  - [0, [1, 45.5]]\n")).message,
             "no error");
   EXPECT_EQ(

@@ -369,6 +369,12 @@ TEST_P(UrdfErrors, MessageNamesLineAndProblem) {
 
 const std::string kRev = "name=\"j\" type=\"revolute\"";
 const std::string kLim = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
+// Revolute joint j (line 4) driven by transmission t whose actuator's content
+// `inner` starts on line 6.
+std::string actuator(const std::string& inner) {
+  return ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">\n" + inner +
+            "</actuator></transmission>");
+}
 
 INSTANTIATE_TEST_SUITE_P(
     All, UrdfErrors,
@@ -470,20 +476,16 @@ INSTANTIATE_TEST_SUITE_P(
                      "\n<transmission name=\"t2\"><joint name=\"j\"/></transmission>"),
                   6, {"transmission 't2' drives joint 'j', which the transmission at line 5 already drives"}},
         ErrorCase{"ZeroReduction",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
-                     "\n<mechanicalReduction>0</mechanicalReduction></actuator></transmission>"),
+                  actuator("<mechanicalReduction>0</mechanicalReduction>"),
                   6, {"<mechanicalReduction> of transmission 't' is 0; a gear ratio must be non-zero"}},
         ErrorCase{"NonNumericReduction",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
-                     "\n<mechanicalReduction>fifty</mechanicalReduction></actuator></transmission>"),
+                  actuator("<mechanicalReduction>fifty</mechanicalReduction>"),
                   6, {"<mechanicalReduction> of transmission 't' \"fifty\": 'fifty' is not a number"}},
         ErrorCase{"EmptyReduction",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
-                     "\n<mechanicalReduction/></actuator></transmission>"),
+                  actuator("<mechanicalReduction/>"),
                   6, {"<mechanicalReduction> of transmission 't' has 0 numbers; expected one"}},
         ErrorCase{"NegativeRotorInertia",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">" +
-                     "\n<modyn:rotorInertia>-1e-5</modyn:rotorInertia></actuator></transmission>"),
+                  actuator("<modyn:rotorInertia>-1e-5</modyn:rotorInertia>"),
                   6, {"<modyn:rotorInertia> of transmission 't' is -1e-05; it must be >= 0"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
