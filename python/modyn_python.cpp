@@ -32,8 +32,6 @@ Data& dataFor(const Model& m, PyData& d) {
   return d.data;
 }
 
-int frameIndex(const Model& m, const std::string& frame) { return m.frameId(frame); }
-
 ReferenceFrame referenceFrame(const std::string& name) {
   if (name == "world_aligned") return ReferenceFrame::WorldAligned;
   if (name == "local") return ReferenceFrame::Local;
@@ -113,7 +111,7 @@ PYBIND11_MODULE(modyn, m) {
       .def_property_readonly("total_mass", &Model::totalMass)
       .def_property_readonly("warnings", [](const Model& x) { return x.warnings; })
       .def_property_readonly("loop_count", [](const Model& x) { return static_cast<int>(x.loops.size()); })
-      .def("frame_id", &frameIndex, py::arg("name"))
+      .def("frame_id", &Model::frameId, py::arg("name"))
       .def("__repr__", [](const Model& x) {
         return "<modyn.Model '" + x.name + "': nq " + std::to_string(x.nq) + ", nv " + std::to_string(x.nv) + ">";
       });
@@ -152,7 +150,7 @@ PYBIND11_MODULE(modyn, m) {
   m.def(
       "frame_placement",
       [](const Model& model, PyData& d, const VectorX& q, const std::string& frame) {
-        return matrix(framePlacement(model, dataFor(model, d), q, frameIndex(model, frame)));
+        return matrix(framePlacement(model, dataFor(model, d), q, model.frameId(frame)));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), "world_T_frame as a 4x4 matrix");
   m.def(
@@ -169,7 +167,7 @@ PYBIND11_MODULE(modyn, m) {
   m.def(
       "frame_jacobian",
       [](const Model& model, PyData& d, const VectorX& q, const std::string& frame, const std::string& reference) {
-        return MatrixX(computeFrameJacobian(model, dataFor(model, d), q, frameIndex(model, frame),
+        return MatrixX(computeFrameJacobian(model, dataFor(model, d), q, model.frameId(frame),
                                             referenceFrame(reference)));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), py::arg("reference") = "world_aligned",
