@@ -43,12 +43,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 find_package(yaml-cpp REQUIRED)
 
-set(MODYN_WARNINGS -Wall -Wextra -Wpedantic)
+# -Werror=switch: a switch over an enum that misses a value (a new joint kind
+# not handled yet) is an error, not a warning (docs/architecture.md).
+set(MODYN_WARNINGS -Wall -Wextra -Wpedantic -Werror=switch)
 
 # The library: one target, sources grouped by pipeline stage.
 file(GLOB_RECURSE MODYN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(modyn SHARED ${MODYN_SOURCES})
 add_library(modyn::modyn ALIAS modyn)
+target_include_directories(modyn PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_include_directories(modyn PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -79,6 +82,9 @@ endif()
 if(MODYN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The includes follow the pipeline (docs/architecture.md).
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py)
 endif()
 if(MODYN_BUILD_PYTHON)
   add_subdirectory(python)

@@ -4,6 +4,8 @@ include(GoogleTest)
 file(GLOB MODYN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_library(modyn_test_support STATIC support/test_models.cpp support/alloc_counter.cpp support/random_assembly.cpp)
 target_include_directories(modyn_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# White-box tests of the joint layer and the kernels include private headers.
+target_include_directories(modyn_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(modyn_test_support PUBLIC modyn GTest::gtest)
 target_compile_definitions(modyn_test_support PUBLIC
   MODYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

@@ -31,8 +31,18 @@ TEST(Allocations, KinematicsAndJacobiansAllocateNothing) {
     });
     EXPECT_EQ(n, 0u);
   }
-  // The counter works: a vector allocates.
-  EXPECT_GT(test::allocationsDuring([] { std::vector<double> x(10); (void)x; }), 0u);
+  // The counter works: a vector allocates, and so does an Eigen VectorX
+  // (through malloc, which the counter sees without sanitizers).
+  EXPECT_GT(test::allocationsDuring([] {
+              std::vector<double> x(10);
+              (void)x;
+            }),
+            0u);
+  if (test::countsMalloc()) {
+    static VectorX kept;  // escapes, so the compiler cannot elide the allocation
+    EXPECT_GT(test::allocationsDuring([] { kept = VectorX::Zero(100); }), 0u);
+    EXPECT_EQ(kept.size(), 100);
+  }
 }
 
 TEST(Allocations, DynamicsAllocateNothing) {
@@ -45,7 +55,7 @@ TEST(Allocations, DynamicsAllocateNothing) {
     const VectorX v = VectorX::Ones(m.nv), a = VectorX::Ones(m.nv), tau = VectorX::Ones(m.nv);
     ExternalForces fext(m);
     forwardKinematics(m, d, q);
-    const std::size_t n = test::allocationsDuring([&] {
+    const auto calls = [&] {
       rnea(m, d, q, v, a);
       fext.clear();
       fext.addAtFrame(d, 1, Force(Vector3(1, 2, 3), Vector3(0, 0, 1)));
@@ -58,7 +68,11 @@ TEST(Allocations, DynamicsAllocateNothing) {
       forwardDynamicsCholesky(m, d, q, v, tau);
       kineticEnergy(m, d, q, v);
       potentialEnergy(m, d, q);
-    });
+    };
+    // The first call of crba sizes the mass matrix (Data::reserveMassMatrix);
+    // that is set-up, and it allocates. Every later call allocates nothing.
+    EXPECT_GT(test::allocationsDuring(calls), 0u);
+    const std::size_t n = test::allocationsDuring(calls);
     EXPECT_EQ(n, 0u);
   }
 }

@@ -2,6 +2,8 @@
 // joint numbering, assemblies and re-configuration.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "modyn/modyn.hpp"
 #include "support/test_models.hpp"
 
@@ -94,12 +96,14 @@ TEST(CompileErrors, CycleWithoutConnectingRod) {
   connect(l0.frame_b, bridge.frame_a);
   connect(bridge.frame_b, b.frame_a);  // b now has two parents: reported first
   EXPECT_HAS(modelError([&] { robot2.init(); }), "2 parents");
-  disconnect(l1.frame_b, b.frame_a);  // b hangs from bridge only; the cycle is reachable from b? no:
+  disconnect(l1.frame_b,
+             b.frame_a);  // b hangs from bridge only; the cycle is reachable from b? no:
   // reach the cycle undirected through an extra port of bridge that feeds nothing,
   // and a payload on l1 connected to a bridge port is impossible (one parent).
   // Instead make the cycle reachable: bridge -> r1 would give r1 two parents.
   connect(bridge.frame_b, r1.frame_a);
-  EXPECT_HAS(modelError([&] { robot2.init(); }), "revolute joint 'r1': frame_a is connected to 2 parents");
+  EXPECT_HAS(modelError([&] { robot2.init(); }),
+             "revolute joint 'r1': frame_a is connected to 2 parents");
 }
 
 TEST(CompileErrors, PureCycleIsNamed) {
@@ -126,12 +130,14 @@ TEST(CompileErrors, ZeroAxis) {
   connect(base.frame_b, r1.frame_a);
   Manipulator robot;
   connect(robot, base);
-  EXPECT_HAS(modelError([&] { robot.init(); }), "revolute joint 'r1': axis (0.000000, 0.000000, 0.000000) has zero length");
+  EXPECT_HAS(modelError([&] { robot.init(); }),
+             "revolute joint 'r1': axis (0.000000, 0.000000, 0.000000) has zero length");
 }
 
 TEST(CompileErrors, NegativeMass) {
   Base base;
-  Link l(Transform::Identity(), MassProperties{-2.0, Vector3::Zero(), Matrix3::Identity()}, "heavy");
+  Link l(Transform::Identity(), MassProperties{-2.0, Vector3::Zero(), Matrix3::Identity()},
+         "heavy");
   connect(base.frame_b, l.frame_a);
   Manipulator robot;
   connect(robot, base);
@@ -144,16 +150,19 @@ TEST(CompileErrors, InertiaNotPositiveDefinite) {
   connect(base.frame_b, b.frame_a);
   Manipulator robot;
   connect(robot, base);
-  EXPECT_HAS(modelError([&] { robot.init(); }), "body 'payload': inertia tensor is not positive definite");
+  EXPECT_HAS(modelError([&] { robot.init(); }),
+             "body 'payload': inertia tensor is not positive definite");
 }
 
 TEST(CompileErrors, TriangleInequalityRejectedOrWarned) {
   Base base;
-  Link l(Transform::Identity(), MassProperties{1.0, Vector3::Zero(), Vector3(0.1, 0.1, 0.3).asDiagonal()}, "thin");
+  Link l(Transform::Identity(),
+         MassProperties{1.0, Vector3::Zero(), Vector3(0.1, 0.1, 0.3).asDiagonal()}, "thin");
   connect(base.frame_b, l.frame_a);
   Manipulator robot;
   connect(robot, base);
-  EXPECT_HAS(modelError([&] { robot.init(); }), "link 'thin': principal moments 0.1, 0.1, 0.3 break the triangle inequality");
+  EXPECT_HAS(modelError([&] { robot.init(); }),
+             "link 'thin': principal moments 0.1, 0.1, 0.3 break the triangle inequality");
   robot.options().inertia = InertiaCheck::Warn;
   robot.init();
   ASSERT_EQ(robot.model().warnings.size(), 1u);
@@ -172,7 +181,8 @@ TEST(CompileErrors, DuplicateNames) {
 
 TEST(CompileErrors, ConnectSameSides) {
   RevoluteJoint a(Axis::Z, "a"), b(Axis::Z, "b");
-  EXPECT_HAS(modelError([&] { connect(a.frame_a, b.frame_a); }), "'a.frame_a' and 'b.frame_a' are both A connectors");
+  EXPECT_HAS(modelError([&] { connect(a.frame_a, b.frame_a); }),
+             "'a.frame_a' and 'b.frame_a' are both A connectors");
   connect(a.frame_b, b.frame_a);
   EXPECT_HAS(modelError([&] { connect(b.frame_a, a.frame_b); }), "already connected");
   disconnect(a.frame_b, b.frame_a);
@@ -200,7 +210,8 @@ TEST(CompileErrors, DependentJointWithoutLoop) {
   connect(base.frame_b, r.frame_a);
   Manipulator robot;
   connect(robot, base);
-  EXPECT_HAS(modelError([&] { robot.init(); }), "joint 'r4' is DEPENDENT but lies on no loop closed by a connecting rod");
+  EXPECT_HAS(modelError([&] { robot.init(); }),
+             "joint 'r4' is DEPENDENT but lies on no loop closed by a connecting rod");
 }
 
 TEST(CompileErrors, InvertedLimits) {
@@ -216,7 +227,8 @@ TEST(CompileErrors, InvertedLimits) {
 TEST(Compile, MergesRigidBodiesAndKeepsFrames) {
   Base base;
   RevoluteJoint r1(Axis::Z, "r1");
-  Link l1(Transform::Translation(Vector3(1, 0, 0)), MassProperties{2.0, Vector3(0.5, 0, 0), Matrix3::Identity() * 0.1}, "l1");
+  Link l1(Transform::Translation(Vector3(1, 0, 0)),
+          MassProperties{2.0, Vector3(0.5, 0, 0), Matrix3::Identity() * 0.1}, "l1");
   FixedJoint f(Transform::FromXyzRpy(Vector3(0, 0, 0.2), Vector3(0, 0, M_PI / 2)), "flange");
   Body tool(MassProperties{1.0, Vector3(0, 0, 0.1), Matrix3::Identity() * 0.01}, "tool");
   connect(base.frame_b, r1.frame_a);
@@ -233,7 +245,8 @@ TEST(Compile, MergesRigidBodiesAndKeepsFrames) {
   // tool com in body frame: (1, 0, 0.2) + Rz(90)*(0,0,0.1) = (1, 0, 0.3)
   const Vector3 com = (2.0 * Vector3(0.5, 0, 0) + 1.0 * Vector3(1, 0, 0.3)) / 3.0;
   EXPECT_LT((m.inertia[1].com - com).norm(), 1e-15);
-  for (const char* name : {"base", "r1", "l1", "flange", "tool"}) EXPECT_TRUE(m.hasFrame(name)) << name;
+  for (const char* name : {"base", "r1", "l1", "flange", "tool"})
+    EXPECT_TRUE(m.hasFrame(name)) << name;
   EXPECT_EQ(m.frames[m.frameId("tool")].body, 1);
   EXPECT_TRUE(m.frames[m.frameId("flange")].placement.isApprox(
       Transform::FromXyzRpy(Vector3(1, 0, 0.2), Vector3(0, 0, M_PI / 2))));
@@ -243,7 +256,8 @@ TEST(Compile, MergesRigidBodiesAndKeepsFrames) {
 TEST(Compile, DepthFirstJointOrderFollowsConnectionOrder) {
   Base base;
   Link torso(Transform::Identity(), kUnitMass, "torso");
-  RevoluteJoint la(Axis::Z, "left_a"), lb(Axis::Y, "left_b"), ra(Axis::Z, "right_a"), rb(Axis::Y, "right_b");
+  RevoluteJoint la(Axis::Z, "left_a"), lb(Axis::Y, "left_b"), ra(Axis::Z, "right_a"),
+      rb(Axis::Y, "right_b");
   connect(base.frame_b, torso.frame_a);
   Connector& left = torso.addPort("left", Transform::Translation(Vector3(0, 0.2, 0)));
   Connector& right = torso.addPort("right", Transform::Translation(Vector3(0, -0.2, 0)));
@@ -287,12 +301,14 @@ TEST(Compile, AssembliesAreFlattenedWithQualifiedNames) {
   Manipulator robot;
   connect(robot, base);
   robot.init();
-  EXPECT_EQ(robot.model().jointNamesInOrder(), (std::vector<std::string>{"w1/r1", "w1/r2", "w2/r1", "w2/r2"}));
+  EXPECT_EQ(robot.model().jointNamesInOrder(),
+            (std::vector<std::string>{"w1/r1", "w1/r2", "w2/r1", "w2/r2"}));
   EXPECT_TRUE(robot.model().hasFrame("w2/l"));
   // An unexposed port is an error naming it.
   Wrist w3("w3");
   Assembly empty("empty");
-  EXPECT_HAS(modelError([&] { connect(w3.frame_b, empty.frame_a); }), "assembly port 'empty.frame_a' stands for no inner connector");
+  EXPECT_HAS(modelError([&] { connect(w3.frame_b, empty.frame_a); }),
+             "assembly port 'empty.frame_a' stands for no inner connector");
 }
 
 TEST(Compile, AssemblyPartLeftUnconnectedIsReported) {
@@ -310,7 +326,8 @@ TEST(Compile, AssemblyPartLeftUnconnectedIsReported) {
   connect(base.frame_b, broken.frame_a);
   Manipulator robot;
   connect(robot, base);
-  EXPECT_HAS(modelError([&] { robot.init(); }), "link 'broken/dangling' is not connected to base 'base'");
+  EXPECT_HAS(modelError([&] { robot.init(); }),
+             "link 'broken/dangling' is not connected to base 'base'");
 }
 
 TEST(Compile, ReconfigureToolSwap) {
@@ -329,7 +346,8 @@ TEST(Compile, ReconfigureToolSwap) {
   // Drop the payload, add two joints and a tool, re-initialise.
   disconnect(l1.frame_b, payload.frame_a);
   RevoluteJoint r2(Axis::Y, "r2"), r3(Axis::X, "r3");
-  Link tool(Transform::Translation(Vector3(0, 0, 0.1)), MassProperties{0.5, Vector3::Zero(), Matrix3::Identity() * 0.001}, "tool");
+  Link tool(Transform::Translation(Vector3(0, 0, 0.1)),
+            MassProperties{0.5, Vector3::Zero(), Matrix3::Identity() * 0.001}, "tool");
   connect(l1.frame_b, r2.frame_a);
   connect(r2.frame_b, r3.frame_a);
   connect(r3.frame_b, tool.frame_a);
@@ -357,3 +375,61 @@ TEST(Compile, UnknownFrameListsFrames) {
 }
 
 }  // namespace
+
+// init() refuses what the file readers refuse: placements that are not rigid.
+TEST(CompileErrors, PlacementsMustBeRigid) {
+  Transform skewed = Transform::Identity();
+  skewed.R(0, 1) = 0.2;  // not orthonormal
+  Transform mirror = Transform::Identity();
+  mirror.R(2, 2) = -1.0;  // orthonormal, determinant -1
+  Transform far = Transform::Identity();
+  far.p.x() = std::numeric_limits<double>::infinity();
+  struct Case {
+    Transform T;
+    std::string part;
+  };
+  for (const Case& c : {Case{skewed, "is not orthonormal"}, Case{mirror, "determinant -1"},
+                        Case{far, "translation is not finite"}}) {
+    {  // a link
+      Base base;
+      RevoluteJoint r1(Axis::Z, "r1");
+      Link l1(c.T, kUnitMass, "l1");
+      connect(base.frame_b, r1.frame_a);
+      connect(r1.frame_b, l1.frame_a);
+      Manipulator robot;
+      connect(robot, base);
+      const std::string msg = modelError([&] { robot.init(); });
+      EXPECT_HAS(msg, "link 'l1': placement is not a rigid placement");
+      EXPECT_HAS(msg, c.part);
+    }
+    {  // a fixed joint
+      Base base;
+      FixedJoint f(c.T, "offset");
+      Body b(kUnitMass, "b");
+      connect(base.frame_b, f.frame_a);
+      connect(f.frame_b, b.frame_a);
+      Manipulator robot;
+      connect(robot, base);
+      EXPECT_HAS(modelError([&] { robot.init(); }), c.part);
+    }
+    {  // the base
+      Base base("base", c.T);
+      Body b(kUnitMass, "b");
+      connect(base.frame_b, b.frame_a);
+      Manipulator robot;
+      connect(robot, base);
+      EXPECT_HAS(modelError([&] { robot.init(); }), "base 'base': placement");
+    }
+    {  // a port of a link
+      Base base;
+      Link l1(Transform::Identity(), kUnitMass, "l1");
+      Connector& side = l1.addPort("side", c.T);
+      Body b(kUnitMass, "b");
+      connect(base.frame_b, l1.frame_a);
+      connect(side, b.frame_a);
+      Manipulator robot;
+      connect(robot, base);
+      EXPECT_HAS(modelError([&] { robot.init(); }), "port 'side'");
+    }
+  }
+}

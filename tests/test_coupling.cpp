@@ -24,7 +24,9 @@ using modyn::test::expectInitError;
 
 namespace {
 
-VectorX vec1(double x) { return VectorX::Constant(1, x); }
+VectorX vec1(double x) {
+  return VectorX::Constant(1, x);
+}
 
 // Planar 2R arm in the vertical x-y plane (joints about z, gravity -y); the
 // elbow q2 = r q1 + o. Link k: mass m_k at distance l_k along it (at the end of
@@ -38,11 +40,15 @@ struct MimicArm {
     auto robot = std::make_unique<Manipulator>();
     auto& base = robot->add<Base>("base");
     auto& j1 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "shoulder");
-    auto& a1 = robot->add<Link>(Transform::Translation({l1, 0, 0}),
-                                MassProperties{m1, Vector3(l1, 0, 0), Vector3(0.6 * Ic1, 0.6 * Ic1, Ic1).asDiagonal()}, "upper");
+    auto& a1 = robot->add<Link>(
+        Transform::Translation({l1, 0, 0}),
+        MassProperties{m1, Vector3(l1, 0, 0), Vector3(0.6 * Ic1, 0.6 * Ic1, Ic1).asDiagonal()},
+        "upper");
     auto& j2 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "elbow");
-    auto& a2 = robot->add<Link>(Transform::Translation({l2, 0, 0}),
-                                MassProperties{m2, Vector3(l2, 0, 0), Vector3(0.6 * Ic2, 0.6 * Ic2, Ic2).asDiagonal()}, "fore");
+    auto& a2 = robot->add<Link>(
+        Transform::Translation({l2, 0, 0}),
+        MassProperties{m2, Vector3(l2, 0, 0), Vector3(0.6 * Ic2, 0.6 * Ic2, Ic2).asDiagonal()},
+        "fore");
     j1.setGear({.ratio = 10.0, .rotor_inertia = armature1 / 100.0});
     j2.setGear({.ratio = 10.0, .rotor_inertia = armature2 / 100.0});
     j2.couple(j1, r, o);
@@ -58,8 +64,9 @@ struct MimicArm {
   // Lagrangian of the one-coordinate system: T = M(q) qd^2 / 2, V(q).
   double M(double q) const {
     const double k = 1.0 + r;
-    return m1 * l1 * l1 + Ic1 + Ic2 * k * k + m2 * (l1 * l1 + l2 * l2 * k * k + 2 * l1 * l2 * k * std::cos(r * q + o)) +
-           armature1 + armature2 * r * r;
+    return m1 * l1 * l1 + Ic1 + Ic2 * k * k +
+           m2 * (l1 * l1 + l2 * l2 * k * k + 2 * l1 * l2 * k * std::cos(r * q + o)) + armature1 +
+           armature2 * r * r;
   }
   double dM(double q) const { return -2.0 * m2 * l1 * l2 * (1.0 + r) * r * std::sin(r * q + o); }
   double V(double q) const {
@@ -70,15 +77,17 @@ struct MimicArm {
     const double phi = (1.0 + r) * q + o;
     return g * (m1 * l1 * std::cos(q) + m2 * (l1 * std::cos(q) + l2 * (1.0 + r) * std::cos(phi)));
   }
-  double tau(double q, double qd, double qdd) const { return M(q) * qdd + 0.5 * dM(q) * qd * qd + dV(q); }
+  double tau(double q, double qd, double qdd) const {
+    return M(q) * qdd + 0.5 * dM(q) * qd * qd + dV(q);
+  }
   Vector3 tip(double q) const {
     const double phi = (1.0 + r) * q + o;
     return {l1 * std::cos(q) + l2 * std::cos(phi), l1 * std::sin(q) + l2 * std::sin(phi), 0.0};
   }
   Vector3 dtip(double q) const {
     const double phi = (1.0 + r) * q + o;
-    return {-l1 * std::sin(q) - l2 * (1.0 + r) * std::sin(phi), l1 * std::cos(q) + l2 * (1.0 + r) * std::cos(phi),
-            0.0};
+    return {-l1 * std::sin(q) - l2 * (1.0 + r) * std::sin(phi),
+            l1 * std::cos(q) + l2 * (1.0 + r) * std::cos(phi), 0.0};
   }
 };
 
@@ -117,10 +126,12 @@ TEST(Coupling, MimicArmMatchesClosedFormLagrangian) {
     EXPECT_LT((J.col(0).tail<3>() - w).norm(), 1e-15);
     // Dynamics.
     const double expected = arm.tau(q, qd, qdd);
-    EXPECT_NEAR(rnea(m, d, vec1(q), vec1(qd), vec1(qdd))(0), expected, 1e-12 * (1 + std::abs(expected)));
+    EXPECT_NEAR(rnea(m, d, vec1(q), vec1(qd), vec1(qdd))(0), expected,
+                1e-12 * (1 + std::abs(expected)));
     EXPECT_NEAR(crba(m, d, vec1(q))(0, 0), arm.M(q), 1e-13);
     EXPECT_NEAR(computeGeneralizedGravity(m, d, vec1(q))(0), arm.dV(q), 1e-12);
-    EXPECT_NEAR(nonLinearEffects(m, d, vec1(q), vec1(qd))(0), 0.5 * arm.dM(q) * qd * qd + arm.dV(q), 1e-12);
+    EXPECT_NEAR(nonLinearEffects(m, d, vec1(q), vec1(qd))(0), 0.5 * arm.dM(q) * qd * qd + arm.dV(q),
+                1e-12);
     EXPECT_NEAR(aba(m, d, vec1(q), vec1(qd), vec1(expected))(0), qdd, 1e-12);
     EXPECT_NEAR(forwardDynamicsCholesky(m, d, vec1(q), vec1(qd), vec1(expected))(0), qdd, 1e-12);
     EXPECT_NEAR(kineticEnergy(m, d, vec1(q), vec1(qd)), 0.5 * arm.M(q) * qd * qd, 1e-13);
@@ -142,15 +153,16 @@ TEST(Coupling, PassiveSimulationOfTheMimicArmConservesEnergy) {
   EXPECT_GT(std::abs(sim.q()(0) - 0.4), 0.1);  // it moved
   EXPECT_NEAR(e1, e0, 1e-8 * (1.0 + std::abs(e0)));
   // And along the closed-form Lagrangian: the energy function of (q, qd) is the same.
-  EXPECT_NEAR(0.5 * arm.M(sim.q()(0)) * sim.v()(0) * sim.v()(0) + arm.V(sim.q()(0)), e0, 1e-8 * (1.0 + std::abs(e0)));
+  EXPECT_NEAR(0.5 * arm.M(sim.q()(0)) * sim.v()(0) * sim.v()(0) + arm.V(sim.q()(0)), e0,
+              1e-8 * (1.0 + std::abs(e0)));
 }
 
 // --- random trees: coupled model against the uncoupled one and an explicit G ---
 
 struct CoupledPair {
   std::unique_ptr<Manipulator> free_robot, coupled_robot;
-  MatrixX G;   // v_free = G v (nv_free x nv)
-  VectorX o;   // q_free = G q + o (free model: one-coordinate joints only)
+  MatrixX G;  // v_free = G v (nv_free x nv)
+  VectorX o;  // q_free = G q + o (free model: one-coordinate joints only)
 };
 
 CoupledPair makePair(std::uint64_t seed, int joints) {
@@ -177,7 +189,8 @@ CoupledPair makePair(std::uint64_t seed, int joints) {
     master[b] = c;
     ratio[b] = 2.0 * u(rng);
     offset[b] = u(rng);
-    p.coupled_robot->options().mimics.push_back({mf.joint_names[b], mf.joint_names[c], ratio[b], offset[b]});
+    p.coupled_robot->options().mimics.push_back(
+        {mf.joint_names[b], mf.joint_names[c], ratio[b], offset[b]});
   }
   p.coupled_robot->init();
   const Model& mc = p.coupled_robot->model();
@@ -223,12 +236,16 @@ TEST(Coupling, RandomTreesEqualTheReducedUncoupledModel) {
         const Transform Tf = df.oMi[mf.frames[f].body] * mf.frames[f].placement;
         const Transform Tc = dc.oMi[mc.frames[fc].body] * mc.frames[fc].placement;
         EXPECT_LT((Tf.matrix() - Tc.matrix()).norm(), 1e-12);
-        EXPECT_LT((frameVelocity(mf, df, f).vector() - frameVelocity(mc, dc, fc).vector()).norm(), 1e-12);
-        EXPECT_LT((frameAcceleration(mf, df, f).vector() - frameAcceleration(mc, dc, fc).vector()).norm(), 1e-11);
+        EXPECT_LT((frameVelocity(mf, df, f).vector() - frameVelocity(mc, dc, fc).vector()).norm(),
+                  1e-12);
+        EXPECT_LT(
+            (frameAcceleration(mf, df, f).vector() - frameAcceleration(mc, dc, fc).vector()).norm(),
+            1e-11);
         EXPECT_LT((framePlacement(mc, dc, q, fc).matrix() - Tf.matrix()).norm(), 1e-12);
         const MatrixX Jf = computeFrameJacobian(mf, df, qf, f);
         EXPECT_LT(test::maxAbsDiff(computeFrameJacobian(mc, dc, q, fc), Jf * p.G), 1e-12);
-        EXPECT_LT((frameAccelerationBias(mc, dc, q, v, fc).vector() - frameAccelerationBias(mf, df, qf, vf, f).vector())
+        EXPECT_LT((frameAccelerationBias(mc, dc, q, v, fc).vector() -
+                   frameAccelerationBias(mf, df, qf, vf, f).vector())
                       .norm(),
                   1e-11);
       }
@@ -241,7 +258,9 @@ TEST(Coupling, RandomTreesEqualTheReducedUncoupledModel) {
       EXPECT_LT(test::maxAbsDiff(M, M.transpose()), 0.0 + 1e-15);
       // tau = M a + h in independent coordinates, and ABA inverts RNEA.
       EXPECT_LT((tau - M * a - nonLinearEffects(mc, dc, q, v)).norm(), 1e-11 * s);
-      EXPECT_LT((computeGeneralizedGravity(mc, dc, q) - p.G.transpose() * computeGeneralizedGravity(mf, df, qf)).norm(),
+      EXPECT_LT((computeGeneralizedGravity(mc, dc, q) -
+                 p.G.transpose() * computeGeneralizedGravity(mf, df, qf))
+                    .norm(),
                 1e-12 * s);
       EXPECT_LT((aba(mc, dc, q, v, tau) - a).norm(), 1e-9);
       EXPECT_NEAR(kineticEnergy(mc, dc, q, v), kineticEnergy(mf, df, qf, vf), 1e-12 * s);
@@ -252,11 +271,14 @@ TEST(Coupling, RandomTreesEqualTheReducedUncoupledModel) {
       EXPECT_LT(test::maxAbsDiff(Y, p.G.transpose() * Yf), 1e-11 * s);
       EXPECT_LT((Y * inertialParameters(mc) - tau).norm(), 1e-10 * s);
       const int body = 1 + trial % (mc.nbodies - 1);
-      EXPECT_LT((jointTorqueParameterDerivative(mc, dc, q, v, a, body, 3) - Y.col(10 * (body - 1) + 3)).norm(),
-                1e-12 * s);
+      EXPECT_LT(
+          (jointTorqueParameterDerivative(mc, dc, q, v, a, body, 3) - Y.col(10 * (body - 1) + 3))
+              .norm(),
+          1e-12 * s);
       // Kinematic parameters: the same bodies in both models.
       const int last = static_cast<int>(mc.frames.size()) - 1;
-      const MatrixX Pf = frameKinematicParameterJacobian(mf, df, qf, mf.frameId(mc.frames[last].name));
+      const MatrixX Pf =
+          frameKinematicParameterJacobian(mf, df, qf, mf.frameId(mc.frames[last].name));
       EXPECT_LT(test::maxAbsDiff(frameKinematicParameterJacobian(mc, dc, q, last), Pf), 1e-12);
     }
   }
@@ -285,7 +307,7 @@ TEST(Coupling, AlgorithmsAllocateNothing) {
                 a = test::randomVector(rng, m.nv);
   const int frame = static_cast<int>(m.frames.size()) - 1;
   VectorX tau = rnea(m, d, q, v, a);
-  const std::size_t n = test::allocationsDuring([&] {
+  const auto calls = [&] {
     forwardKinematics(m, d, q, v, a);
     framePlacement(m, d, q, frame);
     computeFrameJacobian(m, d, q, frame);
@@ -296,7 +318,11 @@ TEST(Coupling, AlgorithmsAllocateNothing) {
     nonLinearEffects(m, d, q, v);
     jointTorqueRegressor(m, d, q, v, a);
     jointTorqueParameterDerivative(m, d, q, v, a, 1, 0);
-  });
+  };
+  // The first calls size the mass-matrix and regressor workspaces (set-up,
+  // Data::reserveMassMatrix / reserveRegressor); later calls allocate nothing.
+  EXPECT_GT(test::allocationsDuring(calls), 0u);
+  const std::size_t n = test::allocationsDuring(calls);
   EXPECT_EQ(n, 0u);
 }
 
@@ -395,8 +421,9 @@ connect:
     loadYamlString(bad, {}, "bad.yaml");
     ADD_FAILURE() << "accepted a mimic of a base";
   } catch (const ParseError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:5: component 'j' 'mimic': 'base' is not a revolute, prismatic or "
-                                         "screw joint"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "bad.yaml:5: component 'j' 'mimic': 'base' is not a revolute, prismatic or "
+                  "screw joint"),
               std::string::npos)
         << e.what();
   }
@@ -411,9 +438,10 @@ struct ChainRobot {
     for (int k = 0; k < 4; ++k) {
       const std::string index = std::to_string(k);
       j[k] = &robot.add<RevoluteJoint>(Axis::Z, DRIVEN, std::string("j").append(index));
-      auto& l = robot.add<Link>(Transform::Translation({0.3, 0, 0}),
-                                MassProperties{1.0, Vector3(0.15, 0, 0), Matrix3::Identity() * 1e-2},
-                                std::string("l").append(index));
+      auto& l =
+          robot.add<Link>(Transform::Translation({0.3, 0, 0}),
+                          MassProperties{1.0, Vector3(0.15, 0, 0), Matrix3::Identity() * 1e-2},
+                          std::string("l").append(index));
       connect(*prev, j[k]->frame_a);
       connect(j[k]->frame_b, l.frame_a);
       prev = &l.frame_b;
@@ -475,11 +503,13 @@ TEST(Coupling, Errors) {
     Manipulator robot;
     auto& base = robot.add<Base>("base");
     auto& ff = robot.add<FreeFlyerJoint>("float");
-    auto& body = robot.add<Link>(Transform::Identity(), MassProperties{1.0, Vector3::Zero(), Matrix3::Identity() * 1e-2},
-                                 "trunk");
+    auto& body =
+        robot.add<Link>(Transform::Identity(),
+                        MassProperties{1.0, Vector3::Zero(), Matrix3::Identity() * 1e-2}, "trunk");
     auto& r = robot.add<RevoluteJoint>(Axis::Z, DRIVEN, "r");
-    auto& l = robot.add<Link>(Transform::Identity(), MassProperties{1.0, Vector3(0.1, 0, 0), Matrix3::Identity() * 1e-2},
-                              "l");
+    auto& l =
+        robot.add<Link>(Transform::Identity(),
+                        MassProperties{1.0, Vector3(0.1, 0, 0), Matrix3::Identity() * 1e-2}, "l");
     connect(base.frame_b, ff.frame_a);
     connect(ff.frame_b, body.frame_a);
     connect(body.frame_b, r.frame_a);
@@ -498,7 +528,8 @@ TEST(Coupling, InverseKinematicsRefusesCoupledJointsOnThePath) {
     NumericalIk ik(c.robot.model(), "l3");
     ADD_FAILURE() << "IK accepted a coupled joint";
   } catch (const ArgumentError& e) {
-    EXPECT_NE(std::string(e.what()).find("joint 'j3' on the path to frame 'l3' is coupled"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("joint 'j3' on the path to frame 'l3' is coupled"),
+              std::string::npos)
         << e.what();
   }
 }

@@ -1,16 +1,20 @@
 // Articulated-body algorithm (Featherstone), body-axes formulation: forward
-// dynamics in O(n). One-coordinate joints take a scalar path; the free-flyer a
-// 6x6 one.
-#include <Eigen/LU>
+// dynamics in O(n). One-coordinate joints take a scalar path; joints of several
+// coordinates a k x k one over their motion subspace S.
+#include <Eigen/Cholesky>
 
+#include "compile/model_joints.hpp"
 #include "force_elements.hpp"
-#include "joint_kernels.hpp"
 #include "mass_matrix_solve.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
 namespace modyn {
 
 namespace {
+
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJointNv, kMaxJointNv>;
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJointNv, 1>;
 
 // parent += X^T Ia X with X the motion transform parent -> child of liMi,
 // written blockwise on Ia = [A B; B^T C] ([lin; ang] ordering).
@@ -33,18 +37,20 @@ void addArticulatedToParent(Matrix6& parent, const Matrix6& Ia, const Transform&
 const VectorX& abaCoupled(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                           ConstVectorRef tau, const BodyForces* fext) {
   data.ddq.setZero();
-  data.nle = fext != nullptr ? rnea(model, data, q, v, data.ddq, *fext) : rnea(model, data, q, v, data.ddq);
+  data.nle = fext != nullptr ? rnea(model, data, q, v, data.ddq, *fext)
+                             : rnea(model, data, q, v, data.ddq);
   return detail::solveWithMassMatrix(model, data, q, tau, "aba");
 }
 
 const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                        ConstVectorRef tau, const BodyForces* fext) {
+  checkData(model, data);
   checkConfiguration(model, q);
   checkVelocity(model, v);
   checkVelocity(model, tau, "tau");
   if (fext != nullptr && static_cast<int>(fext->size()) != model.nbodies)
-    throw ArgumentError("aba: external forces need one wrench per body (" + std::to_string(model.nbodies) +
-                        "), got " + std::to_string(fext->size()));
+    throw ArgumentError("aba: external forces need one wrench per body (" +
+                        std::to_string(model.nbodies) + "), got " + std::to_string(fext->size()));
   if (model.hasCouplings()) return abaCoupled(model, data, q, v, tau, fext);
   // Pass 1: velocities, bias accelerations and forces.
   const bool elements = model.hasBodyForceElements();
@@ -86,16 +92,26 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
       if (parent == 0) continue;
       Ia = data.IA[i] - U * U.transpose() / D;
       pa = data.pA[i].vector() + Ia * data.c[i].vector() + U * (data.u(iv) / D);
-    } else {  // free-flyer: S = identity
-      const Matrix6& IA = data.IA[i];
-      data.U.middleCols<6>(iv) = IA;
-      data.Dinv[i] = IA.inverse();
-      data.u.segment<6>(iv) = tau.segment<6>(iv) - data.pA[i].vector();
+    } else {  // several coordinates: D = S^T IA S, k x k with k = nv_joint
+      // Fixed-capacity temporaries (k <= kMaxJointNv): nothing allocates.
+      const int k = model.nv_joint[i];
+      const joint::SubspaceMatrix S = detail::jointSubspace(model, i);
+      const joint::SubspaceMatrix Uk = data.IA[i] * S;
+      const JointMatrix D = S.transpose() * Uk;
+      const Eigen::LDLT<JointMatrix> ldlt(D);
+      if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0))
+        throw ArgumentError(
+            "aba: joint '" + model.joint_names[i] + "' of model '" + model.name +
+            "' moves no mass in some direction (its articulated inertia is singular)");
+      const JointMatrix Dinv = ldlt.solve(JointMatrix::Identity(k, k));
+      const JointVector uk = tau.segment(iv, k) - S.transpose() * data.pA[i].vector();
+      data.U.middleCols(iv, k) = Uk;
+      data.Dinv[i].topLeftCorner(k, k) = Dinv;
+      data.u.segment(iv, k) = uk;
       if (parent == 0) continue;
-      // S spans all motions: IA - U D^-1 U^T vanishes and the joint passes on
-      // exactly its own wrench, pA + U D^-1 u = tau.
-      Ia.setZero();
-      pa = tau.segment<6>(iv);
+      const joint::SubspaceMatrix UDinv = Uk * Dinv;
+      Ia = data.IA[i] - UDinv * Uk.transpose();
+      pa = data.pA[i].vector() + Ia * data.c[i].vector() + UDinv * uk;
     }
     addArticulatedToParent(data.IA[parent], Ia, data.liMi[i]);
     data.pA[parent] += act(data.liMi[i], Force::FromVector(pa));
@@ -110,9 +126,14 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
       data.ddq(iv) = data.Dinv[i](0, 0) * (data.u(iv) - data.U.col(iv).dot(apv));
       data.a[i] = ap + detail::jointAxisMotion(model, i, 0) * data.ddq(iv);
     } else {
-      data.ddq.segment<6>(iv) =
-          data.Dinv[i] * (data.u.segment<6>(iv) - data.U.middleCols<6>(iv).transpose() * apv);
-      data.a[i] = ap + Motion::FromVector(data.ddq.segment<6>(iv));
+      const int k = model.nv_joint[i];
+      const joint::SubspaceMatrix Uk = data.U.middleCols(iv, k);
+      const JointVector rhs = data.u.segment(iv, k) - Uk.transpose() * apv;
+      const JointVector ddq = data.Dinv[i].topLeftCorner(k, k) * rhs;
+      data.ddq.segment(iv, k) = ddq;
+      data.a[i] = ap;
+      for (int c = 0; c < k; ++c)
+        data.a[i] = data.a[i] + detail::jointAxisMotion(model, i, c) * ddq(c);
     }
   }
   return data.ddq;
@@ -120,12 +141,13 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
 
 }  // namespace
 
-const VectorX& aba(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau) {
+const VectorX& aba(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                   ConstVectorRef tau) {
   return abaImpl(model, data, q, v, tau, nullptr);
 }
 
-const VectorX& aba(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau,
-                   const BodyForces& fext) {
+const VectorX& aba(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                   ConstVectorRef tau, const BodyForces& fext) {
   return abaImpl(model, data, q, v, tau, &fext);
 }
 

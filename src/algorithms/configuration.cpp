@@ -1,37 +1,26 @@
 #include "modyn/algorithms/configuration.hpp"
 
-#include <cmath>
-
+#include "joint/joint_configuration.hpp"
 #include "modyn/errors.hpp"
-#include "modyn/math/lie.hpp"
 
 namespace modyn {
+
+// Each operation walks the independent joints (coupled and loop-dependent
+// ones have no entry in q) and hands the joint's own entries to the joint layer.
 
 VectorX neutralConfiguration(const Model& model) {
   VectorX q = VectorX::Zero(model.nq);
   for (int i = 1; i < model.nbodies; ++i)
-    if (model.joint_type[i] == JointType::FreeFlyer) q(model.idx_q[i] + 6) = 1.0;
+    if (!model.isCoupled(i)) joint::neutral(model.joint_type[i], q.data() + model.idx_q[i]);
   return q;
 }
 
 VectorX randomConfiguration(const Model& model, std::mt19937_64& rng) {
   VectorX q(model.nq);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> n(0.0, 1.0);
   for (int i = 1; i < model.nbodies; ++i) {
-    if (model.isCoupled(i)) continue;  // follows its master; not in q
-    const int iq = model.idx_q[i];
-    if (model.joint_type[i] == JointType::FreeFlyer) {
-      for (int k = 0; k < 3; ++k) q(iq + k) = 2.0 * u(rng) - 1.0;
-      Eigen::Quaterniond quat(n(rng), n(rng), n(rng), n(rng));
-      quat.normalize();
-      q.segment<4>(iq + 3) = quat.coeffs();  // x y z w
-      continue;
-    }
-    const double span = isPrismatic(model.joint_type[i]) ? 1.0 : M_PI;
-    const double lo = std::max(model.limits[i].lower, -span);
-    const double hi = std::min(model.limits[i].upper, span);
-    q(iq) = lo + (hi - lo) * u(rng);
+    if (model.isCoupled(i)) continue;
+    joint::random(model.joint_type[i], model.limits[i].lower, model.limits[i].upper, rng,
+                  q.data() + model.idx_q[i]);
   }
   return q;
 }
@@ -45,40 +34,24 @@ VectorX integrate(const Model& model, const VectorX& q, const VectorX& v, double
   return out;
 }
 
-void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt, VectorX& out) {
+void integrateInto(const Model& model, const VectorX& q, const VectorX& v, double dt,
+                   VectorX& out) {
   for (int i = 1; i < model.nbodies; ++i) {
     if (model.isCoupled(i)) continue;
-    const int iq = model.idx_q[i], iv = model.idx_v[i];
-    if (model.joint_type[i] != JointType::FreeFlyer) {
-      out(iq) = q(iq) + v(iv) * dt;
-      continue;
-    }
-    // Body-frame twist: T(t+dt) = T(t) exp(v dt).
-    const Eigen::Quaterniond quat(q(iq + 6), q(iq + 3), q(iq + 4), q(iq + 5));
-    const Transform T(quat.toRotationMatrix(), q.segment<3>(iq));
-    const Transform Tn = T * expSE3(Motion(v.segment<3>(iv) * dt, v.segment<3>(iv + 3) * dt));
-    Eigen::Quaterniond qn(Tn.R);
-    qn.normalize();
-    out.segment<3>(iq) = Tn.p;
-    out.segment<4>(iq + 3) = qn.coeffs();
+    joint::integrate(model.joint_type[i], q.data() + model.idx_q[i], v.data() + model.idx_v[i], dt,
+                     out.data() + model.idx_q[i]);
   }
 }
 
 VectorX difference(const Model& model, const VectorX& q0, const VectorX& q1) {
+  if (q0.size() != model.nq || q1.size() != model.nq)
+    throw ArgumentError("difference: both configurations need " + std::to_string(model.nq) +
+                        " entries");
   VectorX v(model.nv);
   for (int i = 1; i < model.nbodies; ++i) {
     if (model.isCoupled(i)) continue;
-    const int iq = model.idx_q[i], iv = model.idx_v[i];
-    if (model.joint_type[i] != JointType::FreeFlyer) {
-      v(iv) = q1(iq) - q0(iq);
-      continue;
-    }
-    auto pose = [&](const VectorX& q) {
-      const Eigen::Quaterniond quat(q(iq + 6), q(iq + 3), q(iq + 4), q(iq + 5));
-      return Transform(quat.normalized().toRotationMatrix(), q.segment<3>(iq));
-    };
-    const Motion t = logSE3(pose(q0).inverseTimes(pose(q1)));
-    v.segment<6>(iv) = t.vector();
+    joint::difference(model.joint_type[i], q0.data() + model.idx_q[i], q1.data() + model.idx_q[i],
+                      v.data() + model.idx_v[i]);
   }
   return v;
 }

@@ -1,13 +1,15 @@
 // Composite-rigid-body algorithm: M(q) column by column, upper triangle, mirrored.
-#include "coupling.hpp"
-#include "joint_kernels.hpp"
+#include "closure/tree_coordinates.hpp"
+#include "compile/model_joints.hpp"
 #include "mass_matrix_solve.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
 namespace modyn {
 
 const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
+  checkData(model, data);
   checkConfiguration(model, q);
+  data.reserveMassMatrix(model);
   const bool coupled = model.hasCouplings();
   const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   for (int i = 1; i < model.nbodies; ++i) {
@@ -44,14 +46,14 @@ const MatrixX& crba(const Model& model, Data& data, ConstVectorRef q) {
       for (int r = c + 1; r < model.nv; ++r) M(r, c) = M(c, r);
   if (model.hasMassiveRods()) detail::addRodMiddleInertia(model, data, M);
   for (int i = 1; i < model.nbodies; ++i)  // reflected rotor inertia of the drives
-    if (model.nv_joint[i] == 1) M(model.idx_v[i], model.idx_v[i]) += model.armature[i];
+    if (isScalar(model.joint_type[i])) M(model.idx_v[i], model.idx_v[i]) += model.armature[i];
   if (coupled) detail::foldMatrix(model, data, data.M_tree, data.M);
   return data.M;
 }
 
 namespace detail {
-const VectorX& solveWithMassMatrix(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef tau,
-                                   const char* who) {
+const VectorX& solveWithMassMatrix(const Model& model, Data& data, ConstVectorRef q,
+                                   ConstVectorRef tau, const char* who) {
   crba(model, data, q);
   data.llt.compute(data.M);
   if (data.llt.info() != Eigen::Success)
@@ -63,8 +65,9 @@ const VectorX& solveWithMassMatrix(const Model& model, Data& data, ConstVectorRe
 }
 }  // namespace detail
 
-const VectorX& forwardDynamicsCholesky(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
-                                       ConstVectorRef tau) {
+const VectorX& forwardDynamicsCholesky(const Model& model, Data& data, ConstVectorRef q,
+                                       ConstVectorRef v, ConstVectorRef tau) {
+  checkData(model, data);
   checkVelocity(model, tau, "tau");
   nonLinearEffects(model, data, q, v);
   return detail::solveWithMassMatrix(model, data, q, tau, "forwardDynamicsCholesky");

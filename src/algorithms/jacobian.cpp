@@ -1,11 +1,13 @@
 #include "modyn/algorithms/jacobian.hpp"
 
-#include "coupling.hpp"
-#include "joint_kernels.hpp"
+#include "closure/tree_coordinates.hpp"
+#include "compile/model_joints.hpp"
 
 namespace modyn {
 
 const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, ReferenceFrame rf) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameJacobian");
   const Frame& f = model.frames[frame];
   const Transform& oMf = updateFramePlacement(model, data, frame);
   const bool coupled = model.hasCouplings();
@@ -13,8 +15,7 @@ const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, Referen
   J.setZero();
   // Column of joint dof k of body i: its unit motion in world axes, taken to
   // the frame origin (WorldAligned), the world origin (World) or frame axes (Local).
-  for (int s = model.support_begin[f.body]; s < model.support_begin[f.body + 1]; ++s) {
-    const int i = model.support[s];
+  for (int i = f.body; i > 0; i = model.parent[i]) {
     const Transform& oMi = data.oMi[i];
     for (int k = 0; k < model.nv_joint[i]; ++k) {
       const Motion S = detail::jointAxisMotion(model, i, k);
@@ -41,12 +42,16 @@ const Matrix6X& frameJacobian(const Model& model, Data& data, int frame, Referen
 
 const Matrix6X& computeFrameJacobian(const Model& model, Data& data, ConstVectorRef q, int frame,
                                      ReferenceFrame rf) {
+  checkData(model, data);
+  checkFrame(model, frame, "computeFrameJacobian");
   framePlacement(model, data, q, frame);
   return frameJacobian(model, data, frame, rf);
 }
 
 Motion frameAccelerationBias(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                              int frame, ReferenceFrame rf) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameAccelerationBias");
   checkVelocity(model, v);
   // Zero independent accelerations; a loop's dependent joints still accelerate
   // (their velocity term), which forwardKinematics includes.

@@ -1,22 +1,56 @@
 #include "modyn/algorithms/kinematics.hpp"
 
-#include "coupling.hpp"
-#include "joint_kernels.hpp"
+#include <cmath>
+
+#include "closure/tree_coordinates.hpp"
+#include "compile/model_joints.hpp"
+#include "compile/support_path.hpp"
 
 namespace modyn {
+
+namespace {
+// The inputs are checked for NaN and infinity here, at every algorithm's
+// entry (a pass over nq + nv numbers), so that no result is NaN because an
+// input was: "q[3] is nan" instead.
+void checkFinite(ConstVectorRef x, const char* what) {
+  if (x.allFinite()) return;
+  Eigen::Index k = 0;
+  while (std::isfinite(x(k))) ++k;
+  throw ArgumentError(std::string(what) + "[" + std::to_string(k) + "] is " + std::to_string(x(k)) +
+                      "; the algorithms take finite numbers only");
+}
+}  // namespace
 
 void checkConfiguration(const Model& model, ConstVectorRef q) {
   if (q.size() != model.nq)
     throw ArgumentError("q has " + std::to_string(q.size()) + " entries; model '" + model.name +
                         "' takes " + std::to_string(model.nq));
+  checkFinite(q, "q");
 }
 void checkVelocity(const Model& model, ConstVectorRef v, const char* what) {
   if (v.size() != model.nv)
-    throw ArgumentError(std::string(what) + " has " + std::to_string(v.size()) + " entries; model '" +
-                        model.name + "' takes " + std::to_string(model.nv));
+    throw ArgumentError(std::string(what) + " has " + std::to_string(v.size()) +
+                        " entries; model '" + model.name + "' takes " + std::to_string(model.nv));
+  checkFinite(v, what);
+}
+
+void checkData(const Model& model, const Data& data) {
+  if (data.model_id != model.id)
+    throw ArgumentError(
+        "the Data passed with model '" + model.name +
+        "' was made for another model, or for this one before it was re-initialised; "
+        "make a new one with Data(model)");
+}
+void checkFrame(const Model& model, int frame, const char* who) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
+    throw ArgumentError(std::string(who) + ": frame index " + std::to_string(frame) +
+                        " is out of range; model '" + model.name + "' has frames 0.." +
+                        std::to_string(static_cast<int>(model.frames.size()) - 1) +
+                        " (Model::frameId finds one by name)");
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
+  checkData(model, data);
   checkConfiguration(model, q);
   const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   data.oMi[0] = Transform::Identity();
@@ -55,23 +89,27 @@ void forwardKinematics(const Model& model, Data& data, ConstVectorRef q, ConstVe
 }
 
 void updateFramePlacements(const Model& model, Data& data) {
+  checkData(model, data);
   for (size_t f = 0; f < model.frames.size(); ++f)
     data.oMf[f] = data.oMi[model.frames[f].body] * model.frames[f].placement;
 }
 
 const Transform& updateFramePlacement(const Model& model, Data& data, int frame) {
+  checkData(model, data);
+  checkFrame(model, frame, "updateFramePlacement");
   const Frame& f = model.frames[frame];
   data.oMf[frame] = data.oMi[f.body] * f.placement;
   return data.oMf[frame];
 }
 
 const Transform& framePlacement(const Model& model, Data& data, ConstVectorRef q, int frame) {
+  checkData(model, data);
+  checkFrame(model, frame, "framePlacement");
   checkConfiguration(model, q);
   const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   const int body = model.frames[frame].body;
   data.oMi[0] = Transform::Identity();
-  for (int k = model.support_begin[body]; k < model.support_begin[body + 1]; ++k) {
-    const int i = model.support[k];
+  for (const int i : detail::supportRootFirst(model, data, body)) {
     detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     const Transform& P = data.oMi[model.parent[i]];
     data.oMi[i].R.noalias() = P.R * data.liMi[i].R;
@@ -85,30 +123,41 @@ namespace {
 // Express a frame-local motion (at the frame origin, frame axes) as asked.
 Motion express(const Transform& oMf, const Motion& local, ReferenceFrame rf) {
   switch (rf) {
-    case ReferenceFrame::Local: return local;
-    case ReferenceFrame::WorldAligned: return Motion(oMf.R * local.v, oMf.R * local.w);
-    case ReferenceFrame::World: return act(oMf, local);
+    case ReferenceFrame::Local:
+      return local;
+    case ReferenceFrame::WorldAligned:
+      return Motion(oMf.R * local.v, oMf.R * local.w);
+    case ReferenceFrame::World:
+      return act(oMf, local);
   }
   return local;
 }
 }  // namespace
 
 Motion frameVelocity(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameVelocity");
   const Frame& f = model.frames[frame];
   const Transform oMf = data.oMi[f.body] * f.placement;
   return express(oMf, actInv(f.placement, data.v[f.body]), rf);
 }
 
 Motion frameAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameAcceleration");
   const Frame& f = model.frames[frame];
   const Transform oMf = data.oMi[f.body] * f.placement;
   return express(oMf, actInv(f.placement, data.a[f.body]), rf);
 }
 
-Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame, ReferenceFrame rf) {
+Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
+                                  ReferenceFrame rf) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameClassicalAcceleration");
   if (rf == ReferenceFrame::World)
-    throw ArgumentError("frameClassicalAcceleration: the classical acceleration is defined at the "
-                        "frame origin; use WorldAligned or Local");
+    throw ArgumentError(
+        "frameClassicalAcceleration: the classical acceleration is defined at the "
+        "frame origin; use WorldAligned or Local");
   const Frame& f = model.frames[frame];
   const Transform oMf = data.oMi[f.body] * f.placement;
   const Motion vf = actInv(f.placement, data.v[f.body]);

@@ -1,21 +1,25 @@
 // Kinematic parameter Jacobian. Every parameter of the joint into body i moves
 // the whole subtree of i rigidly: a translation of the joint frame, a rotation
 // about its origin, or (axis) a change of the joint motion X_J(q) itself.
-#include "coupling.hpp"
-#include "joint_kernels.hpp"
 #include "modyn/algorithms/parameter_jacobian.hpp"
+#include "closure/tree_coordinates.hpp"
+#include "compile/model_joints.hpp"
 
 namespace modyn {
 
-Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Data& data, ConstVectorRef q,
-                                                   int frame, int body, KinematicParameter kind) {
+Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Data& data,
+                                                   ConstVectorRef q, int frame, int body,
+                                                   KinematicParameter kind) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameParameterJacobian");
+  checkConfiguration(model, q);
   if (body < 1 || body >= model.nbodies)
-    throw ArgumentError("frameParameterJacobian: body must be in 1.." + std::to_string(model.nbodies - 1));
+    throw ArgumentError("frameParameterJacobian: body must be in 1.." +
+                        std::to_string(model.nbodies - 1));
   Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
   const Frame& f = model.frames.at(static_cast<size_t>(frame));
   bool supports = false;
-  for (int s = model.support_begin[f.body]; s < model.support_begin[f.body + 1]; ++s)
-    supports |= model.support[s] == body;
+  for (int s = f.body; s > 0; s = model.parent[s]) supports |= s == body;
   if (!supports) return J;
 
   const Vector3 pf = data.oMi[f.body].act(f.placement.p);
@@ -33,13 +37,25 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
     }
     case KinematicParameter::Axis: {
       const JointType t = model.joint_type[body];
-      if (t == JointType::FreeFlyer) return J;
-      const double qi = detail::treeCoordinate(model, data, q, body);
+      const double qi = nqOf(t) == 1 ? detail::treeCoordinate(model, data, q, body) : 0.0;
       const Vector3& a = model.axis[body];
-      Matrix3 dw = Matrix3::Zero(), dp = Matrix3::Zero();  // joint-frame rotation and translation per d
-      if (isRevolute(t) || t == JointType::Screw) dw = leftJacobianSO3(a * qi) * qi;
-      if (isPrismatic(t)) dp = Matrix3::Identity() * qi;
-      if (t == JointType::Screw) dp = Matrix3::Identity() * (model.pitch[body] * qi);
+      Matrix3 dw = Matrix3::Zero(),
+              dp = Matrix3::Zero();  // joint-frame rotation and translation per d
+      switch (family(t)) {
+        case JointFamily::None:
+        case JointFamily::Free:
+          return J;  // no axis
+        case JointFamily::Revolute:
+          dw = leftJacobianSO3(a * qi) * qi;
+          break;
+        case JointFamily::Prismatic:
+          dp = Matrix3::Identity() * qi;
+          break;
+        case JointFamily::Screw:
+          dw = leftJacobianSO3(a * qi) * qi;
+          dp = Matrix3::Identity() * (model.pitch[body] * qi);
+          break;
+      }
       // Rotation about the body origin (where the joint motion has taken it), then translation.
       const Matrix3 W = RJ * dw;
       J.topRows<3>() = -skew(pf - data.oMi[body].p) * W + RJ * dp;
@@ -50,16 +66,21 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
   return J;
 }
 
-const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, ConstVectorRef q, int frame) {
+const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, ConstVectorRef q,
+                                                int frame) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameKinematicParameterJacobian");
   forwardKinematics(model, data, q);
   data.Jparam.setZero();
   const int fb = model.frames.at(static_cast<size_t>(frame)).body;
-  for (int s = model.support_begin[fb]; s < model.support_begin[fb + 1]; ++s) {
-    const int i = model.support[s];
+  for (int i = fb; i > 0; i = model.parent[i]) {
     const int c = 9 * (i - 1);
-    data.Jparam.middleCols<3>(c) = frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Translation);
-    data.Jparam.middleCols<3>(c + 3) = frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Rotation);
-    data.Jparam.middleCols<3>(c + 6) = frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Axis);
+    data.Jparam.middleCols<3>(c) =
+        frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Translation);
+    data.Jparam.middleCols<3>(c + 3) =
+        frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Rotation);
+    data.Jparam.middleCols<3>(c + 6) =
+        frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Axis);
   }
   return data.Jparam;
 }

@@ -3,9 +3,11 @@
 // the force transforms, so column block i of Y is S_j^T X_j<-i A_i for every
 // ancestor j of body i (and zero elsewhere).
 #include <Eigen/QR>
+#include <limits>
 
-#include "coupling.hpp"
-#include "joint_kernels.hpp"
+#include "closure/tree_coordinates.hpp"
+#include "compile/model_joints.hpp"
+#include "joint/joint_configuration.hpp"
 #include "modyn/algorithms/regressor.hpp"
 
 namespace modyn {
@@ -37,7 +39,8 @@ Matrix6x10 bodyRegressor(const Motion& v, const Motion& a) {
 }
 
 // RNEA forward pass only: fills data.liMi, data.v, data.a (with -gravity).
-void forwardPass(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
+void forwardPass(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                 ConstVectorRef a) {
   checkConfiguration(model, q);
   checkVelocity(model, v);
   checkVelocity(model, a, "a");
@@ -51,8 +54,8 @@ void forwardPass(const Model& model, Data& data, ConstVectorRef q, ConstVectorRe
     detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     const Motion vj = detail::jointMotion(model, i, vt.data() + iv);
     data.v[i] = actInv(data.liMi[i], data.v[model.parent[i]]) + vj;
-    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) + detail::jointMotion(model, i, at.data() + iv) +
-                data.v[i].cross(vj);
+    data.a[i] = actInv(data.liMi[i], data.a[model.parent[i]]) +
+                detail::jointMotion(model, i, at.data() + iv) + data.v[i].cross(vj);
   }
 }
 
@@ -68,7 +71,8 @@ void propagateUp(const Model& model, const Data& data, int body, ForceColumns F,
       for (int k = 0; k < model.nv_joint[j]; ++k) out(model.idx_v[j] + k, c) = tau[k];
     }
     if (model.parent[j] <= 0) break;
-    for (int c = 0; c < F.cols(); ++c) F.col(c) = act(data.liMi[j], Force::FromVector(F.col(c))).vector();
+    for (int c = 0; c < F.cols(); ++c)
+      F.col(c) = act(data.liMi[j], Force::FromVector(F.col(c))).vector();
   }
 }
 
@@ -76,25 +80,30 @@ void propagateUp(const Model& model, const Data& data, int body, ForceColumns F,
 
 VectorX inertialParameters(const Model& model) {
   VectorX pi(10 * (model.nbodies - 1));
-  for (int i = 1; i < model.nbodies; ++i) pi.segment<10>(10 * (i - 1)) = model.inertia[i].parameters();
+  for (int i = 1; i < model.nbodies; ++i)
+    pi.segment<10>(10 * (i - 1)) = model.inertia[i].parameters();
   return pi;
 }
 
 void setInertialParameters(Model& model, const VectorX& pi) {
   if (pi.size() != 10 * (model.nbodies - 1))
-    throw ArgumentError("setInertialParameters: expected " + std::to_string(10 * (model.nbodies - 1)) +
-                        " parameters, got " + std::to_string(pi.size()));
+    throw ArgumentError("setInertialParameters: expected " +
+                        std::to_string(10 * (model.nbodies - 1)) + " parameters, got " +
+                        std::to_string(pi.size()));
   for (int i = 1; i < model.nbodies; ++i)
     model.inertia[i] = Inertia::FromParameters(pi.segment<10>(10 * (i - 1)));
 }
 
-const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
-                                    ConstVectorRef a) {
+const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q,
+                                    ConstVectorRef v, ConstVectorRef a) {
+  checkData(model, data);
   if (model.hasMassiveRods())
-    throw ArgumentError("jointTorqueRegressor: model '" + model.name +
-                        "' has connecting rods with mass; the middle third of a rod moves with no body, so it is "
-                        "not among the body parameters and tau = Y pi would not hold");
+    throw ArgumentError(
+        "jointTorqueRegressor: model '" + model.name +
+        "' has connecting rods with mass; the middle third of a rod moves with no body, so it is "
+        "not among the body parameters and tau = Y pi would not hold");
   forwardPass(model, data, q, v, a);
+  data.reserveRegressor(model);
   const bool coupled = model.hasCouplings();
   MatrixX& Y = coupled ? data.Y_tree : data.Y;  // rows over the tree coordinates
   Y.setZero();
@@ -108,6 +117,7 @@ const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorR
 
 const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, ConstVectorRef q,
                                               ConstVectorRef v, ConstVectorRef a, int body, int k) {
+  checkData(model, data);
   if (body < 1 || body >= model.nbodies || k < 0 || k > 9)
     throw ArgumentError("jointTorqueParameterDerivative: body must be in 1.." +
                         std::to_string(model.nbodies - 1) + " and k in 0..9");
@@ -121,7 +131,8 @@ const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, Co
   return data.dtau_dparam;
 }
 
-BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, int samples, double tolerance) {
+BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, int samples,
+                                     double tolerance) {
   const int np = 10 * (model.nbodies - 1);
   if (samples <= 0) samples = std::max(20, 2 * np / std::max(1, model.nv) + 10);
   Data data(model);
@@ -129,22 +140,17 @@ BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, i
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int s = 0; s < samples; ++s) {
     VectorX q(model.nq);
-    // Random joint values over a full turn, not only within limits: identifiability
-    // is a property of the structure.
+    // Random joint values over a full turn (1 m for displacements), not only
+    // within limits: identifiability is a property of the structure.
     for (int i = 1; i < model.nbodies; ++i) {
       if (model.isCoupled(i)) continue;
-      if (model.joint_type[i] == JointType::FreeFlyer) {
-        Eigen::Quaterniond qt(u(rng), u(rng), u(rng), u(rng));
-        qt.normalize();
-        q.segment<3>(model.idx_q[i]) = Vector3(u(rng), u(rng), u(rng));
-        q.segment<4>(model.idx_q[i] + 3) = qt.coeffs();
-      } else {
-        q(model.idx_q[i]) = M_PI * u(rng);
-      }
+      constexpr double unlimited = std::numeric_limits<double>::infinity();
+      joint::random(model.joint_type[i], -unlimited, unlimited, rng, q.data() + model.idx_q[i]);
     }
     const VectorX v = VectorX::NullaryExpr(model.nv, [&] { return u(rng); });
     const VectorX a = VectorX::NullaryExpr(model.nv, [&] { return u(rng); });
-    W.middleRows(static_cast<Eigen::Index>(s) * model.nv, model.nv) = jointTorqueRegressor(model, data, q, v, a);
+    W.middleRows(static_cast<Eigen::Index>(s) * model.nv, model.nv) =
+        jointTorqueRegressor(model, data, q, v, a);
   }
   Eigen::ColPivHouseholderQR<MatrixX> qr(W);
   qr.setThreshold(tolerance);

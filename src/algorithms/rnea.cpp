@@ -1,8 +1,8 @@
 // Recursive Newton-Euler inverse dynamics, body-axes formulation. Gravity enters
 // as an upward acceleration of the world, so data.a holds a - g after rnea().
-#include "coupling.hpp"
+#include "closure/tree_coordinates.hpp"
+#include "compile/model_joints.hpp"
 #include "force_elements.hpp"
-#include "joint_kernels.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 
 namespace modyn {
@@ -10,12 +10,13 @@ namespace modyn {
 namespace {
 const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                         ConstVectorRef a, const BodyForces* fext) {
+  checkData(model, data);
   checkConfiguration(model, q);
   checkVelocity(model, v);
   checkVelocity(model, a, "a");
   if (fext != nullptr && static_cast<int>(fext->size()) != model.nbodies)
-    throw ArgumentError("rnea: external forces need one wrench per body (" + std::to_string(model.nbodies) +
-                        "), got " + std::to_string(fext->size()));
+    throw ArgumentError("rnea: external forces need one wrench per body (" +
+                        std::to_string(model.nbodies) + "), got " + std::to_string(fext->size()));
   const bool elements = model.hasBodyForceElements();
   const bool rods = model.hasMassiveRods();
   const bool coupled = model.hasCouplings();
@@ -48,8 +49,9 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
   for (int i = model.nbodies - 1; i > 0; --i) {
     const int iv = model.idx_v[i];
     detail::jointForce(model, i, data.f[i], tau.data() + iv);
-    if (model.nv_joint[i] == 1)
-      tau(iv) += model.armature[i] * at(iv) - detail::jointElementForce(model, i, qt(model.idx_q[i]), vt(iv));
+    if (isScalar(model.joint_type[i]))
+      tau(iv) += model.armature[i] * at(iv) -
+                 detail::jointElementForce(model, i, qt(model.idx_q[i]), vt(iv));
     if (model.parent[i] > 0) data.f[model.parent[i]] += act(data.liMi[i], data.f[i]);
   }
   if (coupled) detail::foldForces(model, data, data.tau_tree, data.tau);
@@ -57,23 +59,27 @@ const VectorX& rneaImpl(const Model& model, Data& data, ConstVectorRef q, ConstV
 }
 }  // namespace
 
-const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
+const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                    ConstVectorRef a) {
   return rneaImpl(model, data, q, v, a, nullptr);
 }
 
-const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
-                    const BodyForces& fext) {
+const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                    ConstVectorRef a, const BodyForces& fext) {
   return rneaImpl(model, data, q, v, a, &fext);
 }
 
 const VectorX& computeGeneralizedGravity(const Model& model, Data& data, ConstVectorRef q) {
+  checkData(model, data);
   data.ddq.setZero();  // a zero vector of size nv without allocating
   rneaImpl(model, data, q, data.ddq, data.ddq, nullptr);
   data.g = data.tau;
   return data.g;
 }
 
-const VectorX& nonLinearEffects(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
+const VectorX& nonLinearEffects(const Model& model, Data& data, ConstVectorRef q,
+                                ConstVectorRef v) {
+  checkData(model, data);
   data.ddq.setZero();
   rneaImpl(model, data, q, v, data.ddq, nullptr);
   data.nle = data.tau;
@@ -92,23 +98,26 @@ void ExternalForces::addAtFrame(const Data& data, int frame, const Force& w) {
 }
 
 double kineticEnergy(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v) {
+  checkData(model, data);
   forwardKinematics(model, data, q, v);
   const detail::TreeRef vt = detail::treeVelocity(model, data, v);
   double T = 0.0;
   for (int i = 1; i < model.nbodies; ++i) {
     T += 0.5 * dot(data.v[i], model.inertia[i] * data.v[i]);
-    if (model.nv_joint[i] == 1) T += 0.5 * model.armature[i] * vt(model.idx_v[i]) * vt(model.idx_v[i]);
+    if (isScalar(model.joint_type[i]))
+      T += 0.5 * model.armature[i] * vt(model.idx_v[i]) * vt(model.idx_v[i]);
   }
   if (model.hasMassiveRods()) T += detail::rodMiddleKineticEnergy(model, data);
   return T;
 }
 
 double potentialEnergy(const Model& model, Data& data, ConstVectorRef q) {
+  checkData(model, data);
   forwardKinematics(model, data, q);
   double V = 0.0;
   for (int i = 1; i < model.nbodies; ++i) {
     V -= model.inertia[i].mass * model.gravity.dot(data.oMi[i].act(model.inertia[i].com));
-    if (model.nv_joint[i] == 1) {
+    if (isScalar(model.joint_type[i])) {
       const double dq = detail::treeCoordinate(model, data, q, i) - model.rest[i];
       V += 0.5 * model.stiffness[i] * dq * dq;
     }

@@ -10,16 +10,46 @@ namespace modyn::detail {
 
 namespace {
 
+// The compiled kind of a one-coordinate joint component: an axis-aligned kind
+// when the axis is +-x, +-y or +-z exactly (the fast kernels), else the general one.
 JointType classify(JointKind kind, const Vector3& axis) {
-  if (kind == JointKind::Screw) return JointType::Screw;
-  const bool rev = kind == JointKind::Revolute;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(axis(k)) == 1.0 && axis((k + 1) % 3) == 0.0 && axis((k + 2) % 3) == 0.0) {
-      const int base = rev ? static_cast<int>(JointType::RevoluteX) : static_cast<int>(JointType::PrismaticX);
-      return static_cast<JointType>(base + k);
+  int aligned = -1;  // coordinate axis the joint axis lies on
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(axis(k)) == 1.0 && axis((k + 1) % 3) == 0.0 && axis((k + 2) % 3) == 0.0)
+      aligned = k;
+  switch (kind) {
+    case JointKind::Revolute: {
+      constexpr JointType kinds[] = {JointType::RevoluteX, JointType::RevoluteY,
+                                     JointType::RevoluteZ};
+      return aligned >= 0 ? kinds[aligned] : JointType::Revolute;
     }
+    case JointKind::Prismatic: {
+      constexpr JointType kinds[] = {JointType::PrismaticX, JointType::PrismaticY,
+                                     JointType::PrismaticZ};
+      return aligned >= 0 ? kinds[aligned] : JointType::Prismatic;
+    }
+    case JointKind::Screw:
+      return JointType::Screw;
   }
-  return rev ? JointType::Revolute : JointType::Prismatic;
+  return JointType::Revolute;  // not reached: every kind is listed above
+}
+
+// A placement must be a rigid motion: R orthonormal with determinant +1 (to
+// 1e-9, the file readers' rule) and p finite. A mirror (determinant -1) is
+// named as such.
+void checkPlacement(const Component& c, const Transform& T, const std::string& what) {
+  const double err = (T.R * T.R.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff();
+  const double det = T.R.determinant();
+  if (!T.p.allFinite() || !(err <= 1e-9) || !(det > 0.0)) {
+    std::string why =
+        !T.p.allFinite() ? "its translation is not finite"
+        : !(err <= 1e-9)
+            ? "its rotation is not orthonormal (|R R^T - I| = " + std::to_string(err) + ")"
+            : "its rotation has determinant " + std::to_string(det) + " (a mirror, not a rotation)";
+    throw ModelError(
+        c.describe() + ": " + what + " is not a rigid placement: " + why +
+        "; give a rotation matrix (orthonormal, determinant +1) and a finite translation");
+  }
 }
 
 class TreeBuilder {
@@ -43,7 +73,8 @@ class TreeBuilder {
       if (!std::isfinite(c.ratio) || !std::isfinite(c.offset))
         throw ModelError(joint->describe() + ": coupling ratio and offset must be finite");
       out.push_back({body, it->second, c.ratio, c.offset});
-      model_.mimics.push_back({model_.joint_names[body], model_.joint_names[it->second], c.ratio, c.offset});
+      model_.mimics.push_back(
+          {model_.joint_names[body], model_.joint_names[it->second], c.ratio, c.offset});
     }
   }
 
@@ -61,6 +92,7 @@ class TreeBuilder {
     model_.limits.push_back({});
     pushDriveDefaults();
     visited_.insert(&base);
+    checkPlacement(base, base.placement(), "placement");
     addFrame(base, 0, base.placement(), FrameKind::Base);
     walk(base.frame_b, 0, base.placement());
     // Depth-first with an explicit stack (deep chains would overflow the call
@@ -106,16 +138,18 @@ class TreeBuilder {
           throw ModelError(j.describe() + ": axis (" + vec(j.axis()) +
                            ") has zero length; give a non-zero direction");
         if (j.mode() == JointMode::Dependent && j.jointKind() == JointKind::Screw)
-          throw ModelError(j.describe() +
-                           " is DEPENDENT; loop closures solve revolute and prismatic dependent joints only");
+          throw ModelError(
+              j.describe() +
+              " is DEPENDENT; loop closures solve revolute and prismatic dependent joints only");
         if (j.mode() == JointMode::Dependent && j.coupling().master != nullptr)
-          throw ModelError(j.describe() + " is DEPENDENT and coupled to " + j.coupling().master->describe() +
+          throw ModelError(j.describe() + " is DEPENDENT and coupled to " +
+                           j.coupling().master->describe() +
                            "; a joint is either solved by its loop or follows another joint");
         if (j.limits().lower > j.limits().upper)
           throw ModelError(j.describe() + ": lower limit " + std::to_string(j.limits().lower) +
                            " is above upper limit " + std::to_string(j.limits().upper));
         const Vector3 axis = j.axis() / n;
-        const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), 1, 1);
+        const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch());
         joint_body_[&j] = b;
         if (j.mode() == JointMode::Dependent) dependent_.push_back(b);
         if (j.coupling().master != nullptr) coupled_.emplace_back(b, &j);
@@ -126,12 +160,13 @@ class TreeBuilder {
       }
       case ComponentKind::FreeFlyer: {
         auto& f = static_cast<FreeFlyerJoint&>(c);
-        const int b = addBody(c, body, bodyTin, JointType::FreeFlyer, Vector3::Zero(), 0.0, 7, 6);
+        const int b = addBody(c, body, bodyTin, JointType::FreeFlyer, Vector3::Zero(), 0.0);
         walk(f.frame_b, b, Transform::Identity());
         break;
       }
       case ComponentKind::FixedJoint: {
         auto& f = static_cast<FixedJoint&>(c);
+        checkPlacement(c, f.placement(), "placement");
         const Transform T = bodyTin * f.placement();
         addFrame(c, body, T, FrameKind::Other);
         walk(f.frame_b, body, T);
@@ -139,6 +174,9 @@ class TreeBuilder {
       }
       case ComponentKind::Link: {
         auto& l = static_cast<Link&>(c);
+        checkPlacement(c, l.placement(), "placement");
+        for (const auto& p : l.ports())
+          checkPlacement(c, p.placement, "port '" + p.connector->name() + "'");
         addMass(c, l.massProperties(), body, bodyTin);
         nameBody(c, body);
         const Transform T = bodyTin * l.placement();
@@ -146,7 +184,8 @@ class TreeBuilder {
         walk(l.frame_b, body, T);
         for (const auto& p : l.ports()) {
           const Transform Tp = bodyTin * p.placement;
-          if (!c.name().empty()) addNamedFrame(c.fullName() + "." + p.connector->name(), body, Tp, FrameKind::Port);
+          if (!c.name().empty())
+            addNamedFrame(c.fullName() + "." + p.connector->name(), body, Tp, FrameKind::Port);
           walk(*p.connector, body, Tp);
         }
         break;
@@ -161,10 +200,13 @@ class TreeBuilder {
       case ComponentKind::Spring: {
         auto& sp = static_cast<Spring&>(c);
         if (!(sp.stiffness() >= 0.0) || !(sp.restLength() >= 0.0) || !(sp.damping() >= 0.0))
-          throw ModelError(c.describe() + ": stiffness, rest length and damping must be finite and >= 0");
+          throw ModelError(c.describe() +
+                           ": stiffness, rest length and damping must be finite and >= 0");
         auto [it, fresh] = spring_index_.try_emplace(&c, model_.springs.size());
-        if (fresh) model_.springs.push_back(SpringElement{c.fullName(), 0, 0, Vector3::Zero(), Vector3::Zero(),
-                                                          sp.stiffness(), sp.restLength(), sp.damping()});
+        if (fresh)
+          model_.springs.push_back(SpringElement{c.fullName(), 0, 0, Vector3::Zero(),
+                                                 Vector3::Zero(), sp.stiffness(), sp.restLength(),
+                                                 sp.damping()});
         SpringElement& e = model_.springs[it->second];
         (&in == &sp.frame_a1 ? e.body_a : e.body_b) = body;
         (&in == &sp.frame_a1 ? e.point_a : e.point_b) = bodyTin.p;
@@ -182,17 +224,19 @@ class TreeBuilder {
       case ComponentKind::ConnectingRod: {
         auto& rod = static_cast<ConnectingRod&>(c);
         if (!std::isfinite(rod.length()) || !(rod.mass() >= 0.0) || !std::isfinite(rod.mass()))
-          throw ModelError(c.describe() + ": length must be finite (<= 0: taken from the initial configuration) "
-                                          "and mass finite and >= 0");
+          throw ModelError(c.describe() +
+                           ": length must be finite (<= 0: taken from the initial configuration) "
+                           "and mass finite and >= 0");
         auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
-        if (fresh) rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(), Vector3::Zero(),
-                                              rod.length(), rod.mass()});
+        if (fresh)
+          rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(),
+                                     Vector3::Zero(), rod.length(), rod.mass()});
         PendingRod& r = rods_[it->second];
         (&in == &rod.frame_a1 ? r.body_a : r.body_b) = body;
         (&in == &rod.frame_a1 ? r.point_a : r.point_b) = bodyTin.p;
         if (!c.name().empty())
-          addNamedFrame(c.fullName() + (&in == &rod.frame_a1 ? ".frame_a1" : ".frame_a2"), body, bodyTin,
-                        FrameKind::Other);
+          addNamedFrame(c.fullName() + (&in == &rod.frame_a1 ? ".frame_a1" : ".frame_a2"), body,
+                        bodyTin, FrameKind::Other);
         break;
       }
       case ComponentKind::Base:
@@ -201,8 +245,8 @@ class TreeBuilder {
     }
   }
 
-  int addBody(Component& c, int parent, const Transform& placement, JointType type, const Vector3& axis,
-              double pitch, int nq, int nv) {
+  int addBody(Component& c, int parent, const Transform& placement, JointType type,
+              const Vector3& axis, double pitch) {
     const int b = static_cast<int>(model_.parent.size());
     model_.parent.push_back(parent);
     model_.joint_type.push_back(type);
@@ -210,8 +254,8 @@ class TreeBuilder {
     model_.pitch.push_back(pitch);
     model_.placement.push_back(placement);
     model_.inertia.push_back(Inertia::Zero());
-    model_.nq_joint.push_back(nq);
-    model_.nv_joint.push_back(nv);
+    model_.nq_joint.push_back(nqOf(type));
+    model_.nv_joint.push_back(nvOf(type));
     model_.joint_names.push_back(c.fullName());
     model_.body_names.push_back(c.fullName());
     model_.limits.push_back({});
@@ -234,10 +278,12 @@ class TreeBuilder {
     const Gear& g = j.gear();
     const JointSpring& sp = j.spring();
     if (!std::isfinite(g.ratio) || g.ratio == 0.0)
-      throw ModelError(j.describe() + ": gear ratio " + std::to_string(g.ratio) + " must be finite and non-zero");
-    if (!(g.rotor_inertia >= 0.0) || !(g.viscous >= 0.0) || !(g.coulomb >= 0.0) || !std::isfinite(g.rotor_inertia) ||
-        !std::isfinite(g.viscous) || !std::isfinite(g.coulomb))
-      throw ModelError(j.describe() + ": rotor inertia and friction coefficients must be finite and >= 0");
+      throw ModelError(j.describe() + ": gear ratio " + std::to_string(g.ratio) +
+                       " must be finite and non-zero");
+    if (!(g.rotor_inertia >= 0.0) || !(g.viscous >= 0.0) || !(g.coulomb >= 0.0) ||
+        !std::isfinite(g.rotor_inertia) || !std::isfinite(g.viscous) || !std::isfinite(g.coulomb))
+      throw ModelError(j.describe() +
+                       ": rotor inertia and friction coefficients must be finite and >= 0");
     if (!(sp.stiffness >= 0.0) || !(sp.damping >= 0.0) || !std::isfinite(sp.stiffness) ||
         !std::isfinite(sp.damping) || !std::isfinite(sp.rest))
       throw ModelError(j.describe() + ": spring stiffness and damping must be finite and >= 0");
@@ -268,7 +314,8 @@ class TreeBuilder {
       model_.warnings.push_back(msg);
     }
     if (mp.mass == 0.0 && mp.inertia.isZero(0.0)) return;
-    model_.inertia[body] = model_.inertia[body] + Inertia(mp.mass, mp.com, mp.inertia).transformed(bodyTin);
+    model_.inertia[body] =
+        model_.inertia[body] + Inertia(mp.mass, mp.com, mp.inertia).transformed(bodyTin);
   }
 
   void addFrame(const Component& c, int body, const Transform& T, FrameKind kind) {
@@ -277,7 +324,8 @@ class TreeBuilder {
   }
   void addNamedFrame(const std::string& name, int body, const Transform& T, FrameKind kind) {
     if (!frame_names_.insert(name).second)
-      throw ModelError("two components are named '" + name + "'; names of components must be unique");
+      throw ModelError("two components are named '" + name +
+                       "'; names of components must be unique");
     model_.frames.push_back(Frame{name, body, T, kind});
   }
 
@@ -290,9 +338,9 @@ class TreeBuilder {
   std::unordered_set<const Component*> visited_;
   std::vector<Pending> stack_;     // components still to visit, next on top
   std::vector<Pending> children_;  // children found by the current visit, in order
-  std::unordered_map<const Joint*, int> joint_body_;        // body of each one-coordinate joint
-  std::vector<std::pair<int, const Joint*>> coupled_;      // joints with Joint::couple set, by body
-  std::vector<int> dependent_;                             // bodies of DEPENDENT joints
+  std::unordered_map<const Joint*, int> joint_body_;   // body of each one-coordinate joint
+  std::vector<std::pair<int, const Joint*>> coupled_;  // joints with Joint::couple set, by body
+  std::vector<int> dependent_;                         // bodies of DEPENDENT joints
   std::vector<PendingRod> rods_;
   std::unordered_map<const Component*, size_t> rod_index_;
   std::unordered_set<std::string> frame_names_;
@@ -315,11 +363,13 @@ class TreeBuilder {
     c = &a->peers().front()->owner();
   }
   std::string path;
-  for (size_t i = pos[c]; i < chain.size(); ++i) path.append("'").append(chain[i]->fullName()).append("' <- ");
+  for (size_t i = pos[c]; i < chain.size(); ++i)
+    path.append("'").append(chain[i]->fullName()).append("' <- ");
   path.append("'").append(c->fullName()).append("'");
-  throw ModelError("kinematic cycle " + path +
-                   " is not closed by a connecting rod; a component's frame_a must lead back to the "
-                   "base");
+  throw ModelError(
+      "kinematic cycle " + path +
+      " is not closed by a connecting rod; a component's frame_a must lead back to the "
+      "base");
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
 #include "modyn/compile/compile.hpp"
 
+#include <atomic>
+
 #include "phases.hpp"
 
 namespace modyn {
 
 Model compile(Base& base, const CompileOptions& options) {
+  static std::atomic<std::uint64_t> last_id{0};
   Model model;
+  model.id = ++last_id;
   model.name = options.name;
   model.gravity = options.gravity;
   model.mimics = options.mimics;

@@ -3,7 +3,9 @@
 namespace modyn {
 
 Data::Data(const Model& model)
-    : liMi(model.nbodies),
+    : model_id(model.id),
+      path(model.nbodies),
+      liMi(model.nbodies),
       oMi(model.nbodies),
       v(model.nbodies),
       a(model.nbodies),
@@ -15,8 +17,6 @@ Data::Data(const Model& model)
       nle(VectorX::Zero(model.nv)),
       fel(model.nbodies),
       Ic(model.nbodies),
-      M(MatrixX::Zero(model.nv, model.nv)),
-      llt(model.nv),
       IA(model.nbodies, Matrix6::Zero()),
       pA(model.nbodies),
       c(model.nbodies),
@@ -24,7 +24,6 @@ Data::Data(const Model& model)
       Dinv(model.nbodies, Matrix6::Zero()),
       u(VectorX::Zero(model.nv)),
       ddq(VectorX::Zero(model.nv)),
-      Y(MatrixX::Zero(model.nv, 10 * (model.nbodies - 1))),
       dtau_dparam(VectorX::Zero(model.nv)),
       Jparam(Matrix6X::Zero(6, 9 * (model.nbodies - 1))) {
   if (!model.hasCouplings()) return;
@@ -33,16 +32,29 @@ Data::Data(const Model& model)
   v_tree = VectorX::Zero(nt);
   a_tree = VectorX::Zero(nt);
   tau_tree = VectorX::Zero(nt);
-  M_tree = MatrixX::Zero(nt, nt);
   J_tree = Matrix6X::Zero(6, nt);
-  Y_tree = MatrixX::Zero(nt, 10 * (model.nbodies - 1));
   if (model.loops.empty()) return;
   G_tree = MatrixX::Zero(nt, model.nv);
   G_tree.topRows(model.nv).setIdentity();
   for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
   loop_gamma = VectorX::Zero(static_cast<Eigen::Index>(model.loops.size()));
-  MG_tree = MatrixX::Zero(nt, model.nv);
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
+}
+
+void Data::reserveMassMatrix(const Model& model) {
+  if (M.rows() == model.nv && M.cols() == model.nv) return;
+  M = MatrixX::Zero(model.nv, model.nv);
+  llt = Eigen::LLT<MatrixX>(model.nv);
+  if (!model.hasCouplings()) return;
+  M_tree = MatrixX::Zero(model.nv_tree, model.nv_tree);
+  if (!model.loops.empty()) MG_tree = MatrixX::Zero(model.nv_tree, model.nv);
+}
+
+void Data::reserveRegressor(const Model& model) {
+  const Eigen::Index cols = 10 * Eigen::Index(model.nbodies - 1);
+  if (Y.rows() == model.nv && Y.cols() == cols) return;
+  Y = MatrixX::Zero(model.nv, cols);
+  if (model.hasCouplings()) Y_tree = MatrixX::Zero(model.nv_tree, cols);
 }
 
 }  // namespace modyn

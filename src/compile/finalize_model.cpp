@@ -3,10 +3,12 @@
 
 namespace modyn::detail {
 
-void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pending, std::vector<int>& follow,
-                      std::vector<double>& ratio, std::vector<double>& offset);
+void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pending,
+                      std::vector<int>& follow, std::vector<double>& ratio,
+                      std::vector<double>& offset);
 
-void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending, const std::vector<int>& dependent) {
+void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending,
+                   const std::vector<int>& dependent) {
   model.nbodies = static_cast<int>(model.parent.size());
   std::vector<int> follow;
   std::vector<double> ratio, offset;
@@ -15,8 +17,10 @@ void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending, co
   for (int b : dependent) solved[b] = 1;
   for (int b = 1; b < model.nbodies; ++b)
     if (follow[b] >= 0 && solved[follow[b]])
-      throw ModelError("joint '" + model.joint_names[b] + "' is coupled to joint '" + model.joint_names[follow[b]] +
-                       "', which is DEPENDENT (solved by its loop); couple it to an independent joint");
+      throw ModelError(
+          "joint '" + model.joint_names[b] + "' is coupled to joint '" +
+          model.joint_names[follow[b]] +
+          "', which is DEPENDENT (solved by its loop); couple it to an independent joint");
 
   // Independent joints first, in body (depth-first) order: they are q. The
   // coupled joints' entries follow them in the tree coordinates.
@@ -42,19 +46,13 @@ void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending, co
   for (int i = 1; i < model.nbodies; ++i) {
     if (follow[i] < 0) continue;
     const int m = follow[i];
-    model.couplings.push_back({i, m, model.idx_q[i], model.idx_v[i], model.idx_q[m], model.idx_v[m], ratio[i], offset[i]});
+    model.couplings.push_back({i, m, model.idx_q[i], model.idx_v[i], model.idx_q[m], model.idx_v[m],
+                               ratio[i], offset[i]});
   }
 
-  model.support_begin.assign(model.nbodies + 1, 0);
-  model.support.clear();
-  std::vector<int> chain;
-  for (int i = 0; i < model.nbodies; ++i) {
-    model.support_begin[i] = static_cast<int>(model.support.size());
-    chain.clear();
-    for (int b = i; b > 0; b = model.parent[b]) chain.push_back(b);
-    model.support.insert(model.support.end(), chain.rbegin(), chain.rend());
-  }
-  model.support_begin[model.nbodies] = static_cast<int>(model.support.size());
+  // Parents come before their children, so one pass gives every depth.
+  model.depth.assign(model.nbodies, 0);
+  for (int i = 1; i < model.nbodies; ++i) model.depth[i] = model.depth[model.parent[i]] + 1;
 }
 
 }  // namespace modyn::detail

@@ -4,31 +4,20 @@
 
 namespace modyn {
 
-const char* toString(JointType t) {
-  switch (t) {
-    case JointType::Root: return "root";
-    case JointType::RevoluteX: return "revolute-x";
-    case JointType::RevoluteY: return "revolute-y";
-    case JointType::RevoluteZ: return "revolute-z";
-    case JointType::Revolute: return "revolute";
-    case JointType::PrismaticX: return "prismatic-x";
-    case JointType::PrismaticY: return "prismatic-y";
-    case JointType::PrismaticZ: return "prismatic-z";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Screw: return "screw";
-    case JointType::FreeFlyer: return "free-flyer";
-  }
-  return "?";
-}
-
 const char* toString(FrameKind k) {
   switch (k) {
-    case FrameKind::Base: return "base";
-    case FrameKind::Joint: return "joint";
-    case FrameKind::Link: return "link";
-    case FrameKind::Body: return "body";
-    case FrameKind::Port: return "port";
-    case FrameKind::Other: return "frame";
+    case FrameKind::Base:
+      return "base";
+    case FrameKind::Joint:
+      return "joint";
+    case FrameKind::Link:
+      return "link";
+    case FrameKind::Body:
+      return "body";
+    case FrameKind::Port:
+      return "port";
+    case FrameKind::Other:
+      return "frame";
   }
   return "?";
 }
@@ -58,15 +47,15 @@ int Model::frameId(const std::string& name) const {
     if (frames[i].name == name) return static_cast<int>(i);
   std::vector<std::string> names;
   for (const Frame& f : frames) names.push_back(f.name);
-  throw ArgumentError("model '" + this->name + "' has no frame '" + name + "' (frames: " +
-                      listSome(names, 40) + ")");
+  throw ArgumentError("model '" + this->name + "' has no frame '" + name +
+                      "' (frames: " + listSome(names, 40) + ")");
 }
 
 int Model::jointId(const std::string& name) const {
   for (int i = 1; i < nbodies; ++i)
     if (joint_names[i] == name) return i;
-  throw ArgumentError("model '" + this->name + "' has no joint '" + name + "' (joints: " +
-                      listSome(joint_names, 40) + ")");
+  throw ArgumentError("model '" + this->name + "' has no joint '" + name +
+                      "' (joints: " + listSome(joint_names, 40) + ")");
 }
 
 std::vector<std::string> Model::jointNamesInOrder() const {
@@ -79,6 +68,12 @@ std::vector<std::string> Model::jointNamesInOrder() const {
 double Model::totalMass() const {
   double m = 0.0;
   for (const Inertia& I : inertia) m += I.mass;
+  return m;
+}
+
+double Model::movingMass() const {
+  double m = 0.0;
+  for (size_t i = 1; i < inertia.size(); ++i) m += inertia[i].mass;
   return m;
 }
 

@@ -4,15 +4,17 @@
 // joint's 0), which the algorithms then keep.
 #include <cmath>
 
-#include "../algorithms/joint_kernels.hpp"
-#include "../algorithms/loop_closure.hpp"
+#include "closure/loop_closure.hpp"
+#include "compile/model_joints.hpp"
+#include "joint/joint_configuration.hpp"
 #include "modyn/compile/data.hpp"
 #include "modyn/errors.hpp"
 #include "phases.hpp"
 
 namespace modyn::detail {
 
-void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::vector<PendingLoop>& loops) {
+void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
+                const std::vector<PendingLoop>& loops) {
   model.loops.clear();
   model.loop_of.assign(model.nbodies, -1);
   for (const PendingLoop& p : loops) {
@@ -26,8 +28,10 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
     l.length = r.length;
     l.mass = r.mass;
     if (r.mass > 0.0) {  // the ends' thirds, as point masses on the end bodies
-      model.inertia[r.body_a] = model.inertia[r.body_a] + Inertia(r.mass / 6.0, r.point_a, Matrix3::Zero());
-      model.inertia[r.body_b] = model.inertia[r.body_b] + Inertia(r.mass / 6.0, r.point_b, Matrix3::Zero());
+      model.inertia[r.body_a] =
+          model.inertia[r.body_a] + Inertia(r.mass / 6.0, r.point_a, Matrix3::Zero());
+      model.inertia[r.body_b] =
+          model.inertia[r.body_b] + Inertia(r.mass / 6.0, r.point_b, Matrix3::Zero());
     }
     l.joint = p.joint;
     l.lca = p.lca;
@@ -49,7 +53,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
   Data data(model);
   data.q_tree.setZero();
   for (int i = 1; i < model.nbodies; ++i)
-    if (model.joint_type[i] == JointType::FreeFlyer) data.q_tree(model.idx_q[i] + 6) = 1.0;
+    joint::neutral(model.joint_type[i], data.q_tree.data() + model.idx_q[i]);
   for (int i = 1; i < model.nbodies; ++i)
     jointPlacement(model, i, data.q_tree.data() + model.idx_q[i], data.liMi[i]);
   for (LoopClosure& l : model.loops) {
@@ -57,7 +61,8 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
       l.length = loopEndDistance(model, data, l);
       if (!(l.length > 0.0))
         throw ModelError("connecting rod '" + l.rod +
-                         "': its ends coincide at the initial configuration, so its length cannot be taken from it; "
+                         "': its ends coincide at the initial configuration, so its length cannot "
+                         "be taken from it; "
                          "give the length");
     }
     double other = 0.0;
@@ -65,10 +70,13 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
     try {
       root = solveLoopJoint(model, data, l, 1, &other);
     } catch (const ClosureError& e) {
-      throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)");
+      throw ClosureError(std::string(e.what()) +
+                         " (at the initial configuration, all joints at 0)");
     }
-    const bool revolute = !isPrismatic(model.joint_type[l.joint]);
-    const auto distance = [&](double x) { return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x); };
+    const bool revolute = isAngular(model.joint_type[l.joint]);
+    const auto distance = [&](double x) {
+      return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x);
+    };
     l.branch = distance(root) <= distance(other) ? 1 : -1;
     setLoopJoint(model, data, l, l.branch > 0 ? root : other);
   }

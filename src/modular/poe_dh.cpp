@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "modyn/errors.hpp"
-#include "modyn/model/manipulator.hpp"
+#include "modyn/manipulator.hpp"
 #include "modyn/modular/poe.hpp"
 
 namespace modyn::modular {

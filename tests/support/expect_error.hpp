@@ -1,5 +1,6 @@
 #pragma once
-// robot.init() must throw E with a message containing `part`.
+// Expected errors: robot.init() (expectInitError) or any statement
+// (EXPECT_ERROR) must throw the given exception with a message containing `part`.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -19,3 +20,14 @@ void expectInitError(Manipulator& robot, const std::string& part) {
 }
 
 }  // namespace modyn::test
+
+// `statement` must throw exception_type with a message containing `part`.
+#define EXPECT_ERROR(statement, exception_type, part)                                              \
+  do {                                                                                             \
+    try {                                                                                          \
+      (void)(statement);                                                                           \
+      ADD_FAILURE() << "no exception from: " #statement;                                           \
+    } catch (const exception_type& e_) {                                                           \
+      EXPECT_NE(std::string(e_.what()).find(part), std::string::npos) << "message: " << e_.what(); \
+    }                                                                                              \
+  } while (false)

@@ -5,8 +5,6 @@
 
 namespace modyn {
 
-using ConstVectorRef = const Eigen::Ref<const VectorX>&;
-
 // How a frame's velocity, acceleration or Jacobian is expressed.
 enum class ReferenceFrame {
   WorldAligned,  // at the frame origin, in world axes (the default)
@@ -42,8 +40,14 @@ Motion frameAcceleration(const Model& model, const Data& data, int frame,
 Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
                                   ReferenceFrame rf = ReferenceFrame::WorldAligned);
 
-// Size checks shared by the algorithms; throw ArgumentError naming the input.
+// Checks shared by the algorithms; each throws ArgumentError naming the input.
+// Sizes of q and of a velocity-sized vector:
 void checkConfiguration(const Model& model, ConstVectorRef q);
 void checkVelocity(const Model& model, ConstVectorRef v, const char* what = "v");
+// data was made for this model (Data(model)), not another one or the model
+// before a re-initialisation; one integer compare.
+void checkData(const Model& model, const Data& data);
+// A frame index in 0 .. frames.size()-1.
+void checkFrame(const Model& model, int frame, const char* who);
 
 }  // namespace modyn

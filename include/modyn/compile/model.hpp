@@ -5,35 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "modyn/joint/joint_type.hpp"
 #include "modyn/math/inertia.hpp"
 #include "modyn/model/joints.hpp"
 
 namespace modyn {
-
-// Joint motion of each body, dispatched by switch in the algorithms. The
-// axis-aligned revolute and prismatic kinds carry the axis sign in `axis`.
-enum class JointType : std::uint8_t {
-  Root,  // body 0, the world
-  RevoluteX,
-  RevoluteY,
-  RevoluteZ,
-  Revolute,  // general unit axis
-  PrismaticX,
-  PrismaticY,
-  PrismaticZ,
-  Prismatic,  // general unit axis
-  Screw,
-  FreeFlyer
-};
-const char* toString(JointType t);
-inline bool isRevolute(JointType t) {
-  return t == JointType::RevoluteX || t == JointType::RevoluteY || t == JointType::RevoluteZ ||
-         t == JointType::Revolute;
-}
-inline bool isPrismatic(JointType t) {
-  return t == JointType::PrismaticX || t == JointType::PrismaticY || t == JointType::PrismaticZ ||
-         t == JointType::Prismatic;
-}
 
 enum class FrameKind { Base, Joint, Link, Body, Port, Other };
 const char* toString(FrameKind k);
@@ -41,8 +17,8 @@ const char* toString(FrameKind k);
 // A named frame fixed to a body.
 struct Frame {
   std::string name;
-  int body = 0;            // body the frame is fixed to
-  Transform placement;     // body_T_frame
+  int body = 0;         // body the frame is fixed to
+  Transform placement;  // body_T_frame
   FrameKind kind = FrameKind::Other;
 };
 
@@ -77,9 +53,9 @@ struct MimicRecord {
 // drive): q_tree[q] = ratio * q[q_master] + offset, v_tree[v] = ratio * v[v_master].
 // Chains of mimics are resolved to the independent joint at their end.
 struct JointCoupling {
-  int body = 0;         // body of the coupled joint
-  int master = 0;       // body of the independent joint it follows
-  int q = 0, v = 0;     // its entries in the tree coordinates (>= nq, >= nv)
+  int body = 0;                    // body of the coupled joint
+  int master = 0;                  // body of the independent joint it follows
+  int q = 0, v = 0;                // its entries in the tree coordinates (>= nq, >= nv)
   int q_master = 0, v_master = 0;  // the master's entries in q, v
   double ratio = 1.0, offset = 0.0;
 };
@@ -88,24 +64,27 @@ struct JointCoupling {
 // (point_a on body_a, point_b on body_b) `length` apart, which determines the
 // loop's dependent joint. Solved analytically, in Model::loops order.
 struct LoopClosure {
-  std::string rod;         // name of the connecting rod
+  std::string rod;  // name of the connecting rod
   int body_a = 0, body_b = 0;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // rod ends in body axes
-  double length = 0.0;     // m
-  int joint = 0;           // body of the dependent joint the loop solves
-  int joint_side = 1;      // +1: the joint moves end a (it supports body_a), -1: end b
-  int lca = 0;             // lowest common ancestor of body_a and body_b
-  std::vector<int> path;   // bodies of the loop: body_a and body_b up to the lca (excluded)
+  double length = 0.0;                                           // m
+  int joint = 0;               // body of the dependent joint the loop solves
+  int joint_side = 1;          // +1: the joint moves end a (it supports body_a), -1: end b
+  int lca = 0;                 // lowest common ancestor of body_a and body_b
+  std::vector<int> path;       // bodies of the loop: body_a and body_b up to the lca (excluded)
   std::vector<int> path_side;  // per path body: +1 on end a's side, -1 on end b's
-  int branch = 1;          // which root of the closure equation (chosen at the initial configuration)
+  int branch = 1;  // which root of the closure equation (chosen at the initial configuration)
   // A uniform slender rod of `mass` is three point masses: mass/6 at each end
   // (added to body_a's and body_b's inertia) and 2 mass/3 at its middle, which
   // moves with the mean of the ends (this term, in the algorithms).
-  double mass = 0.0;       // kg
+  double mass = 0.0;  // kg
 };
 
 struct Model {
   std::string name;
+  // A number unique to each compile() in this process (copies keep it): the
+  // Data made from a model carries it, and the algorithms check the two match.
+  std::uint64_t id = 0;
   int nbodies = 1;  // bodies including the world (body 0)
   int nq = 0;       // configuration size: the independent coordinates
   int nv = 0;       // velocity size (degrees of freedom)
@@ -116,30 +95,31 @@ struct Model {
   Vector3 gravity{0.0, 0.0, -9.81};
 
   // --- per body (nbodies); index 0 is the world and has no joint ---
-  std::vector<int> parent;                // parent body, -1 for the world
-  std::vector<JointType> joint_type;      // motion of the joint into the body
-  std::vector<Vector3> axis;              // unit joint axis in the joint frame
-  std::vector<double> pitch;              // screw pitch, m/rad
-  std::vector<Transform> placement;       // parent_T_joint: joint frame in the parent body
-  std::vector<Inertia> inertia;           // all mass rigidly attached to the body, body frame
-  std::vector<int> idx_q;                 // first index of the joint in the tree q (< nq: in q itself)
-  std::vector<int> idx_v;                 // first index of the joint in the tree v (< nv: in v itself)
-  std::vector<int> nq_joint;              // q entries of the joint
-  std::vector<int> nv_joint;              // v entries of the joint
-  std::vector<std::string> joint_names;   // name of the joint into each body ("" for world)
-  std::vector<std::string> body_names;    // name of each body (first link after the joint)
-  std::vector<JointLimits> limits;        // of the joint into each body
+  std::vector<int> parent;            // parent body, -1 for the world
+  std::vector<JointType> joint_type;  // motion of the joint into the body
+  std::vector<Vector3> axis;          // unit joint axis in the joint frame
+  std::vector<double> pitch;          // screw pitch, m/rad
+  std::vector<Transform> placement;   // parent_T_joint: joint frame in the parent body
+  std::vector<Inertia> inertia;       // all mass rigidly attached to the body, body frame
+  std::vector<int> idx_q;             // first index of the joint in the tree q (< nq: in q itself)
+  std::vector<int> idx_v;             // first index of the joint in the tree v (< nv: in v itself)
+  std::vector<int> nq_joint;          // q entries of the joint
+  std::vector<int> nv_joint;          // v entries of the joint
+  std::vector<std::string> joint_names;  // name of the joint into each body ("" for world)
+  std::vector<std::string> body_names;   // name of each body (first link after the joint)
+  std::vector<JointLimits> limits;       // of the joint into each body
   // Joint drives and springs (1-coordinate joints; zero otherwise), per body:
-  std::vector<double> armature;           // reflected rotor inertia ratio^2 * J_rotor
-  std::vector<double> gear_ratio;         // recorded for users (motor / joint)
-  std::vector<double> damping;            // viscous friction + spring damping
-  std::vector<double> coulomb;            // Coulomb friction magnitude
-  std::vector<double> stiffness;          // joint spring stiffness
-  std::vector<double> rest;               // joint spring rest position
-  // Supporting bodies of body i, root first, ending with i (world excluded):
-  // support[support_begin[i] .. support_begin[i+1]).
-  std::vector<int> support_begin;  // (nbodies + 1)
-  std::vector<int> support;
+  std::vector<double> armature;    // reflected rotor inertia ratio^2 * J_rotor
+  std::vector<double> gear_ratio;  // recorded for users (motor / joint)
+  std::vector<double> damping;     // viscous friction + spring damping
+  std::vector<double> coulomb;     // Coulomb friction magnitude
+  std::vector<double> stiffness;   // joint spring stiffness
+  std::vector<double> rest;        // joint spring rest position
+  // Joints from the world to body i, i included (0 for the world). The
+  // supporting bodies themselves are found by walking `parent` (O(depth),
+  // nothing stored per pair: a 10,000-joint chain would need 5e7 entries);
+  // detail::supportRootFirst lists them root first.
+  std::vector<int> depth;  // (nbodies)
 
   // --- force elements ---
   std::vector<SpringElement> springs;
@@ -166,7 +146,7 @@ struct Model {
   }
 
   // --- records ---
-  std::vector<MimicRecord> mimics;  // as written, coupled or not (URDF export)
+  std::vector<MimicRecord> mimics;    // as written, coupled or not (URDF export)
   std::vector<std::string> warnings;  // non-fatal findings of compile (e.g. lenient inertia)
 
   int njoints() const { return nbodies - 1; }
@@ -178,7 +158,10 @@ struct Model {
   // Names of the independent joints in q order (one per joint, free-flyers
   // included; coupled joints are not in q).
   std::vector<std::string> jointNamesInOrder() const;
+  // Every mass of the model, including what is rigidly fixed to the world (body 0).
   double totalMass() const;
+  // The mass that joints move: bodies 1.. (Pinocchio's computeTotalMass).
+  double movingMass() const;
 };
 
 }  // namespace modyn

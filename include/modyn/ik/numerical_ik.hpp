@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "modyn/ik/dh.hpp"
+#include "modyn/algorithms/dh.hpp"
 
 namespace modyn {
 
@@ -46,7 +46,8 @@ enum class Formulation { Poe, DenavitHartenberg };
 
 enum class IkStatus {
   Success,
-  BudgetExhausted,  // no configuration within tolerance found within time/restarts: likely unreachable
+  BudgetExhausted,  // no configuration within tolerance found within time/restarts: likely
+                    // unreachable
   JointLimits,      // the best configuration found is pinned at joint limits, and without
                     // the limits the iteration from it converges: the limits block the target
   NotConverged      // only for single attempts without restarts: iteration limit reached
@@ -60,19 +61,20 @@ struct IkOptions {
   double position_tolerance = 1e-6;     // m, |p_d - p|
   double orientation_tolerance = 1e-6;  // rad, angle of R_d R^T
   std::chrono::microseconds time_budget{5000};
-  int max_iterations = 60;    // per attempt (initial guess or restart)
-  int max_restarts = -1;      // -1: unlimited within the time budget
-  std::uint64_t seed = 42;    // RNG of the restarts
-  double damping_bias = 1e-4; // w in lambda = mu (E + w)
+  int max_iterations = 60;     // per attempt (initial guess or restart)
+  int max_restarts = -1;       // -1: unlimited within the time budget
+  std::uint64_t seed = 42;     // RNG of the restarts
+  double damping_bias = 1e-4;  // w in lambda = mu (E + w)
 };
 
 struct IkResult {
   bool success = false;
   IkStatus status = IkStatus::BudgetExhausted;
-  VectorX q;                       // model.nq entries; the best configuration found on failure
-  double position_error = 0.0;     // m
-  double orientation_error = 0.0;  // rad (0 for position-only targets is not implied: it is measured)
-  int iterations = 0;              // Newton steps over all attempts
+  VectorX q;                    // model.nq entries; the best configuration found on failure
+  double position_error = 0.0;  // m
+  double orientation_error =
+      0.0;             // rad (0 for position-only targets is not implied: it is measured)
+  int iterations = 0;  // Newton steps over all attempts
   int restarts = 0;
   double time_us = 0.0;
   std::string message() const;  // one line: success, or why it failed
@@ -116,7 +118,8 @@ class NumericalIk {
 
  private:
   // One attempt from qc_ (chain coordinates); true when converged.
-  bool attempt(const Transform& target, int& iterations, const std::chrono::steady_clock::time_point& deadline);
+  bool attempt(const Transform& target, int& iterations,
+               const std::chrono::steady_clock::time_point& deadline);
   // Pose of the frame at chain coordinates x, into T_.
   void evalPose(const VectorX& x);
   // Jacobian (6 x n) at the coordinates last passed to evalPose, into J_.
@@ -136,14 +139,14 @@ class NumericalIk {
   std::vector<int> chain_v_;  // v index (Jacobian column) of each chain coordinate
   std::vector<char> wraps_;   // revolute without limits
   int n_ = 0;
-  VectorX lo_, hi_;           // model.nq entries
-  VectorX clo_, chi_;         // chain bounds
-  VectorX rlo_, rhi_;         // chain sampling bounds (finite)
-  VectorX qfull_;             // full configuration used for forward kinematics
+  VectorX lo_, hi_;    // model.nq entries
+  VectorX clo_, chi_;  // chain bounds
+  VectorX rlo_, rhi_;  // chain sampling bounds (finite)
+  VectorX qfull_;      // full configuration used for forward kinematics
   VectorX qc_, qn_, dq_, best_, start_;
-  Matrix6X J_;                // chain Jacobian (6 x n) at qc_
-  Matrix6X Jw_;               // working copy of J_ with joints locked at limits
-  Matrix6X Jd_;               // D-H formulation: Jacobian of the last evalPose
+  Matrix6X J_;   // chain Jacobian (6 x n) at qc_
+  Matrix6X Jw_;  // working copy of J_ with joints locked at limits
+  Matrix6X Jd_;  // D-H formulation: Jacobian of the last evalPose
   double best_cost_ = 0.0;
   bool unconstrained_ = false;  // failure diagnosis: iterate without the limits
   Transform T_;

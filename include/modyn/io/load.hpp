@@ -3,7 +3,7 @@
 #include <memory>
 #include <string>
 
-#include "modyn/model/manipulator.hpp"
+#include "modyn/manipulator.hpp"
 
 namespace modyn {
 

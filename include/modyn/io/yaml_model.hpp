@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "modyn/model/manipulator.hpp"
+#include "modyn/manipulator.hpp"
 
 namespace modyn {
 
@@ -15,7 +15,8 @@ struct YamlOptions {
 
 // Parse and init() a model file. Throws ParseError ("file:line: what").
 std::unique_ptr<Manipulator> loadYaml(const std::string& path, const YamlOptions& options = {});
-std::unique_ptr<Manipulator> loadYamlString(const std::string& text, const YamlOptions& options = {},
+std::unique_ptr<Manipulator> loadYamlString(const std::string& text,
+                                            const YamlOptions& options = {},
                                             const std::string& source_name = "<string>");
 
 }  // namespace modyn

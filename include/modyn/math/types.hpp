@@ -13,6 +13,8 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using VectorX = Eigen::VectorXd;
 using MatrixX = Eigen::MatrixXd;
 using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+// Read-only vector arguments of the algorithms (any contiguous double vector).
+using ConstVectorRef = const Eigen::Ref<const VectorX>&;
 
 // Skew-symmetric matrix [v]x such that skew(v) * w == v.cross(w).
 inline Matrix3 skew(const Vector3& v) {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "modyn/model/manipulator.hpp"
+#include "modyn/manipulator.hpp"
 #include "modyn/modular/kinematic_graph.hpp"
 
 namespace modyn::modular {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "modyn/algorithms/dh.hpp"
 #include "modyn/algorithms/kinematics.hpp"
-#include "modyn/ik/dh.hpp"
 #include "modyn/math/inertia.hpp"
 #include "modyn/modular/kinematic_graph.hpp"
 
@@ -73,7 +73,7 @@ const Matrix6X& poeJacobian(const PoeModel& poe, PoeData& data, int joint,
 
 // Standard D-H parameters of a serial POE chain whose tool is link_T_tool on
 // the last link: the chain is turned into a Model and read by dhFromModel(), so
-// the conventions (and the uniqueness rules) are those of modyn/ik/dh.hpp.
+// the conventions (and the uniqueness rules) are those of modyn/algorithms/dh.hpp.
 // A prismatic twist has no axis line; the line through the origin of the
 // parent link frame is taken (where D-H frames put it). Throws ArgumentError
 // for a chain that is empty, not serial, or has a twist that is not a unit

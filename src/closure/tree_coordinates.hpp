@@ -9,8 +9,8 @@
 // of G depend on q (data.G_tree), and their accelerations add a velocity term
 // (data.loop_gamma).
 // Without couplings the tree coordinates are the inputs themselves: no copy.
-#include "loop_closure.hpp"
-#include "modyn/algorithms/kinematics.hpp"
+#include "closure/loop_closure.hpp"
+#include "modyn/compile/data.hpp"
 
 namespace modyn::detail {
 
@@ -100,7 +100,8 @@ inline void foldMatrix(const Model& m, Data& d, const MatrixX& tree, MatrixX& ou
     out.row(c.v_master) += c.ratio * tree.row(c.v).head(n);
   }
   for (const JointCoupling& a : m.couplings)
-    for (const JointCoupling& b : m.couplings) out(a.v_master, b.v_master) += a.ratio * b.ratio * tree(a.v, b.v);
+    for (const JointCoupling& b : m.couplings)
+      out(a.v_master, b.v_master) += a.ratio * b.ratio * tree(a.v, b.v);
 }
 
 }  // namespace modyn::detail

@@ -1,4 +1,4 @@
-#include "modyn/ik/dh.hpp"
+#include "modyn/algorithms/dh.hpp"
 
 #include <cmath>
 
@@ -12,11 +12,9 @@ std::vector<int> chainJoints(const Model& model, int frame) {
                         model.name + "'");
   const int body = model.frames[frame].body;
   std::vector<int> out;
-  for (int k = model.support_begin[body]; k < model.support_begin[body + 1]; ++k) {
-    const int i = model.support[k];
+  for (int i = body; i > 0; i = model.parent[i])
     if (model.nv_joint[i] > 0) out.push_back(i);
-  }
-  return out;
+  return {out.rbegin(), out.rend()};  // root first
 }
 
 namespace {

@@ -1,4 +1,4 @@
-#include "modyn/model/manipulator.hpp"
+#include "modyn/manipulator.hpp"
 
 #include <deque>
 #include <unordered_set>
@@ -87,7 +87,8 @@ const Matrix6X& Manipulator::do_Jacobian(const VectorX& q, const std::string& fr
   return computeFrameJacobian(model(), data(), q, model().frameId(frame));
 }
 const Transform& Manipulator::framePose(const std::string& frame) const {
-  return data_->oMf.at(model().frameId(frame));
+  const int id = model().frameId(frame);  // throws before init()
+  return data_->oMf[static_cast<size_t>(id)];
 }
 
 }  // namespace modyn

@@ -61,6 +61,8 @@ class Manipulator {
   std::optional<Data> data_;
 };
 
-inline void connect(Manipulator& robot, Base& base) { robot.setBase(base); }
+inline void connect(Manipulator& robot, Base& base) {
+  robot.setBase(base);
+}
 
 }  // namespace modyn

@@ -8,12 +8,13 @@
 // kept. Rates and accelerations come from the differentiated constraint
 //   e . (v_a - v_b) = 0,   |v_a - v_b|^2 + e . (acc_a - acc_b) = 0,  e = p_a - p_b,
 // solved for the dependent joint, given every joint solved before it.
-#include "loop_closure.hpp"
+#include "closure/loop_closure.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "joint_kernels.hpp"
+#include "compile/model_joints.hpp"
+#include "compile/support_path.hpp"
 #include "modyn/errors.hpp"
 
 namespace modyn::detail {
@@ -24,11 +25,12 @@ namespace {
 // data.liMi; with `from`, only that supporting body and those after it.
 void composeSupport(const Model& m, Data& d, int body, int from = -1) {
   d.oMi[0] = Transform::Identity();
-  int k = m.support_begin[body];
+  const std::span<const int> support = supportRootFirst(m, d, body);
+  size_t k = 0;
   if (from >= 0)
-    while (m.support[k] != from) ++k;
-  for (; k < m.support_begin[body + 1]; ++k) {
-    const int i = m.support[k];
+    while (support[k] != from) ++k;
+  for (; k < support.size(); ++k) {
+    const int i = support[k];
     d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
   }
 }
@@ -39,8 +41,7 @@ void supportMotions(const Model& m, Data& d, int body) {
   d.oMi[0] = Transform::Identity();
   d.v[0] = Motion::Zero();
   d.a[0] = Motion::Zero();
-  for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
-    const int i = m.support[k];
+  for (const int i : supportRootFirst(m, d, body)) {
     d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
     const Motion vj = jointMotion(m, i, d.v_tree.data() + m.idx_v[i]);
     d.v[i] = actInv(d.liMi[i], d.v[m.parent[i]]) + vj;
@@ -56,16 +57,20 @@ Vector3 pointJacobianColumn(const Model& m, const Data& d, int j, const Vector3&
 }
 
 std::string describeLoop(const Model& m, const LoopClosure& l) {
-  return "loop closed by connecting rod '" + l.rod + "' (dependent joint '" + m.joint_names[l.joint] + "')";
+  return "loop closed by connecting rod '" + l.rod + "' (dependent joint '" +
+         m.joint_names[l.joint] + "')";
 }
 
-double wrapAngle(double x) { return std::remainder(x, 2.0 * M_PI); }
+double wrapAngle(double x) {
+  return std::remainder(x, 2.0 * M_PI);
+}
 
 // Coefficient of joint j's rate in e . (v_a - v_b); j is on end a's path
 // (side > 0) or end b's.
-double rateCoefficient(const Model& m, const Data& d, int j, int side, const Vector3& pa, const Vector3& pb,
-                       const Vector3& e) {
-  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, pa)) : -e.dot(pointJacobianColumn(m, d, j, pb));
+double rateCoefficient(const Model& m, const Data& d, int j, int side, const Vector3& pa,
+                       const Vector3& pb, const Vector3& e) {
+  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, pa))
+                  : -e.dot(pointJacobianColumn(m, d, j, pb));
 }
 
 // row += scale * (d q_tree[j] / d q): joint j independent, coupled, or solved
@@ -83,11 +88,13 @@ double loopEndDistance(const Model& m, Data& d, const LoopClosure& l) {
   return (pa - d.oMi[l.body_b].act(l.point_b)).norm();
 }
 
-double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root) {
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
+                      double* other_root) {
   const int j = l.joint;
   // Pose of the dependent joint's frame and its body's placement of the near end.
   const bool joint_on_a = l.joint_side > 0;
-  const int near_body = joint_on_a ? l.body_a : l.body_b, far_body = joint_on_a ? l.body_b : l.body_a;
+  const int near_body = joint_on_a ? l.body_a : l.body_b,
+            far_body = joint_on_a ? l.body_b : l.body_a;
   const Vector3& near_point = joint_on_a ? l.point_a : l.point_b;
   const Vector3& far_point = joint_on_a ? l.point_b : l.point_a;
   // The dependent joint's own placement may be stale: x below does not depend on it.
@@ -106,9 +113,10 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
     double disc = b * b - w.squaredNorm() + L2;
     if (disc < 0.0) {
       if (disc < -1e-12 * (L2 + w.squaredNorm()))
-        throw ClosureError(describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
-                           std::to_string(l.length) + " m cannot reach along the joint axis (closest miss " +
-                           std::to_string(std::sqrt(std::max(0.0, w.squaredNorm() - b * b)) - l.length) + " m)");
+        throw ClosureError(
+            describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
+            std::to_string(l.length) + " m cannot reach along the joint axis (closest miss " +
+            std::to_string(std::sqrt(std::max(0.0, w.squaredNorm() - b * b)) - l.length) + " m)");
       disc = 0.0;
     }
     roots[0] = -b + std::sqrt(disc);
@@ -120,14 +128,16 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
     const double K = x.squaredNorm() + u.squaredNorm() - 2.0 * ax * au - L2;
     const double rho = std::hypot(P, Q);
     if (!(rho > 1e-12 * (x.squaredNorm() + u.squaredNorm() + L2)))
-      throw ClosureError(describeLoop(m, l) + ": the joint does not change the rod's end distance at this "
+      throw ClosureError(describeLoop(m, l) +
+                         ": the joint does not change the rod's end distance at this "
                          "configuration (its end lies on the joint axis)");
     double c = -K / rho;
     if (std::abs(c) > 1.0) {
       if (std::abs(c) > 1.0 + 1e-10)
-        throw ClosureError(describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
-                           std::to_string(l.length) + " m is " + (c > 0 ? "too long" : "too short") +
-                           " for the loop (closure equation needs cos = " + std::to_string(c) + ")");
+        throw ClosureError(
+            describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
+            std::to_string(l.length) + " m is " + (c > 0 ? "too long" : "too short") +
+            " for the loop (closure equation needs cos = " + std::to_string(c) + ")");
       c = c > 0 ? 1.0 : -1.0;
     }
     const double theta = std::atan2(Q, P), s = std::acos(c);
@@ -155,7 +165,8 @@ void addRodMiddleForces(const Model& m, Data& d) {
       const Motion& a = d.a[body];
       return d.oMi[body].R * (a.v + a.w.cross(r) + v.w.cross(v.v + v.w.cross(r)));
     };
-    const Vector3 half = (2.0 * l.mass / 3.0) * 0.5 * (acc(l.body_a, l.point_a) + acc(l.body_b, l.point_b)) * 0.5;
+    const Vector3 half =
+        (2.0 * l.mass / 3.0) * 0.5 * (acc(l.body_a, l.point_a) + acc(l.body_b, l.point_b)) * 0.5;
     for (int side = 0; side < 2; ++side) {
       const int body = side == 0 ? l.body_a : l.body_b;
       const Vector3& r = side == 0 ? l.point_a : l.point_b;
@@ -174,8 +185,7 @@ void addRodMiddleInertia(const Model& m, Data& d, MatrixX& M_tree) {
     for (int side = 0; side < 2; ++side) {
       const int body = side == 0 ? l.body_a : l.body_b;
       const Vector3 p = d.oMi[body].act(side == 0 ? l.point_a : l.point_b);
-      for (int k = m.support_begin[body]; k < m.support_begin[body + 1]; ++k) {
-        const int j = m.support[k];
+      for (int j = body; j > 0; j = m.parent[j]) {
         for (int c = 0; c < m.nv_joint[j]; ++c) {
           const Motion S = jointAxisMotion(m, j, c);
           const Transform& T = d.oMi[j];
@@ -192,7 +202,8 @@ double rodMiddleKineticEnergy(const Model& m, const Data& d) {
   for (const LoopClosure& l : m.loops)
     if (l.mass > 0.0)
       T += 0.5 * (2.0 * l.mass / 3.0) *
-           (0.5 * (pointVelocity(d, l.body_a, l.point_a) + pointVelocity(d, l.body_b, l.point_b))).squaredNorm();
+           (0.5 * (pointVelocity(d, l.body_a, l.point_a) + pointVelocity(d, l.body_b, l.point_b)))
+               .squaredNorm();
   return T;
 }
 
@@ -200,7 +211,8 @@ double rodMiddlePotentialEnergy(const Model& m, const Data& d) {
   double V = 0.0;
   for (const LoopClosure& l : m.loops)
     if (l.mass > 0.0)
-      V -= (2.0 * l.mass / 3.0) * m.gravity.dot(0.5 * (d.oMi[l.body_a].act(l.point_a) + d.oMi[l.body_b].act(l.point_b)));
+      V -= (2.0 * l.mass / 3.0) *
+           m.gravity.dot(0.5 * (d.oMi[l.body_a].act(l.point_a) + d.oMi[l.body_b].act(l.point_b)));
   return V;
 }
 
@@ -226,19 +238,22 @@ void solveLoopPositions(const Model& m, Data& d) {
     const Vector3 e = pa - pb;
     const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
     if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
-      throw ClosureError(describeLoop(m, l) + " is singular at this configuration: the dependent joint cannot move "
+      throw ClosureError(describeLoop(m, l) +
+                         " is singular at this configuration: the dependent joint cannot move "
                          "the rod's ends along the rod, so its rate is not determined");
     const Eigen::Index row = m.idx_v[l.joint];
     d.G_tree.row(row).setZero();
     for (size_t p = 0; p < l.path.size(); ++p) {
       const int b = l.path[p];
-      if (b != l.joint) addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) / cj, row);
+      if (b != l.joint)
+        addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) / cj, row);
     }
   }
 }
 
 void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_tree) {
-  for (const LoopClosure& l : m.loops) v_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(v);
+  for (const LoopClosure& l : m.loops)
+    v_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(v);
 }
 
 void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree) {
@@ -271,7 +286,8 @@ void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& 
     }
     const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
     d.loop_gamma(static_cast<Eigen::Index>(k)) = -rhs / cj;
-    a_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(a) + d.loop_gamma(static_cast<Eigen::Index>(k));
+    a_tree(m.idx_v[l.joint]) =
+        d.G_tree.row(m.idx_v[l.joint]).dot(a) + d.loop_gamma(static_cast<Eigen::Index>(k));
   }
 }
 

@@ -2,7 +2,7 @@
 // Closed loops through connecting rods, solved analytically one dependent
 // joint at a time in Model::loops order (see loop_closure.cpp). Used by the
 // tree-coordinate expansion (coupling.hpp) and by compile (branches, lengths).
-#include "modyn/algorithms/kinematics.hpp"
+#include "modyn/compile/data.hpp"
 
 namespace modyn::detail {
 
@@ -16,7 +16,8 @@ double loopEndDistance(const Model& m, Data& d, const LoopClosure& l);
 // The dependent joint's value closing loop `l` given every other joint; the
 // root `branch` (+1/-1), the other in *other_root. Throws ClosureError when
 // the rod cannot close the loop.
-double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch, double* other_root);
+double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
+                      double* other_root);
 // The loop's dependent joint set to q: its entry of data.q_tree and its placement.
 void setLoopJoint(const Model& m, Data& d, const LoopClosure& l, double q);
 

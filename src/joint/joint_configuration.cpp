@@ -1,0 +1,137 @@
+#include "joint_configuration.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "modyn/math/lie.hpp"
+
+namespace modyn::joint {
+
+namespace {
+
+// Span drawn within for an unlimited side of a one-coordinate joint.
+double defaultSpan(JointType t) {
+  return isPrismatic(t) ? 1.0 : M_PI;
+}
+
+Transform freePose(const double* q) {
+  const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
+  return Transform(quat.normalized().toRotationMatrix(), Vector3(q[0], q[1], q[2]));
+}
+
+void setFreePose(const Transform& T, double* out) {
+  Eigen::Quaterniond qn(T.R);
+  qn.normalize();
+  for (int k = 0; k < 3; ++k) out[k] = T.p(k);
+  out[3] = qn.x();
+  out[4] = qn.y();
+  out[5] = qn.z();
+  out[6] = qn.w();
+}
+
+}  // namespace
+
+void neutral(JointType t, double* q) {
+  switch (t) {
+    case JointType::Root:
+      return;
+    case JointType::RevoluteX:
+    case JointType::RevoluteY:
+    case JointType::RevoluteZ:
+    case JointType::Revolute:
+    case JointType::PrismaticX:
+    case JointType::PrismaticY:
+    case JointType::PrismaticZ:
+    case JointType::Prismatic:
+    case JointType::Screw:
+      q[0] = 0.0;
+      return;
+    case JointType::FreeFlyer:
+      std::fill(q, q + 6, 0.0);
+      q[6] = 1.0;
+      return;
+  }
+}
+
+void random(JointType t, double lower, double upper, std::mt19937_64& rng, double* q) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  switch (t) {
+    case JointType::Root:
+      return;
+    case JointType::RevoluteX:
+    case JointType::RevoluteY:
+    case JointType::RevoluteZ:
+    case JointType::Revolute:
+    case JointType::PrismaticX:
+    case JointType::PrismaticY:
+    case JointType::PrismaticZ:
+    case JointType::Prismatic:
+    case JointType::Screw: {
+      const double lo = std::max(lower, -defaultSpan(t));
+      const double hi = std::min(upper, defaultSpan(t));
+      q[0] = lo + (hi - lo) * u(rng);
+      return;
+    }
+    case JointType::FreeFlyer: {
+      std::normal_distribution<double> n(0.0, 1.0);
+      for (int k = 0; k < 3; ++k) q[k] = 2.0 * u(rng) - 1.0;
+      Eigen::Quaterniond quat(n(rng), n(rng), n(rng), n(rng));  // uniform on SO(3) once normalized
+      quat.normalize();
+      q[3] = quat.x();
+      q[4] = quat.y();
+      q[5] = quat.z();
+      q[6] = quat.w();
+      return;
+    }
+  }
+}
+
+void integrate(JointType t, const double* q, const double* v, double dt, double* out) {
+  switch (t) {
+    case JointType::Root:
+      return;
+    case JointType::RevoluteX:
+    case JointType::RevoluteY:
+    case JointType::RevoluteZ:
+    case JointType::Revolute:
+    case JointType::PrismaticX:
+    case JointType::PrismaticY:
+    case JointType::PrismaticZ:
+    case JointType::Prismatic:
+    case JointType::Screw:
+      out[0] = q[0] + v[0] * dt;
+      return;
+    case JointType::FreeFlyer: {
+      const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
+      const Transform T(quat.toRotationMatrix(), Vector3(q[0], q[1], q[2]));
+      const Motion step(Vector3(v[0], v[1], v[2]) * dt, Vector3(v[3], v[4], v[5]) * dt);
+      setFreePose(T * expSE3(step), out);
+      return;
+    }
+  }
+}
+
+void difference(JointType t, const double* q0, const double* q1, double* v) {
+  switch (t) {
+    case JointType::Root:
+      return;
+    case JointType::RevoluteX:
+    case JointType::RevoluteY:
+    case JointType::RevoluteZ:
+    case JointType::Revolute:
+    case JointType::PrismaticX:
+    case JointType::PrismaticY:
+    case JointType::PrismaticZ:
+    case JointType::Prismatic:
+    case JointType::Screw:
+      v[0] = q1[0] - q0[0];
+      return;
+    case JointType::FreeFlyer: {
+      const Vector6 d = logSE3(freePose(q0).inverseTimes(freePose(q1))).vector();
+      for (int k = 0; k < 6; ++k) v[k] = d(k);
+      return;
+    }
+  }
+}
+
+}  // namespace modyn::joint
