@@ -71,7 +71,8 @@ TEST(Allocations, DynamicsAllocateNothing) {
     };
     // The first call of crba sizes the mass matrix (Data::reserveMassMatrix);
     // that is set-up, and it allocates. Every later call allocates nothing.
-    EXPECT_GT(test::allocationsDuring(calls), 0u);
+    const std::size_t first = test::allocationsDuring(calls);
+    if (test::countsMalloc()) EXPECT_GT(first, 0u);  // Eigen allocates through malloc
     const std::size_t n = test::allocationsDuring(calls);
     EXPECT_EQ(n, 0u);
   }

@@ -43,8 +43,11 @@ Data::Data(const Model& model)
 
 void Data::reserveMassMatrix(const Model& model) {
   if (M.rows() == model.nv && M.cols() == model.nv) return;
-  M = MatrixX::Zero(model.nv, model.nv);
-  llt = Eigen::LLT<MatrixX>(model.nv);
+  // A factorisation of the identity sizes the Cholesky workspace (assigning
+  // LLT(nv) would copy its uninitialised status, undefined behaviour).
+  M = MatrixX::Identity(model.nv, model.nv);
+  llt.compute(M);
+  M.setZero();
   if (!model.hasCouplings()) return;
   M_tree = MatrixX::Zero(model.nv_tree, model.nv_tree);
   if (!model.loops.empty()) MG_tree = MatrixX::Zero(model.nv_tree, model.nv);
