@@ -4,6 +4,9 @@
 // spherical-wrist 6R arms built from components.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 
@@ -18,7 +21,8 @@ namespace {
 
 double wrappedDistance(const VectorX& a, const VectorX& b) {
   double d = 0.0;
-  for (int k = 0; k < a.size(); ++k) d = std::max(d, std::abs(std::remainder(a(k) - b(k), 2 * M_PI)));
+  for (int k = 0; k < a.size(); ++k)
+    d = std::max(d, std::abs(std::remainder(a(k) - b(k), 2 * M_PI)));
   return d;
 }
 
@@ -54,14 +58,17 @@ std::unique_ptr<Manipulator> randomPieperArm(std::mt19937_64& rng) {
     connect(j.frame_b, l.frame_a);
     prev = &l.frame_b;
   }
-  auto& tool = robot->add<Body>(MassProperties{0.1, Vector3::Zero(), Matrix3::Identity() * 1e-3}, "tool");
+  auto& tool =
+      robot->add<Body>(MassProperties{0.1, Vector3::Zero(), Matrix3::Identity() * 1e-3}, "tool");
   connect(*prev, tool.frame_a);
   connect(*robot, base);
   robot->init();
   return robot;
 }
 
-VectorX randomQ(const Model& m, std::mt19937_64& rng) { return randomConfiguration(m, rng); }
+VectorX randomQ(const Model& m, std::mt19937_64& rng) {
+  return randomConfiguration(m, rng);
+}
 
 // Every solution reproduces the pose (1e-10), lies within the limits, and the
 // generating configuration is among them. Returns the number of solutions.
@@ -99,7 +106,8 @@ TEST(Subproblems, SolutionsSatisfyTheirEquations) {
     const Vector3 w1 = rv().normalized(), w2 = rv().normalized(), u = rv(), d = rv(), a = rv();
     const double th1 = ang(rng), th2 = ang(rng);
     // 1
-    EXPECT_NEAR(std::remainder(ik::subproblem1(w1, u, expSO3(w1 * th1) * u) - th1, 2 * M_PI), 0.0, 1e-10);
+    EXPECT_NEAR(std::remainder(ik::subproblem1(w1, u, expSO3(w1 * th1) * u) - th1, 2 * M_PI), 0.0,
+                1e-10);
     // 2
     const Vector3 v = expSO3(w1 * th1) * expSO3(w2 * th2) * u;
     double s1[2], s2[2];
@@ -174,7 +182,8 @@ TEST(AnalyticIk, Ur5FromItsUrdf) {
       bool among = false;
       for (size_t k = 0; k < closed.size(); ++k)
         if (wrappedDistance(r.q, closed[k]) < 1e-4) among = hit[k] = true;
-      EXPECT_TRUE(among) << "numerical solution missing from the closed form: " << r.q.transpose() << " perr " << r.position_error << " closed " << closed.size();
+      EXPECT_TRUE(among) << "numerical solution missing from the closed form: " << r.q.transpose()
+                         << " perr " << r.position_error << " closed " << closed.size();
     }
     complete += std::count(hit.begin(), hit.end(), true) == static_cast<long>(closed.size());
   }
@@ -281,4 +290,36 @@ TEST(AnalyticIk, RegisteredPluginIsFoundFirstAndChecked) {
   // Other models still get the built-in solvers.
   const auto ur5 = loadUrdf(test::sharedPath("robots/ur5.urdf"));
   EXPECT_STREQ(findAnalyticIk(ur5->model(), ur5->model().frameId("tool0"))->name(), "ur");
+}
+
+// Outlives the test: the factories registered below stay in the registry.
+std::atomic<int> g_declined{0};
+
+TEST(AnalyticIk, RegistryIsSafeFromSeveralThreads) {
+  // Threads register factories and look solvers up at the same time; every
+  // lookup must give the built-in UR solver (the factories decline UR5), and
+  // nothing may crash (run under the sanitizer build, races are reported).
+  const auto ur5 = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  const Model& m = ur5->model();
+  const int frame = m.frameId("tool0");
+  std::atomic<int> found{0};
+  const int declined_before = g_declined.load();
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 50; ++k) {
+        registerAnalyticIk("decline-" + std::to_string(t) + "-" + std::to_string(k),
+                           [](const Model&, int) -> std::unique_ptr<AnalyticIk> {
+                             ++g_declined;
+                             return nullptr;
+                           });
+        auto ik = findAnalyticIk(m, frame);
+        if (ik && std::string(ik->name()) == "ur") ++found;
+      }
+    });
+  for (std::thread& th : threads) th.join();
+  EXPECT_EQ(found.load(), 200);
+  // Each lookup tried at least the factory its own thread had just registered.
+  EXPECT_GE(g_declined.load() - declined_before, 200);
+  EXPECT_THROW(registerAnalyticIk("empty", AnalyticIkFactory()), ArgumentError);
 }

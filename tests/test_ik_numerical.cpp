@@ -18,7 +18,8 @@ struct RobotCase {
   const char* file;
   const char* frame;
 };
-const RobotCase kRobots[] = {{"ur5", "tool0"}, {"panda", "panda_hand_tcp"}, {"iiwa14", "iiwa_link_ee"}};
+const RobotCase kRobots[] = {
+    {"ur5", "tool0"}, {"panda", "panda_hand_tcp"}, {"iiwa14", "iiwa_link_ee"}};
 
 std::unique_ptr<Manipulator> load(const char* name) {
   return loadUrdf(test::sharedPath(std::string("robots/") + name + ".urdf"));
@@ -57,11 +58,14 @@ std::unique_ptr<Manipulator> planar2R(double lower, double upper) {
   auto robot = std::make_unique<Manipulator>("planar2r");
   auto& base = robot->add<Base>("base");
   auto& j1 = robot->add<RevoluteJoint>(Axis::Z, "j1");
-  auto& l1 = robot->add<Link>(Transform::Translation({1, 0, 0}), MassProperties{1.0, {0.5, 0, 0}, Matrix3::Identity() * 0.01}, "l1");
+  auto& l1 = robot->add<Link>(Transform::Translation({1, 0, 0}),
+                              MassProperties{1.0, {0.5, 0, 0}, Matrix3::Identity() * 0.01}, "l1");
   auto& j2 = robot->add<RevoluteJoint>(Axis::Z, "j2");
-  auto& l2 = robot->add<Link>(Transform::Identity(), MassProperties{1.0, {0.5, 0, 0}, Matrix3::Identity() * 0.01}, "l2");
+  auto& l2 = robot->add<Link>(Transform::Identity(),
+                              MassProperties{1.0, {0.5, 0, 0}, Matrix3::Identity() * 0.01}, "l2");
   Connector& tip = l2.addPort("tip", Transform::Translation({1, 0, 0}));
-  auto& tool = robot->add<Body>(MassProperties{0.1, Vector3::Zero(), Matrix3::Identity() * 1e-3}, "tool");
+  auto& tool =
+      robot->add<Body>(MassProperties{0.1, Vector3::Zero(), Matrix3::Identity() * 1e-3}, "tool");
   j1.setLimits({lower, upper});
   j2.setLimits({lower, upper});
   connect(base.frame_b, j1.frame_a);
@@ -165,8 +169,10 @@ TEST_P(NumericalIkRobots, DenavitHartenbergAndSe3LogFormulationsSolve) {
   const int frame = m.frameId(GetParam().frame);
   for (int variant = 0; variant < 2; ++variant) {
     IkOptions o;
-    if (variant == 0) o.formulation = Formulation::DenavitHartenberg;
-    else o.error = ErrorModel::Se3Log;
+    if (variant == 0)
+      o.formulation = Formulation::DenavitHartenberg;
+    else
+      o.error = ErrorModel::Se3Log;
     // Bounded by restarts, not time: the outcome must not depend on machine speed
     // (sanitizer builds, loaded CI machines).
     o.max_restarts = 200;
@@ -199,7 +205,8 @@ TEST_P(NumericalIkRobots, SolveAllocatesNothing) {
     Data d(m);
     std::mt19937_64 rng(15);
     std::vector<Transform> targets;
-    for (int t = 0; t < 20; ++t) targets.push_back(framePlacement(m, d, randomConfiguration(m, rng), frame));
+    for (int t = 0; t < 20; ++t)
+      targets.push_back(framePlacement(m, d, randomConfiguration(m, rng), frame));
     // Unreachable: the solver restarts until the budget is spent.
     targets.push_back(Transform::Translation({5.0, 0.0, 0.0}));
     const VectorX q0 = middle(m);
@@ -234,7 +241,7 @@ TEST(NumericalIk, UnreachableTargetFailsWithReasonAndFiniteOutput) {
   EXPECT_TRUE(r.q.allFinite());
   EXPECT_TRUE(std::isfinite(r.position_error));
   EXPECT_GT(r.position_error, 1.0);  // UR5 reaches about 0.95 m
-  EXPECT_GE(r.time_us, 3000.0);  // the whole budget was spent
+  EXPECT_GE(r.time_us, 3000.0);      // the whole budget was spent
   EXPECT_TRUE(inLimits(m, r.q));
   // With a restart limit instead of a time limit the count is deterministic.
   ik.options().max_restarts = 10;
@@ -265,16 +272,16 @@ TEST(NumericalIk, TargetBeyondJointLimitsIsReportedAsLimits) {
   EXPECT_NEAR(r.q(0), 0.5, 1e-9);  // pinned at the bound that is closest to the target
   // Within limits the arm is solved: of the two closed-form postures (0.3, 0.4)
   // and (0.7, -0.4), only the first is within the limits.
-  const Transform inside = Transform::Translation(
-      {std::cos(0.3) + std::cos(0.7), std::sin(0.3) + std::sin(0.7), 0.0});
+  const Transform inside =
+      Transform::Translation({std::cos(0.3) + std::cos(0.7), std::sin(0.3) + std::sin(0.7), 0.0});
   ASSERT_TRUE(ik.solve(inside, VectorX::Zero(2), r));
   EXPECT_NEAR(r.q(0), 0.3, 1e-5);
   EXPECT_NEAR(r.q(1), 0.4, 1e-5);
 }
 
 TEST(NumericalIk, JointsWithoutLimitsWrapToMinusPiPi) {
-  const auto robot = planar2R(-std::numeric_limits<double>::infinity(),
-                              std::numeric_limits<double>::infinity());
+  const auto robot =
+      planar2R(-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
   const Model& m = robot->model();
   const int frame = m.frameId("tool");
   IkOptions o;
@@ -283,8 +290,8 @@ TEST(NumericalIk, JointsWithoutLimitsWrapToMinusPiPi) {
   o.time_budget = std::chrono::seconds(60);
   NumericalIk ik(m, frame, o);
   IkResult r;
-  const Transform target = Transform::Translation({std::cos(3.0) + std::cos(3.0 + 1.0),
-                                                   std::sin(3.0) + std::sin(3.0 + 1.0), 0.0});
+  const Transform target = Transform::Translation(
+      {std::cos(3.0) + std::cos(3.0 + 1.0), std::sin(3.0) + std::sin(3.0 + 1.0), 0.0});
   VectorX q0(2);
   q0 << 20.0, 0.5;  // far outside [-pi, pi]
   ASSERT_TRUE(ik.solve(target, q0, r)) << r.message();
@@ -326,12 +333,56 @@ TEST(NumericalIk, SeededRestartsAreReproducible) {
   std::mt19937_64 rng(17);
   IkResult ra, rb;
   for (int t = 0; t < 20; ++t) {
-    const Transform target = framePlacement(m, d, randomConfiguration(m, rng), m.frameId("panda_hand_tcp"));
+    const Transform target =
+        framePlacement(m, d, randomConfiguration(m, rng), m.frameId("panda_hand_tcp"));
     a.solve(target, middle(m), ra);
     b.solve(target, middle(m), rb);
     EXPECT_EQ(ra.q, rb.q);
     EXPECT_EQ(ra.iterations, rb.iterations);
   }
+}
+
+TEST(NumericalIk, HugeTimeBudgetDoesNotOverflowTheDeadline) {
+  // 9.3e15 us (and the largest budget) overflow steady_clock's nanoseconds if
+  // added naively; the deadline then lies in the past and nothing is tried.
+  const auto robot = load("ur5");
+  const Model& m = robot->model();
+  const int frame = m.frameId("tool0");
+  Data d(m);
+  std::mt19937_64 rng(21);
+  const Transform target = framePlacement(m, d, randomConfiguration(m, rng), frame);
+  for (const std::chrono::microseconds budget :
+       {std::chrono::microseconds(9'300'000'000'000'000LL), std::chrono::microseconds::max()}) {
+    IkOptions o;
+    o.time_budget = budget;
+    o.max_restarts = 100;  // bounded by restarts, not by the budget
+    NumericalIk ik(m, frame, o);
+    IkResult r;
+    EXPECT_TRUE(ik.solve(target, middle(m), r)) << r.message();
+    EXPECT_GT(r.iterations, 0);
+    std::vector<IkResult> sols;
+    EXPECT_GE(ik.solveMany(target, middle(m), 2, sols), 1);
+  }
+}
+
+TEST(NumericalIk, SolveManyRestoresTheOptionsWhenItThrows) {
+  const auto robot = load("ur5");
+  const Model& m = robot->model();
+  IkOptions o;
+  o.max_restarts = 7;
+  o.time_budget = std::chrono::microseconds(1234);
+  NumericalIk ik(m, "tool0", o);
+  Transform nan = Transform::Identity();
+  nan.p.y() = std::nan("");
+  std::vector<IkResult> sols;
+  EXPECT_THROW(ik.solveMany(nan, middle(m), 3, sols), ArgumentError);
+  EXPECT_EQ(ik.options().max_restarts, 7);
+  EXPECT_EQ(ik.options().time_budget, std::chrono::microseconds(1234));
+  // And after a normal return.
+  Data d(m);
+  ik.solveMany(framePlacement(m, d, middle(m), ik.frame()), middle(m), 2, sols);
+  EXPECT_EQ(ik.options().max_restarts, 7);
+  EXPECT_EQ(ik.options().time_budget, std::chrono::microseconds(1234));
 }
 
 TEST(NumericalIk, BadInputIsAClearError) {

@@ -1,6 +1,7 @@
 #include "modyn/ik/analytic_ik.hpp"
 
 #include <cmath>
+#include <mutex>
 
 #include "modyn/errors.hpp"
 #include "modyn/ik/dh.hpp"
@@ -84,8 +85,8 @@ int subproblem4(const Vector3& w, const Vector3& a, const Vector3& b, double c, 
 AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
     : model_(model), frame_(frame), data_(model) {
   bodies_ = chainJoints(model, frame);
-  const std::string who = std::string("analytic IK '") + solver + "' for frame '" +
-                          model.frames[frame].name + "': ";
+  const std::string who =
+      std::string("analytic IK '") + solver + "' for frame '" + model.frames[frame].name + "': ";
   if (bodies_.size() != 6)
     throw ArgumentError(who + std::to_string(bodies_.size()) +
                         " joints move the frame; the closed form needs exactly 6");
@@ -93,7 +94,8 @@ AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
     if (!isRevolute(model.joint_type[b]))
       throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is not revolute");
     if (model.isCoupled(b))
-      throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is coupled (mimic) to another joint");
+      throw ArgumentError(who + "joint '" + model.joint_names[b] +
+                          "' is coupled (mimic) to another joint");
   }
   const VectorX q0 = VectorX::Zero(model.nq);
   M_ = framePlacement(model, data_, q0, frame);
@@ -107,7 +109,8 @@ AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
 int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solutions) {
   solutions.clear();
   if (!target.R.allFinite() || !target.p.allFinite())
-    throw ArgumentError(std::string("analytic IK '") + name() + "': the target pose has non-finite entries");
+    throw ArgumentError(std::string("analytic IK '") + name() +
+                        "': the target pose has non-finite entries");
   cand_.clear();
   candidates(target, cand_);
   VectorX q = VectorX::Zero(model_.nq);
@@ -125,7 +128,8 @@ int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solution
     }
     if (!ok) continue;
     const Transform& T = framePlacement(model_, data_, q, frame_);
-    if ((T.p - target.p).norm() > 1e-8 || logSO3(target.R * T.R.transpose()).norm() > 1e-8) continue;
+    if ((T.p - target.p).norm() > 1e-8 || logSO3(target.R * T.R.transpose()).norm() > 1e-8)
+      continue;
     bool distinct = true;
     for (const VectorX& s : solutions)
       if ((s - q).cwiseAbs().maxCoeff() < 1e-7) distinct = false;
@@ -150,7 +154,8 @@ bool AnalyticIk::solveNearest(const Transform& target, ConstVectorRef q_near, Ve
       const double m = std::round((q_near(iq) - x) / (2.0 * kPi));
       for (double shift : {m, m - 1.0, m + 1.0}) {
         const double y = s(iq) + 2.0 * kPi * shift;
-        if (y >= l.lower && y <= l.upper && std::abs(y - q_near(iq)) < std::abs(x - q_near(iq))) x = y;
+        if (y >= l.lower && y <= l.upper && std::abs(y - q_near(iq)) < std::abs(x - q_near(iq)))
+          x = y;
       }
       cand(iq) = x;
       dist += (x - q_near(iq)) * (x - q_near(iq));
@@ -168,8 +173,15 @@ struct Registered {
   std::string name;
   AnalyticIkFactory factory;
 };
-std::vector<Registered>& registry() {
-  static std::vector<Registered> r;
+// Registered factories, guarded: registerAnalyticIk and findAnalyticIk may be
+// called from several threads. Lookups work on a copy, so that a factory runs
+// without the lock (it may itself look up or register solvers).
+struct Registry {
+  std::mutex mutex;
+  std::vector<Registered> entries;
+};
+Registry& registry() {
+  static Registry r;
   return r;
 }
 template <class F>
@@ -183,11 +195,20 @@ std::unique_ptr<AnalyticIk> tryBuild(F&& f, const Model& model, int frame) {
 }  // namespace
 
 void registerAnalyticIk(const std::string& name, AnalyticIkFactory factory) {
-  registry().push_back({name, std::move(factory)});
+  if (!factory) throw ArgumentError("registerAnalyticIk('" + name + "'): the factory is empty");
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.entries.push_back({name, std::move(factory)});
 }
 
 std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame) {
-  for (auto it = registry().rbegin(); it != registry().rend(); ++it)
+  std::vector<Registered> entries;
+  {
+    Registry& r = registry();
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    entries = r.entries;
+  }
+  for (auto it = entries.rbegin(); it != entries.rend(); ++it)
     if (auto s = tryBuild(it->factory, model, frame)) return s;
   if (auto s = tryBuild(makeUrIk, model, frame)) return s;
   if (auto s = tryBuild(makePieperIk, model, frame)) return s;

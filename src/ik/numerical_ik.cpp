@@ -10,12 +10,38 @@
 
 namespace modyn {
 
+namespace {
+using Clock = std::chrono::steady_clock;
+
+// t0 + budget, saturated at the clock's end: a budget of 9.2e15 us (about
+// 292 years) or more overflows the clock's nanosecond count, which would put
+// the deadline in the past.
+Clock::time_point deadlineAfter(Clock::time_point t0, std::chrono::microseconds budget) {
+  if (budget <= std::chrono::microseconds::zero()) return t0;
+  const auto room =
+      std::chrono::duration_cast<std::chrono::microseconds>(Clock::time_point::max() - t0);
+  if (budget >= room) return Clock::time_point::max();
+  return t0 + std::chrono::duration_cast<Clock::duration>(budget);
+}
+
+// Restores the solver's options when solveMany() leaves, also by an exception.
+struct OptionsRestorer {
+  IkOptions& options;
+  IkOptions saved;
+  ~OptionsRestorer() { options = saved; }
+};
+}  // namespace
+
 const char* toString(IkStatus s) {
   switch (s) {
-    case IkStatus::Success: return "success";
-    case IkStatus::BudgetExhausted: return "unreachable within budget";
-    case IkStatus::JointLimits: return "blocked by joint limits";
-    case IkStatus::NotConverged: return "not converged";
+    case IkStatus::Success:
+      return "success";
+    case IkStatus::BudgetExhausted:
+      return "unreachable within budget";
+    case IkStatus::JointLimits:
+      return "blocked by joint limits";
+    case IkStatus::NotConverged:
+      return "not converged";
   }
   return "?";
 }
@@ -40,7 +66,9 @@ std::string IkResult::message() const {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-double wrapAngle(double x) { return std::remainder(x, 2.0 * kPi); }
+double wrapAngle(double x) {
+  return std::remainder(x, 2.0 * kPi);
+}
 }  // namespace
 
 NumericalIk::NumericalIk(const Model& model, const std::string& frame, const IkOptions& options)
@@ -55,18 +83,21 @@ NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options
                           "' on the path to frame '" + model.frames[frame].name +
                           "' is a free-flyer; only one-coordinate joints are supported");
     if (model.isCoupled(b))
-      throw ArgumentError("inverse kinematics: joint '" + model.joint_names[b] + "' on the path to frame '" +
-                          model.frames[frame].name +
-                          "' is coupled (mimic) to another joint; the IK solvers take independent joints only");
+      throw ArgumentError(
+          "inverse kinematics: joint '" + model.joint_names[b] + "' on the path to frame '" +
+          model.frames[frame].name +
+          "' is coupled (mimic) to another joint; the IK solvers take independent joints only");
     chain_q_.push_back(model.idx_q[b]);
     chain_v_.push_back(model.idx_v[b]);
     const JointLimits& l = model.limits[b];
-    const bool revolute = isRevolute(model.joint_type[b]) || model.joint_type[b] == JointType::Screw;
+    const bool revolute =
+        isRevolute(model.joint_type[b]) || model.joint_type[b] == JointType::Screw;
     wraps_.push_back(revolute && !std::isfinite(l.lower) && !std::isfinite(l.upper) ? 1 : 0);
   }
   n_ = static_cast<int>(chain_q_.size());
   if (n_ == 0)
-    throw ArgumentError("inverse kinematics: no joint moves frame '" + model.frames[frame].name + "'");
+    throw ArgumentError("inverse kinematics: no joint moves frame '" + model.frames[frame].name +
+                        "'");
   if (options_.formulation == Formulation::DenavitHartenberg) dh_ = dhFromModel(model, frame);
 
   lo_ = VectorX::Constant(model.nq, -std::numeric_limits<double>::infinity());
@@ -273,7 +304,7 @@ bool NumericalIk::solve(const Transform& target, ConstVectorRef q0, IkResult& re
     throw ArgumentError("inverse kinematics: the initial guess q0 has non-finite entries");
   if (!target.R.allFinite() || !target.p.allFinite())
     throw ArgumentError("inverse kinematics: the target pose has non-finite entries");
-  const auto deadline = t0 + options_.time_budget;
+  const auto deadline = deadlineAfter(t0, options_.time_budget);
   if (result.q.size() != model_.nq) result.q.resize(model_.nq);
   qfull_ = q0;
   for (int k = 0; k < n_; ++k) qc_(k) = q0(chain_q_[k]);
@@ -321,7 +352,8 @@ bool NumericalIk::solve(const Transform& target, ConstVectorRef q0, IkResult& re
       unconstrained_ = true;
       qc_ = best_;
       int extra = 0;
-      limits_block = attempt(target, extra, std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
+      limits_block =
+          attempt(target, extra, std::chrono::steady_clock::now() + std::chrono::milliseconds(1));
       unconstrained_ = false;
       best_ = start_;
       best_cost_ = saved_cost;
@@ -351,9 +383,13 @@ int NumericalIk::solveMany(const Transform& target, ConstVectorRef q0, int count
   solutions.clear();
   if (count <= 0) return 0;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto deadline = t0 + options_.time_budget;
+  const auto deadline = deadlineAfter(t0, options_.time_budget);
   checkConfiguration(model_, q0);
-  IkOptions saved = options_;
+  // Each solve() below is one attempt within what is left of the budget; the
+  // caller's options come back however this returns (solve() throws on a
+  // non-finite target or q0).
+  const OptionsRestorer restore{options_, options_};
+  const IkOptions& saved = restore.saved;
   options_.max_restarts = 0;
   int restarts = 0;
   VectorX qstart = q0;
@@ -361,7 +397,10 @@ int NumericalIk::solveMany(const Transform& target, ConstVectorRef q0, int count
     const auto now = std::chrono::steady_clock::now();
     if (now > deadline) break;
     if (saved.max_restarts >= 0 && restarts > saved.max_restarts) break;
-    options_.time_budget = std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
+    options_.time_budget =
+        deadline == Clock::time_point::max()
+            ? std::chrono::microseconds::max()
+            : std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
     IkResult r;
     if (solve(target, qstart, r)) {
       bool distinct = true;
@@ -369,7 +408,8 @@ int NumericalIk::solveMany(const Transform& target, ConstVectorRef q0, int count
         if ((s.q - r.q).cwiseAbs().maxCoeff() <= min_distance) distinct = false;
       if (distinct) {
         r.restarts = restarts;
-        r.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+        r.time_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+                        .count();
         solutions.push_back(std::move(r));
       }
     }
@@ -378,7 +418,6 @@ int NumericalIk::solveMany(const Transform& target, ConstVectorRef q0, int count
     randomChain(qc_);
     for (int k = 0; k < n_; ++k) qstart(chain_q_[k]) = qc_(k);
   }
-  options_ = saved;
   return static_cast<int>(solutions.size());
 }
 

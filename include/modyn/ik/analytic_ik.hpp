@@ -66,7 +66,8 @@ class AnalyticIk {
   // ArgumentError naming `solver` otherwise. Fills the zero-configuration axes.
   AnalyticIk(const Model& model, int frame, const char* solver);
   // Candidate chain angles (6 each) for the target, before checking.
-  virtual void candidates(const Transform& target, std::vector<std::array<double, 6>>& out) const = 0;
+  virtual void candidates(const Transform& target,
+                          std::vector<std::array<double, 6>>& out) const = 0;
 
   const Model& model_;
   int frame_;
@@ -81,7 +82,9 @@ class AnalyticIk {
 // Factories: build a solver for (model, frame) or return nullptr when the
 // geometry is not theirs.
 using AnalyticIkFactory = std::function<std::unique_ptr<AnalyticIk>(const Model&, int)>;
-// Add a factory (tried before the built-in ones, latest first).
+// Add a factory (tried before the built-in ones, latest first). Both functions
+// are safe to call from several threads at once; a lookup sees the factories
+// registered before it started. Throws ArgumentError for an empty factory.
 void registerAnalyticIk(const std::string& name, AnalyticIkFactory factory);
 // The first registered or built-in solver that accepts the model; nullptr if none.
 std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame);
