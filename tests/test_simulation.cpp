@@ -3,6 +3,8 @@
 // controller; a step allocates nothing.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "modyn/algorithms/simulation.hpp"
@@ -37,8 +39,10 @@ TEST(Simulation, PassiveUr5ConservesEnergyWithRk4) {
     drift = std::max(drift, std::abs(totalEnergy(m, d, sim.q(), sim.v()) - E0));
   }
   const double relative = drift / (Vmax - Vmin);
-  std::printf("UR5 passive RK4 dt=1ms 10s: max |E - E0| = %.3e J; potential energy swing %.3e J; ratio %.3e\n",
-              drift, Vmax - Vmin, relative);
+  std::printf(
+      "UR5 passive RK4 dt=1ms 10s: max |E - E0| = %.3e J; potential energy swing %.3e J; ratio "
+      "%.3e\n",
+      drift, Vmax - Vmin, relative);
   EXPECT_GT(Vmax - Vmin, 1.0);  // the arm really falls
   EXPECT_LT(relative, 1e-6);
 }
@@ -120,7 +124,8 @@ TEST(Simulation, StepAllocatesNothingAndCsvHasHeader) {
   const Model& m = robot->model();
   for (Integrator integ : {Integrator::RK4, Integrator::SemiImplicitEuler}) {
     Simulator sim(m, integ, 1e-3);
-    sim.setController([](double, const VectorX&, const VectorX& v, VectorX& tau) { tau = -0.1 * v; });
+    sim.setController(
+        [](double, const VectorX&, const VectorX& v, VectorX& tau) { tau = -0.1 * v; });
     sim.step();
     EXPECT_EQ(test::allocationsDuring([&] {
                 for (int k = 0; k < 10; ++k) sim.step();
@@ -134,6 +139,51 @@ TEST(Simulation, StepAllocatesNothingAndCsvHasHeader) {
   csv.write(sim);
   EXPECT_EQ(os.str().rfind("t,q_floating_0,", 0), 0u) << os.str().substr(0, 80);
   EXPECT_THROW(Simulator(m, Integrator::RK4, 0.0), ArgumentError);
+  EXPECT_THROW(Simulator(m, Integrator::RK4, std::numeric_limits<double>::infinity()),
+               ArgumentError);
+  EXPECT_THROW(Simulator(m, Integrator::RK4, std::nan("")), ArgumentError);
+}
+
+TEST(Simulation, StepToLandsExactlyAndMatchesStep) {
+  auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  const Model& m = robot->model();
+  VectorX q0(6);
+  q0 << 0.3, -1.0, 1.2, -0.5, 0.8, 0.1;
+  Simulator a(m, Integrator::RK4, 0.01), b(m, Integrator::RK4, 0.01);
+  a.setState(q0, VectorX::Zero(6));
+  b.setState(q0, VectorX::Zero(6));
+  // A step to t = 0.01 is the same step as step(): the same state.
+  a.step();
+  b.stepTo(0.01);
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ((a.q() - b.q()).cwiseAbs().maxCoeff(), 0.0);
+  // A shorter step ends exactly at the requested time, and two half steps
+  // agree with one full step to RK4's local error (h^5), not exactly.
+  b.stepTo(0.015);
+  EXPECT_EQ(b.time(), 0.015);
+  b.stepTo(0.02);
+  a.step();
+  EXPECT_EQ(b.time(), 0.02);
+  EXPECT_GT((a.q() - b.q()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((a.q() - b.q()).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_THROW(b.stepTo(0.02), ArgumentError);  // not after the current time
+  EXPECT_THROW(b.stepTo(std::nan("")), ArgumentError);
+}
+
+TEST(Simulation, DivergingStateIsAnErrorNamingTheTime) {
+  // A huge step overflows the velocity although each acceleration is finite.
+  auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  const Model& m = robot->model();
+  Simulator sim(m, Integrator::SemiImplicitEuler, 1e300);
+  VectorX q0(6);
+  q0 << 0.3, -1.0, 1.2, -0.5, 0.8, 0.1;
+  sim.setState(q0, VectorX::Zero(6));
+  try {
+    sim.step();  // the first step already leaves q infinite
+    FAIL() << "no error; q = " << sim.q().transpose();
+  } catch (const ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

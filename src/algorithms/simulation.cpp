@@ -1,6 +1,8 @@
 #include "modyn/algorithms/simulation.hpp"
 
+#include <cmath>
 #include <ostream>
+#include <sstream>
 
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/errors.hpp"
@@ -22,7 +24,9 @@ Simulator::Simulator(const Model& model, Integrator integrator, double dt)
       ak_(v_),
       dq_(v_),
       dv_(v_) {
-  if (!(dt > 0.0)) throw ArgumentError("Simulator: time step must be positive, got " + std::to_string(dt));
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw ArgumentError("Simulator: time step must be positive and finite, got " +
+                        std::to_string(dt));
 }
 
 void Simulator::setState(const VectorX& q, const VectorX& v, double t) {
@@ -42,12 +46,28 @@ void Simulator::acceleration(double t, const VectorX& q, const VectorX& v, Vecto
 }
 
 void Simulator::step() {
+  integrate(dt_);
+  t_ += dt_;
+}
+
+void Simulator::stepTo(double t) {
+  if (!(t > t_) || !std::isfinite(t)) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "Simulator: stepTo(" << t << ") must end after the current time " << t_;
+    throw ArgumentError(s.str());
+  }
+  integrate(t - t_);
+  t_ = t;
+}
+
+void Simulator::integrate(double h) {
   switch (integrator_) {
     case Integrator::SemiImplicitEuler:
       acceleration(t_, q_, v_, a_);
       tau_start_ = tau_;
-      v_ += dt_ * a_;
-      integrateInto(model_, q_, v_, dt_, q_);
+      v_ += h * a_;
+      integrateInto(model_, q_, v_, h, q_);
       break;
     case Integrator::RK4: {
       // Stage k: (dq_k, dv_k) = (v_k, a(q_k, v_k)), q_k = q (+) c dt dq_{k-1}.
@@ -55,27 +75,31 @@ void Simulator::step() {
       tau_start_ = tau_;
       dq_ = v_;
       dv_ = a_;
-      vk_ = v_ + 0.5 * dt_ * a_;
-      integrateInto(model_, q_, v_, 0.5 * dt_, qk_);
-      acceleration(t_ + 0.5 * dt_, qk_, vk_, ak_);
+      vk_ = v_ + 0.5 * h * a_;
+      integrateInto(model_, q_, v_, 0.5 * h, qk_);
+      acceleration(t_ + 0.5 * h, qk_, vk_, ak_);
       dq_ += 2.0 * vk_;
       dv_ += 2.0 * ak_;
-      integrateInto(model_, q_, vk_, 0.5 * dt_, qk_);
-      vk_ = v_ + 0.5 * dt_ * ak_;
-      acceleration(t_ + 0.5 * dt_, qk_, vk_, ak_);
+      integrateInto(model_, q_, vk_, 0.5 * h, qk_);
+      vk_ = v_ + 0.5 * h * ak_;
+      acceleration(t_ + 0.5 * h, qk_, vk_, ak_);
       dq_ += 2.0 * vk_;
       dv_ += 2.0 * ak_;
-      integrateInto(model_, q_, vk_, dt_, qk_);
-      vk_ = v_ + dt_ * ak_;
-      acceleration(t_ + dt_, qk_, vk_, ak_);
+      integrateInto(model_, q_, vk_, h, qk_);
+      vk_ = v_ + h * ak_;
+      acceleration(t_ + h, qk_, vk_, ak_);
       dq_ += vk_;
       dv_ += ak_;
-      integrateInto(model_, q_, dq_, dt_ / 6.0, q_);
-      v_ += dt_ / 6.0 * dv_;
+      integrateInto(model_, q_, dq_, h / 6.0, q_);
+      v_ += h / 6.0 * dv_;
       break;
     }
   }
-  t_ += dt_;
+  // Velocities can overflow with finite accelerations (a step far too large).
+  if (!q_.allFinite() || !v_.allFinite())
+    throw ArgumentError(
+        "Simulator: the state became non-finite in the step at t = " + std::to_string(t_) +
+        " s (the integration diverged; try a smaller time step)");
 }
 
 TrajectoryCsv::TrajectoryCsv(const Model& model, std::ostream& out) : out_(out) {

@@ -15,16 +15,23 @@ enum class Integrator {
 };
 
 // tau = controller(t, q, v); write into tau (size nv, preset to zero).
-using TorqueController = std::function<void(double t, const VectorX& q, const VectorX& v, VectorX& tau)>;
+using TorqueController =
+    std::function<void(double t, const VectorX& q, const VectorX& v, VectorX& tau)>;
 
 class Simulator {
  public:
+  // Throws ArgumentError unless dt is finite and positive.
   Simulator(const Model& model, Integrator integrator, double dt);
 
   void setState(const VectorX& q, const VectorX& v, double t = 0.0);
   void setController(TorqueController controller) { controller_ = std::move(controller); }
   // Advance one step of dt.
   void step();
+  // Advance one step that ends exactly at time t (> time()): a step of
+  // t - time(), so that a run can land on its end time, and times k dt do not
+  // accumulate rounding. Both throw ArgumentError when the state stops being
+  // finite (the message gives the time).
+  void stepTo(double t);
 
   double time() const { return t_; }
   const VectorX& q() const { return q_; }
@@ -38,6 +45,8 @@ class Simulator {
  private:
   // qdd at (t, q, v) with the controller's torque (into out; tau_ holds the torque).
   void acceleration(double t, const VectorX& q, const VectorX& v, VectorX& out);
+  // One step of length h from t_ (t_ is not advanced here).
+  void integrate(double h);
 
   const Model& model_;
   Data data_;
