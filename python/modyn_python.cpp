@@ -7,11 +7,12 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "modyn/ik/numerical_ik.hpp"
-#include "modyn/modyn.hpp"
 #include "modyn/modular/model_builder.hpp"
+#include "modyn/modyn.hpp"
 
 namespace py = pybind11;
 using namespace modyn;
@@ -27,8 +28,8 @@ struct PyData {
 
 Data& dataFor(const Model& m, PyData& d) {
   if (d.model != &m)
-    throw ArgumentError("the Data was made for model '" + d.model->name + "', not for model '" + m.name +
-                        "'; make one with modyn.Data(model)");
+    throw ArgumentError("the Data was made for model '" + d.model->name + "', not for model '" +
+                        m.name + "'; make one with modyn.Data(model)");
   return d.data;
 }
 
@@ -36,29 +37,35 @@ ReferenceFrame referenceFrame(const std::string& name) {
   if (name == "world_aligned") return ReferenceFrame::WorldAligned;
   if (name == "local") return ReferenceFrame::Local;
   if (name == "world") return ReferenceFrame::World;
-  throw ArgumentError("unknown reference frame '" + name + "'; expected 'world_aligned', 'local' or 'world'");
+  throw ArgumentError("unknown reference frame '" + name +
+                      "'; expected 'world_aligned', 'local' or 'world'");
 }
 
-Matrix4 matrix(const Transform& T) { return T.matrix(); }
+Matrix4 matrix(const Transform& T) {
+  return T.matrix();
+}
 
 // A 4x4 homogeneous matrix as a Transform; anything else is an ArgumentError.
 Transform transform(const Eigen::MatrixXd& T, const char* what) {
   if (T.rows() != 4 || T.cols() != 4)
-    throw ArgumentError(std::string(what) + " must be a 4x4 homogeneous matrix, got " + std::to_string(T.rows()) +
-                        "x" + std::to_string(T.cols()));
+    throw ArgumentError(std::string(what) + " must be a 4x4 homogeneous matrix, got " +
+                        std::to_string(T.rows()) + "x" + std::to_string(T.cols()));
   const Matrix3 R = T.topLeftCorner<3, 3>();
   const double err = (R * R.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff();
   const bool last_row = T(3, 0) == 0.0 && T(3, 1) == 0.0 && T(3, 2) == 0.0 && T(3, 3) == 1.0;
   if (!T.allFinite() || !(err <= 1e-9) || !(R.determinant() > 0.0) || !last_row)
-    throw ArgumentError(std::string(what) +
-                        " is not a rigid transform (its rotation must be orthonormal with determinant +1 "
-                        "to 1e-9, its last row 0 0 0 1)");
+    throw ArgumentError(
+        std::string(what) +
+        " is not a rigid transform (its rotation must be orthonormal with determinant +1 "
+        "to 1e-9, its last row 0 0 0 1)");
   return Transform(R, T.topRightCorner<3, 1>());
 }
 
 // The solver and the model it keeps a reference to.
 struct PyIk {
-  PyIk(const Model& m, const std::string& frame, const IkOptions& o) : ik(m, frame, o) { result.q.resize(m.nq); }
+  PyIk(const Model& m, const std::string& frame, const IkOptions& o) : ik(m, frame, o) {
+    result.q.resize(m.nq);
+  }
   NumericalIk ik;
   IkResult result;
 };
@@ -98,9 +105,12 @@ PYBIND11_MODULE(modyn, m) {
 
   py::class_<Model>(m, "Model", "A compiled robot model (read-only here)")
       .def_property_readonly("name", [](const Model& x) { return x.name; })
-      .def_property_readonly("nq", [](const Model& x) { return x.nq; }, "size of q (independent coordinates)")
-      .def_property_readonly("nv", [](const Model& x) { return x.nv; }, "size of v (degrees of freedom)")
-      .def_property_readonly("joint_names", &Model::jointNamesInOrder, "independent joints, in q order")
+      .def_property_readonly(
+          "nq", [](const Model& x) { return x.nq; }, "size of q (independent coordinates)")
+      .def_property_readonly(
+          "nv", [](const Model& x) { return x.nv; }, "size of v (degrees of freedom)")
+      .def_property_readonly("joint_names", &Model::jointNamesInOrder,
+                             "independent joints, in q order")
       .def_property_readonly("frame_names",
                              [](const Model& x) {
                                std::vector<std::string> n;
@@ -110,14 +120,17 @@ PYBIND11_MODULE(modyn, m) {
       .def_property_readonly("gravity", [](const Model& x) { return Vector3(x.gravity); })
       .def_property_readonly("total_mass", &Model::totalMass)
       .def_property_readonly("warnings", [](const Model& x) { return x.warnings; })
-      .def_property_readonly("loop_count", [](const Model& x) { return static_cast<int>(x.loops.size()); })
+      .def_property_readonly("loop_count",
+                             [](const Model& x) { return static_cast<int>(x.loops.size()); })
       .def("frame_id", &Model::frameId, py::arg("name"))
       .def("__repr__", [](const Model& x) {
-        return "<modyn.Model '" + x.name + "': nq " + std::to_string(x.nq) + ", nv " + std::to_string(x.nv) + ">";
+        return "<modyn.Model '" + x.name + "': nq " + std::to_string(x.nq) + ", nv " +
+               std::to_string(x.nv) + ">";
       });
 
   py::class_<Manipulator>(m, "Robot", "A robot description and its compiled model")
-      .def_property_readonly("model", &Manipulator::model, py::return_value_policy::reference_internal);
+      .def_property_readonly("model", &Manipulator::model,
+                             py::return_value_policy::reference_internal);
 
   py::class_<PyData>(m, "Data", "Work space of the algorithms for one model")
       .def(py::init<const Model&>(), py::arg("model"), py::keep_alive<1, 2>());
@@ -125,16 +138,24 @@ PYBIND11_MODULE(modyn, m) {
   m.def(
       "load",
       [](const std::string& path, bool floating_base, bool strict_inertia) {
-        return loadModel(path, LoadOptions{.strict_inertia = strict_inertia, .floating_base = floating_base});
+        // Say so for a directory, rather than "unknown model file type".
+        std::error_code ec;
+        if (std::filesystem::is_directory(path, ec))
+          throw ParseError(
+              path, 0, "is a directory, not a model file (expected a .urdf, .yaml or .yml file)");
+        return loadModel(
+            path, LoadOptions{.strict_inertia = strict_inertia, .floating_base = floating_base});
       },
       py::arg("path"), py::arg("floating_base") = false, py::arg("strict_inertia") = false,
       "Load a URDF (.urdf) or modyn YAML (.yaml) model");
   m.def(
       "assemble",
       [](const std::string& catalogue, const std::string& assembly) {
-        return modular::assemble(modular::loadCatalogue(catalogue), modular::loadAssembly(assembly));
+        return modular::assemble(modular::loadCatalogue(catalogue),
+                                 modular::loadAssembly(assembly));
       },
-      py::arg("catalogue"), py::arg("assembly"), "Generate a modular robot from a catalogue and an AIM assembly file");
+      py::arg("catalogue"), py::arg("assembly"),
+      "Generate a modular robot from a catalogue and an AIM assembly file");
   m.def("to_urdf", &toUrdf, py::arg("model"), "The model as URDF text");
 
   m.def("neutral_configuration", &neutralConfiguration, py::arg("model"));
@@ -152,7 +173,8 @@ PYBIND11_MODULE(modyn, m) {
       [](const Model& model, PyData& d, const VectorX& q, const std::string& frame) {
         return matrix(framePlacement(model, dataFor(model, d), q, model.frameId(frame)));
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), "world_T_frame as a 4x4 matrix");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
+      "world_T_frame as a 4x4 matrix");
   m.def(
       "frame_placements",
       [](const Model& model, PyData& d, const VectorX& q) {
@@ -160,18 +182,22 @@ PYBIND11_MODULE(modyn, m) {
         forwardKinematics(model, data, q);
         updateFramePlacements(model, data);
         py::dict out;
-        for (size_t f = 0; f < model.frames.size(); ++f) out[py::str(model.frames[f].name)] = matrix(data.oMf[f]);
+        for (size_t f = 0; f < model.frames.size(); ++f)
+          out[py::str(model.frames[f].name)] = matrix(data.oMf[f]);
         return out;
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "every frame's world_T_frame, by name");
   m.def(
       "frame_jacobian",
-      [](const Model& model, PyData& d, const VectorX& q, const std::string& frame, const std::string& reference) {
+      [](const Model& model, PyData& d, const VectorX& q, const std::string& frame,
+         const std::string& reference) {
         return MatrixX(computeFrameJacobian(model, dataFor(model, d), q, model.frameId(frame),
                                             referenceFrame(reference)));
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"), py::arg("reference") = "world_aligned",
-      "6 x nv Jacobian [v; w] of the frame's origin: 'world_aligned' (default), 'local' or 'world'");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
+      py::arg("reference") = "world_aligned",
+      "6 x nv Jacobian [v; w] of the frame's origin: 'world_aligned' (default), 'local' or "
+      "'world'");
 
   // Dynamics.
   m.def(
@@ -179,17 +205,21 @@ PYBIND11_MODULE(modyn, m) {
       [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
         return VectorX(rnea(model, dataFor(model, d), q, v, a));
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), "inverse dynamics tau");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
+      "inverse dynamics tau");
   m.def(
       "crba",
-      [](const Model& model, PyData& d, const VectorX& q) { return MatrixX(crba(model, dataFor(model, d), q)); },
+      [](const Model& model, PyData& d, const VectorX& q) {
+        return MatrixX(crba(model, dataFor(model, d), q));
+      },
       py::arg("model"), py::arg("data"), py::arg("q"), "joint-space inertia matrix M(q)");
   m.def(
       "aba",
       [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& tau) {
         return VectorX(aba(model, dataFor(model, d), q, v, tau));
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"), "forward dynamics qdd");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"),
+      "forward dynamics qdd");
   m.def(
       "gravity_torques",
       [](const Model& model, PyData& d, const VectorX& q) {
@@ -201,7 +231,8 @@ PYBIND11_MODULE(modyn, m) {
       [](const Model& model, PyData& d, const VectorX& q, const VectorX& v) {
         return VectorX(nonLinearEffects(model, dataFor(model, d), q, v));
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), "C(q, v) v + g(q) (and the drives' terms)");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
+      "C(q, v) v + g(q) (and the drives' terms)");
   m.def(
       "kinetic_energy",
       [](const Model& model, PyData& d, const VectorX& q, const VectorX& v) {
@@ -210,20 +241,24 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"));
   m.def(
       "potential_energy",
-      [](const Model& model, PyData& d, const VectorX& q) { return potentialEnergy(model, dataFor(model, d), q); },
+      [](const Model& model, PyData& d, const VectorX& q) {
+        return potentialEnergy(model, dataFor(model, d), q);
+      },
       py::arg("model"), py::arg("data"), py::arg("q"));
   m.def(
       "joint_torque_regressor",
       [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
         return MatrixX(jointTorqueRegressor(model, dataFor(model, d), q, v, a));
       },
-      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"), "Y with tau = Y pi");
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
+      "Y with tau = Y pi");
   m.def("inertial_parameters", &inertialParameters, py::arg("model"), "pi: 10 per body");
 
   // Numerical inverse kinematics (docs/ik.md).
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("success", &IkResult::success)
-      .def_property_readonly("status", [](const IkResult& r) { return std::string(toString(r.status)); })
+      .def_property_readonly("status",
+                             [](const IkResult& r) { return std::string(toString(r.status)); })
       .def_readonly("q", &IkResult::q)
       .def_readonly("position_error", &IkResult::position_error)
       .def_readonly("orientation_error", &IkResult::orientation_error)
@@ -231,9 +266,11 @@ PYBIND11_MODULE(modyn, m) {
       .def_readonly("restarts", &IkResult::restarts)
       .def_readonly("time_us", &IkResult::time_us)
       .def_property_readonly("message", &IkResult::message);
-  py::class_<PyIk>(m, "NumericalIk", "Damped least squares IK of one frame, with limits and random restarts")
-      .def(py::init([](const Model& model, const std::string& frame, bool position_only, double position_tolerance,
-                       double orientation_tolerance, double time_budget_ms, int max_restarts, unsigned long long seed) {
+  py::class_<PyIk>(m, "NumericalIk",
+                   "Damped least squares IK of one frame, with limits and random restarts")
+      .def(py::init([](const Model& model, const std::string& frame, bool position_only,
+                       double position_tolerance, double orientation_tolerance,
+                       double time_budget_ms, int max_restarts, unsigned long long seed) {
              if (!(time_budget_ms > 0.0) || !std::isfinite(time_budget_ms))
                throw ArgumentError("time_budget_ms must be a positive number of milliseconds");
              if (!(position_tolerance > 0.0) || !(orientation_tolerance > 0.0))
@@ -242,19 +279,22 @@ PYBIND11_MODULE(modyn, m) {
              o.target = position_only ? IkTarget::Position : IkTarget::Pose;
              o.position_tolerance = position_tolerance;
              o.orientation_tolerance = orientation_tolerance;
-             o.time_budget = std::chrono::microseconds(static_cast<long long>(time_budget_ms * 1000.0));
+             o.time_budget =
+                 std::chrono::microseconds(static_cast<long long>(time_budget_ms * 1000.0));
              o.max_restarts = max_restarts;
              o.seed = seed;
              return std::make_unique<PyIk>(model, frame, o);
            }),
-           py::arg("model"), py::arg("frame"), py::arg("position_only") = false, py::arg("position_tolerance") = 1e-6,
-           py::arg("orientation_tolerance") = 1e-6, py::arg("time_budget_ms") = 5.0, py::arg("max_restarts") = -1,
-           py::arg("seed") = 42, py::keep_alive<1, 2>())
+           py::arg("model"), py::arg("frame"), py::arg("position_only") = false,
+           py::arg("position_tolerance") = 1e-6, py::arg("orientation_tolerance") = 1e-6,
+           py::arg("time_budget_ms") = 5.0, py::arg("max_restarts") = -1, py::arg("seed") = 42,
+           py::keep_alive<1, 2>())
       .def(
           "solve",
           [](PyIk& s, const Eigen::MatrixXd& target, const VectorX& q0) {
             s.ik.solve(transform(target, "target"), q0, s.result);
             return s.result;  // a copy: the next solve reuses the solver's
           },
-          py::arg("target"), py::arg("q0"), "an IkResult; result.q is the best configuration found");
+          py::arg("target"), py::arg("q0"),
+          "an IkResult; result.q is the best configuration found");
 }

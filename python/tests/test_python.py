@@ -153,6 +153,9 @@ def errors():
     bad = os.path.join(SOURCE, "tests", "data", "urdf", "bad_number.urdf")
     e = expect_raises(modyn.ParseError, "bad_number.urdf:", modyn.load, bad)
     check(isinstance(e, modyn.Error), "ParseError is a modyn.Error")
+    robots = os.path.join(SHARED, "robots")
+    e = expect_raises(modyn.ParseError, "is a directory", modyn.load, robots)
+    check(e is not None and robots in str(e), f"the directory message names it: {e}")
     m = modyn.load(os.path.join(SHARED, "robots", "ur5.urdf")).model
     d = modyn.Data(m)
     e = expect_raises(modyn.ArgumentError, "q has 3 entries", modyn.rnea, m, d, np.zeros(3), np.zeros(6), np.zeros(6))
