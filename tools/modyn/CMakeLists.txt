@@ -2,12 +2,24 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# The parsers of the tool's JSON input files, a library of their own so that
+# the fuzz targets (fuzz/fuzz_states_json.cpp, fuzz/fuzz_ik_targets_json.cpp)
+# run exactly the code the tool runs.
+set(MODYN_CLI_PARSER_SOURCES json_input.cpp states_file.cpp joint_order.cpp ik_targets.cpp)
+add_library(modyn_cli_parsers STATIC ${MODYN_CLI_PARSER_SOURCES})
+target_include_directories(modyn_cli_parsers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(modyn_cli_parsers PUBLIC modyn nlohmann_json::nlohmann_json)
+target_compile_options(modyn_cli_parsers PRIVATE ${MODYN_WARNINGS})
+
 file(GLOB MODYN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${MODYN_CLI_PARSER_SOURCES})
+  list(REMOVE_ITEM MODYN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+endforeach()
 add_executable(modyn_cli ${MODYN_CLI_SOURCES})
 # The installed tool finds the installed libmodyn.so next to it.
 set_target_properties(modyn_cli PROPERTIES OUTPUT_NAME modyn
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-target_link_libraries(modyn_cli PRIVATE modyn CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(modyn_cli PRIVATE modyn_cli_parsers modyn CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(modyn_cli PRIVATE ${MODYN_WARNINGS})
 target_compile_definitions(modyn_cli PRIVATE MODYN_VERSION="${PROJECT_VERSION}")
 install(TARGETS modyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -19,7 +31,7 @@ if(MODYN_BUILD_TESTS)
   set(MODYN_CLI_TEST ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
       --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test_work)
-  foreach(case info_json info_text info_yaml errors simulate closed_loop)
+  foreach(case info_json info_text info_yaml errors simulate simulate_limits closed_loop compute_messages compute_stream)
     add_test(NAME cli_${case} COMMAND ${MODYN_CLI_TEST} ${case})
   endforeach()
   file(GLOB MODYN_CLI_ROBOTS ${PROJECT_SOURCE_DIR}/../shared/robots/*.urdf)

@@ -6,7 +6,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "modyn/errors.hpp"
+#include "modyn/modular/assembly_file.hpp"
 
 namespace modyn::cli {
 
@@ -15,17 +17,39 @@ std::string readFile(const std::string& path, const std::string& what) {
   if (std::filesystem::is_directory(path, ec))
     throw InputError("cannot read " + what + " '" + path + "': it is a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot open " + what + " '" + path + "': no such file or not readable");
+  if (!in)
+    throw InputError("cannot open " + what + " '" + path + "': no such file or not readable");
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) throw InputError("error while reading " + what + " '" + path + "'");
   return s.str();
 }
 
+bool isAssemblyModel(const ModelOptions& options) {
+  const std::string ext = std::filesystem::path(options.path).extension().string();
+  if ((ext != ".yaml" && ext != ".yml") || !modular::isAssemblyFile(options.path)) return false;
+  if (options.floating_base || options.strict_inertia)
+    throw InputError(
+        std::string(options.floating_base ? "--floating-base" : "--strict-inertia") +
+        " is for model files; '" + options.path +
+        "' is an assembly file (its base module is the fixed base, and the catalogue's "
+        "inertias are always checked strictly)");
+  return true;
+}
+
 std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options) {
   // Check readability first so that a missing file gets the same message for
   // every model format.
   readFile(options.path, "model file");
+  if (isAssemblyModel(options)) {
+    // A modular assembly: its model is generated as `modyn info` and `modyn
+    // assemble` do, from the catalogue its 'catalog' key names.
+    std::unique_ptr<Manipulator> robot =
+        modular::buildManipulator(loadModularInput(options.path, "").plan);
+    for (const std::string& w : robot->model().warnings)
+      std::cerr << "modyn: warning: " << options.path << ": " << w << "\n";
+    return robot;
+  }
   LoadOptions load;
   load.strict_inertia = options.strict_inertia;
   load.floating_base = options.floating_base;

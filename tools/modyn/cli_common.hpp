@@ -24,8 +24,15 @@ struct ModelOptions {
   bool floating_base = false;
 };
 
-// Load a .urdf/.yaml/.yml model; throws InputError when the file cannot be
-// read, modyn::Error when it is not a valid model. Model warnings go to stderr.
+// Whether the file is a modular assembly (.yaml/.yml with an 'aim' key);
+// throws InputError when it is and options ask for --floating-base or
+// --strict-inertia, which only apply to model files.
+bool isAssemblyModel(const ModelOptions& options);
+
+// Load a .urdf/.yaml/.yml model, or generate the model of a modular assembly
+// file (a .yaml/.yml with an 'aim' key, its catalogue from its 'catalog' key);
+// throws InputError when the file cannot be read, modyn::Error when it is not
+// a valid model. Model warnings go to stderr.
 std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options);
 
 // Whole content of a file; throws InputError naming `what` and the path.

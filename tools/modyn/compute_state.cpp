@@ -8,27 +8,39 @@
 namespace modyn::cli {
 
 nlohmann::ordered_json rowMajor(const MatrixX& m) {
-  if (!m.allFinite()) throw InputError("internal: a result is not finite");
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (Eigen::Index r = 0; r < m.rows(); ++r)
     for (Eigen::Index c = 0; c < m.cols(); ++c) a.push_back(m(r, c));
   return a;
 }
 
+namespace {
+// JSON has no NaN or infinity: a non-finite output is reported, naming it.
+void requireFinite(const MatrixX& m, const char* key) {
+  if (!m.allFinite())
+    throw NonFiniteResult(std::string("the result '") + key +
+                          "' is not finite (are q, v and a of a size this model can handle?)");
+}
+void put(nlohmann::ordered_json& out, const char* key, const MatrixX& m) {
+  requireFinite(m, key);
+  out[key] = rowMajor(m);
+}
+}  // namespace
+
 nlohmann::ordered_json computeState(const ComputeContext& ctx, Data& data, const State& state) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
   // Kinematics: world_T_frame and the world-aligned frame Jacobian at its origin.
   forwardKinematics(ctx.model, data, state.q);
   const Transform& pose = updateFramePlacement(ctx.model, data, ctx.frame);
-  out["pose"] = rowMajor(pose.matrix());
+  put(out, "pose", pose.matrix());
   const Matrix6X& J = frameJacobian(ctx.model, data, ctx.frame, ReferenceFrame::WorldAligned);
-  out["jacobian"] = rowMajor(ctx.order.columnsFromModel(J));
+  put(out, "jacobian", ctx.order.columnsFromModel(J));
   // Dynamics: inverse dynamics with the model's gravity and force elements, the
   // joint-space inertia matrix, and forward dynamics of that torque (ABA).
   const VectorX tau = rnea(ctx.model, data, state.q, state.v, state.a);
-  out["tau"] = rowMajor(ctx.order.vFromModel(tau).transpose());
-  out["mass_matrix"] = rowMajor(ctx.order.rowsAndColumnsFromModel(crba(ctx.model, data, state.q)));
-  out["qdd"] = rowMajor(ctx.order.vFromModel(aba(ctx.model, data, state.q, state.v, tau)).transpose());
+  put(out, "tau", ctx.order.vFromModel(tau).transpose());
+  put(out, "mass_matrix", ctx.order.rowsAndColumnsFromModel(crba(ctx.model, data, state.q)));
+  put(out, "qdd", ctx.order.vFromModel(aba(ctx.model, data, state.q, state.v, tau)).transpose());
   return out;
 }
 

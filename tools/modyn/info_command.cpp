@@ -32,7 +32,9 @@ std::string interval(double lower, double upper) {
 }
 
 // Infinite limits become null in JSON.
-ojson limit(double x) { return std::isfinite(x) ? ojson(x) : ojson(nullptr); }
+ojson limit(double x) {
+  return std::isfinite(x) ? ojson(x) : ojson(nullptr);
+}
 
 std::vector<std::vector<int>> childrenOf(const Model& m) {
   std::vector<std::vector<int>> children(static_cast<size_t>(m.nbodies));
@@ -41,8 +43,8 @@ std::vector<std::vector<int>> childrenOf(const Model& m) {
 }
 
 bool hasDrive(const Model& m, int b) {
-  return m.gear_ratio[b] != 1.0 || m.armature[b] != 0.0 || m.damping[b] != 0.0 || m.coulomb[b] != 0.0 ||
-         m.stiffness[b] != 0.0;
+  return m.gear_ratio[b] != 1.0 || m.armature[b] != 0.0 || m.damping[b] != 0.0 ||
+         m.coulomb[b] != 0.0 || m.stiffness[b] != 0.0;
 }
 bool hasDrives(const Model& m) {
   for (int b = 1; b < m.nbodies; ++b)
@@ -84,7 +86,8 @@ ojson infoJson(const Model& m) {
   ojson frame_details = ojson::array();
   for (const Frame& f : m.frames) {
     frames.push_back(f.name);
-    frame_details.push_back({{"name", f.name}, {"body", bodyName(m, f.body)}, {"kind", toString(f.kind)}});
+    frame_details.push_back(
+        {{"name", f.name}, {"body", bodyName(m, f.body)}, {"kind", toString(f.kind)}});
   }
   j["frames"] = std::move(frames);
   j["frame_details"] = std::move(frame_details);
@@ -164,8 +167,8 @@ void infoText(const Model& m, std::ostream& out) {
     rows = {{"name", "gear ratio", "armature", "damping", "coulomb", "stiffness", "rest"}};
     for (int b = 1; b < m.nbodies; ++b)
       if (hasDrive(m, b))
-        rows.push_back({m.joint_names[b], num(m.gear_ratio[b]), num(m.armature[b]), num(m.damping[b]),
-                        num(m.coulomb[b]), num(m.stiffness[b]), num(m.rest[b])});
+        rows.push_back({m.joint_names[b], num(m.gear_ratio[b]), num(m.armature[b]),
+                        num(m.damping[b]), num(m.coulomb[b]), num(m.stiffness[b]), num(m.rest[b])});
     printTable(rows, out);
   }
 
@@ -188,8 +191,8 @@ void infoText(const Model& m, std::ostream& out) {
   if (!m.couplings.empty()) {
     out << "\ncoupled joints (no coordinate of their own):\n";
     for (const JointCoupling& c : m.couplings)
-      out << "  " << m.joint_names[c.body] << " = " << num(c.ratio) << " * " << m.joint_names[c.master] << " + "
-          << num(c.offset) << "\n";
+      out << "  " << m.joint_names[c.body] << " = " << num(c.ratio) << " * "
+          << m.joint_names[c.master] << " + " << num(c.offset) << "\n";
   } else if (!m.mimics.empty()) {
     out << "\nmimic joints (recorded, not coupled):\n";
     for (const MimicRecord& r : m.mimics)
@@ -202,8 +205,8 @@ void infoText(const Model& m, std::ostream& out) {
     for (const LoopClosure& l : m.loops) {
       std::string joints;
       for (int b : l.path) joints += (joints.empty() ? "" : ", ") + m.joint_names[b];
-      out << "  " << k++ << ". rod " << l.rod << " (" << num(l.length) << " m) gives " << m.joint_names[l.joint]
-          << "; loop joints: " << joints << "\n";
+      out << "  " << k++ << ". rod " << l.rod << " (" << num(l.length) << " m) gives "
+          << m.joint_names[l.joint] << "; loop joints: " << joints << "\n";
     }
   }
   out << "\nwarnings:" << (m.warnings.empty() ? " none" : "") << "\n";
@@ -214,19 +217,12 @@ void infoText(const Model& m, std::ostream& out) {
 
 void runInfo(const InfoOptions& options, std::ostream& out) {
   // A YAML file with an 'aim' key is a modular assembly, not a model.
-  const std::string ext = std::filesystem::path(options.model.path).extension().string();
-  if ((ext == ".yaml" || ext == ".yml") && modular::isAssemblyFile(options.model.path)) {
-    // The generated model has the base module as its fixed base and the
-    // catalogue's inertias checked strictly; these options would change nothing.
-    if (options.model.floating_base || options.model.strict_inertia)
-      throw InputError(std::string(options.model.floating_base ? "--floating-base" : "--strict-inertia") +
-                       " is for model files; '" + options.model.path +
-                       "' is an assembly file (its base module is the fixed base, and the catalogue's "
-                       "inertias are always checked strictly)");
+  if (isAssemblyModel(options.model)) {
     return runAssemblyInfo(options, out);
   }
   if (!options.catalogue_path.empty())
-    throw InputError("--catalog is for assembly files; '" + options.model.path + "' is a model file");
+    throw InputError("--catalog is for assembly files; '" + options.model.path +
+                     "' is a model file");
   std::unique_ptr<Manipulator> robot = loadForCli(options.model);
   const Model& m = robot->model();
   if (options.json) {

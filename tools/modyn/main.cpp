@@ -7,7 +7,11 @@
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <iostream>
+#include <new>
 #include <sstream>
 
 #include "commands.hpp"
@@ -27,10 +31,32 @@ void addModelOptions(CLI::App& cmd, modyn::cli::ModelOptions& m) {
                "URDF only: put a free-flyer joint between the world and the root link");
 }
 
+constexpr const char* kOutOfMemory =
+    "modyn: error: out of memory: the input is too large for the memory available\n";
+
+// Last resort: an allocation that fails where no exception may leave (a
+// library destructor freeing a half-built JSON document allocates) ends the
+// program through std::terminate. Say what happened instead of
+// "terminate called after throwing an instance of 'std::bad_alloc'".
+[[noreturn]] void onTerminate() {
+  if (const std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+      std::fputs(kOutOfMemory, stderr);
+      std::_Exit(1);
+    } catch (...) {
+    }
+  }
+  std::fputs("modyn: internal error: the program was terminated (please report this)\n", stderr);
+  std::abort();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace modyn::cli;
+  std::set_terminate(onTerminate);
   CLI::App app{"modyn: robot kinematics and dynamics from URDF or modyn YAML models", "modyn"};
   app.set_version_flag("--version", "modyn " MODYN_VERSION);
   app.require_subcommand(1);
@@ -49,8 +75,9 @@ int main(int argc, char** argv) {
       "compute", "Pose and world-aligned Jacobian of a frame for each state of a JSON file");
   addModelOptions(*compute_cmd, compute.model);
   compute_cmd->add_option("--frame,-f", compute.frame, "Name of the frame")->required();
-  compute_cmd->add_option("--states,-s", compute.states_path,
-                          "JSON file {\"joint_names\": [...], \"states\": [{\"q\": [...]}, ...]}")
+  compute_cmd
+      ->add_option("--states,-s", compute.states_path,
+                   "JSON file {\"joint_names\": [...], \"states\": [{\"q\": [...]}, ...]}")
       ->required();
   compute_cmd->add_flag("--pretty", pretty, "Indent the JSON output");
 
@@ -60,8 +87,9 @@ int main(int argc, char** argv) {
       "ik", "Inverse kinematics of a frame for each target pose of a JSON file (docs/ik.md)");
   addModelOptions(*ik_cmd, ik.model);
   ik_cmd->add_option("--frame,-f", ik.frame, "Name of the frame")->required();
-  ik_cmd->add_option("--targets", ik.targets_path,
-                     "JSON file {\"targets\": [{\"pose\": [16 numbers], \"q0\": [...]}, ...]}")
+  ik_cmd
+      ->add_option("--targets", ik.targets_path,
+                   "JSON file {\"targets\": [{\"pose\": [16 numbers], \"q0\": [...]}, ...]}")
       ->required();
   ik_cmd->add_option("--timeout-ms", ik.timeout_ms, "Time budget per target, ms (default 5)");
   ik_cmd->add_option("--seed", ik.seed, "Seed of the random restarts (default 42)");
@@ -70,21 +98,29 @@ int main(int argc, char** argv) {
 
   SimulateOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand(
-      "simulate", "Passive (zero-torque) fixed-step simulation from an initial state, written as CSV");
+      "simulate",
+      "Passive (zero-torque) fixed-step simulation from an initial state, written as CSV");
   addModelOptions(*simulate_cmd, simulate.model);
   simulate_cmd->add_option("--time,-t", simulate.time, "Simulated time, s")->required();
   simulate_cmd->add_option("--dt", simulate.dt, "Time step, s (default 0.001)");
   simulate_cmd->add_option("--out,-o", simulate.out_path, "CSV file to write")->required();
-  simulate_cmd->add_option("--integrator", simulate.integrator, "rk4 (default) or euler (semi-implicit)");
-  simulate_cmd->add_option("--q0", simulate.q0, "Initial configuration, comma-separated, model order");
+  simulate_cmd->add_option("--integrator", simulate.integrator,
+                           "rk4 (default) or euler (semi-implicit)");
+  simulate_cmd->add_option("--q0", simulate.q0,
+                           "Initial configuration, comma-separated, model order");
   simulate_cmd->add_option("--v0", simulate.v0, "Initial velocity, comma-separated, model order");
 
   AssembleOptions assemble;
   CLI::App* assemble_cmd = app.add_subcommand(
-      "assemble", "Generate the model of a modular robot from a module catalogue and an AIM assembly file");
-  assemble_cmd->add_option("catalogue", assemble.catalogue_path, "Module catalogue (.yaml)")->required();
-  assemble_cmd->add_option("assembly", assemble.assembly_path, "Assembly file with the AIM (.yaml)")->required();
-  assemble_cmd->add_option("--out,-o", assemble.out_path, "Model file to write: .yaml, .yml or .urdf")->required();
+      "assemble",
+      "Generate the model of a modular robot from a module catalogue and an AIM assembly file");
+  assemble_cmd->add_option("catalogue", assemble.catalogue_path, "Module catalogue (.yaml)")
+      ->required();
+  assemble_cmd->add_option("assembly", assemble.assembly_path, "Assembly file with the AIM (.yaml)")
+      ->required();
+  assemble_cmd
+      ->add_option("--out,-o", assemble.out_path, "Model file to write: .yaml, .yml or .urdf")
+      ->required();
 
   try {
     app.parse(argc, argv);
@@ -105,14 +141,19 @@ int main(int argc, char** argv) {
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
     } else {
+      // compute streams its output (it can be hundreds of MB); it writes
+      // nothing unless every state succeeds.
       compute.indent = pretty ? 2 : -1;
-      runCompute(compute, out);
+      runCompute(compute, std::cout);
     }
   } catch (const modyn::Error& e) {
     std::cerr << "modyn: error: " << e.what() << "\n";
     return 1;
   } catch (const InputError& e) {
     std::cerr << "modyn: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fputs(kOutOfMemory, stderr);
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "modyn: error: " << e.what() << "\n";

@@ -1,15 +1,30 @@
 // modyn simulate: passive (zero-torque) fixed-step simulation written as CSV.
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/algorithms/simulation.hpp"
+#include "modyn/errors.hpp"
 
 namespace modyn::cli {
 
 namespace {
+
+// More steps than this are refused: a run of them (and its CSV) does not end
+// in useful time, and --dt that small is almost always a typo.
+constexpr double kMaxSteps = 1e8;
+// Energy drift (relative to K0 + |V0|) beyond which a warning is printed.
+constexpr double kDriftWarning = 1e-3;
+// Energy gained (relative to K0 + |V0|) that counts as a blow-up: a passive
+// model cannot gain energy, so this is the integration diverging.
+constexpr double kBlowUp = 1e3;
+
 VectorX parseVector(const std::string& text, int size, const std::string& what) {
   VectorX x(size);
   std::stringstream ss(text);
@@ -20,49 +35,161 @@ VectorX parseVector(const std::string& text, int size, const std::string& what) 
     try {
       size_t used = 0;
       x(n) = std::stod(item, &used);
-      if (item.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument(item);
+      if (item.find_first_not_of(" \t", used) != std::string::npos)
+        throw std::invalid_argument(item);
     } catch (const std::exception&) {
       throw InputError(what + ": '" + item + "' is not a number");
     }
-    if (!std::isfinite(x(n))) throw InputError(what + ": entry " + std::to_string(n) + " is not finite");
+    if (!std::isfinite(x(n)))
+      throw InputError(what + ": entry " + std::to_string(n) + " is not finite");
     ++n;
   }
   if (n != size || std::getline(ss, item, ','))
-    throw InputError(what + " needs " + std::to_string(size) + " comma-separated numbers (model order)");
+    throw InputError(what + " needs " + std::to_string(size) +
+                     " comma-separated numbers (model order)");
   return x;
 }
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+// Number of steps covering [0, time] with steps of dt, the last one shorter
+// when dt does not divide time (a ratio within rounding of an integer counts
+// as dividing it).
+long stepCount(double time, double dt) {
+  if (!(time > 0.0) || !std::isfinite(time))
+    throw InputError("--time must be a positive, finite number of seconds");
+  if (!(dt > 0.0) || !std::isfinite(dt) || dt > time)
+    throw InputError("--dt must be a positive, finite number of seconds, at most --time");
+  const double ratio = time / dt;
+  if (!(ratio <= kMaxSteps))
+    throw InputError("--time " + num(time) + " s with --dt " + num(dt) + " s would take " +
+                     num(ratio) + " steps; at most " + num(kMaxSteps) +
+                     " are allowed (use a larger --dt)");
+  const double whole = std::round(ratio);
+  const bool divides = std::abs(ratio - whole) <= 1e-12 * ratio + 1e-9;
+  return static_cast<long>(divides ? whole : std::ceil(ratio));
+}
+
+// Without dissipation or non-conservative loads the total energy must stay
+// constant; otherwise it can only fall.
+bool conservative(const Model& m) {
+  for (int b = 1; b < m.nbodies; ++b)
+    if (m.damping[b] != 0.0 || m.coulomb[b] != 0.0) return false;
+  for (const SpringElement& s : m.springs)
+    if (s.damping != 0.0) return false;
+  return true;
+}
+// Loads in body axes and torques have no potential: they can add energy.
+bool energyBounded(const Model& m) {
+  for (const LoadElement& l : m.loads)
+    if (!l.world_axes || !l.torque.isZero(0.0)) return false;
+  return true;
+}
+
+// The CSV is written to a temporary file next to the output and renamed when
+// the run succeeded, so that a failed run leaves no partial file behind.
+class PendingFile {
+ public:
+  explicit PendingFile(const std::string& path)
+      : path_(path),
+        tmp_(path + ".tmp-" + std::to_string(::getpid())),
+        out_(tmp_, std::ios::binary) {
+    if (!out_) throw InputError("cannot write '" + path_ + "' (cannot create '" + tmp_ + "')");
+  }
+  ~PendingFile() {
+    if (committed_) return;
+    out_.close();
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+  PendingFile(const PendingFile&) = delete;
+  PendingFile& operator=(const PendingFile&) = delete;
+  std::ostream& stream() { return out_; }
+  void commit() {
+    out_.close();
+    if (!out_) throw InputError("writing '" + path_ + "' failed");
+    std::error_code ec;
+    std::filesystem::rename(tmp_, path_, ec);
+    if (ec) throw InputError("cannot write '" + path_ + "': " + ec.message());
+    committed_ = true;
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
 }  // namespace
 
 void runSimulate(const SimulateOptions& o, std::ostream& out) {
-  if (!(o.time > 0.0) || !std::isfinite(o.time)) throw InputError("--time must be a positive number of seconds");
-  if (!(o.dt > 0.0) || o.dt > o.time) throw InputError("--dt must be positive and at most --time");
+  const long steps = stepCount(o.time, o.dt);
   Integrator integrator;
-  if (o.integrator == "rk4") integrator = Integrator::RK4;
-  else if (o.integrator == "euler") integrator = Integrator::SemiImplicitEuler;
-  else throw InputError("--integrator must be rk4 or euler, not '" + o.integrator + "'");
+  if (o.integrator == "rk4")
+    integrator = Integrator::RK4;
+  else if (o.integrator == "euler")
+    integrator = Integrator::SemiImplicitEuler;
+  else
+    throw InputError("--integrator must be rk4 or euler, not '" + o.integrator + "'");
 
   auto robot = loadForCli(o.model);
   const Model& m = robot->model();
   const VectorX q0 = o.q0.empty() ? neutralConfiguration(m) : parseVector(o.q0, m.nq, "--q0");
   const VectorX v0 = o.v0.empty() ? VectorX::Zero(m.nv) : parseVector(o.v0, m.nv, "--v0");
 
-  std::ofstream csv_file(o.out_path);
-  if (!csv_file) throw InputError("cannot write '" + o.out_path + "'");
+  PendingFile csv_file(o.out_path);
   Simulator sim(m, integrator, o.dt);
   sim.setState(q0, v0);
-  TrajectoryCsv csv(m, csv_file);
+  TrajectoryCsv csv(m, csv_file.stream());
   Data d(m);
-  const double E0 = kineticEnergy(m, d, q0, v0) + potentialEnergy(m, d, q0);
-  const long steps = std::lround(o.time / o.dt);
-  for (long k = 0; k < steps; ++k) {
-    sim.step();
+  const double K0 = kineticEnergy(m, d, q0, v0), V0 = potentialEnergy(m, d, q0);
+  const double E0 = K0 + V0;
+  const double scale = std::max(K0 + std::abs(V0), 1e-300);  // independent of the potential's zero
+  const bool check_blow_up = energyBounded(m);
+  double E1 = E0;
+  double worst = 0.0, worst_t = 0.0;  // the largest |E - E0| and when it occurred
+  const std::string fail = o.model.path + ": simulation failed at t = ";
+  for (long k = 1; k <= steps; ++k) {
+    const double t_start = sim.time();
+    try {
+      sim.stepTo(k == steps ? o.time : static_cast<double>(k) * o.dt);
+    } catch (const ArgumentError& e) {
+      throw InputError(fail + num(t_start) + " s: the state is not finite (" + e.what() +
+                       "); no CSV written. Try a smaller --dt");
+    }
+    E1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+    if (!std::isfinite(E1) || (check_blow_up && E1 - E0 > kBlowUp * scale))
+      throw InputError(fail + num(sim.time()) + " s: the integration diverged (energy " + num(E0) +
+                       " J -> " + num(E1) + " J); no CSV written. Try a smaller --dt");
+    if (std::abs(E1 - E0) > std::abs(worst)) {
+      worst = E1 - E0;
+      worst_t = sim.time();
+    }
     csv.write(sim);
   }
-  const double E1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
-  if (!csv_file) throw InputError("writing '" + o.out_path + "' failed");
-  out << "simulated " << steps << " steps of " << o.dt << " s (" << o.integrator << ") of model '" << m.name
-      << "' to t = " << sim.time() << " s; energy " << E0 << " J -> " << E1 << " J; wrote " << o.out_path
-      << "\n";
+  csv_file.commit();
+
+  const double drift = worst / scale;
+  if (std::abs(drift) > kDriftWarning && (drift > 0.0 || conservative(m)))
+    std::cerr << "modyn: warning: " << o.model.path << ": the total energy "
+              << (drift > 0.0 ? "grew" : "fell") << " by up to " << num(std::abs(worst))
+              << " J (at t = " << num(worst_t) << " s), a relative drift of " << num(drift)
+              << " (of K0 + |V0| = " << num(scale) << " J), in a passive simulation that should "
+              << (conservative(m) ? "keep it" : "only lose energy")
+              << "; the integration error is large: use a "
+              << "smaller --dt"
+              << (integrator == Integrator::SemiImplicitEuler ? " or --integrator rk4" : "")
+              << "\n";
+  const double last = o.time - static_cast<double>(steps - 1) * o.dt;
+  out << "simulated " << steps << " steps of " << o.dt << " s";
+  if (std::abs(last - o.dt) > 1e-9 * o.dt) out << " (the last one " << num(last) << " s)";
+  out << " (" << o.integrator << ") of model '" << m.name << "' to t = " << sim.time()
+      << " s; energy " << E0 << " J -> " << E1 << " J; wrote " << o.out_path << "\n";
 }
 
 }  // namespace modyn::cli

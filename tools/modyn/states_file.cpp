@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
+#include "json_input.hpp"
 
 namespace modyn::cli {
 
@@ -11,14 +12,15 @@ namespace {
 
 using nlohmann::json;
 
-const char* typeName(const json& j) { return j.type_name(); }
+const char* typeName(const json& j) {
+  return j.type_name();
+}
 
 JointOrder readOrder(const json& root, const std::string& source, const Model& model) {
   auto it = root.find("joint_names");
   if (it == root.end() || it->is_null()) return JointOrder(model);
   if (!it->is_array())
-    throw InputError(source + ": 'joint_names' must be an array of strings, not " +
-                     typeName(*it));
+    throw InputError(source + ": 'joint_names' must be an array of strings, not " + typeName(*it));
   std::vector<std::string> names;
   for (size_t i = 0; i < it->size(); ++i) {
     const json& n = (*it)[i];
@@ -63,13 +65,7 @@ VectorX readVector(const json& state, const char* key, int expected, bool requir
 }  // namespace
 
 StatesFile parseStates(const std::string& text, const std::string& source, const Model& model) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
-                     e.what());
-  }
+  const json root = parseJson(text, source);
   if (!root.is_object())
     throw InputError(source + ": expected a JSON object with a 'states' array, found " +
                      typeName(root));

@@ -256,6 +256,67 @@ def case_errors():
     check(out == {"joint_names": names, "frame": "tool0", "states": []}, f"empty states: {out}")
 
 
+def case_compute_messages():
+    ur5 = robot_path("ur5")
+    def states_err(text, *needles):
+        path = write("messages.json", text)
+        expect_error(["compute", ur5, "--frame", "tool0", "--states", path], "messages.json", *needles)
+        p = run(["compute", ur5, "--frame", "tool0", "--states", path], expect_ok=False)
+        check("json.exception" not in p.stderr and "internal" not in p.stderr, f"raw message: {p.stderr!r}")
+    # Numbers beyond a double: the file and what is wrong, not nlohmann's exception text.
+    states_err('{"states": [{"q": [1e400, 0, 0, 0, 0, 0]}]}', "the number 1e400 is out of the range of a double")
+    states_err('{"states": [{"q": [0, 0, 0, 0, 0, -2e308]}]}', "the number -2e308 is out of the range")
+    # A result that is not finite: the file, the state and the quantity.
+    states_err(json.dumps({"states": [{"q": [0] * 6}, {"q": [0] * 6, "v": [1e300] * 6}]}),
+               "state 1: the result 'tau' is not finite")
+    # Out of memory is a message, not "std::bad_alloc" or a terminate. The limit
+    # is on the address space (RLIMIT_AS); skipped where the tool cannot run
+    # small inputs under it (sanitizer builds reserve terabytes of it).
+    import resource
+    limit = 100 * 2**20
+    def limited():
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    import subprocess
+    small = write("small.json", {"states": [{"q": [0] * 6}]})
+    cmd = [ARGS.modyn, "compute", ur5, "--frame", "tool0", "--states"]
+    p = subprocess.run(cmd + [small], capture_output=True, text=True, preexec_fn=limited)
+    if p.returncode != 0:
+        print(f"skipped the out-of-memory check: a small input fails under a {limit >> 20} MB limit: {p.stderr[:200]}")
+        return
+    big = write("big.json", {"states": [{"q": [0.5] * 6, "v": [0.1] * 6, "a": [0.2] * 6}] * 400000})
+    p = subprocess.run(cmd + [big], capture_output=True, text=True, preexec_fn=limited)
+    check(p.returncode == 1 and p.stdout == "", f"out of memory: exit {p.returncode}, stdout {p.stdout[:100]!r}")
+    check(p.stderr == "modyn: error: out of memory: the input is too large for the memory available\n",
+          f"out of memory: {p.stderr!r}")
+    print("ok (1): " + p.stderr.strip())
+
+
+def case_compute_stream():
+    # The output is written state by state; it must be what one JSON document
+    # of all states would be: the same values, compact or indented like
+    # Python's json.dumps(indent=2) (same separators), empty lists as [].
+    ur5 = robot_path("ur5")
+    ref_path = os.path.join(ARGS.shared, "robots", "reference", "ur5.json")
+    compact = run(["compute", ur5, "--frame", "tool0", "--states", ref_path]).stdout
+    pretty = run(["compute", ur5, "--frame", "tool0", "--states", ref_path, "--pretty"]).stdout
+    doc = json.loads(compact)
+    check(json.loads(pretty) == doc and len(doc["states"]) == len(reference("ur5")["states"]), "pretty != compact")
+    check(compact.count("\n") == 1 and compact.endswith("}\n"), "compact output is not one line")
+    import re
+    number = re.compile(r"-?\d+(\.\d+)?([eE][-+]?\d+)?")
+    check(number.sub("N", pretty) == number.sub("N", json.dumps(doc, indent=2) + "\n"), "pretty layout differs")
+    empty = write("empty.json", {"states": []})
+    for flag in ([], ["--pretty"]):
+        out = run(["compute", ur5, "--frame", "tool0", "--states", empty] + flag).stdout
+        check(json.loads(out)["states"] == [], f"empty states: {out!r}")
+    check(run(["compute", ur5, "--frame", "tool0", "--states", empty, "--pretty"]).stdout ==
+          json.dumps(json.loads(out), indent=2) + "\n", "empty pretty layout")
+    # A failing state anywhere means no output at all.
+    states = [{"q": [0.1] * 6}] * 50 + [{"q": [0] * 6, "v": [1e300] * 6}]
+    expect_error(["compute", ur5, "--frame", "tool0", "--states", write("late.json", {"states": states})],
+                 "state 50: the result")
+
+
 def case_simulate():
     ur5 = robot_path("ur5")
     csv_path = os.path.join(ARGS.work, "ur5_sim.csv")
@@ -274,10 +335,65 @@ def case_simulate():
     e0, e1 = float(words[words.index("energy") + 1]), float(words[words.index("->") + 1])
     check(abs(e1 - e0) < 1e-6 * (1 + abs(e0)), f"energy {e0} -> {e1}")
     print(p.stdout.strip())
-    expect_error(["simulate", ur5, "--time", "1", "--dt", "0", "--out", csv_path], "--dt must be positive")
+    expect_error(["simulate", ur5, "--time", "1", "--dt", "0", "--out", csv_path], "--dt must be a positive")
+    # A step count that is not representable or not sane is refused before anything runs.
+    expect_error(["simulate", ur5, "--time", "1", "--dt", "1e-300", "--out", csv_path],
+                 "would take 1e+300 steps; at most 1e+08")
+    expect_error(["simulate", ur5, "--time", "2e9", "--out", csv_path], "at most 1e+08")
+    expect_error(["simulate", ur5, "--time", "1", "--dt", "2", "--out", csv_path], "at most --time")
+    expect_error(["simulate", ur5, "--time", "-1", "--out", csv_path], "--time must be a positive, finite")
+    for bad in ("inf", "nan"):
+        expect_error(["simulate", ur5, "--time", bad, "--out", csv_path], "--time must be a positive, finite")
+        expect_error(["simulate", ur5, "--time", "1", "--dt", bad, "--out", csv_path], "--dt must be a positive, finite")
     expect_error(["simulate", ur5, "--time", "1", "--out", csv_path, "--q0", "1,2"], "--q0 needs 6")
     expect_error(["simulate", ur5, "--time", "1", "--out", csv_path, "--integrator", "leapfrog"], "rk4 or euler")
     expect_error(["simulate", ur5, "--time", "1", "--out", "/nonexistent/x.csv"], "cannot write")
+
+
+def csv_rows(path):
+    with open(path) as f:
+        return [line.rstrip("\n").split(",") for line in f][1:]
+
+
+def case_simulate_limits():
+    ur5 = robot_path("ur5")
+    q0 = "0.3,-1.0,1.2,-0.5,0.8,0.1"
+    # --dt that does not divide --time: one shorter last step lands on --time.
+    out = os.path.join(ARGS.work, "short_last.csv")
+    p = run(["simulate", ur5, "--time", "0.1", "--dt", "0.03", "--out", out, "--q0", q0])
+    times = [float(r[0]) for r in csv_rows(out)]
+    check(len(times) == 4, f"{len(times)} rows, expected 4 (0.03, 0.06, 0.09, 0.1)")
+    check(max(abs(t - e) for t, e in zip(times, [0.03, 0.06, 0.09, 0.1])) < 1e-15, f"step times {times}")
+    check(times[-1] == 0.1, f"last time {times[-1]!r}, expected exactly 0.1")
+    check("simulated 4 steps of 0.03 s (the last one 0.01 s)" in p.stdout and "to t = 0.1 s" in p.stdout, p.stdout)
+    # Equal steps: one row per step, the last at --time.
+    out = os.path.join(ARGS.work, "even.csv")
+    run(["simulate", ur5, "--time", "1", "--dt", "0.1", "--out", out, "--q0", q0])
+    times = [float(r[0]) for r in csv_rows(out)]
+    check(len(times) == 10 and times[-1] == 1.0, f"step times {times}")
+    # Energy drift: a warning stating the relative drift, success otherwise.
+    out = os.path.join(ARGS.work, "drift.csv")
+    p = run(["simulate", ur5, "--time", "2", "--dt", "0.05", "--q0", q0, "--out", out])
+    check("modyn: warning:" in p.stderr and "relative drift of 0.02" in p.stderr and "smaller --dt" in p.stderr,
+          f"no drift warning: {p.stderr!r}")
+    check(os.path.exists(out), "the drifting (but finite) run wrote no CSV")
+    p = run(["simulate", ur5, "--time", "0.5", "--dt", "0.001", "--q0", q0, "--out", out])
+    check(p.stderr == "", f"a good run warns: {p.stderr!r}")
+    # Blow-up: RK4 with 0.3 s steps from the neutral pose diverges (14.7 J -> 5e10 J
+    # at 0.9 s); it fails with the time, and leaves no CSV, partial or temporary.
+    out = os.path.join(ARGS.work, "blowup.csv")
+    if os.path.exists(out):
+        os.remove(out)
+    expect_error(["simulate", ur5, "--time", "3", "--dt", "0.3", "--out", out], "ur5.urdf: simulation failed at t = 0.9 s",
+                 "the integration diverged (energy 14.6892 J -> ", "no CSV written")
+    check(not os.path.exists(out), "a failed run left its CSV")
+    leftovers = [f for f in os.listdir(ARGS.work) if ".tmp-" in f]
+    check(leftovers == [], f"temporary files left: {leftovers}")
+    # A failed run leaves an existing file as it was.
+    with open(out, "w") as f:
+        f.write("previous\n")
+    expect_error(["simulate", ur5, "--time", "3", "--dt", "0.3", "--out", out], "simulation failed")
+    check(open(out).read() == "previous\n", "a failed run changed the existing CSV")
 
 
 def main():
@@ -296,6 +412,8 @@ def main():
     os.makedirs(ARGS.work, exist_ok=True)
     cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
              "errors": case_errors, "simulate": case_simulate, "closed_loop": case_closed_loop,
+             "simulate_limits": case_simulate_limits, "compute_messages": case_compute_messages,
+             "compute_stream": case_compute_stream,
              "compute_reference": lambda: case_compute_reference(ARGS.robot)}
     try:
         cases[ARGS.case]()

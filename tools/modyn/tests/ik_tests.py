@@ -124,6 +124,7 @@ def ik_case(robot, frame, solver_expected):
     names = json.loads(run(["info", urdf(robot), "--json"]).stdout)["joint_names"]
     check(sorted(names) == sorted(lim), f"joint names {names} vs URDF chain {sorted(lim)}")
     qs = [[rng.uniform(*lim[n]) for n in names] for _ in range(40)]
+    middle = [0.5 * (lim[n][0] + lim[n][1]) for n in names]  # the default q0
     targets = [fk(robot, frame, names, q) for q in qs]
     entries = [{"pose": p} for p in targets]
     entries[3]["q0"] = qs[3]  # an exact initial guess
@@ -158,8 +159,16 @@ def ik_case(robot, frame, solver_expected):
             for n, x in zip(names, r["q"]):
                 check(lim[n][0] <= x <= lim[n][1], f"{solver}: target {k}: {n} = {x} outside {lim[n]}")
             check(abs(r["position_error"] - dp) < 1e-8, f"reported position_error {r['position_error']} vs {dp}")
+        # On failure q is the best configuration found (docs/ik.md), for the closed
+        # form too: nearer the target than the start, its error reported truly.
+        g = fk(robot, frame, names, res[-1]["q"])
+        dp = math.dist([g[3], g[7], g[11]], [far[3], far[7], far[11]])
+        start = fk(robot, frame, names, middle)
+        d0 = math.dist([start[3], start[7], start[11]], [far[3], far[7], far[11]])
+        check(abs(res[-1]["position_error"] - dp) < 1e-8, f"unreachable: position_error {res[-1]['position_error']} vs {dp}")
+        check(dp < d0 - 0.1, f"{solver}: unreachable target: q {res[-1]['q']} is {dp} m away, the start {d0} m")
         print(f"{robot} {solver}: {len(solved)}/{len(entries) - 1} solved, unreachable one reported: "
-              f"{res[-1]['reason']}")
+              f"{res[-1]['reason']}; best q {dp:.3f} m from it (start {d0:.3f} m)")
 
 
 def expect_error(args, needle):
@@ -195,6 +204,26 @@ def case_errors():
     expect_error(["ik", ur5, "--frame", "tool0", "--targets", ok, "--solver", "magic"], "--solver must be")
     expect_error(["ik", urdf("panda"), "--frame", "panda_hand_tcp", "--targets", ok, "--solver", "analytic"],
                  "no closed-form solver")
+    # Targets out of any reach or beyond a double, and budgets the clock cannot hold.
+    def pose_at(x):
+        return [1, 0, 0, x, 0, 1, 0, 0.1, 0, 0, 1, 0.4, 0, 0, 0, 1]
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("far.json", {"targets": [{"pose": pose_at(1e300)}]})],
+                 "target 0: 'pose' position is 1e+300 m from the origin; at most 1e6 m")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets", write("inf.json", '{"targets": [{"pose": [1, 0, 0, 1e400, '
+                                                                             '0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}]}')],
+                 "inf.json: the number 1e400 is out of the range of a double")
+    for t in ("9.3e12", "1e300", "inf", "nan", "-1"):
+        expect_error(["ik", ur5, "--frame", "tool0", "--targets", ok, "--timeout-ms", t], "--timeout-ms must be")
+    # The largest budget accepted still solves a reachable target (the deadline does not overflow).
+    reach = write("reach.json", {"targets": [{"pose": fk("ur5", "tool0", [j[0] for j in chain("ur5", "tool0")
+                                                                          if j[1] != "fixed"], [0.3, -1, 1.2, -0.5, 0.8, 0.1])}]})
+    r = json.loads(run(["ik", ur5, "--frame", "tool0", "--targets", reach, "--solver", "numerical",
+                        "--timeout-ms", "86400000"]).stdout)["results"][0]
+    check(r["success"] and r["iterations"] > 0, f"one-day budget: {r}")
+    # A far (but accepted) target: the error is the true distance, never -1.
+    r = json.loads(run(["ik", ur5, "--frame", "tool0", "--targets",
+                        write("far_ok.json", {"targets": [{"pose": pose_at(9e5)}]})]).stdout)["results"][0]
+    check(not r["success"] and abs(r["position_error"] - 9e5) < 10, f"far target: {r}")
     # An empty list is valid.
     out = json.loads(run(["ik", ur5, "--frame", "tool0", "--targets", write("none.json", {"targets": []})]).stdout)
     check(out["results"] == [], f"empty targets: {out}")

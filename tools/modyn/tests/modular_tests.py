@@ -94,6 +94,20 @@ def case_assemble():
             for key in ("tau", "mass_matrix"):
                 scale = max(1.0, max(abs(t) for t in x[key]))
                 check(max_diff(x[key], y[key]) < 1e-12 * scale, f"{asm}: state {k}: {key} differs")
+        # compute, simulate and ik accept the assembly file itself: the same model.
+        c = compute(model(asm), frame, names, qs, vs, accs)
+        for k, (x, y) in enumerate(zip(a, c)):
+            for key in ("pose", "jacobian", "tau", "mass_matrix", "qdd"):
+                scale = max(1.0, max(abs(t) for t in x[key]))
+                check(max_diff(x[key], y[key]) < 1e-12 * scale, f"{asm}: state {k}: {key} of the assembly differs")
+        csv = work("assembly_sim.csv")
+        p = run(["simulate", model(asm), "--time", "0.01", "--out", csv])
+        check(f"simulated 10 steps" in p.stdout and os.path.exists(csv), f"simulate {asm}: {p.stdout}")
+        if cat == "modules_catalog.yaml":  # (the random q of the other one can lie outside its limits)
+            targets = write("assembly_targets.json", {"targets": [{"pose": c[0]["pose"]}]})
+            res = json.loads(run(["ik", model(asm), "--frame", frame, "--targets", targets, "--timeout-ms", "2000"])
+                             .stdout)["results"][0]
+            check(res["success"] and res["position_error"] < 1e-5, f"ik on {asm}: {res}")
 
 
 # 4x4 matrices as lists of rows.
@@ -213,6 +227,11 @@ def case_errors():
     # No catalogue: neither in the file nor given.
     nocat = write("nocat_assembly.yaml", text.replace("catalog: modules_catalog.yaml\n", ""))
     expect_error(["info", nocat], "names no catalogue", "--catalog FILE")
+    expect_error(["compute", nocat, "--frame", "gripper", "--states", write("s.json", {"states": []})],
+                 "names no catalogue")
+    for cmd in (["compute", asm, "--frame", "gripper", "--states", write("s.json", {"states": []})],
+                ["simulate", asm, "--time", "1", "--out", work("x.csv")]):
+        expect_error(cmd + ["--floating-base"], f"--floating-base is for model files; '{asm}' is an assembly file")
     expect_error(["info", model("ur5.yaml"), "--catalog", cat], "--catalog is for assembly files")
     check(not os.path.exists(work("x.yaml")), "a model file was written despite the errors")
 
