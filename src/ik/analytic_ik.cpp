@@ -1,6 +1,7 @@
 #include "modyn/ik/analytic_ik.hpp"
 
 #include <cmath>
+#include <mutex>
 
 #include "modyn/algorithms/dh.hpp"
 #include "modyn/errors.hpp"
@@ -172,8 +173,15 @@ struct Registered {
   std::string name;
   AnalyticIkFactory factory;
 };
-std::vector<Registered>& registry() {
-  static std::vector<Registered> r;
+// Registered factories, guarded: registerAnalyticIk and findAnalyticIk may be
+// called from several threads. Lookups work on a copy, so that a factory runs
+// without the lock (it may itself look up or register solvers).
+struct Registry {
+  std::mutex mutex;
+  std::vector<Registered> entries;
+};
+Registry& registry() {
+  static Registry r;
   return r;
 }
 template <class F>
@@ -187,11 +195,20 @@ std::unique_ptr<AnalyticIk> tryBuild(F&& f, const Model& model, int frame) {
 }  // namespace
 
 void registerAnalyticIk(const std::string& name, AnalyticIkFactory factory) {
-  registry().push_back({name, std::move(factory)});
+  if (!factory) throw ArgumentError("registerAnalyticIk('" + name + "'): the factory is empty");
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.entries.push_back({name, std::move(factory)});
 }
 
 std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame) {
-  for (auto it = registry().rbegin(); it != registry().rend(); ++it)
+  std::vector<Registered> entries;
+  {
+    Registry& r = registry();
+    const std::lock_guard<std::mutex> lock(r.mutex);
+    entries = r.entries;
+  }
+  for (auto it = entries.rbegin(); it != entries.rend(); ++it)
     if (auto s = tryBuild(it->factory, model, frame)) return s;
   if (auto s = tryBuild(makeUrIk, model, frame)) return s;
   if (auto s = tryBuild(makePieperIk, model, frame)) return s;
