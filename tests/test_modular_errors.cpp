@@ -2,6 +2,8 @@
 // with its message and line.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
 
@@ -283,7 +285,8 @@ TEST(ModularErrors, CatalogueErrors) {
             "kit.yaml:2: module 'A': missing required key 'axis'");
   EXPECT_EQ(
       catalogueFailure("modules:\n  A: {type: revolute, axis: w, input: {}, output: {}}\n").message,
-      "kit.yaml:2: module 'A' 'axis' must be x, y, z, -x, -y, -z or a 3-vector, got 'w'");
+      "kit.yaml:2: module 'A' 'axis' must be one of x, y, z, -x, -y, -z or a list [x, y, z], got "
+      "'w'");
   EXPECT_EQ(catalogueFailure("modules:\n  A: {type: link, ports: [{}], mas: 1}\n").message,
             "kit.yaml:2: unknown key 'mas' in module 'A'; did you mean 'mass'? valid keys: type, "
             "mass, com, inertia, "
@@ -313,4 +316,53 @@ TEST(ModularErrors, CatalogueErrors) {
   EXPECT_EQ(catalogueFailure("modules: {}\n").message,
             "kit.yaml:1: catalogue 'modules' is empty; define at least one module");
   EXPECT_EQ(catalogueFailure(kCatalogue).message, "no error");
+}
+
+// The value rules the model format uses too (src/io/yaml_values.cpp; the model
+// side is tested in tests/test_yaml_model.cpp, YamlErrors.ValueRules).
+TEST(ModularErrors, SharedValueRules) {
+  const std::string joint = "modules:\n  A: {type: revolute, input: {}, output: {}, ";
+  // A zero axis: not longer than 1e-9 (the catalogue allowed down to 1e-12).
+  EXPECT_EQ(catalogueFailure(joint + "axis: [1e-10, 0, 0]}\n").message,
+            "kit.yaml:2: module 'A' 'axis' has zero length; give a non-zero direction");
+  EXPECT_EQ(catalogueFailure(joint + "axis: [1e-8, 0, 0]}\n").message, "no error");
+  EXPECT_EQ(catalogueFailure(joint + "axis: z, gear: {ratio: 2, coulomb: -1}}\n").message,
+            "kit.yaml:2: module 'A' 'gear' 'coulomb' must be >= 0, got '-1'");
+  EXPECT_EQ(catalogueFailure(joint + "axis: z, limits: {lower: 1, upper: -1}}\n").message,
+            "kit.yaml:2: module 'A' 'limits': lower limit '1' is above upper limit '-1'");
+  EXPECT_EQ(catalogueFailure(joint + "axis: z, limits: {velocity: -1}}\n").message,
+            "kit.yaml:2: module 'A' 'limits' 'velocity' must be >= 0, got '-1'");
+  EXPECT_EQ(catalogueFailure("modules:\n  A: {type: link, ports: [{}], mass: -2}\n").message,
+            "kit.yaml:2: module 'A' 'mass' must be >= 0 kg, got '-2'");
+  EXPECT_EQ(catalogueFailure(joint + "axis: z, housing: {mass: -2}}\n").message,
+            "kit.yaml:2: module 'A' 'housing' 'mass' must be >= 0 kg, got '-2'");
+  // Quoted numbers are text.
+  EXPECT_EQ(catalogueFailure("modules:\n  A: {type: link, ports: [{}], mass: \"1\"}\n").message,
+            "kit.yaml:2: module 'A' 'mass' must be a number, got the quoted text '1'; write numbers "
+            "without quotes");
+  EXPECT_EQ(catalogueFailure(joint + "axis: z, gear: {ratio: '50'}}\n").message,
+            "kit.yaml:2: module 'A' 'gear' 'ratio' must be a number, got the quoted text '50'; write "
+            "numbers without quotes");
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [\"1\", 2]\n  - [0, 1]\n")).message.substr(0, 47),
+            "t.yaml:12: 'aim' row 2 (link module 'l1') entry");
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, 2]\n  - [0, [1, '90']]\n")).message.substr(0, 10),
+            "t.yaml:13:");
+}
+
+TEST(ModularErrors, FileReadingErrors) {
+  try {
+    loadCatalogue("/nonexistent/kit.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/kit.yaml: cannot open the file: it does not exist");
+  }
+  const std::string dir = (std::filesystem::temp_directory_path() / "modyn_test_modular_dir").string();
+  std::filesystem::create_directories(dir);
+  try {
+    loadAssembly(dir);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory; give the path of a model file inside it");
+  }
+  std::filesystem::remove(dir);
 }

@@ -543,7 +543,7 @@ TEST(UrdfErrorFiles, MissingFile) {
     loadUrdf("/nonexistent/robot.urdf");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/robot.urdf: cannot open URDF file");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/robot.urdf: cannot open the file: it does not exist");
   }
 }
 

@@ -4,6 +4,7 @@
 // values and finite differences; closed-loop descriptions that parse.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -255,6 +256,41 @@ TEST(YamlModel, LoadFromFileAndByExtension) {
   }
 }
 
+// A file path for a test's own scratch file, removed again by the test.
+std::string scratchPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("modyn_test_yaml_" + name)).string();
+}
+
+std::string loadFileError(const std::string& path) {
+  try {
+    loadModel(path);
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(YamlModel, FileReadingErrorsSayWhatThePathIs) {
+  EXPECT_EQ(loadFileError("/nonexistent/robot.yaml"), "/nonexistent/robot.yaml: cannot open the file: it does not exist");
+  const std::string dir = scratchPath("dir.yaml");
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(loadFileError(dir), dir + ": is a directory; give the path of a model file inside it");
+  // Without a model-file extension, too (it was "unknown model file type").
+  const std::string plain_dir = scratchPath("plain_dir");
+  std::filesystem::create_directories(plain_dir);
+  EXPECT_EQ(loadFileError(plain_dir), plain_dir + ": is a directory; give the path of a model file inside it");
+  // A binary file was read as YAML up to its first NUL byte: "the file is empty".
+  const std::string bin = scratchPath("binary.yaml");
+  {
+    std::ofstream out(bin, std::ios::binary);
+    out << std::string("\0\x01\x02ELF", 6) << "name: x\n";
+  }
+  EXPECT_EQ(loadFileError(bin), bin + ": is a binary file, not text (byte 0 is NUL); give a YAML or URDF model file");
+  std::filesystem::remove(bin);
+  std::filesystem::remove(dir);
+  std::filesystem::remove(plain_dir);
+}
+
 // ---------------------------------------------------------------------------
 // Errors: each with its file:line and what would be valid
 
@@ -263,6 +299,55 @@ TEST(YamlErrors, SyntaxError) {
   expectError("name: x\ncomponents: [\n", 3, "YAML error");
   expectError("", 0, "the file is empty");
   expectError("- just\n- a list\n", 1, "the model must be a mapping");
+}
+
+// One rule per value (src/io/yaml_values.cpp), the same in the module catalogue
+// (tests/test_modular_errors.cpp, SharedValueRules).
+TEST(YamlErrors, ValueRules) {
+  // A zero axis: anything not longer than 1e-9.
+  expectError(replaced(kPendulum, "axis: y", "axis: [1e-10, 0, 0]"), 4, "revolute 'r1' 'axis' has zero length");
+  EXPECT_EQ(parseError(replaced(kPendulum, "axis: y", "axis: [1e-8, 0, 0]")), "");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: -0.5,"), 5, "link 'arm' 'mass' must be >= 0 kg, got '-0.5'");
+  EXPECT_EQ(parseError(replaced(kPendulum, "mass: 1, com: [0, 0, -0.5], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}",
+                                "mass: 0")),
+            "");
+}
+
+// A quoted scalar is text: where a number is expected it is refused, not read
+// as the number it spells.
+TEST(YamlErrors, QuotedNumbersAreRefused) {
+  expectError(replaced(kPendulum, "mass: 1,", "mass: \"1\","), 5,
+              "link 'arm' 'mass' must be a number, got the quoted text '1'; write numbers without quotes");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: '1',"), 5, "link 'arm' 'mass' must be a number, got the quoted text '1'");
+  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{xyz: [0, 0, \"-1\"]}"), 5,
+              "link 'arm' 'placement' 'xyz' entry must be a number, got the quoted text '-1'");
+  expectError(replaced(kPendulum, "axis: y", "axis: y, limits: {lower: \"-1\", upper: 1}"), 4,
+              "revolute 'r1' 'limits' 'lower' must be a number, got the quoted text '-1'");
+  // Quoted words stay words.
+  EXPECT_EQ(parseError(replaced(kPendulum, "axis: y", "axis: \"y\"")), "");
+}
+
+// yaml-cpp 0.7 stops at about 500 levels with "bad file"; the reader checks
+// first (kMaxYamlDepth = 400) and says what is wrong.
+TEST(YamlErrors, DeepNestingIsRefusedWithItsDepth) {
+  const auto flow = [](int levels) {
+    return "name: x\ngravity: " + std::string(static_cast<size_t>(levels) - 1, '[') +
+           std::string(static_cast<size_t>(levels) - 1, ']') + "\n";
+  };
+  // gravity: at depth 2 in the top mapping; levels counts the mapping too.
+  expectError(flow(401), 2, "lists and mappings are nested more than 400 levels deep here; at most 400 levels are read");
+  expectError(flow(1500), 2, "lists and mappings are nested more than 400 levels deep here; at most 400 levels are read");
+  expectError(flow(400), 2, "'gravity' must be a list of 3 numbers");  // read, then refused as a gravity
+  std::string block;
+  for (int i = 0; i < 450; ++i) block += std::string(static_cast<size_t>(i), ' ') + "k:\n";
+  expectError(block, 401, "nested more than 400 levels deep here");
+  std::string seq = "components:\n";
+  for (int i = 0; i < 420; ++i) seq += "- ";
+  seq += "1\n";
+  expectError(seq, 2, "nested more than 400 levels deep here");
+  // Brackets in quotes and comments do not count.
+  expectError("name: x # " + std::string(500, '[') + "\ngravity: '" + std::string(500, '{') + "'\n", 2,
+              "'gravity' must be a list of 3 numbers");
 }
 
 TEST(YamlErrors, UnknownTopLevelKey) {
@@ -330,7 +415,7 @@ TEST(YamlErrors, WrongVectorLengths) {
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}"), 5,
               "'rotation' is not a rotation matrix");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}"), 5,
-              "'rotation' is not a rotation matrix");
+              "'rotation' is not a rotation matrix: it is orthonormal, but its determinant is -1 (a mirror)");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{quaternion: [0, 0, 1, 1]}"), 5,
               "'quaternion' must have unit norm");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rpy: [0, 0, 1], quaternion: [0, 0, 0, 1]}"), 5,
@@ -1056,6 +1141,18 @@ TEST(YamlForceElementErrors, WrongTypesAndVectorLengths) {
               "external_load 'push' 'axes' must be a word or string");
 }
 
+// A gear is read by the rule the module catalogue uses too (src/io/yaml_values.cpp):
+// refused where it is written, not later by init().
+TEST(YamlForceElementErrors, GearRangesAreCheckedWhereWritten) {
+  expectError(replaced(kElements, "ratio: 10", "ratio: 0"), 4, "revolute 'r1' 'gear' 'ratio' must be non-zero");
+  expectError(replaced(kElements, "ratio: 10", "ratio: 10, coulomb: -0.1"), 4,
+              "revolute 'r1' 'gear' 'coulomb' must be >= 0, got '-0.1'");
+  expectError(replaced(kElements, "ratio: 10", "ratio: 10, viscous: -1"), 4,
+              "revolute 'r1' 'gear' 'viscous' must be >= 0, got '-1'");
+  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {\n    ratio: 10,\n    rotor_inertia: -1e-5}"), 6,
+              "revolute 'r1' 'gear' 'rotor_inertia' must be >= 0, got '-1e-5'");
+}
+
 TEST(YamlForceElementErrors, InitErrorsMapToTheComponentLine) {
   // Ranges are checked by init(); its ModelError names the component, reported at its line.
   expectError(replaced(kElements, "stiffness: 20,", "stiffness: -20,"), 6,
@@ -1064,9 +1161,6 @@ TEST(YamlForceElementErrors, InitErrorsMapToTheComponentLine) {
               "spring 'tie': stiffness, rest length and damping must be finite and >= 0");
   expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: {stiffness: -5}"), 4,
               "revolute joint 'r1': spring stiffness and damping must be finite and >= 0");
-  expectError(replaced(kElements, "ratio: 10", "ratio: 0"), 4, "revolute joint 'r1': gear ratio 0");
-  expectError(replaced(kElements, "ratio: 10", "ratio: 10, coulomb: -0.1"), 4,
-              "revolute joint 'r1': rotor inertia and friction coefficients must be finite and >= 0");
   // A block-style entry: the component's line, not the value's.
   const std::string block = replaced(kElements, "  - {name: tie, type: spring, stiffness: 20, rest_length: 0.5}\n",
                                      "  - name: tie\n    type: spring\n    stiffness: -20\n    rest_length: 0.5\n");

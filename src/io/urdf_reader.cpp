@@ -6,14 +6,13 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "modyn/errors.hpp"
 #include "modyn/io/urdf.hpp"
+#include "text_file.hpp"
 
 namespace modyn {
 
@@ -604,12 +603,7 @@ std::unique_ptr<Manipulator> loadUrdfString(const std::string& xml, const UrdfOp
 }
 
 std::unique_ptr<Manipulator> loadUrdf(const std::string& path, const UrdfOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open URDF file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw ParseError(path, 0, "cannot read URDF file");
-  return loadUrdfString(ss.str(), options, path);
+  return loadUrdfString(io::readTextFile(path), options, path);
 }
 
 }  // namespace modyn

@@ -10,14 +10,13 @@
 // at the line of the entry they concern. Reference: docs/model-format.md.
 #include "modyn/io/yaml_model.hpp"
 
-#include <fstream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <unordered_map>
 
 #include "modyn/errors.hpp"
-#include "yaml_reader.hpp"
+#include "text_file.hpp"
+#include "yaml_values.hpp"
 
 namespace modyn {
 
@@ -25,7 +24,6 @@ namespace {
 
 using namespace yamlio;
 
-constexpr size_t kMaxInputBytes = size_t{8} << 20;  // 8 MiB of YAML
 constexpr size_t kMaxComponents = 100000;           // after expanding assemblies
 constexpr int kMaxNesting = 32;                      // assemblies within assemblies
 
@@ -290,7 +288,7 @@ class ModelReader {
     };
     if (const YAML::Node* p = optional("placement")) c.placement = r_.placement(*p, what + " 'placement'");
     if (c.kind == Kind::Revolute || c.kind == Kind::Prismatic || c.kind == Kind::Screw) {
-      c.axis = axis(r_.require(f, "axis", what), what);
+      c.axis = r_.axis(r_.require(f, "axis", what), what + " 'axis'");
       if (c.kind == Kind::Screw) c.pitch = r_.number(r_.require(f, "pitch", what), what + " 'pitch'");
       if (const YAML::Node* m = optional("mode")) {
         const std::string mode = r_.text(*m, what + " 'mode'");
@@ -298,18 +296,8 @@ class ModelReader {
         else if (mode == "dependent") c.mode = JointMode::Dependent;
         else r_.fail(*m, what + " 'mode' must be 'driven' or 'dependent', got '" + mode + "'");
       }
-      if (const YAML::Node* l = optional("limits")) c.limits = limits(*l, what);
-      // Ranges (ratio non-zero, coefficients >= 0) are init()'s to check; its
-      // ModelError is reported at the joint's line.
-      if (const YAML::Node* g = optional("gear")) {
-        const std::string gw = what + " 'gear'";
-        const Fields gf = r_.fields(*g, gw, {"ratio", "rotor_inertia", "viscous", "coulomb"});
-        if (const Field* e = gf.find("ratio")) c.gear.ratio = r_.number(e->value, gw + " 'ratio'");
-        if (const Field* e = gf.find("rotor_inertia"))
-          c.gear.rotor_inertia = r_.number(e->value, gw + " 'rotor_inertia'");
-        if (const Field* e = gf.find("viscous")) c.gear.viscous = r_.number(e->value, gw + " 'viscous'");
-        if (const Field* e = gf.find("coulomb")) c.gear.coulomb = r_.number(e->value, gw + " 'coulomb'");
-      }
+      if (const YAML::Node* l = optional("limits")) c.limits = r_.limits(*l, what + " 'limits'");
+      if (const YAML::Node* g = optional("gear")) c.gear = r_.gear(*g, what + " 'gear'");
       if (const YAML::Node* mm = optional("mimic")) {
         const std::string mw = what + " 'mimic'";
         const Fields mf = r_.fields(*mm, mw, {"joint", "multiplier", "offset"});
@@ -327,14 +315,8 @@ class ModelReader {
         if (const Field* e = sf.find("damping")) c.joint_spring.damping = r_.number(e->value, sw + " 'damping'");
       }
     }
-    if (c.kind == Kind::Link || c.kind == Kind::Body) {
-      if (const YAML::Node* m = optional("mass")) {
-        c.mass.mass = r_.number(*m, what + " 'mass'");
-        if (c.mass.mass < 0.0) r_.fail(*m, what + " 'mass' must be >= 0 kg, got " + describeNode(*m));
-      }
-      if (const YAML::Node* m = optional("com")) c.mass.com = r_.vector3(*m, what + " 'com'");
-      if (const YAML::Node* m = optional("inertia")) c.mass.inertia = r_.inertia(*m, what + " 'inertia'");
-    }
+    // Whether the inertia is physical is init()'s to check (strict_inertia).
+    if (c.kind == Kind::Link || c.kind == Kind::Body) c.mass = r_.massProperties(f, what, false);
     if (const YAML::Node* p = optional("ports")) {
       const Fields ports = r_.fields(*p, what + " 'ports'");
       for (const Field& e : ports.items()) {
@@ -353,10 +335,7 @@ class ModelReader {
         if (c.rod_length < 0.0)
           r_.fail(*m, what + " 'length' must be >= 0 m (0: taken from the initial configuration)");
       }
-      if (const YAML::Node* m = optional("mass")) {
-        c.rod_mass = r_.number(*m, what + " 'mass'");
-        if (c.rod_mass < 0.0) r_.fail(*m, what + " 'mass' must be >= 0 kg, got " + describeNode(*m));
-      }
+      if (const YAML::Node* m = optional("mass")) c.rod_mass = r_.nonNegative(*m, what + " 'mass'", " kg");
     }
     if (c.kind == Kind::Spring) {  // signs are init()'s to check, as for the C++ Spring
       c.stiffness = r_.number(r_.require(f, "stiffness", what), what + " 'stiffness'");
@@ -378,41 +357,6 @@ class ModelReader {
       }
     }
     return c;
-  }
-
-  Vector3 axis(const YAML::Node& n, const std::string& what) const {
-    if (n.IsScalar()) {
-      const std::string s = n.Scalar();
-      static const std::vector<std::pair<std::string, Vector3>> named{
-          {"x", Vector3::UnitX()},  {"y", Vector3::UnitY()},  {"z", Vector3::UnitZ()},
-          {"+x", Vector3::UnitX()}, {"+y", Vector3::UnitY()}, {"+z", Vector3::UnitZ()},
-          {"-x", -Vector3::UnitX()}, {"-y", -Vector3::UnitY()}, {"-z", -Vector3::UnitZ()}};
-      for (const auto& [k, v] : named)
-        if (s == k) return v;
-      r_.fail(n, what + " 'axis' must be one of x, y, z, -x, -y, -z or a list [x, y, z], got " + describeNode(n));
-    }
-    const Vector3 a = r_.vector3(n, what + " 'axis'");
-    if (!(a.norm() > 1e-9)) r_.fail(n, what + " 'axis' has zero length; give a non-zero direction");
-    return a;
-  }
-
-  JointLimits limits(const YAML::Node& n, const std::string& what) const {
-    const Fields f = r_.fields(n, what + " 'limits'", {"lower", "upper", "velocity", "effort"});
-    JointLimits l;
-    if (const Field* e = f.find("lower")) l.lower = r_.number(e->value, what + " lower limit", true);
-    if (const Field* e = f.find("upper")) l.upper = r_.number(e->value, what + " upper limit", true);
-    if (const Field* e = f.find("velocity")) l.velocity = r_.number(e->value, what + " velocity limit", true);
-    if (const Field* e = f.find("effort")) l.effort = r_.number(e->value, what + " effort limit", true);
-    if (l.lower == std::numeric_limits<double>::infinity() || l.upper == -std::numeric_limits<double>::infinity())
-      r_.fail(f.line(), what + ": the lower limit must be below +inf and the upper limit above -inf");
-    if (l.lower > l.upper)
-      r_.fail(f.line(), what + ": lower limit " + describeNode(f.find("lower")->value) +
-                            " is above upper limit " + describeNode(f.find("upper")->value));
-    for (const char* k : {"velocity", "effort"})
-      if (const Field* e = f.find(k))
-        if (r_.number(e->value, what, true) < 0.0)
-          r_.fail(e->value, what + " " + k + " limit must be >= 0, got " + describeNode(e->value));
-    return l;
   }
 
   // The connectors a component of the scope offers.
@@ -683,27 +627,17 @@ class Builder {
 std::unique_ptr<Manipulator> loadYamlString(const std::string& text, const YamlOptions& options,
                                             const std::string& source_name) {
   const Reader r(source_name);
-  if (text.size() > kMaxInputBytes)
-    r.fail(0, "the file has " + std::to_string(text.size()) + " bytes; at most " +
-                  std::to_string(kMaxInputBytes) + " are read");
-  try {
-    const YAML::Node root = YAML::Load(text);
+  std::unique_ptr<Manipulator> robot;
+  parseYaml(text, source_name, [&](const YAML::Node& root) {
     ModelReader spec(r);
     spec.read(root);
-    return Builder(r, spec).build(options);
-  } catch (const YAML::Exception& e) {
-    // Syntax errors, and anything yaml-cpp reports while we walk the nodes.
-    r.fail(e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML error: " + e.msg);
-  }
+    robot = Builder(r, spec).build(options);
+  });
+  return robot;
 }
 
 std::unique_ptr<Manipulator> loadYaml(const std::string& path, const YamlOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(path, 0, "cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ParseError(path, 0, "error while reading the file");
-  return loadYamlString(text.str(), options, path);
+  return loadYamlString(io::readTextFile(path), options, path);
 }
 
 }  // namespace modyn

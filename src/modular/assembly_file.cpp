@@ -5,7 +5,8 @@
 #include <filesystem>
 #include <limits>
 
-#include "yaml_common.hpp"
+#include "../io/text_file.hpp"
+#include "../io/yaml_values.hpp"
 
 namespace modyn::modular {
 
@@ -120,7 +121,7 @@ class AssemblyReader {
         const YAML::Node port = turned ? (*e)[0] : *e;
         int v = -1;
         // -p: the joint module's output on port p (docs/modular.md#reversed-joint-modules).
-        if (!port.IsScalar() || !YAML::convert<int>::decode(port, v) ||
+        if (!isPlainScalar(port) || !YAML::convert<int>::decode(port, v) ||
             v == std::numeric_limits<int>::min())
           r_.fail(*e, entry +
                           " must be a port number p (or -p: the joint module's output on port "
@@ -129,11 +130,14 @@ class AssemblyReader {
                           describeNode(port));
         if (turned) {
           if (v == 0)
-            r_.fail(*e, entry + " turns an attachment that is not there (port 0); a turn needs a port");
+            r_.fail(*e,
+                    entry + " turns an attachment that is not there (port 0); a turn needs a port");
           double deg = 0.0;
           const YAML::Node turn = (*e)[1];
-          if (!turn.IsScalar() || !YAML::convert<double>::decode(turn, deg) || !std::isfinite(deg))
-            r_.fail(*e, entry + ": the turn must be a finite number of degrees, got " + describeNode(turn));
+          if (!isPlainScalar(turn) || !YAML::convert<double>::decode(turn, deg) ||
+              !std::isfinite(deg))
+            r_.fail(*e, entry + ": the turn must be a finite number of degrees, got " +
+                            describeNode(turn));
           a.aim_turn(r, c) = deg * (M_PI / 180.0);
         }
         a.aim(r, c) = v;
@@ -148,17 +152,19 @@ class AssemblyReader {
 }  // namespace
 
 AssemblySpec loadAssemblyString(const std::string& text, const std::string& source_name) {
-  return readYaml(text, source_name,
-                  [&](const YAML::Node& root) { return AssemblyReader(source_name).read(root); });
+  AssemblySpec a;
+  parseYaml(text, source_name,
+            [&](const YAML::Node& root) { a = AssemblyReader(source_name).read(root); });
+  return a;
 }
 
 AssemblySpec loadAssembly(const std::string& path) {
-  return loadAssemblyString(readTextFile(path), path);
+  return loadAssemblyString(io::readTextFile(path), path);
 }
 
 bool isAssemblyFile(const std::string& path) {
   try {
-    const YAML::Node root = YAML::Load(readTextFile(path));
+    const YAML::Node root = YAML::Load(io::readTextFile(path));
     return root.IsMap() && root["aim"].IsDefined();
   } catch (const std::exception&) {
     return false;  // not YAML, or unreadable: not an assembly file

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "../io/text_file.hpp"
+#include "../io/yaml_values.hpp"
 #include "modyn/errors.hpp"
-#include "modyn/math/inertia.hpp"
-#include "yaml_common.hpp"
 
 namespace modyn::modular {
 
@@ -95,14 +95,14 @@ class CatalogueReader {
       j.name = name;
       j.line = f.line();
       j.kind = type == "revolute" ? JointKind::Revolute : JointKind::Prismatic;
-      j.axis = axis(r_.require(f, "axis", what), what + " 'axis'");
+      j.axis = r_.axis(r_.require(f, "axis", what), what + " 'axis'").normalized();
       j.input = r_.placement(r_.require(f, "input", what), what + " 'input'");
       j.output = r_.placement(r_.require(f, "output", what), what + " 'output'");
       if (const Field* h = f.find("housing"))
         j.housing = massProperties(h->value, what + " 'housing'");
       if (const Field* h = f.find("rotor")) j.rotor = massProperties(h->value, what + " 'rotor'");
-      if (const Field* g = f.find("gear")) j.gear = gear(g->value, what + " 'gear'");
-      if (const Field* l = f.find("limits")) j.limits = limits(l->value, what + " 'limits'");
+      if (const Field* g = f.find("gear")) j.gear = r_.gear(g->value, what + " 'gear'");
+      if (const Field* l = f.find("limits")) j.limits = r_.limits(l->value, what + " 'limits'");
       c.joints.push_back(j);
       return;
     }
@@ -122,7 +122,7 @@ class CatalogueReader {
     std::vector<std::string> keys{"type", "mass", "com", "inertia", "ports"};
     if (l.kind == LinkModuleKind::EndEffector) keys.emplace_back("tool");
     r_.checkKeys(f, what, keys);
-    l.mass = massProperties(f, what);
+    l.mass = r_.massProperties(f, what, true);
     const YAML::Node& ports = r_.require(f, "ports", what);
     if (!ports.IsSequence() || ports.size() == 0)
       r_.fail(ports,
@@ -139,74 +139,9 @@ class CatalogueReader {
     c.links.push_back(l);
   }
 
-  Vector3 axis(const YAML::Node& n, const std::string& what) const {
-    if (n.IsScalar()) {
-      const std::string& s = n.Scalar();
-      const std::vector<std::pair<std::string, Vector3>> named{
-          {"x", Vector3::UnitX()},   {"y", Vector3::UnitY()},   {"z", Vector3::UnitZ()},
-          {"+x", Vector3::UnitX()},  {"+y", Vector3::UnitY()},  {"+z", Vector3::UnitZ()},
-          {"-x", -Vector3::UnitX()}, {"-y", -Vector3::UnitY()}, {"-z", -Vector3::UnitZ()}};
-      for (const auto& [k, v] : named)
-        if (s == k) return v;
-      r_.fail(n, what + " must be x, y, z, -x, -y, -z or a 3-vector, got " + describeNode(n));
-    }
-    const Vector3 v = r_.vector3(n, what);
-    if (!(v.norm() > 1e-12)) r_.fail(n, what + " has zero length; give a non-zero direction");
-    return v.normalized();
-  }
-
+  // Modules have no lenient mode: an inertia no rigid body has is an error.
   MassProperties massProperties(const YAML::Node& n, const std::string& what) const {
-    return massProperties(r_.fields(n, what, {"mass", "com", "inertia"}), what);
-  }
-  MassProperties massProperties(const Fields& f, const std::string& what) const {
-    MassProperties mp;
-    if (const Field* m = f.find("mass")) {
-      mp.mass = r_.number(m->value, what + " 'mass'");
-      if (mp.mass < 0.0)
-        r_.fail(m->value, what + " 'mass' must be >= 0, got " + describeNode(m->value));
-    }
-    if (const Field* c = f.find("com")) mp.com = r_.vector3(c->value, what + " 'com'");
-    const Field* i = f.find("inertia");
-    if (i != nullptr) mp.inertia = r_.inertia(i->value, what + " 'inertia'");
-    const std::string bad = checkInertia(mp.mass, mp.inertia);
-    if (!bad.empty()) r_.fail(i != nullptr ? lineOf(i->value) : f.line(), what + ": " + bad);
-    return mp;
-  }
-
-  Gear gear(const YAML::Node& n, const std::string& what) const {
-    const Fields f = r_.fields(n, what, {"ratio", "rotor_inertia", "viscous", "coulomb"});
-    Gear g;
-    if (const Field* e = f.find("ratio")) {
-      g.ratio = r_.number(e->value, what + " 'ratio'");
-      if (g.ratio == 0.0) r_.fail(e->value, what + " 'ratio' must be non-zero");
-    }
-    const auto nonNegative = [&](const char* key, double& out) {
-      if (const Field* e = f.find(key)) {
-        out = r_.number(e->value, what + " '" + key + "'");
-        if (out < 0.0)
-          r_.fail(e->value, what + " '" + key + "' must be >= 0, got " + describeNode(e->value));
-      }
-    };
-    nonNegative("rotor_inertia", g.rotor_inertia);
-    nonNegative("viscous", g.viscous);
-    nonNegative("coulomb", g.coulomb);
-    return g;
-  }
-
-  JointLimits limits(const YAML::Node& n, const std::string& what) const {
-    const Fields f = r_.fields(n, what, {"lower", "upper", "velocity", "effort"});
-    JointLimits l;
-    if (const Field* e = f.find("lower")) l.lower = r_.number(e->value, what + " 'lower'", true);
-    if (const Field* e = f.find("upper")) l.upper = r_.number(e->value, what + " 'upper'", true);
-    if (const Field* e = f.find("velocity"))
-      l.velocity = r_.number(e->value, what + " 'velocity'", true);
-    if (const Field* e = f.find("effort")) l.effort = r_.number(e->value, what + " 'effort'", true);
-    if (!(l.lower <= l.upper) || (std::isinf(l.lower) && l.lower > 0) ||
-        (std::isinf(l.upper) && l.upper < 0))
-      r_.fail(f.line(), what + ": need lower <= upper, lower < +inf and upper > -inf");
-    if (l.velocity < 0.0 || l.effort < 0.0)
-      r_.fail(f.line(), what + ": 'velocity' and 'effort' must be >= 0");
-    return l;
+    return r_.massProperties(r_.fields(n, what, {"mass", "com", "inertia"}), what, true);
   }
 
   Reader r_;
@@ -215,12 +150,14 @@ class CatalogueReader {
 }  // namespace
 
 Catalogue loadCatalogueString(const std::string& text, const std::string& source_name) {
-  return readYaml(text, source_name,
-                  [&](const YAML::Node& root) { return CatalogueReader(source_name).read(root); });
+  Catalogue c;
+  parseYaml(text, source_name,
+            [&](const YAML::Node& root) { c = CatalogueReader(source_name).read(root); });
+  return c;
 }
 
 Catalogue loadCatalogue(const std::string& path) {
-  return loadCatalogueString(readTextFile(path), path);
+  return loadCatalogueString(io::readTextFile(path), path);
 }
 
 }  // namespace modyn::modular

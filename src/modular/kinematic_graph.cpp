@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <functional>
 
+#include "../io/yaml_values.hpp"
 #include "modyn/errors.hpp"
-#include "yaml_common.hpp"
 
 namespace modyn::modular {
 
