@@ -3,6 +3,9 @@
 // inertia warnings of romeo_small, and export/re-import round trips.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
@@ -536,6 +539,87 @@ TEST(UrdfErrors, TreeDepthIsBounded) {
   const Failure f = parseFailure(chain(301));
   EXPECT_EQ(f.line, 302) << f.message;
   EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"), std::string::npos) << f.message;
+}
+
+// The depth is checked before the elements are read (a 100000-joint chain
+// fails in the time tinyxml2 takes to parse it): a later element's error is
+// not reached, and the joints may come in any order.
+TEST(UrdfErrors, TreeDepthIsCheckedBeforeTheElementsAreRead) {
+  std::string x = chain(400);
+  x.insert(x.size() - std::string("</robot>").size(), "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
+  const Failure f = parseFailure(x);
+  EXPECT_EQ(f.line, 302) << f.message;
+  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"), std::string::npos) << f.message;
+  // A chain of 300 with the bad element: that element's own error.
+  std::string ok = chain(300);
+  ok.insert(ok.size() - std::string("</robot>").size(), "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
+  EXPECT_NE(parseFailure(ok).message.find("'heavy' is not a number"), std::string::npos) << parseFailure(ok).message;
+}
+
+// Errors init() finds (not the parser) are placed at the URDF element they are
+// about: the ModelError names the component, the reader adds file:line.
+TEST(UrdfErrorFiles, CompileTimeErrorsReportTheElementLine) {
+  const std::string flat = R"(<robot name="r">
+  <link name="a"/>
+  <link name="flat">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="3"/></inertial>
+  </link>
+  <joint name="j" type="continuous"><parent link="a"/><child link="flat"/></joint>
+</robot>)";
+  try {
+    loadUrdfString(flat, {.strict_inertia = true}, "t.urdf");
+    ADD_FAILURE() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("t.urdf:3: link 'flat': principal moments 1, 1, 3 break the triangle", 0), 0u)
+        << e.what();
+    EXPECT_EQ(e.file(), "t.urdf");
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.component(), "flat");
+    EXPECT_EQ(e.kind(), ElementKind::Link);
+  }
+  // Two joints mimicking each other: a cycle of couplings, found when the
+  // couplings are resolved.
+  const std::string cycle = R"(<robot name="r">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="continuous"><parent link="a"/><child link="b"/>
+    <mimic joint="j2"/></joint>
+  <joint name="j2" type="continuous"><parent link="b"/><child link="c"/>
+    <mimic joint="j1"/></joint>
+</robot>)";
+  try {
+    loadUrdfString(cycle, {}, "t.urdf");
+    ADD_FAILURE() << "no error";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("mimic couplings form a cycle"), std::string::npos) << msg;
+    EXPECT_TRUE(msg.rfind("t.urdf:3: ", 0) == 0 || msg.rfind("t.urdf:5: ", 0) == 0) << msg;
+    EXPECT_EQ(e.line(), e.component() == "j1" ? 3 : 5) << e.component();
+    EXPECT_EQ(e.kind(), ElementKind::Joint);
+  }
+}
+
+TEST(UrdfErrorFiles, DirectoryAndBinaryFile) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "modyn_test_urdf_dir.urdf").string();
+  std::filesystem::create_directories(dir);
+  try {
+    loadUrdf(dir);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory; give the path of a model file inside it");
+  }
+  std::filesystem::remove(dir);
+  const std::string bin = (std::filesystem::temp_directory_path() / "modyn_test_urdf_binary.urdf").string();
+  {
+    std::ofstream out(bin, std::ios::binary);
+    out << "<robot name=\"r\"><link name=\"a\"/>" << std::string(1, '\0') << "</robot>";
+  }
+  try {
+    loadUrdf(bin);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), bin + ": is a binary file, not text (byte 32 is NUL); give a YAML or URDF model file");
+  }
+  std::filesystem::remove(bin);
 }
 
 TEST(UrdfErrorFiles, MissingFile) {

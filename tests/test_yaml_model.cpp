@@ -597,6 +597,10 @@ connect:
   EXPECT_NEAR(m.inertia[m.jointId("j")].mass, 1.0 + 0.5 / 6.0, 1e-15);
   EXPECT_NEAR(m.inertia[m.jointId("k")].mass, 1.0 + 0.5 / 6.0, 1e-15);
   expectError(replaced(text, "mass: 0.5}", "mass: -1}"), 9, "connecting_rod 'rod' 'mass' must be >= 0 kg");
+  // Two dependent joints for one rod: about the first dependent joint, at its line
+  // (the message lists both; no component of its own before ModelError::component()).
+  expectError(replaced(text, "{name: j, type: revolute, axis: z}", "{name: j, type: revolute, axis: z, mode: dependent}"),
+              4, "the model has 2 DEPENDENT joint(s) ('j', 'k') but 1 connecting rod(s)");
 }
 
 // ---------------------------------------------------------------------------
@@ -1151,6 +1155,76 @@ TEST(YamlForceElementErrors, GearRangesAreCheckedWhereWritten) {
               "revolute 'r1' 'gear' 'viscous' must be >= 0, got '-1'");
   expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {\n    ratio: 10,\n    rotor_inertia: -1e-5}"), 6,
               "revolute 'r1' 'gear' 'rotor_inertia' must be >= 0, got '-1e-5'");
+}
+
+// init()'s ModelError names the component it is about (component(), kind());
+// the reader reports the line that component was written on, also inside an
+// assembly, where the name is "instance/part".
+TEST(YamlErrors, CompileTimeErrorsReportTheComponentLine) {
+  // A non-physical inertia (strict by default).
+  expectError(replaced(kPendulum, "izz: 0.01}", "izz: 0.3}"), 5,
+              "link 'arm': principal moments 0.1, 0.1, 0.3 break the triangle inequality");
+  // A cycle: l2's frame_b leads back into r1.
+  const std::string cycle = R"(components:
+  - {name: base, type: base}
+  - {name: r1, type: revolute, axis: z}
+  - {name: l1, type: link}
+  - {name: r2, type: revolute, axis: z}
+  - {name: l2, type: link}
+connect:
+  - [l1, r2, l2, r1]
+)";
+  // (Not reached from the base, the cycle is reported as its first part.)
+  expectError(cycle, 3, "revolute joint 'r1' is not connected to base 'base'");
+  // A part not connected to the rest: its own line, not the first name in the message.
+  expectError(replaced(kPendulum, "connect:", "  - {name: loose, type: body, mass: 1}\nconnect:"), 6,
+              "body 'loose' is not connected to base 'base'");
+  // Inside an assembly: the part's line.
+  const std::string nested = R"(assemblies:
+  arm:
+    components:
+      - {name: r1, type: revolute, axis: z}
+      - {name: l1, type: link, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 5}}
+    connect:
+      - [r1, l1]
+    expose: {frame_a: r1.frame_a, frame_b: l1.frame_b}
+components:
+  - {name: base, type: base}
+  - {name: a, type: arm}
+connect:
+  - [base, a]
+)";
+  expectError(nested, 5, "link 'a/l1': principal moments 1, 1, 5 break the triangle inequality");
+}
+
+// The element an error is about, for errors from C++ components (no file).
+TEST(YamlErrors, ModelErrorNamesItsComponent) {
+  Manipulator robot("r");
+  auto& base = robot.add<Base>("base");
+  auto& j = robot.add<RevoluteJoint>(Vector3::UnitZ(), DRIVEN, "j");
+  auto& l = robot.add<Link>(Transform::Identity(), MassProperties{1.0, Vector3::Zero(), Vector3(1, 1, 5).asDiagonal()}, "l");
+  connect(robot, base);
+  connect(base.frame_b, j.frame_a);
+  connect(j.frame_b, l.frame_a);
+  robot.options().inertia = InertiaCheck::Reject;
+  try {
+    robot.init();
+    ADD_FAILURE() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.component(), "l");
+    EXPECT_EQ(e.kind(), ElementKind::Link);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_EQ(std::string(toString(e.kind())), "link");
+  }
+  j.setGear({.ratio = 0.0});
+  robot.options().inertia = InertiaCheck::Warn;
+  try {
+    robot.init();
+    ADD_FAILURE() << "no error";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(e.component(), "j");
+    EXPECT_EQ(e.kind(), ElementKind::Joint);
+  }
 }
 
 TEST(YamlForceElementErrors, InitErrorsMapToTheComponentLine) {

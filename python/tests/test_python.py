@@ -150,6 +150,10 @@ def modular_and_loops():
 
 def errors():
     expect_raises(modyn.ParseError, "/nonexistent/robot.urdf", modyn.load, "/nonexistent/robot.urdf")
+    # A directory is named as one (it was "unknown model file type").
+    models_dir = os.path.join(SOURCE, "models")
+    expect_raises(modyn.ParseError, models_dir + ": is a directory; give the path of a model file inside it",
+                  modyn.load, models_dir)
     bad = os.path.join(SOURCE, "tests", "data", "urdf", "bad_number.urdf")
     e = expect_raises(modyn.ParseError, "bad_number.urdf:", modyn.load, bad)
     check(isinstance(e, modyn.Error), "ParseError is a modyn.Error")

@@ -50,27 +50,35 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const
   for (int r = 0; r < nr; ++r) {
     const PendingRod& rod = rods[r];
     if (rod.body_a == rod.body_b)
-      throw ModelError(rod.what + ": both ends are on the same rigid body '" + model.body_names[rod.body_a] +
-                       "'; a connecting rod must tie two bodies that move relative to each other");
+      throw ModelError(
+          rod.what + ": both ends are on the same rigid body '" + model.body_names[rod.body_a] +
+              "'; a connecting rod must tie two bodies that move relative to each other",
+          ElementKind::Rod, rod.name);
     paths[r] = loopPath(model, rod.body_a, rod.body_b, lcas[r]);
     for (int b : paths[r])
       if (is_dep[b]) candidates[r].push_back(b);
     if (candidates[r].empty())
-      throw ModelError(rod.what + " closes a loop with no DEPENDENT joint (its joints: " + names(model, paths[r]) +
-                       "); make one of them DEPENDENT, it is solved from the loop");
+      throw ModelError(rod.what + " closes a loop with no DEPENDENT joint (its joints: " +
+                           names(model, paths[r]) +
+                           "); make one of them DEPENDENT, it is solved from the loop",
+                       ElementKind::Rod, rod.name);
   }
   for (int b : dependent) {
     bool on_loop = false;
     for (int r = 0; r < nr; ++r) on_loop |= std::find(paths[r].begin(), paths[r].end(), b) != paths[r].end();
     if (!on_loop)
-      throw ModelError("joint '" + model.joint_names[b] +
-                       "' is DEPENDENT but lies on no loop closed by a connecting rod; dependent joints are "
-                       "solved by loop closures");
+      throw ModelError(
+          "joint '" + model.joint_names[b] +
+              "' is DEPENDENT but lies on no loop closed by a connecting rod; dependent joints are "
+              "solved by loop closures",
+          ElementKind::Joint, model.joint_names[b]);
   }
   if (static_cast<int>(dependent.size()) != nr)
     throw ModelError("the model has " + std::to_string(dependent.size()) + " DEPENDENT joint(s) (" +
-                     names(model, dependent) + ") but " + std::to_string(nr) +
-                     " connecting rod(s); each rod closes one loop and solves exactly one dependent joint");
+                         names(model, dependent) + ") but " + std::to_string(nr) +
+                         " connecting rod(s); each rod closes one loop and solves exactly one dependent joint",
+                     dependent.empty() ? ElementKind::Rod : ElementKind::Joint,
+                     dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
 
   // Bipartite matching rods -> dependent joints (Kuhn's augmenting paths).
   std::vector<int> rod_of(model.nbodies, -1), joint_of(nr, -1);
@@ -90,9 +98,11 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const
   for (int r = 0; r < nr; ++r) {
     seen.assign(model.nbodies, 0);
     if (!augment(r))
-      throw ModelError(rods[r].what + ": no dependent joint is left for its loop (candidates " +
-                       names(model, candidates[r]) +
-                       " are all needed by other loops); every loop needs a dependent joint of its own");
+      throw ModelError(
+          rods[r].what + ": no dependent joint is left for its loop (candidates " +
+              names(model, candidates[r]) +
+              " are all needed by other loops); every loop needs a dependent joint of its own",
+          ElementKind::Rod, rods[r].name);
   }
 
   // Rod r depends on rod s when r's loop contains the joint s solves.
@@ -131,9 +141,12 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const
       for (int c : component)
         list += (list.empty() ? "" : ", ") + rods[c].what + " (solving '" + model.joint_names[joint_of[c]] + "')";
       throw ModelError("loops " + list +
-                       " are coupled: each contains a dependent joint another one solves, so they must be solved "
-                       "simultaneously, which is outside the analytically solvable class (one loop, one joint at "
-                       "a time)");
+                           " are coupled: each contains a dependent joint another one solves, so "
+                           "they must be solved "
+                           "simultaneously, which is outside the analytically solvable class (one "
+                           "loop, one joint at "
+                           "a time)",
+                       ElementKind::Rod, rods[component.front()].name);
     }
     order.push_back(r);
   };

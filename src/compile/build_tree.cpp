@@ -38,10 +38,12 @@ class TreeBuilder {
       const Joint::Coupling& c = joint->coupling();
       auto it = joint_body_.find(c.master);
       if (it == joint_body_.end())
-        throw ModelError(joint->describe() + " is coupled to " + c.master->describe() +
-                         ", which is not part of the model (connect it to the base, or uncouple)");
+        throw ModelError(
+            joint->describe() + " is coupled to " + c.master->describe() +
+                ", which is not part of the model (connect it to the base, or uncouple)",
+            *joint);
       if (!std::isfinite(c.ratio) || !std::isfinite(c.offset))
-        throw ModelError(joint->describe() + ": coupling ratio and offset must be finite");
+        throw ModelError(joint->describe() + ": coupling ratio and offset must be finite", *joint);
       out.push_back({body, it->second, c.ratio, c.offset});
       model_.mimics.push_back({model_.joint_names[body], model_.joint_names[it->second], c.ratio, c.offset});
     }
@@ -104,16 +106,22 @@ class TreeBuilder {
         const double n = j.axis().norm();
         if (!(n > 1e-9) || !j.axis().allFinite())
           throw ModelError(j.describe() + ": axis (" + vec(j.axis()) +
-                           ") has zero length; give a non-zero direction");
+                               ") has zero length; give a non-zero direction",
+                           j);
         if (j.mode() == JointMode::Dependent && j.jointKind() == JointKind::Screw)
-          throw ModelError(j.describe() +
-                           " is DEPENDENT; loop closures solve revolute and prismatic dependent joints only");
+          throw ModelError(
+              j.describe() +
+                  " is DEPENDENT; loop closures solve revolute and prismatic dependent joints only",
+              j);
         if (j.mode() == JointMode::Dependent && j.coupling().master != nullptr)
-          throw ModelError(j.describe() + " is DEPENDENT and coupled to " + j.coupling().master->describe() +
-                           "; a joint is either solved by its loop or follows another joint");
+          throw ModelError(j.describe() + " is DEPENDENT and coupled to " +
+                               j.coupling().master->describe() +
+                               "; a joint is either solved by its loop or follows another joint",
+                           j);
         if (j.limits().lower > j.limits().upper)
           throw ModelError(j.describe() + ": lower limit " + std::to_string(j.limits().lower) +
-                           " is above upper limit " + std::to_string(j.limits().upper));
+                               " is above upper limit " + std::to_string(j.limits().upper),
+                           j);
         const Vector3 axis = j.axis() / n;
         const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), 1, 1);
         joint_body_[&j] = b;
@@ -161,7 +169,8 @@ class TreeBuilder {
       case ComponentKind::Spring: {
         auto& sp = static_cast<Spring&>(c);
         if (!(sp.stiffness() >= 0.0) || !(sp.restLength() >= 0.0) || !(sp.damping() >= 0.0))
-          throw ModelError(c.describe() + ": stiffness, rest length and damping must be finite and >= 0");
+          throw ModelError(
+              c.describe() + ": stiffness, rest length and damping must be finite and >= 0", c);
         auto [it, fresh] = spring_index_.try_emplace(&c, model_.springs.size());
         if (fresh) model_.springs.push_back(SpringElement{c.fullName(), 0, 0, Vector3::Zero(), Vector3::Zero(),
                                                           sp.stiffness(), sp.restLength(), sp.damping()});
@@ -173,7 +182,7 @@ class TreeBuilder {
       case ComponentKind::ExternalLoad: {
         auto& l = static_cast<ExternalLoad&>(c);
         if (!l.force().allFinite() || !l.torque().allFinite())
-          throw ModelError(c.describe() + ": force and torque must be finite");
+          throw ModelError(c.describe() + ": force and torque must be finite", c);
         model_.loads.push_back(LoadElement{c.fullName(), body, bodyTin, l.force(), l.torque(),
                                            l.axes() == ExternalLoad::Axes::World});
         addFrame(c, body, bodyTin, FrameKind::Other);
@@ -182,8 +191,11 @@ class TreeBuilder {
       case ComponentKind::ConnectingRod: {
         auto& rod = static_cast<ConnectingRod&>(c);
         if (!std::isfinite(rod.length()) || !(rod.mass() >= 0.0) || !std::isfinite(rod.mass()))
-          throw ModelError(c.describe() + ": length must be finite (<= 0: taken from the initial configuration) "
-                                          "and mass finite and >= 0");
+          throw ModelError(
+              c.describe() +
+                  ": length must be finite (<= 0: taken from the initial configuration) "
+                  "and mass finite and >= 0",
+              c);
         auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
         if (fresh) rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(), Vector3::Zero(),
                                               rod.length(), rod.mass()});
@@ -197,7 +209,7 @@ class TreeBuilder {
       }
       case ComponentKind::Base:
       case ComponentKind::Assembly:
-        throw ModelError(c.describe() + " cannot be a child of another component");
+        throw ModelError(c.describe() + " cannot be a child of another component", c);
     }
   }
 
@@ -234,13 +246,16 @@ class TreeBuilder {
     const Gear& g = j.gear();
     const JointSpring& sp = j.spring();
     if (!std::isfinite(g.ratio) || g.ratio == 0.0)
-      throw ModelError(j.describe() + ": gear ratio " + std::to_string(g.ratio) + " must be finite and non-zero");
+      throw ModelError(
+          j.describe() + ": gear ratio " + std::to_string(g.ratio) + " must be finite and non-zero",
+          j);
     if (!(g.rotor_inertia >= 0.0) || !(g.viscous >= 0.0) || !(g.coulomb >= 0.0) || !std::isfinite(g.rotor_inertia) ||
         !std::isfinite(g.viscous) || !std::isfinite(g.coulomb))
-      throw ModelError(j.describe() + ": rotor inertia and friction coefficients must be finite and >= 0");
+      throw ModelError(
+          j.describe() + ": rotor inertia and friction coefficients must be finite and >= 0", j);
     if (!(sp.stiffness >= 0.0) || !(sp.damping >= 0.0) || !std::isfinite(sp.stiffness) ||
         !std::isfinite(sp.damping) || !std::isfinite(sp.rest))
-      throw ModelError(j.describe() + ": spring stiffness and damping must be finite and >= 0");
+      throw ModelError(j.describe() + ": spring stiffness and damping must be finite and >= 0", j);
     model_.armature.back() = g.ratio * g.ratio * g.rotor_inertia;
     model_.gear_ratio.back() = g.ratio;
     model_.damping.back() = g.viscous + sp.damping;
@@ -260,11 +275,12 @@ class TreeBuilder {
   void addMass(const Component& c, const MassProperties& mp, int body, const Transform& bodyTin) {
     if (!std::isfinite(mp.mass) || mp.mass < 0.0 || !mp.com.allFinite())
       throw ModelError(c.describe() + ": mass " + std::to_string(mp.mass) +
-                       " kg is invalid; a mass must be finite and >= 0");
+                           " kg is invalid; a mass must be finite and >= 0",
+                       c);
     const std::string problem = checkInertia(mp.mass, mp.inertia);
     if (!problem.empty()) {
       const std::string msg = c.describe() + ": " + problem;
-      if (options_.inertia == InertiaCheck::Reject) throw ModelError(msg);
+      if (options_.inertia == InertiaCheck::Reject) throw ModelError(msg, c);
       model_.warnings.push_back(msg);
     }
     if (mp.mass == 0.0 && mp.inertia.isZero(0.0)) return;
@@ -277,7 +293,9 @@ class TreeBuilder {
   }
   void addNamedFrame(const std::string& name, int body, const Transform& T, FrameKind kind) {
     if (!frame_names_.insert(name).second)
-      throw ModelError("two components are named '" + name + "'; names of components must be unique");
+      throw ModelError(
+          "two components are named '" + name + "'; names of components must be unique",
+          ElementKind::Frame, name);
     model_.frames.push_back(Frame{name, body, T, kind});
   }
 
@@ -317,9 +335,11 @@ class TreeBuilder {
   std::string path;
   for (size_t i = pos[c]; i < chain.size(); ++i) path.append("'").append(chain[i]->fullName()).append("' <- ");
   path.append("'").append(c->fullName()).append("'");
-  throw ModelError("kinematic cycle " + path +
-                   " is not closed by a connecting rod; a component's frame_a must lead back to the "
-                   "base");
+  throw ModelError(
+      "kinematic cycle " + path +
+          " is not closed by a connecting rod; a component's frame_a must lead back to the "
+          "base",
+      *c);
 }
 
 }  // namespace

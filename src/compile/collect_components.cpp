@@ -38,24 +38,30 @@ std::vector<Component*> collectComponents(Base& base, const CompileOptions& opti
   for (Component* c : order)
     if (c != &base && c->kind() == ComponentKind::Base)
       throw ModelError(c->describe() + " is connected to the robot of " + base.describe() +
-                       "; a robot has exactly one base");
+                           "; a robot has exactly one base",
+                       *c);
   for (Component* c : order)
     for (Connector* k : c->connectors())
       if (k->side() == ConnectorSide::A && k->peers().empty())
-        throw ModelError(c->describe() + ": " + k->name() +
-                         " is not connected; every component but the base needs its A connector "
-                         "joined to a B connector (frame_b or a port) of another component");
+        throw ModelError(
+            c->describe() + ": " + k->name() +
+                " is not connected; every component but the base needs its A connector "
+                "joined to a B connector (frame_b or a port) of another component",
+            *c);
   for (Component* c : order)
     for (Connector* k : c->connectors())
       if (k->side() == ConnectorSide::A && k->peers().size() > 1)
-        throw ModelError(c->describe() + ": " + k->name() + " is connected to " +
-                         std::to_string(k->peers().size()) + " parents (" + joinNames(k->peers()) +
-                         "); an A connector takes exactly one (close loops with a ConnectingRod)");
+        throw ModelError(
+            c->describe() + ": " + k->name() + " is connected to " +
+                std::to_string(k->peers().size()) + " parents (" + joinNames(k->peers()) +
+                "); an A connector takes exactly one (close loops with a ConnectingRod)",
+            *c);
 
   for (const Component* e : options.expected) {
     if (e->kind() == ComponentKind::Assembly || seen.count(e) != 0) continue;
     throw ModelError(e->describe() + " is not connected to " + base.describe() +
-                     "; connect it or remove it from the model");
+                         "; connect it or remove it from the model",
+                     *e);
   }
   return order;
 }

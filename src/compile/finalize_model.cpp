@@ -15,8 +15,11 @@ void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending, co
   for (int b : dependent) solved[b] = 1;
   for (int b = 1; b < model.nbodies; ++b)
     if (follow[b] >= 0 && solved[follow[b]])
-      throw ModelError("joint '" + model.joint_names[b] + "' is coupled to joint '" + model.joint_names[follow[b]] +
-                       "', which is DEPENDENT (solved by its loop); couple it to an independent joint");
+      throw ModelError(
+          "joint '" + model.joint_names[b] + "' is coupled to joint '" +
+              model.joint_names[follow[b]] +
+              "', which is DEPENDENT (solved by its loop); couple it to an independent joint",
+          ElementKind::Joint, model.joint_names[b]);
 
   // Independent joints first, in body (depth-first) order: they are q. The
   // coupled joints' entries follow them in the tree coordinates.

@@ -14,8 +14,10 @@ namespace {
 int bodyOfJoint(const Model& model, const std::string& name, const MimicRecord& r) {
   for (int i = 1; i < static_cast<int>(model.joint_names.size()); ++i)
     if (model.joint_names[i] == name) return i;
-  throw ModelError("mimic coupling '" + r.joint + " = " + std::to_string(r.multiplier) + " * " + r.mimicked +
-                   " + " + std::to_string(r.offset) + "': the model has no moving joint '" + name + "'");
+  throw ModelError("mimic coupling '" + r.joint + " = " + std::to_string(r.multiplier) + " * " +
+                       r.mimicked + " + " + std::to_string(r.offset) +
+                       "': the model has no moving joint '" + name + "'",
+                   ElementKind::Joint, r.joint);
 }
 
 std::string jointLabel(const Model& m, int b) { return "joint '" + m.joint_names[b] + "'"; }
@@ -26,7 +28,9 @@ void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimic
                        std::vector<PendingCoupling>& couplings) {
   for (const MimicRecord& r : mimics) {
     if (!std::isfinite(r.multiplier) || !std::isfinite(r.offset))
-      throw ModelError("mimic coupling of joint '" + r.joint + "': multiplier and offset must be finite");
+      throw ModelError(
+          "mimic coupling of joint '" + r.joint + "': multiplier and offset must be finite",
+          ElementKind::Joint, r.joint);
     couplings.push_back({bodyOfJoint(model, r.joint, r), bodyOfJoint(model, r.mimicked, r), r.multiplier, r.offset});
   }
 }
@@ -41,14 +45,20 @@ void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pe
   for (const PendingCoupling& c : pending) {
     for (int b : {c.body, c.master})
       if (model.nv_joint[b] != 1 || model.nq_joint[b] != 1)
-        throw ModelError("coupling of " + jointLabel(model, c.body) + " to " + jointLabel(model, c.master) + ": " +
-                         jointLabel(model, b) + " is a " + toString(model.joint_type[b]) +
-                         " joint; only one-coordinate joints (revolute, prismatic, screw) can be coupled");
+        throw ModelError(
+            "coupling of " + jointLabel(model, c.body) + " to " + jointLabel(model, c.master) +
+                ": " + jointLabel(model, b) + " is a " + toString(model.joint_type[b]) +
+                " joint; only one-coordinate joints (revolute, prismatic, screw) can be coupled",
+            ElementKind::Joint, model.joint_names[c.body]);
     if (c.body == c.master)
-      throw ModelError("coupling of " + jointLabel(model, c.body) + ": a joint cannot be coupled to itself");
+      throw ModelError(
+          "coupling of " + jointLabel(model, c.body) + ": a joint cannot be coupled to itself",
+          ElementKind::Joint, model.joint_names[c.body]);
     if (direct[c.body] >= 0)
-      throw ModelError(jointLabel(model, c.body) + " is coupled twice: to '" + model.joint_names[direct[c.body]] +
-                       "' and to '" + model.joint_names[c.master] + "'");
+      throw ModelError(jointLabel(model, c.body) + " is coupled twice: to '" +
+                           model.joint_names[direct[c.body]] + "' and to '" +
+                           model.joint_names[c.master] + "'",
+                       ElementKind::Joint, model.joint_names[c.body]);
     direct[c.body] = c.master;
     r[c.body] = c.ratio;
     o[c.body] = c.offset;
@@ -65,7 +75,8 @@ void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pe
     for (int steps = 0; direct[m] >= 0; ++steps) {
       if (steps >= n)
         throw ModelError("mimic couplings form a cycle (" + chain +
-                         " ...): every chain of couplings must end at an independent joint");
+                             " ...): every chain of couplings must end at an independent joint",
+                         ElementKind::Joint, model.joint_names[b]);
       O = R * o[m] + O;
       R *= r[m];
       m = direct[m];

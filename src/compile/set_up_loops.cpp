@@ -57,15 +57,18 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::ve
       l.length = loopEndDistance(model, data, l);
       if (!(l.length > 0.0))
         throw ModelError("connecting rod '" + l.rod +
-                         "': its ends coincide at the initial configuration, so its length cannot be taken from it; "
-                         "give the length");
+                             "': its ends coincide at the initial configuration, so its length "
+                             "cannot be taken from it; "
+                             "give the length",
+                         ElementKind::Rod, l.rod);
     }
     double other = 0.0;
     double root = 0.0;
     try {
       root = solveLoopJoint(model, data, l, 1, &other);
     } catch (const ClosureError& e) {
-      throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)");
+      throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)",
+                         ElementKind::Rod, l.rod);
     }
     const bool revolute = !isPrismatic(model.joint_type[l.joint]);
     const auto distance = [&](double x) { return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x); };

@@ -55,7 +55,7 @@ class Builder {
     try {
       robot->init();
     } catch (const Error& e) {
-      r_.fail(lineOfMessage(e.what()), e.what());
+      r_.fail(lineOf(e), e.what());
     }
     return robot;
   }
@@ -152,22 +152,10 @@ class Builder {
     return j.setLimits(c.limits).setGear(c.gear).setSpring(c.joint_spring);
   }
 
-  // The line of the first component named in quotes in an init() message.
-  int lineOfMessage(const std::string& msg) const {
-    for (size_t open = msg.find('\''); open != std::string::npos; open = msg.find('\'', open + 1)) {
-      const size_t close = msg.find('\'', open + 1);
-      if (close == std::string::npos) break;
-      std::string token = msg.substr(open + 1, close - open - 1);
-      for (int attempt = 0; attempt < 2; ++attempt) {
-        auto it = lines_.find(token);
-        if (it != lines_.end()) return it->second;
-        const size_t dot = token.rfind('.');  // "component.connector"
-        if (dot == std::string::npos) break;
-        token.resize(dot);
-      }
-      open = close;
-    }
-    return 0;
+  // The line of the component an init() error is about (0 if it is about none).
+  int lineOf(const Error& e) const {
+    auto it = lines_.find(e.component());
+    return it != lines_.end() ? it->second : 0;
   }
 
   const Reader& r_;

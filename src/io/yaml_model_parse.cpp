@@ -181,7 +181,7 @@ class ModelReader {
                         describeNode(list));
     for (auto it = list.begin(); it != list.end(); ++it) {
       ComponentSpec c = readComponent(*it, scope, in_template);
-      if (scope.index.count(c.name) != 0)
+      if (scope.index.contains(c.name))
         r_.fail(c.line, "duplicate component name '" + c.name + "' in " + scope.what +
                             " (first defined at line " +
                             std::to_string(scope.components[scope.index[c.name]].line) + ")");
@@ -192,7 +192,7 @@ class ModelReader {
 
   std::vector<std::string> typeNames() const {
     std::vector<std::string> names;
-    for (const TypeInfo& t : builtinTypes()) names.push_back(t.name);
+    for (const TypeInfo& t : builtinTypes()) names.emplace_back(t.name);
     for (const std::string& t : template_order_) names.push_back(t);
     return names;
   }

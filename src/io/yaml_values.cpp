@@ -143,9 +143,10 @@ Nesting nestingOf(const std::string& text, int limit) {
     for (size_t k = i; k < s.size(); ++k) {
       const char c = s[k];
       if (quote != 0) {
-        if (c == '\\' && quote == '"')
-          ++k;
-        else if (c == quote && quote == '\'' && k + 1 < s.size() && s[k + 1] == '\'')
+        // A backslash escape in "...", a doubled '' in '...': skip the next character.
+        const bool escape = (c == '\\' && quote == '"') ||
+                            (c == '\'' && quote == '\'' && k + 1 < s.size() && s[k + 1] == '\'');
+        if (escape)
           ++k;
         else if (c == quote)
           quote = 0;
@@ -253,7 +254,7 @@ std::string Reader::text(const YAML::Node& n, const std::string& what) const {
 }
 
 std::string Reader::identifier(const YAML::Node& n, const std::string& what) const {
-  const std::string s = text(n, what);
+  std::string s = text(n, what);
   const bool ok = !s.empty() && s.size() <= 128 && std::all_of(s.begin(), s.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
            c == '-';
@@ -411,7 +412,7 @@ Vector3 Reader::axis(const YAML::Node& n, const std::string& what) const {
     fail(n,
          what + " must be one of x, y, z, -x, -y, -z or a list [x, y, z], got " + describeNode(n));
   }
-  const Vector3 a = vector3(n, what);
+  Vector3 a = vector3(n, what);
   if (!(a.norm() > 1e-9)) fail(n, what + " has zero length; give a non-zero direction");
   return a;
 }

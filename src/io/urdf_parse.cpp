@@ -1,20 +1,17 @@
-// URDF import: tinyxml2 parse, validation with line numbers, and construction
-// of the component description (see include/modyn/io/urdf.hpp for the mapping).
+// URDF import, the parse half: tinyxml2 parse and every check that needs only
+// the file, with line numbers (urdf_build.cpp makes the components).
 #include <tinyxml2.h>
 
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <map>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "modyn/errors.hpp"
-#include "modyn/io/urdf.hpp"
-#include "text_file.hpp"
+#include "urdf_description.hpp"
 
-namespace modyn {
+namespace modyn::urdf {
 
 namespace {
 
@@ -26,37 +23,6 @@ using tinyxml2::XMLElement;
 // AddressSanitizer its stack overflows near 550 levels of URDF joints.
 constexpr int kMaxTreeDepth = 300;
 
-enum class UrdfJointType { Revolute, Continuous, Prismatic, Fixed, Floating };
-
-struct UrdfLink {
-  std::string name;
-  int line = 0;
-  MassProperties mass;
-};
-
-struct UrdfMimic {
-  std::string joint;
-  double multiplier = 1.0;
-  double offset = 0.0;
-  int line = 0;
-};
-
-struct UrdfJoint {
-  std::string name;
-  int line = 0;
-  UrdfJointType type = UrdfJointType::Fixed;
-  std::string parent, child;
-  Transform origin;
-  Vector3 axis = Vector3::UnitX();
-  JointLimits limits;
-  bool has_mimic = false;
-  UrdfMimic mimic;
-  // <dynamics damping friction>, <modyn:spring>, and the <transmission> on it.
-  Gear gear;
-  JointSpring spring;
-  int transmission_line = 0;  // 0: no transmission drives the joint
-};
-
 // A <transmission> as written; applied to its joint once all joints are read.
 struct UrdfTransmission {
   std::string owner;  // for messages: "transmission 'name'" or "<transmission> at line N"
@@ -67,117 +33,62 @@ struct UrdfTransmission {
   double rotor_inertia = 0.0;
 };
 
-const char* typeName(UrdfJointType t) {
-  switch (t) {
-    case UrdfJointType::Revolute: return "revolute";
-    case UrdfJointType::Continuous: return "continuous";
-    case UrdfJointType::Prismatic: return "prismatic";
-    case UrdfJointType::Fixed: return "fixed";
-    case UrdfJointType::Floating: return "floating";
-  }
-  return "?";
-}
-
 std::string number(double x) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, r.ptr);
 }
 
-class Reader {
+class Parser {
  public:
-  Reader(std::string source) : source_(std::move(source)) {}
+  explicit Parser(std::string source) : source_(std::move(source)) {}
 
-  [[noreturn]] void fail(int line, const std::string& what) const { throw ParseError(source_, line, what); }
+  [[noreturn]] void fail(int line, const std::string& what) const {
+    throw ParseError(source_, line, what);
+  }
 
   void parse(const std::string& xml) {
     XMLDocument doc;
-    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) fail(std::max(1, doc.ErrorLineNum()), xmlError(doc));
+    if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
+      fail(std::max(1, doc.ErrorLineNum()), xmlError(doc));
     const XMLElement* robot = doc.RootElement();
     if (robot == nullptr) fail(0, "no XML element found; a URDF file has a <robot> element");
     if (std::string(robot->Name()) != "robot")
-      fail(robot->GetLineNum(), std::string("root element is <") + robot->Name() + ">; a URDF file has a <robot> element");
+      fail(robot->GetLineNum(), std::string("root element is <") + robot->Name() +
+                                    ">; a URDF file has a <robot> element");
     if (const char* n = robot->Attribute("name")) robot_name_ = n;
+    failIfTooDeep(*robot);
 
-    for (const XMLElement* e = robot->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+    for (const XMLElement* e = robot->FirstChildElement(); e != nullptr;
+         e = e->NextSiblingElement()) {
       const std::string tag = e->Name();
-      if (tag == "link") parseLink(*e);
-      else if (tag == "joint") parseJoint(*e);
-      else if (tag == "transmission") parseTransmission(*e);
+      if (tag == "link")
+        parseLink(*e);
+      else if (tag == "joint")
+        parseJoint(*e);
+      else if (tag == "transmission")
+        parseTransmission(*e);
       // Everything else (material, gazebo, ...) is neither kinematics nor dynamics; ignored.
     }
-    if (links_.empty()) fail(robot->GetLineNum(), "<robot> has no <link>; a URDF model has at least one link");
+    if (links_.empty())
+      fail(robot->GetLineNum(), "<robot> has no <link>; a URDF model has at least one link");
     checkJoints();
     applyTransmissions();
+    findTree();
   }
 
-  std::unique_ptr<Manipulator> build(const UrdfOptions& options) {
-    findTree();
-    auto robot = std::make_unique<Manipulator>(robot_name_.empty() ? "robot" : robot_name_);
-    Base& base = robot->add<Base>(uniqueName("world"));
-    connect(*robot, base);
-    std::vector<Link*> link_of(links_.size(), nullptr);
-    for (size_t i = 0; i < links_.size(); ++i)
-      link_of[i] = &robot->add<Link>(Transform::Identity(), links_[i].mass, links_[i].name);
-
-    Link& root = *link_of[root_];
-    if (options.floating_base) {
-      auto& ff = robot->add<FreeFlyerJoint>(uniqueName("root_joint"));
-      connect(base.frame_b, ff.frame_a);
-      connect(ff.frame_b, root.frame_a);
-    } else {
-      connect(base.frame_b, root.frame_a);
-    }
-    // Children are connected in the byte order of their joint names; that
-    // connection order is compile()'s depth-first order.
-    for (size_t li = 0; li < links_.size(); ++li) {
-      for (int ji : children_[li]) {
-        const UrdfJoint& j = joints_[ji];
-        Link& child = *link_of[link_index_.at(j.child)];
-        Link& parent = *link_of[li];
-        if (j.type == UrdfJointType::Fixed) {
-          auto& f = robot->add<FixedJoint>(j.origin, j.name);
-          connect(parent.frame_b, f.frame_a);
-          connect(f.frame_b, child.frame_a);
-          continue;
-        }
-        auto& offset = robot->add<FixedJoint>(j.origin);
-        connect(parent.frame_b, offset.frame_a);
-        Connector* out = nullptr;
-        switch (j.type) {
-          case UrdfJointType::Revolute:
-          case UrdfJointType::Continuous: {
-            auto& r = robot->add<RevoluteJoint>(j.axis, DRIVEN, j.name);
-            r.setLimits(j.limits).setGear(j.gear).setSpring(j.spring);
-            connect(offset.frame_b, r.frame_a);
-            out = &r.frame_b;
-            break;
-          }
-          case UrdfJointType::Prismatic: {
-            auto& p = robot->add<PrismaticJoint>(j.axis, DRIVEN, j.name);
-            p.setLimits(j.limits).setGear(j.gear).setSpring(j.spring);
-            connect(offset.frame_b, p.frame_a);
-            out = &p.frame_b;
-            break;
-          }
-          case UrdfJointType::Floating: {
-            auto& ff = robot->add<FreeFlyerJoint>(j.name);
-            connect(offset.frame_b, ff.frame_a);
-            out = &ff.frame_b;
-            break;
-          }
-          case UrdfJointType::Fixed: break;
-        }
-        connect(*out, child.frame_a);
-      }
-    }
-    robot->options().inertia = options.strict_inertia ? InertiaCheck::Reject : InertiaCheck::Warn;
-    robot->options().couple_mimics = options.couple_mimics;
-    robot->options().source_warnings = warnings_;
-    for (const UrdfJoint& j : joints_)
-      if (j.has_mimic) robot->options().mimics.push_back({j.name, j.mimic.joint, j.mimic.multiplier, j.mimic.offset});
-    robot->init();
-    return robot;
+  UrdfDescription take() {
+    UrdfDescription d;
+    d.source = source_;
+    d.robot_name = std::move(robot_name_);
+    d.links = std::move(links_);
+    d.joints = std::move(joints_);
+    d.warnings = std::move(warnings_);
+    d.link_index = std::move(link_index_);
+    d.joint_index = std::move(joint_index_);
+    d.root = root_;
+    d.children = std::move(children_);
+    return d;
   }
 
  private:
@@ -186,18 +97,23 @@ class Reader {
   static std::string xmlError(const XMLDocument& doc) {
     std::string what = doc.ErrorName();
     if (what.rfind("XML_ERROR_", 0) == 0) what = what.substr(10);
-    for (char& c : what) c = c == '_' ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char& c : what)
+      c = c == '_' ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const std::string full = doc.ErrorStr() != nullptr ? doc.ErrorStr() : "";
     const size_t ln = full.find("Line number=");
     const size_t colon = ln == std::string::npos ? ln : full.find(": ", ln);
-    if (colon != std::string::npos && colon + 2 < full.size()) what += " (" + full.substr(colon + 2) + ")";
+    if (colon != std::string::npos && colon + 2 < full.size())
+      what += " (" + full.substr(colon + 2) + ")";
     return "malformed XML: " + what;
   }
 
   // --- attributes and numbers ---
 
   std::string where(const XMLElement& e, const std::string& owner) const {
-    return "<" + std::string(e.Name()) + ">" + (owner.empty() ? "" : " of " + owner);
+    std::string s = "<";  // appended, not "<" + ...: GCC 12 -Wrestrict false positive
+    s.append(e.Name()).append(">");
+    if (!owner.empty()) s.append(" of ").append(owner);
+    return s;
   }
 
   const char* required(const XMLElement& e, const char* attr, const std::string& owner) const {
@@ -212,8 +128,8 @@ class Reader {
   }
 
   // Whitespace-separated numbers; `allow_infinite` admits inf/-inf (limits).
-  std::vector<double> numbers(const XMLElement& e, const char* attr, const char* text, const std::string& owner,
-                              bool allow_infinite = false) const {
+  std::vector<double> numbers(const XMLElement& e, const char* attr, const char* text,
+                              const std::string& owner, bool allow_infinite = false) const {
     std::vector<double> out;
     const std::string s = text;
     // attr == nullptr: the numbers are the element's text.
@@ -243,27 +159,31 @@ class Reader {
     return out;
   }
 
-  std::vector<double> numbersN(const XMLElement& e, const char* attr, size_t n, const std::string& owner) const {
+  std::vector<double> numbersN(const XMLElement& e, const char* attr, size_t n,
+                               const std::string& owner) const {
     const char* text = e.Attribute(attr);
     std::vector<double> v = numbers(e, attr, text, owner);
     if (v.size() != n)
-      fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + text + "\" has " + std::to_string(v.size()) +
-                                  " number" + (v.size() == 1 ? "" : "s") + "; expected " + std::to_string(n));
+      fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + text + "\" has " +
+                                  std::to_string(v.size()) + " number" +
+                                  (v.size() == 1 ? "" : "s") + "; expected " + std::to_string(n));
     return v;
   }
 
-  Vector3 vector3(const XMLElement& e, const char* attr, const std::string& owner, const Vector3& dflt) const {
+  Vector3 vector3(const XMLElement& e, const char* attr, const std::string& owner,
+                  const Vector3& dflt) const {
     if (e.Attribute(attr) == nullptr) return dflt;
     const std::vector<double> v = numbersN(e, attr, 3, owner);
     return Vector3(v[0], v[1], v[2]);
   }
 
-  double scalar(const XMLElement& e, const char* attr, const std::string& owner, bool allow_infinite = false) const {
+  double scalar(const XMLElement& e, const char* attr, const std::string& owner,
+                bool allow_infinite = false) const {
     const char* text = required(e, attr, owner);
     const std::vector<double> v = numbers(e, attr, text, owner, allow_infinite);
     if (v.size() != 1)
-      fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + text + "\" has " + std::to_string(v.size()) +
-                                  " numbers; expected one");
+      fail(attrLine(e, attr), where(e, owner) + " " + attr + "=\"" + text + "\" has " +
+                                  std::to_string(v.size()) + " numbers; expected one");
     return v[0];
   }
   double scalarOr(const XMLElement& e, const char* attr, const std::string& owner, double dflt,
@@ -276,20 +196,24 @@ class Reader {
     const char* text = e.GetText();
     const std::vector<double> v = numbers(e, nullptr, text != nullptr ? text : "", owner);
     if (v.size() != 1)
-      fail(e.GetLineNum(), where(e, owner) + " has " + std::to_string(v.size()) + " numbers; expected one");
+      fail(e.GetLineNum(),
+           where(e, owner) + " has " + std::to_string(v.size()) + " numbers; expected one");
     return v[0];
   }
   // An optional attribute that must be a finite number >= 0.
   double nonNegative(const XMLElement& e, const char* attr, const std::string& owner) const {
     const double x = scalarOr(e, attr, owner, 0.0);
-    if (x < 0.0) fail(attrLine(e, attr), where(e, owner) + " " + attr + " is " + number(x) + "; it must be >= 0");
+    if (x < 0.0)
+      fail(attrLine(e, attr),
+           where(e, owner) + " " + attr + " is " + number(x) + "; it must be >= 0");
     return x;
   }
 
   Transform origin(const XMLElement* parent, const std::string& owner) const {
     const XMLElement* o = parent->FirstChildElement("origin");
     if (o == nullptr) return Transform::Identity();
-    return Transform::FromXyzRpy(vector3(*o, "xyz", owner, Vector3::Zero()), vector3(*o, "rpy", owner, Vector3::Zero()));
+    return Transform::FromXyzRpy(vector3(*o, "xyz", owner, Vector3::Zero()),
+                                 vector3(*o, "rpy", owner, Vector3::Zero()));
   }
 
   const XMLElement& child(const XMLElement& e, const char* tag, const std::string& owner) const {
@@ -308,16 +232,20 @@ class Reader {
     l.name = name;
     const std::string owner = "link '" + l.name + "'";
     if (auto it = link_index_.find(l.name); it != link_index_.end())
-      fail(l.line, owner + " is defined twice (first at line " + std::to_string(links_[it->second].line) + ")");
+      fail(l.line, owner + " is defined twice (first at line " +
+                       std::to_string(links_[it->second].line) + ")");
     if (const XMLElement* in = e.FirstChildElement("inertial")) {
       const XMLElement& m = child(*in, "mass", "<inertial> of " + owner);
       l.mass.mass = scalar(m, "value", owner);
       if (l.mass.mass < 0.0)
-        fail(attrLine(m, "value"), "<mass> of " + owner + " is " + std::string(m.Attribute("value")) +
+        fail(attrLine(m, "value"), "<mass> of " + owner + " is " +
+                                       std::string(m.Attribute("value")) +
                                        " kg; a mass must be >= 0");
       const XMLElement& i = child(*in, "inertia", "<inertial> of " + owner);
-      const double ixx = scalar(i, "ixx", owner), ixy = scalar(i, "ixy", owner), ixz = scalar(i, "ixz", owner);
-      const double iyy = scalar(i, "iyy", owner), iyz = scalar(i, "iyz", owner), izz = scalar(i, "izz", owner);
+      const double ixx = scalar(i, "ixx", owner), ixy = scalar(i, "ixy", owner),
+                   ixz = scalar(i, "ixz", owner);
+      const double iyy = scalar(i, "iyy", owner), iyz = scalar(i, "iyz", owner),
+                   izz = scalar(i, "izz", owner);
       // The tensor is given in the inertial frame (rotated by rpy); express it in link axes.
       const Transform T = origin(in, owner);
       l.mass.com = T.p;
@@ -335,29 +263,40 @@ class Reader {
     j.name = name;
     const std::string owner = "joint '" + j.name + "'";
     if (auto it = joint_index_.find(j.name); it != joint_index_.end())
-      fail(j.line, owner + " is defined twice (first at line " + std::to_string(joints_[it->second].line) + ")");
+      fail(j.line, owner + " is defined twice (first at line " +
+                       std::to_string(joints_[it->second].line) + ")");
     const char* type = e.Attribute("type");
     if (type == nullptr) fail(j.line, owner + " has no 'type' attribute");
     const std::string t = type;
-    if (t == "revolute") j.type = UrdfJointType::Revolute;
-    else if (t == "continuous") j.type = UrdfJointType::Continuous;
-    else if (t == "prismatic") j.type = UrdfJointType::Prismatic;
-    else if (t == "fixed") j.type = UrdfJointType::Fixed;
-    else if (t == "floating") j.type = UrdfJointType::Floating;
+    if (t == "revolute")
+      j.type = UrdfJointType::Revolute;
+    else if (t == "continuous")
+      j.type = UrdfJointType::Continuous;
+    else if (t == "prismatic")
+      j.type = UrdfJointType::Prismatic;
+    else if (t == "fixed")
+      j.type = UrdfJointType::Fixed;
+    else if (t == "floating")
+      j.type = UrdfJointType::Floating;
     else if (t == "planar")
-      fail(attrLine(e, "type"), owner + ": planar joints are not supported by modyn (use two prismatic and one "
-                                        "revolute joint with massless links in between)");
+      fail(attrLine(e, "type"),
+           owner +
+               ": planar joints are not supported by modyn (use two prismatic and one "
+               "revolute joint with massless links in between)");
     else
-      fail(attrLine(e, "type"), owner + " has unknown type '" + t +
-                                    "' (expected revolute, continuous, prismatic, fixed or floating)");
+      fail(attrLine(e, "type"),
+           owner + " has unknown type '" + t +
+               "' (expected revolute, continuous, prismatic, fixed or floating)");
 
     j.parent = required(child(e, "parent", owner), "link", owner);
     j.child = required(child(e, "child", owner), "link", owner);
     j.origin = origin(&e, owner);
     if (const XMLElement* a = e.FirstChildElement("axis")) {
       j.axis = vector3(*a, "xyz", owner, Vector3::UnitX());
-      if (j.type != UrdfJointType::Fixed && j.type != UrdfJointType::Floating && !(j.axis.norm() > 1e-9))
-        fail(attrLine(*a, "xyz"), "<axis> of " + owner + " has zero length; give a non-zero direction");
+      if (j.type != UrdfJointType::Fixed && j.type != UrdfJointType::Floating &&
+          !(j.axis.norm() > 1e-9))
+        fail(attrLine(*a, "xyz"),
+             "<axis> of " + owner + " has zero length; give a non-zero direction");
     }
     const XMLElement* lim = e.FirstChildElement("limit");
     if (j.type == UrdfJointType::Revolute || j.type == UrdfJointType::Prismatic) {
@@ -368,11 +307,12 @@ class Reader {
       j.limits.lower = scalarOr(*lim, "lower", owner, 0.0, true);
       j.limits.upper = scalarOr(*lim, "upper", owner, 0.0, true);
       if (j.limits.lower > j.limits.upper)
-        fail(lim->GetLineNum(), "<limit> of " + owner + ": lower " + number(j.limits.lower) + " is above upper " +
-                                    number(j.limits.upper));
+        fail(lim->GetLineNum(), "<limit> of " + owner + ": lower " + number(j.limits.lower) +
+                                    " is above upper " + number(j.limits.upper));
     }
-    if (lim != nullptr && (j.type == UrdfJointType::Revolute || j.type == UrdfJointType::Prismatic ||
-                           j.type == UrdfJointType::Continuous)) {
+    if (lim != nullptr &&
+        (j.type == UrdfJointType::Revolute || j.type == UrdfJointType::Prismatic ||
+         j.type == UrdfJointType::Continuous)) {
       j.limits.effort = scalarOr(*lim, "effort", owner, j.limits.effort, true);
       j.limits.velocity = scalarOr(*lim, "velocity", owner, j.limits.velocity, true);
       if (j.limits.effort < 0.0 || j.limits.velocity < 0.0)
@@ -414,7 +354,8 @@ class Reader {
                                                : "<transmission> at line " + std::to_string(t.line);
     const std::string& owner = t.owner;
     std::string type;
-    if (const XMLElement* ty = e.FirstChildElement("type"); ty != nullptr && ty->GetText() != nullptr)
+    if (const XMLElement* ty = e.FirstChildElement("type");
+        ty != nullptr && ty->GetText() != nullptr)
       type = ty->GetText();
     else if (const char* a = e.Attribute("type"))
       type = a;
@@ -433,23 +374,29 @@ class Reader {
     }
     const bool simple = type.empty() || type.find("SimpleTransmission") != std::string::npos;
     if (!simple || njoints != 1 || nactuators > 1) {
-      warnings_.push_back(source_ + ":" + std::to_string(t.line) + ": " + owner + " (" +
-                          (type.empty() ? "no type" : type) + ", " + std::to_string(njoints) + " joint" +
-                          (njoints == 1 ? "" : "s") + ", " + std::to_string(nactuators) + " actuator" +
-                          (nactuators == 1 ? "" : "s") +
-                          ") is not a simple transmission; modyn ignores it (no gear on its joints)");
+      warnings_.push_back(
+          source_ + ":" + std::to_string(t.line) + ": " + owner + " (" +
+          (type.empty() ? "no type" : type) + ", " + std::to_string(njoints) + " joint" +
+          (njoints == 1 ? "" : "s") + ", " + std::to_string(nactuators) + " actuator" +
+          (nactuators == 1 ? "" : "s") +
+          ") is not a simple transmission; modyn ignores it (no gear on its joints)");
       return;
     }
-    const XMLElement* red = actuator != nullptr ? actuator->FirstChildElement("mechanicalReduction") : nullptr;
+    const XMLElement* red =
+        actuator != nullptr ? actuator->FirstChildElement("mechanicalReduction") : nullptr;
     if (red == nullptr) red = e.FirstChildElement("mechanicalReduction");
     if (red != nullptr) {
       t.reduction = textScalar(*red, owner);
-      if (t.reduction == 0.0) fail(red->GetLineNum(), "<mechanicalReduction> of " + owner + " is 0; a gear ratio must be non-zero");
+      if (t.reduction == 0.0)
+        fail(red->GetLineNum(),
+             "<mechanicalReduction> of " + owner + " is 0; a gear ratio must be non-zero");
     }
-    if (const XMLElement* ri = actuator != nullptr ? actuator->FirstChildElement("modyn:rotorInertia") : nullptr) {
+    if (const XMLElement* ri =
+            actuator != nullptr ? actuator->FirstChildElement("modyn:rotorInertia") : nullptr) {
       t.rotor_inertia = textScalar(*ri, owner);
       if (t.rotor_inertia < 0.0)
-        fail(ri->GetLineNum(), "<modyn:rotorInertia> of " + owner + " is " + number(t.rotor_inertia) + "; it must be >= 0");
+        fail(ri->GetLineNum(), "<modyn:rotorInertia> of " + owner + " is " +
+                                   number(t.rotor_inertia) + "; it must be >= 0");
     }
     transmissions_.push_back(std::move(t));
   }
@@ -458,11 +405,13 @@ class Reader {
     for (const UrdfTransmission& t : transmissions_) {
       const std::string& owner = t.owner;
       auto it = joint_index_.find(t.joint);
-      if (it == joint_index_.end()) fail(t.joint_line, owner + " names joint '" + t.joint + "', which is not defined");
+      if (it == joint_index_.end())
+        fail(t.joint_line, owner + " names joint '" + t.joint + "', which is not defined");
       UrdfJoint& j = joints_[it->second];
       if (!isMoving(j.type))
-        fail(t.joint_line, owner + " drives joint '" + j.name + "' (" + typeName(j.type) +
-                               "); a transmission drives a revolute, continuous or prismatic joint");
+        fail(t.joint_line,
+             owner + " drives joint '" + j.name + "' (" + typeName(j.type) +
+                 "); a transmission drives a revolute, continuous or prismatic joint");
       if (j.transmission_line != 0)
         fail(t.line, owner + " drives joint '" + j.name + "', which the transmission at line " +
                          std::to_string(j.transmission_line) + " already drives");
@@ -472,28 +421,79 @@ class Reader {
     }
   }
 
-  static bool isMoving(UrdfJointType t) {
-    return t == UrdfJointType::Revolute || t == UrdfJointType::Continuous || t == UrdfJointType::Prismatic;
-  }
-
   void checkJoints() {
     for (const UrdfJoint& j : joints_) {
       const std::string owner = "joint '" + j.name + "'";
-      if (!link_index_.contains(j.parent)) fail(j.line, owner + ": parent link '" + j.parent + "' is not defined");
-      if (!link_index_.contains(j.child)) fail(j.line, owner + ": child link '" + j.child + "' is not defined");
-      if (j.parent == j.child) fail(j.line, owner + " has link '" + j.child + "' as both parent and child");
+      if (!link_index_.contains(j.parent))
+        fail(j.line, owner + ": parent link '" + j.parent + "' is not defined");
+      if (!link_index_.contains(j.child))
+        fail(j.line, owner + ": child link '" + j.child + "' is not defined");
+      if (j.parent == j.child)
+        fail(j.line, owner + " has link '" + j.child + "' as both parent and child");
       if (auto it = link_index_.find(j.name); it != link_index_.end())
-        fail(j.line, owner + " has the name of the link defined at line " + std::to_string(links_[it->second].line) +
+        fail(j.line, owner + " has the name of the link defined at line " +
+                         std::to_string(links_[it->second].line) +
                          "; modyn names a frame after every link and joint, so they must differ");
       if (j.has_mimic) {
         auto it = joint_index_.find(j.mimic.joint);
         if (it == joint_index_.end())
-          fail(j.mimic.line, "<mimic> of " + owner + " names joint '" + j.mimic.joint + "', which is not defined");
+          fail(j.mimic.line, "<mimic> of " + owner + " names joint '" + j.mimic.joint +
+                                 "', which is not defined");
         const UrdfJoint& m = joints_[it->second];
         if (!isMoving(j.type) || !isMoving(m.type))
-          fail(j.mimic.line, "<mimic> of " + owner + " (" + typeName(j.type) + ") mimics '" + m.name + "' (" +
-                                 typeName(m.type) + "); both must be revolute, continuous or prismatic");
+          fail(j.mimic.line, "<mimic> of " + owner + " (" + typeName(j.type) + ") mimics '" +
+                                 m.name + "' (" + typeName(m.type) +
+                                 "); both must be revolute, continuous or prismatic");
         if (m.name == j.name) fail(j.mimic.line, "<mimic> of " + owner + " names the joint itself");
+      }
+    }
+  }
+
+  // A first look at the tree, from the joints' <parent> and <child> names only:
+  // a tree deeper than kMaxTreeDepth fails before its elements are read (for
+  // 100000 joints that saves most of the time). Anything else wrong with the
+  // structure is left to the full reading, which reports it at its line.
+  void failIfTooDeep(const XMLElement& robot) const {
+    struct Edge {
+      const XMLElement* joint;
+      std::string child;
+    };
+    std::unordered_map<std::string, std::vector<Edge>> below;  // parent link -> joints
+    std::unordered_map<std::string, int> parents;              // link -> parent joints
+    int njoints = 0;
+    for (const XMLElement* e = robot.FirstChildElement("joint"); e != nullptr;
+         e = e->NextSiblingElement("joint")) {
+      const XMLElement* p = e->FirstChildElement("parent");
+      const XMLElement* c = e->FirstChildElement("child");
+      const char* pl = p != nullptr ? p->Attribute("link") : nullptr;
+      const char* cl = c != nullptr ? c->Attribute("link") : nullptr;
+      if (pl == nullptr || cl == nullptr) return;  // reported by the full reading
+      below[pl].push_back(Edge{e, cl});
+      ++parents[cl];
+      ++njoints;
+    }
+    if (njoints <= kMaxTreeDepth) return;
+    // Depth-first from every link that is no joint's child, in file order of
+    // the joints; `seen` stops at links reached twice (a link with two parents).
+    std::unordered_map<std::string, int> seen;
+    for (const auto& [root, edges] : below) {
+      if (parents.contains(root)) continue;
+      std::vector<std::pair<const std::string*, int>> todo{{&root, 0}};
+      while (!todo.empty()) {
+        const auto [link, depth] = todo.back();
+        todo.pop_back();
+        auto it = below.find(*link);
+        if (it == below.end()) continue;
+        for (const Edge& j : it->second) {
+          if (!seen.emplace(j.child, depth + 1).second) continue;
+          if (depth + 1 > kMaxTreeDepth) {
+            const char* name = j.joint->Attribute("name");
+            fail(j.joint->GetLineNum(), "the link tree is deeper than " +
+                                            std::to_string(kMaxTreeDepth) + " joints at joint '" +
+                                            (name != nullptr ? name : "") + "'");
+          }
+          todo.emplace_back(&j.child, depth + 1);
+        }
       }
     }
   }
@@ -515,7 +515,8 @@ class Reader {
       children_[link_index_.at(j.parent)].push_back(static_cast<int>(ji));
     }
     for (auto& ch : children_)
-      std::sort(ch.begin(), ch.end(), [&](int a, int b) { return joints_[a].name < joints_[b].name; });
+      std::sort(ch.begin(), ch.end(),
+                [&](int a, int b) { return joints_[a].name < joints_[b].name; });
 
     std::vector<size_t> roots;
     for (size_t i = 0; i < links_.size(); ++i)
@@ -523,10 +524,12 @@ class Reader {
     if (roots.size() > 1) {
       std::string list;
       for (size_t k = 0; k < roots.size() && k < 8; ++k)
-        list += (k ? ", '" : "'") + links_[roots[k]].name + "' (line " + std::to_string(links_[roots[k]].line) + ")";
+        list += (k ? ", '" : "'") + links_[roots[k]].name + "' (line " +
+                std::to_string(links_[roots[k]].line) + ")";
       if (roots.size() > 8) list += ", ...";
-      fail(links_[roots[1]].line, std::to_string(roots.size()) + " links are not the child of any joint: " + list +
-                                      "; a URDF tree has exactly one root link (connect the others with joints)");
+      fail(links_[roots[1]].line,
+           std::to_string(roots.size()) + " links are not the child of any joint: " + list +
+               "; a URDF tree has exactly one root link (connect the others with joints)");
     }
     // Walk from the root (iteratively); links not reached lie on cycles.
     std::vector<int> depth(links_.size(), -1);
@@ -541,8 +544,8 @@ class Reader {
           const size_t c = link_index_.at(joints_[ji].child);
           depth[c] = depth[l] + 1;
           if (depth[c] > kMaxTreeDepth)
-            fail(joints_[ji].line, "the link tree is deeper than " + std::to_string(kMaxTreeDepth) + " joints at joint '" +
-                                       joints_[ji].name + "'");
+            fail(joints_[ji].line, "the link tree is deeper than " + std::to_string(kMaxTreeDepth) +
+                                       " joints at joint '" + joints_[ji].name + "'");
           todo.push_back(c);
         }
       }
@@ -562,23 +565,17 @@ class Reader {
       std::vector<const UrdfJoint*> loop;
       for (size_t k = chain.size(); k-- > pos[l];) loop.push_back(&joints_[parent_joint[chain[k]]]);
       std::rotate(loop.begin(),
-                  std::min_element(loop.begin(), loop.end(), [](auto* a, auto* b) { return a->line < b->line; }),
+                  std::min_element(loop.begin(), loop.end(),
+                                   [](auto* a, auto* b) { return a->line < b->line; }),
                   loop.end());
       std::string cycle;
       const int line = loop.front()->line;
       for (const UrdfJoint* j : loop) cycle += (cycle.empty() ? "'" : "', '") + j->name;
       fail(line, "joints " + cycle + "' form a cycle" +
-                     (roots.empty() ? " and no link is the root (every link is some joint's child)" : "") +
+                     (roots.empty() ? " and no link is the root (every link is some joint's child)"
+                                    : "") +
                      "; URDF describes trees");
     }
-  }
-
-  // "world" unless a link or joint already has that name.
-  std::string uniqueName(const std::string& wanted) const {
-    std::string n = wanted;
-    if (wanted == "world" && (link_index_.contains(n) || joint_index_.contains(n))) n = "__world__";
-    while (link_index_.contains(n) || joint_index_.contains(n)) n += "_";
-    return n;
   }
 
   std::string source_;
@@ -595,15 +592,32 @@ class Reader {
 
 }  // namespace
 
-std::unique_ptr<Manipulator> loadUrdfString(const std::string& xml, const UrdfOptions& options,
-                                            const std::string& source_name) {
-  Reader reader(source_name);
-  reader.parse(xml);
-  return reader.build(options);
+const char* typeName(UrdfJointType t) {
+  switch (t) {
+    case UrdfJointType::Revolute:
+      return "revolute";
+    case UrdfJointType::Continuous:
+      return "continuous";
+    case UrdfJointType::Prismatic:
+      return "prismatic";
+    case UrdfJointType::Fixed:
+      return "fixed";
+    case UrdfJointType::Floating:
+      return "floating";
+  }
+  return "?";
 }
 
-std::unique_ptr<Manipulator> loadUrdf(const std::string& path, const UrdfOptions& options) {
-  return loadUrdfString(io::readTextFile(path), options, path);
+int UrdfDescription::lineOf(const std::string& name) const {
+  if (auto it = link_index.find(name); it != link_index.end()) return links[it->second].line;
+  if (auto it = joint_index.find(name); it != joint_index.end()) return joints[it->second].line;
+  return 0;
 }
 
-}  // namespace modyn
+UrdfDescription parseUrdf(const std::string& xml, const std::string& source) {
+  Parser p(source);
+  p.parse(xml);
+  return p.take();
+}
+
+}  // namespace modyn::urdf
