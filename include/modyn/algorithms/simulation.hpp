@@ -49,14 +49,7 @@ class Simulator {
   VectorX qk_, vk_, ak_, dq_, dv_;  // RK4 stages
 };
 
-// Writes "t,q_<joint>...,v_<joint>...,a_<joint>...,tau_<joint>..." rows.
-class TrajectoryCsv {
- public:
-  TrajectoryCsv(const Model& model, std::ostream& out);
-  void write(const Simulator& sim);
-
- private:
-  std::ostream& out_;
-};
-
 }  // namespace modyn
+
+// The trajectory writer (TrajectoryCsv) lives with the other writers in io/.
+#include "modyn/io/trajectory_csv.hpp"
