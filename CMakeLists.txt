@@ -11,13 +11,28 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(MODYN_BUILD_TESTS "Build the unit tests" ON)
-option(MODYN_BUILD_BENCH "Build the benchmarks (needs KDL and MuJoCo)" ON)
+option(MODYN_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, KDL and MuJoCo)" ON)
 option(MODYN_BUILD_TOOLS "Build the modyn command-line tool" ON)
 option(MODYN_BUILD_EXAMPLES "Build the examples" ON)
 option(MODYN_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3)" ON)
 option(MODYN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MODYN_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(MODYN_NATIVE "Benchmarks only: compile for this machine's CPU (-march=native)" OFF)
+# The benchmarks, the Python module and the tests against KDL and MuJoCo are
+# built when their libraries are found and skipped (with a message) when not, so
+# the library alone needs only Eigen, tinyxml2 and yaml-cpp. CI sets this ON so
+# that a missing dependency fails instead of silently building less.
+option(MODYN_REQUIRE_ALL "Fail when a dependency of an enabled optional part is missing" OFF)
+
+# Reports a missing optional dependency: an error under MODYN_REQUIRE_ALL, else
+# a status line saying what is skipped.
+function(modyn_missing_dependency what dependency)
+  if(MODYN_REQUIRE_ALL)
+    message(FATAL_ERROR "${what} needs ${dependency}, which was not found (MODYN_REQUIRE_ALL is ON)")
+  else()
+    message(STATUS "${what}: skipped, ${dependency} not found")
+  endif()
+endfunction()
 
 if(MODYN_BUILD_FUZZ)
   # Coverage instrumentation for the library too, so libFuzzer sees into the parsers.
@@ -55,6 +70,13 @@ target_include_directories(modyn PUBLIC
 target_link_libraries(modyn PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TINYXML2 yaml-cpp)
 target_compile_options(modyn PRIVATE ${MODYN_WARNINGS} -fno-semantic-interposition)
 set_target_properties(modyn PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Eigen's headers are most of every translation unit (about 150 thousand
+# preprocessed lines): parse them once per target, not once per file.
+# -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON builds without (to check that every file
+# includes what it uses).
+set(MODYN_PCH_HEADERS <Eigen/Core> <Eigen/Geometry> <Eigen/Cholesky>
+  <algorithm> <cmath> <map> <memory> <sstream> <stdexcept> <string> <vector>)
+target_precompile_headers(modyn PRIVATE ${MODYN_PCH_HEADERS})
 
 install(TARGETS modyn EXPORT modynTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

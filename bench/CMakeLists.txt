@@ -1,12 +1,28 @@
 # modyn_bench: modyn next to KDL and MuJoCo (Google Benchmark). Each library's
 # code is in its own translation units: modyn_*.cpp, kdl_*.cpp, mujoco_*.cpp.
-find_package(benchmark REQUIRED)
+# Optional (MODYN_REQUIRE_ALL makes a missing library an error).
+find_package(benchmark QUIET)
 # Debian's mujocoConfig.cmake names a missing include directory (libqhull_r),
 # so find the library and header directly.
-find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
-pkg_check_modules(BENCH_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
-pkg_check_modules(BENCH_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+find_library(MUJOCO_LIBRARY NAMES mujoco)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+pkg_check_modules(BENCH_KDL QUIET IMPORTED_TARGET orocos-kdl)
+pkg_check_modules(BENCH_URDFDOM QUIET IMPORTED_TARGET urdfdom)
+set(missing)
+if(NOT benchmark_FOUND)
+  list(APPEND missing "Google Benchmark")
+endif()
+if(NOT MUJOCO_LIBRARY OR NOT MUJOCO_INCLUDE_DIR)
+  list(APPEND missing "MuJoCo")
+endif()
+if(NOT BENCH_KDL_FOUND OR NOT BENCH_URDFDOM_FOUND)
+  list(APPEND missing "orocos-kdl and urdfdom (pkg-config)")
+endif()
+if(missing)
+  list(JOIN missing ", " missing)
+  modyn_missing_dependency("The benchmarks (MODYN_BUILD_BENCH)" "${missing}")
+  return()
+endif()
 
 set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp modyn_loops.cpp)
 set(BENCH_KDL_SOURCES kdl_kinematics.cpp kdl_dynamics.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
@@ -22,6 +38,8 @@ target_compile_definitions(modyn_bench PRIVATE MODYN_SHARED_DIR="${PROJECT_SOURC
 target_compile_options(modyn_bench PRIVATE ${MODYN_WARNINGS})
 target_link_libraries(modyn_bench PRIVATE benchmark::benchmark ${MUJOCO_LIBRARY}
   PkgConfig::BENCH_KDL PkgConfig::BENCH_URDFDOM)
+# Eigen and Google Benchmark parsed once for the nine sources.
+target_precompile_headers(modyn_bench PRIVATE <benchmark/benchmark.h> ${MODYN_PCH_HEADERS})
 
 # MODYN_NATIVE is not applied here: a -march=native copy of modyn linked
 # statically into this executable was tried and crashed inside urdfdom's

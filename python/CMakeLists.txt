@@ -4,8 +4,14 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+# Optional (MODYN_REQUIRE_ALL makes a missing one an error).
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  modyn_missing_dependency("The Python module (MODYN_BUILD_PYTHON)"
+    "Python 3 (interpreter and development files) and pybind11")
+  return()
+endif()
 
 # NO_EXTRAS: no LTO or stripping (keeps the build short; the work is in libmodyn).
 pybind11_add_module(modyn_python NO_EXTRAS modyn_python.cpp)

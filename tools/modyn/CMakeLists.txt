@@ -9,6 +9,8 @@ set_target_properties(modyn_cli PROPERTIES OUTPUT_NAME modyn
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(modyn_cli PRIVATE modyn CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(modyn_cli PRIVATE ${MODYN_WARNINGS})
+# Eigen and nlohmann/json parsed once for the tool's sources, not once each.
+target_precompile_headers(modyn_cli PRIVATE ${MODYN_PCH_HEADERS} <nlohmann/json.hpp>)
 target_compile_definitions(modyn_cli PRIVATE MODYN_VERSION="${PROJECT_VERSION}")
 install(TARGETS modyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
