@@ -25,10 +25,16 @@ const char* kCatalogue = R"(modules:
   E: {type: end_effector, ports: [{}], tool: {xyz: [0, 0, 0.1]}}
 )";
 
-void tryAssemble(const std::string& catalogue, const std::string& assembly) {
+// Parsed once, not again for every input (it is the same each time).
+const modyn::modular::Catalogue& fixedCatalogue() {
+  static const modyn::modular::Catalogue cat =
+      modyn::modular::loadCatalogueString(kCatalogue, "fuzz_catalog.yaml");
+  return cat;
+}
+
+void tryAssemble(const modyn::modular::Catalogue& cat, const std::string& assembly) {
   using namespace modyn::modular;
   try {
-    const Catalogue cat = loadCatalogueString(catalogue, "fuzz_catalog.yaml");
     const AssemblySpec spec = loadAssemblyString(assembly, "fuzz_assembly.yaml");
     const KinematicGraph g = buildKinematicGraph(cat, spec);
     const ComponentPlan plan = planComponents(cat, spec, g);
@@ -50,13 +56,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string cut = "\n--- 8< ---\n";
   const size_t at = text.find(cut);
   if (at != std::string::npos) {
-    tryAssemble(text.substr(0, at), text.substr(at + cut.size()));
+    try {
+      const auto cat = modyn::modular::loadCatalogueString(text.substr(0, at), "fuzz_catalog.yaml");
+      tryAssemble(cat, text.substr(at + cut.size()));
+    } catch (const modyn::Error&) {
+    }
   } else {
     try {
       (void)modyn::modular::loadCatalogueString(text, "fuzz_catalog.yaml");
     } catch (const modyn::Error&) {
     }
-    tryAssemble(kCatalogue, text);
+    tryAssemble(fixedCatalogue(), text);
   }
   return 0;
 }

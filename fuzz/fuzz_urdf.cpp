@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string xml(reinterpret_cast<const char*>(data), size);
   for (const bool strict : {false, true}) {
     try {
-      auto robot = modyn::loadUrdfString(xml, {.strict_inertia = strict, .floating_base = !strict}, "fuzz.urdf");
+      auto robot = modyn::loadUrdfString(xml, {.strict_inertia = strict, .floating_base = !strict},
+                                         "fuzz.urdf");
       try {
         modyn::loadUrdfString(modyn::toUrdf(robot->model()), {}, "fuzz-export.urdf");
       } catch (const modyn::Error&) {
