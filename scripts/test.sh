@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# Set up, build everything (Release, -O3) and run the whole test suite; then
-# prove find_package(modyn) works from an install prefix; then build and run the
-# tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Set up; check formatting and clang-tidy on what changed (scripts/check_style.sh);
+# build everything (Release, -O3) and run the whole test suite; then prove
+# find_package(modyn) works from an install prefix; then build and run the tests
+# again under AddressSanitizer + UndefinedBehaviorSanitizer; then build the fuzz
+# targets and run each for a few seconds (scripts/fuzz.sh).
 #
 # Environment:
 #   MODYN_JOBS=N           parallel build and test jobs (default 2)
+#   MODYN_STYLE=0          skip the style checks
 #   MODYN_SANITIZE_PASS=0  skip the sanitizer pass
+#   MODYN_FUZZ_SECONDS=S   seconds of fuzzing per fuzz target (default 5; 0 skips)
 #   MODYN_BUILD_DIR=dir    Release build directory (default build)
 set -euo pipefail
 
@@ -26,8 +30,15 @@ if [[ ! -d ../shared/robots ]]; then
   exit 1
 fi
 
+if [[ "${MODYN_STYLE:-1}" != "0" ]]; then
+  phase "style: clang-format and clang-tidy on the files changed since scripts/style-baseline"
+  bash scripts/check_style.sh
+fi
+
+# MODYN_REQUIRE_ALL: a missing optional dependency (KDL, MuJoCo, pybind11,
+# Google Benchmark) fails here instead of silently building less.
 phase "configure Release in $BUILD"
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMODYN_NATIVE=OFF
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMODYN_NATIVE=OFF -DMODYN_REQUIRE_ALL=ON
 phase "build"
 cmake --build "$BUILD" -j "$JOBS"
 phase "test (Release)"
@@ -57,13 +68,19 @@ if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
   phase "configure ASan+UBSan (-O1 -g1, assertions on) in $ASAN_BUILD"
   cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_BENCH=OFF \
-    -DMODYN_BUILD_PYTHON=OFF
+    -DMODYN_BUILD_PYTHON=OFF -DMODYN_REQUIRE_ALL=ON
   phase "build (sanitizers)"
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"
   ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1" \
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
     ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
+fi
+
+FUZZ_SECONDS="${MODYN_FUZZ_SECONDS:-5}"
+if [[ "$FUZZ_SECONDS" != "0" ]]; then
+  phase "fuzz: every fuzz/fuzz_*.cpp target for $FUZZ_SECONDS s, after its regression inputs"
+  MODYN_JOBS="$JOBS" bash scripts/fuzz.sh --time "$FUZZ_SECONDS"
 fi
 
 phase "all passed in $((SECONDS - START)) s"
