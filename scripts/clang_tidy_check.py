@@ -29,6 +29,16 @@ def run_one(build, path):
     return path, proc.returncode, proc.stdout
 
 
+def write_baseline(path, located, done, total):
+    counts = collections.Counter((k[0], k[3], k[4]) for k in located)
+    with open(path, "w") as f:
+        f.write("# clang-tidy findings accepted for now: count<TAB>file<TAB>check<TAB>message\n"
+                "# (scripts/check_style.sh fails on any finding not counted here)\n"
+                f"# from {done} of {total} translation units\n")
+        for (rel, message, check), n in sorted(counts.items()):
+            f.write(f"{n}\t{rel}\t{check}\t{message}\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("-p", dest="build", required=True, help="directory with compile_commands.json")
@@ -43,7 +53,7 @@ def main():
     located = {}  # (path, line, col, message, check) -> full text, deduplicated across units
     failed = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for path, rc, out in pool.map(lambda f: run_one(args.build, f), args.files):
+        for done, (path, rc, out) in enumerate(pool.map(lambda f: run_one(args.build, f), args.files)):
             lines = out.splitlines()
             for i, line in enumerate(lines):
                 m = FINDING.match(line)
@@ -54,16 +64,13 @@ def main():
                 located.setdefault(key, "\n".join(lines[i:i + 3]))
             if rc != 0 and not any(FINDING.match(l) for l in lines):
                 failed.append((path, out))
+            if args.write_baseline:  # after each unit: an interrupted run still leaves its part
+                write_baseline(args.baseline, located, done + 1, len(args.files))
     for path, out in failed:  # clang-tidy itself failed (e.g. a compile error)
         print(f"clang-tidy failed on {path}:\n{out}", file=sys.stderr)
 
     counts = collections.Counter((k[0], k[3], k[4]) for k in located)
     if args.write_baseline:
-        with open(args.baseline, "w") as f:
-            f.write("# clang-tidy findings accepted for now: count<TAB>file<TAB>check<TAB>message\n"
-                    "# (scripts/check_style.sh fails on any finding not counted here)\n")
-            for (rel, message, check), n in sorted(counts.items()):
-                f.write(f"{n}\t{rel}\t{check}\t{message}\n")
         print(f"clang-tidy: {sum(counts.values())} findings written to {args.baseline}")
         return 1 if failed else 0
 
