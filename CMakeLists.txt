@@ -95,6 +95,13 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/modynConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/modynConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/modyn)
 
+# Debian's interpreter for every Python step (the CLI tests, the layers check,
+# the Python module and its tests: its numpy is python3-numpy), not whatever
+# python3 comes first on PATH (pyenv, conda). -DPython3_EXECUTABLE=... overrides.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter")
+endif()
+
 if(MODYN_BUILD_TOOLS)
   add_subdirectory(tools/modyn)
 endif()

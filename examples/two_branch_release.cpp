@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "modyn/io/svg_plot.hpp"
+#include "modyn/io/trajectory_csv.hpp"
 #include "modyn/modyn.hpp"
 
 #ifndef MODYN_EXAMPLE_MODEL
@@ -58,13 +59,15 @@ int main(int argc, char** argv) {
         A[k].values.push_back(s > 0 ? sim.a()(k) : 0.0);
       }
     }
-    for (int k = 0; k < m.nv; ++k) A[k].values.front() = A[k].values.size() > 1 ? A[k].values[1] : 0.0;
-    writeSvgPlot((out_dir / "q.svg").string(), "Two-branch tree released from rest: joint displacement",
-                 "q [rad or m]", t, Q);
+    for (int k = 0; k < m.nv; ++k)
+      A[k].values.front() = A[k].values.size() > 1 ? A[k].values[1] : 0.0;
+    writeSvgPlot((out_dir / "q.svg").string(),
+                 "Two-branch tree released from rest: joint displacement", "q [rad or m]", t, Q);
     writeSvgPlot((out_dir / "v.svg").string(), "Joint velocity", "v [rad/s or m/s]", t, V);
     writeSvgPlot((out_dir / "a.svg").string(), "Joint acceleration", "a [rad/s^2 or m/s^2]", t, A);
     const double E1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
-    std::printf("simulated %.2f s of %s (%d dof) with RK4, dt = 1 ms\n", seconds, m.name.c_str(), m.nv);
+    std::printf("simulated %.2f s of %s (%d dof) with RK4, dt = 1 ms\n", seconds, m.name.c_str(),
+                m.nv);
     std::printf("final q:");
     for (int k = 0; k < m.nv; ++k) std::printf(" %s=%.4f", names[k].c_str(), sim.q()(k));
     std::printf("\nenergy change %.4f J (the prismatic drives do work)\n", E1 - E0);

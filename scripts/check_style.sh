@@ -72,6 +72,13 @@ if [[ ${#unformatted[@]} -gt 0 ]]; then
 fi
 echo "clang-format: ${#sources[@]} changed files formatted"
 
+# MODYN_TIDY=0 stops here (scripts/test.sh's default until the clang-tidy
+# baseline of every file is recorded: see docs/building.md).
+if [[ "${MODYN_TIDY:-1}" == "0" ]]; then
+  echo "clang-tidy: skipped (MODYN_TIDY=0)"
+  exit 0
+fi
+
 # clang-tidy: the translation units to analyse.
 units=()
 if [[ $ALL == 1 ]]; then

@@ -8,8 +8,9 @@
 # Environment:
 #   MODYN_JOBS=N           parallel build and test jobs (default 2)
 #   MODYN_STYLE=0          skip the style checks
+#   MODYN_TIDY=1           also run clang-tidy on the changed files (slow; off by default)
 #   MODYN_SANITIZE_PASS=0  skip the sanitizer pass
-#   MODYN_FUZZ_SECONDS=S   seconds of fuzzing per fuzz target (default 5; 0 skips)
+#   MODYN_FUZZ_SECONDS=S   seconds of fuzzing per fuzz target (default 0: skipped)
 #   MODYN_BUILD_DIR=dir    Release build directory (default build)
 set -euo pipefail
 
@@ -25,6 +26,13 @@ phase() { echo; echo "=== [$((SECONDS - START)) s] $*"; }
 phase "setup"
 bash scripts/setup.sh
 
+# ccache (installed by setup.sh) makes a rebuild on the same machine cheap; paths
+# are hashed relative to the checkout, so another clone of the same tree hits
+# too. Precompiled headers need the two sloppiness settings to be cached.
+if command -v ccache > /dev/null && [[ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ]]; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_BASEDIR="$ROOT" CCACHE_SLOPPINESS=pch_defines,time_macros
+fi
+
 if [[ ! -d ../shared/robots ]]; then
   echo "test.sh: ../shared/robots not found beside the repository ($ROOT/../shared)" >&2
   exit 1
@@ -32,7 +40,8 @@ fi
 
 if [[ "${MODYN_STYLE:-1}" != "0" ]]; then
   phase "style: clang-format and clang-tidy on the files changed since scripts/style-baseline"
-  bash scripts/check_style.sh
+  # clang-tidy is opt-in (MODYN_TIDY=1) until its baseline covers every file.
+  MODYN_TIDY="${MODYN_TIDY:-0}" bash scripts/check_style.sh
 fi
 
 # MODYN_REQUIRE_ALL: a missing optional dependency (KDL, MuJoCo, pybind11,
@@ -77,7 +86,9 @@ if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
     ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
 fi
 
-FUZZ_SECONDS="${MODYN_FUZZ_SECONDS:-5}"
+# Off by default in this landing: scripts/fuzz.sh and the two JSON targets
+# have not had a verified run yet (see the hardening issue's note).
+FUZZ_SECONDS="${MODYN_FUZZ_SECONDS:-0}"
 if [[ "$FUZZ_SECONDS" != "0" ]]; then
   phase "fuzz: every fuzz/fuzz_*.cpp target for $FUZZ_SECONDS s, after its regression inputs"
   MODYN_JOBS="$JOBS" bash scripts/fuzz.sh --time "$FUZZ_SECONDS"

@@ -1,7 +1,5 @@
 #include "modyn/errors.hpp"
 
-#include "modyn/model/component.hpp"
-
 namespace modyn {
 
 namespace {
@@ -14,29 +12,6 @@ std::string location(const std::string& file, int line) {
   return s;
 }
 
-ElementKind elementKind(ComponentKind k) {
-  switch (k) {
-    case ComponentKind::Base:
-      return ElementKind::Base;
-    case ComponentKind::Joint:
-    case ComponentKind::FreeFlyer:
-    case ComponentKind::FixedJoint:
-      return ElementKind::Joint;
-    case ComponentKind::Link:
-      return ElementKind::Link;
-    case ComponentKind::Body:
-      return ElementKind::Body;
-    case ComponentKind::ConnectingRod:
-      return ElementKind::Rod;
-    case ComponentKind::Spring:
-      return ElementKind::Spring;
-    case ComponentKind::ExternalLoad:
-      return ElementKind::Load;
-    case ComponentKind::Assembly:
-      return ElementKind::Assembly;
-  }
-  return ElementKind::None;
-}
 }  // namespace
 
 const char* toString(ElementKind kind) {
@@ -67,9 +42,6 @@ const char* toString(ElementKind kind) {
 
 Error::Error(const std::string& what, ElementKind kind, std::string component)
     : std::runtime_error(what), kind_(kind), component_(std::move(component)) {}
-
-Error::Error(const std::string& what, const Component& c)
-    : Error(what, elementKind(c.kind()), c.fullName()) {}
 
 ModelError::ModelError(const ModelError& e, const std::string& file, int line)
     : Error(location(file, line) + e.what(), e.kind(), e.component()), file_(file), line_(line) {}

@@ -220,15 +220,17 @@ TEST(ModularErrors, MalformedAssemblyFiles) {
             "joint module (j1, "
             "j2), got a list of 3 items");
   // Entry (2, 2): row 2 is on line 12.
-  const std::string entry22 = "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2')";
-  const std::string must_be =
-      entry22 +
-      " must be a port number p (or -p: the joint module's output on port p, or [p, degrees]: turned about the "
-      "port axis), or 0 (not attached), got ";
+  const std::string entry22 =
+      "t.yaml:12: 'aim' row 2 (link module 'l1') entry 2 (joint module 'j2')";
+  const std::string must_be = entry22 +
+                              " must be a port number p (or -p: the joint module's output on port "
+                              "p, or [p, degrees]: turned about the "
+                              "port axis), or 0 (not attached), got ";
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, x]\n  - [0, 1]\n")).message, must_be + "'x'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, 1.5]\n  - [0, 1]\n")).message, must_be + "'1.5'");
   // Turned attachments: [port, degrees].
-  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [x, 90]]\n  - [0, 1]\n")).message, must_be + "'x'");
+  EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [x, 90]]\n  - [0, 1]\n")).message,
+            must_be + "'x'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2]]\n  - [0, 1]\n")).message,
             entry22 + ": a turned attachment is [port, degrees], got a list of 1 item");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2, 90, 0]]\n  - [0, 1]\n")).message,
@@ -240,8 +242,9 @@ TEST(ModularErrors, MalformedAssemblyFiles) {
             entry22 + ": the turn must be a finite number of degrees, got 'quarter'");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, [2, .nan]]\n  - [0, 1]\n")).message,
             entry22 + ": the turn must be a finite number of degrees, got '.nan'");
-  EXPECT_EQ(failure(assembly("  - [[1, 180], 0]\n  - [[1, -90], [2, 30]]\n  - [0, [1, 45.5]]\n")).message,
-            "no error");
+  EXPECT_EQ(
+      failure(assembly("  - [[1, 180], 0]\n  - [[1, -90], [2, 30]]\n  - [0, [1, 45.5]]\n")).message,
+      "no error");
   EXPECT_EQ(
       failure(assembly("  - [1, 0]\n  - [1, -2147483648]\n  - [0, 1]\n")).message.substr(0, 47),
       "t.yaml:12: 'aim' row 2 (link module 'l1') entry");
@@ -337,12 +340,14 @@ TEST(ModularErrors, SharedValueRules) {
   EXPECT_EQ(catalogueFailure(joint + "axis: z, housing: {mass: -2}}\n").message,
             "kit.yaml:2: module 'A' 'housing' 'mass' must be >= 0 kg, got '-2'");
   // Quoted numbers are text.
-  EXPECT_EQ(catalogueFailure("modules:\n  A: {type: link, ports: [{}], mass: \"1\"}\n").message,
-            "kit.yaml:2: module 'A' 'mass' must be a number, got the quoted text '1'; write numbers "
-            "without quotes");
-  EXPECT_EQ(catalogueFailure(joint + "axis: z, gear: {ratio: '50'}}\n").message,
-            "kit.yaml:2: module 'A' 'gear' 'ratio' must be a number, got the quoted text '50'; write "
-            "numbers without quotes");
+  EXPECT_EQ(
+      catalogueFailure("modules:\n  A: {type: link, ports: [{}], mass: \"1\"}\n").message,
+      "kit.yaml:2: module 'A' 'mass' must be a number, got the quoted text '1'; write numbers "
+      "without quotes");
+  EXPECT_EQ(
+      catalogueFailure(joint + "axis: z, gear: {ratio: '50'}}\n").message,
+      "kit.yaml:2: module 'A' 'gear' 'ratio' must be a number, got the quoted text '50'; write "
+      "numbers without quotes");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [\"1\", 2]\n  - [0, 1]\n")).message.substr(0, 47),
             "t.yaml:12: 'aim' row 2 (link module 'l1') entry");
   EXPECT_EQ(failure(assembly("  - [1, 0]\n  - [1, 2]\n  - [0, [1, '90']]\n")).message.substr(0, 10),
@@ -354,15 +359,18 @@ TEST(ModularErrors, FileReadingErrors) {
     loadCatalogue("/nonexistent/kit.yaml");
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/kit.yaml: cannot open the file: it does not exist");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/kit.yaml: cannot open the file: it does not exist");
   }
-  const std::string dir = (std::filesystem::temp_directory_path() / "modyn_test_modular_dir").string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "modyn_test_modular_dir").string();
   std::filesystem::create_directories(dir);
   try {
     loadAssembly(dir);
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), dir + ": is a directory; give the path of a model file inside it");
+    EXPECT_EQ(std::string(e.what()),
+              dir + ": is a directory; give the path of a model file inside it");
   }
   std::filesystem::remove(dir);
 }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "modyn/algorithms/simulation.hpp"
+#include "modyn/io/trajectory_csv.hpp"
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_models.hpp"

@@ -20,7 +20,9 @@ namespace {
 
 const double kPi = 3.14159265358979323846;
 
-std::string dataPath(const std::string& name) { return test::sourcePath("tests/data/urdf/" + name); }
+std::string dataPath(const std::string& name) {
+  return test::sourcePath("tests/data/urdf/" + name);
+}
 
 // Message of the ParseError thrown by loading `xml`, and its line.
 struct Failure {
@@ -87,7 +89,8 @@ TEST(UrdfImport, PlanarArmMatchesClosedForm) {
   EXPECT_EQ(m.limits[2].effort, 10.0);
   EXPECT_EQ(m.limits[2].velocity, 3.0);
   // A frame for the base, every link and every joint.
-  for (const char* f : {"world", "base_link", "upper", "fore", "tip", "shoulder", "elbow", "tip_joint"})
+  for (const char* f :
+       {"world", "base_link", "upper", "fore", "tip", "shoulder", "elbow", "tip_joint"})
     EXPECT_TRUE(m.hasFrame(f)) << f;
   EXPECT_EQ(m.frames[m.frameId("world")].kind, FrameKind::Base);
   EXPECT_EQ(m.frames[m.frameId("tip")].kind, FrameKind::Link);
@@ -103,7 +106,8 @@ TEST(UrdfImport, PlanarArmMatchesClosedForm) {
     forwardKinematics(m, d, Eigen::Vector2d(q1, q2));
     updateFramePlacements(m, d);
     const Transform& tip = d.oMf[m.frameId("tip")];
-    const Vector3 p(0.7 * std::cos(q1) + 0.4 * std::cos(q1 + q2), 0.7 * std::sin(q1) + 0.4 * std::sin(q1 + q2), 0.3);
+    const Vector3 p(0.7 * std::cos(q1) + 0.4 * std::cos(q1 + q2),
+                    0.7 * std::sin(q1) + 0.4 * std::sin(q1 + q2), 0.3);
     EXPECT_LT((tip.p - p).norm(), 1e-14);
     EXPECT_NEAR(std::atan2(tip.R(1, 0), tip.R(0, 0)), std::remainder(q1 + q2, 2 * kPi), 1e-14);
   }
@@ -129,10 +133,11 @@ TEST(UrdfImport, EdgeCasesFile) {
   UrdfOptions loose;
   loose.couple_mimics = false;
   auto independent = loadUrdf(dataPath("edge_cases.urdf"), loose);
-  EXPECT_EQ(independent->model().jointNamesInOrder(), (std::vector<std::string>{"a_spin", "z_slide", "free"}));
+  EXPECT_EQ(independent->model().jointNamesInOrder(),
+            (std::vector<std::string>{"a_spin", "z_slide", "free"}));
   EXPECT_EQ(independent->model().nq, 1 + 1 + 7);
   EXPECT_TRUE(independent->model().couplings.empty());
-  EXPECT_EQ(m.joint_type[m.jointId("a_spin")], JointType::RevoluteX);  // default axis 1 0 0
+  EXPECT_EQ(m.joint_type[m.jointId("a_spin")], JointType::RevoluteX);    // default axis 1 0 0
   EXPECT_EQ(m.joint_type[m.jointId("z_slide")], JointType::PrismaticZ);  // "0 0 2" normalised
   EXPECT_EQ(m.joint_type[m.jointId("free")], JointType::FreeFlyer);
   const JointLimits& cont = m.limits[m.jointId("a_spin")];
@@ -154,7 +159,9 @@ TEST(UrdfImport, EdgeCasesFile) {
   const Inertia& wheel = m.inertia[m.jointId("a_spin")];
   EXPECT_EQ(wheel.mass, 2.0);
   EXPECT_LT((wheel.com - Vector3(0.1, 0.2, 0.3)).norm(), 1e-15);
-  EXPECT_LT((wheel.I_com - Vector3(2.0, 1.0, 2.5).asDiagonal().toDenseMatrix()).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT(
+      (wheel.I_com - Vector3(2.0, 1.0, 2.5).asDiagonal().toDenseMatrix()).cwiseAbs().maxCoeff(),
+      1e-15);
 
   // The "world" link sits at (0, 0, 1) rotated by yaw pi/2; a_spin at x = 1 in it.
   Data d(m);
@@ -193,7 +200,8 @@ TEST(UrdfImport, FloatingBaseOption) {
   updateFramePlacements(a, da);
   forwardKinematics(b, db, qb);
   updateFramePlacements(b, db);
-  const Transform T(Eigen::Quaterniond(qb(6), qb(3), qb(4), qb(5)).toRotationMatrix(), qb.head<3>());
+  const Transform T(Eigen::Quaterniond(qb(6), qb(3), qb(4), qb(5)).toRotationMatrix(),
+                    qb.head<3>());
   for (size_t f = 0; f < a.frames.size(); ++f) {
     const int g = b.frameId(a.frames[f].name);
     if (b.frames[g].body == 0) continue;  // the base frame stays at the world origin
@@ -217,15 +225,20 @@ TEST(UrdfInertia, RomeoLoadsWithWarningsNamingTheArmLinks) {
   ASSERT_EQ(m.warnings.size(), 2u);
   EXPECT_NE(m.warnings[0].find("link 'RShoulderYawLink'"), std::string::npos) << m.warnings[0];
   EXPECT_NE(m.warnings[1].find("link 'RElbowYawLink'"), std::string::npos) << m.warnings[1];
-  for (const std::string& w : m.warnings) EXPECT_NE(w.find("triangle inequality"), std::string::npos) << w;
+  for (const std::string& w : m.warnings)
+    EXPECT_NE(w.find("triangle inequality"), std::string::npos) << w;
 
   // Independent check from the file's numbers: the largest principal moment of
   // RShoulderYawLink exceeds the sum of the other two (its izz looks like a
   // decimal slip: the mirror link LShoulderYawLink has ten times it, and passes).
-  auto principal = [](const Matrix3& I) { return Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues(); };
-  const Vector3 r = principal(Inertia::Tensor(0.000742356, 0.000617202, 5.98521e-06, 0.00649989, -1.07417e-06, 0.000664209));
+  auto principal = [](const Matrix3& I) {
+    return Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
+  };
+  const Vector3 r = principal(Inertia::Tensor(0.000742356, 0.000617202, 5.98521e-06, 0.00649989,
+                                              -1.07417e-06, 0.000664209));
   EXPECT_GT(r(2), r(0) + r(1));
-  const Vector3 l = principal(Inertia::Tensor(0.000742818, -0.000617675, -7.28438e-05, 0.00650202, -1.25157e-05, 0.00664434));
+  const Vector3 l = principal(Inertia::Tensor(0.000742818, -0.000617675, -7.28438e-05, 0.00650202,
+                                              -1.25157e-05, 0.00664434));
   EXPECT_LE(l(2), l(0) + l(1));
 }
 
@@ -239,7 +252,8 @@ TEST(UrdfInertia, StrictOptionRejectsNamingTheLink) {
   }
   // Files with physical inertias load strictly, without warnings.
   for (const char* r : {"ur5", "panda", "iiwa14", "solo12"}) {
-    auto robot = loadUrdf(test::sharedPath(std::string("robots/") + r + ".urdf"), {.strict_inertia = true});
+    auto robot =
+        loadUrdf(test::sharedPath(std::string("robots/") + r + ".urdf"), {.strict_inertia = true});
     EXPECT_TRUE(robot->model().warnings.empty()) << r;
   }
 }
@@ -272,8 +286,8 @@ std::string pendulum(const std::string& joint_extra, const std::string& robot_ex
     <parent link="base"/><child link="arm"/><axis xyz="0 1 0"/>
     <limit lower="-3" upper="3"/>)" +
          joint_extra + R"(
-  </joint>)" + robot_extra +
-         "\n</robot>";
+  </joint>)" +
+         robot_extra + "\n</robot>";
 }
 
 TEST(UrdfDrives, TransmissionDynamicsAndSpringMakeTheDrive) {
@@ -304,8 +318,10 @@ TEST(UrdfDrives, TransmissionDynamicsAndSpringMakeTheDrive) {
   for (const double q : {-1.2, 0.0, 0.4, 2.0})
     for (const double v : {-0.8, 0.6}) {
       const double a = 1.3 - q;
-      const double tau = I * a + mass * g * l * std::sin(q) + 0.7 * v + 0.25 * (v > 0 ? 1 : -1) + 12 * (q - 0.1);
-      const VectorX tq = rnea(m, d, VectorX::Constant(1, q), VectorX::Constant(1, v), VectorX::Constant(1, a));
+      const double tau =
+          I * a + mass * g * l * std::sin(q) + 0.7 * v + 0.25 * (v > 0 ? 1 : -1) + 12 * (q - 0.1);
+      const VectorX tq =
+          rnea(m, d, VectorX::Constant(1, q), VectorX::Constant(1, v), VectorX::Constant(1, a));
       EXPECT_NEAR(tq[0], tau, 1e-12) << q << " " << v;
       EXPECT_NEAR(crba(m, d, VectorX::Constant(1, q))(0, 0), I, 1e-14);
     }
@@ -337,7 +353,8 @@ TEST(UrdfDrives, OtherTransmissionsAreWarnings) {
   EXPECT_EQ(m.gear_ratio[1], 1.0);
   ASSERT_EQ(m.warnings.size(), 1u);
   EXPECT_EQ(m.warnings[0],
-            "diff.urdf:11: transmission 'wrist' (transmission_interface/DifferentialTransmission, 2 joints, 2 "
+            "diff.urdf:11: transmission 'wrist' (transmission_interface/DifferentialTransmission, "
+            "2 joints, 2 "
             "actuators) is not a simple transmission; modyn ignores it (no gear on its joints)");
 }
 
@@ -352,9 +369,13 @@ struct ErrorCase {
   std::vector<std::string> expected;  // substrings of the message
 };
 
-std::string robot(const std::string& body) { return "<robot name=\"r\">\n" + body + "\n</robot>"; }
+std::string robot(const std::string& body) {
+  return "<robot name=\"r\">\n" + body + "\n</robot>";
+}
 // line 2: link a, line 3: link b, line 4 the body.
-std::string ab(const std::string& body) { return robot("<link name=\"a\"/>\n<link name=\"b\"/>\n" + body); }
+std::string ab(const std::string& body) {
+  return robot("<link name=\"a\"/>\n<link name=\"b\"/>\n" + body);
+}
 std::string joint(const std::string& attrs, const std::string& inner) {
   return "<joint " + attrs + ">" + inner + "</joint>";
 }
@@ -367,7 +388,8 @@ TEST_P(UrdfErrors, MessageNamesLineAndProblem) {
   const Failure f = parseFailure(c.xml);
   EXPECT_EQ(f.line, c.line) << f.message;
   EXPECT_EQ(f.message.rfind("test.urdf:" + std::to_string(c.line) + ": ", 0), 0u) << f.message;
-  for (const std::string& s : c.expected) EXPECT_NE(f.message.find(s), std::string::npos) << f.message << "\n  lacks: " << s;
+  for (const std::string& s : c.expected)
+    EXPECT_NE(f.message.find(s), std::string::npos) << f.message << "\n  lacks: " << s;
 }
 
 const std::string kRev = "name=\"j\" type=\"revolute\"";
@@ -375,121 +397,217 @@ const std::string kLim = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=
 // Revolute joint j (line 4) driven by transmission t whose actuator's content
 // `inner` starts on line 6.
 std::string actuator(const std::string& inner) {
-  return ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">\n" + inner +
+  return ab(joint(kRev, kPC + kLim) +
+            "\n<transmission name=\"t\"><joint name=\"j\"/><actuator name=\"m\">\n" + inner +
             "</actuator></transmission>");
 }
 
 INSTANTIATE_TEST_SUITE_P(
     All, UrdfErrors,
     ::testing::Values(
-        ErrorCase{"MalformedXml", "<robot name=\"r\">\n<link name=\"a\">\n</robot>", 2,
+        ErrorCase{"MalformedXml",
+                  "<robot name=\"r\">\n<link name=\"a\">\n</robot>",
+                  2,
                   {"malformed XML: mismatched element (XMLElement name=link)"}},
         ErrorCase{"EmptyDocument", "", 1, {"malformed XML: empty document"}},
-        ErrorCase{"NotRobot", "<?xml version=\"1.0\"?>\n<model/>", 2, {"root element is <model>", "<robot>"}},
+        ErrorCase{"NotRobot",
+                  "<?xml version=\"1.0\"?>\n<model/>",
+                  2,
+                  {"root element is <model>", "<robot>"}},
         ErrorCase{"NoLinks", "<robot name=\"r\">\n</robot>", 1, {"no <link>"}},
         ErrorCase{"LinkWithoutName", robot("<link/>"), 2, {"<link> has no 'name' attribute"}},
-        ErrorCase{"DuplicateLink", ab("<link name=\"a\"/>"), 4, {"link 'a' is defined twice", "line 2"}},
-        ErrorCase{"JointWithoutName", ab(joint("type=\"fixed\"", kPC)), 4, {"<joint> has no 'name' attribute"}},
-        ErrorCase{"JointWithoutType", ab(joint("name=\"j\"", kPC)), 4, {"joint 'j' has no 'type' attribute"}},
-        ErrorCase{"UnknownType", ab(joint("name=\"j\" type=\"ball\"", kPC)), 4,
-                  {"joint 'j' has unknown type 'ball'", "revolute, continuous, prismatic, fixed or floating"}},
-        ErrorCase{"PlanarRejected", ab(joint("name=\"j\" type=\"planar\"", kPC)), 4, {"joint 'j'", "planar joints are not supported"}},
-        ErrorCase{"JointWithoutParent", ab(joint("name=\"j\" type=\"fixed\"", "<child link=\"b\"/>")), 4,
+        ErrorCase{
+            "DuplicateLink", ab("<link name=\"a\"/>"), 4, {"link 'a' is defined twice", "line 2"}},
+        ErrorCase{"JointWithoutName",
+                  ab(joint("type=\"fixed\"", kPC)),
+                  4,
+                  {"<joint> has no 'name' attribute"}},
+        ErrorCase{"JointWithoutType",
+                  ab(joint("name=\"j\"", kPC)),
+                  4,
+                  {"joint 'j' has no 'type' attribute"}},
+        ErrorCase{"UnknownType",
+                  ab(joint("name=\"j\" type=\"ball\"", kPC)),
+                  4,
+                  {"joint 'j' has unknown type 'ball'",
+                   "revolute, continuous, prismatic, fixed or floating"}},
+        ErrorCase{"PlanarRejected",
+                  ab(joint("name=\"j\" type=\"planar\"", kPC)),
+                  4,
+                  {"joint 'j'", "planar joints are not supported"}},
+        ErrorCase{"JointWithoutParent",
+                  ab(joint("name=\"j\" type=\"fixed\"", "<child link=\"b\"/>")),
+                  4,
                   {"joint 'j' has no <parent> element"}},
-        ErrorCase{"JointWithoutChild", ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"a\"/>")), 4,
+        ErrorCase{"JointWithoutChild",
+                  ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"a\"/>")),
+                  4,
                   {"joint 'j' has no <child> element"}},
-        ErrorCase{"ParentWithoutLink", ab(joint("name=\"j\" type=\"fixed\"", "\n<parent/><child link=\"b\"/>")), 5,
+        ErrorCase{"ParentWithoutLink",
+                  ab(joint("name=\"j\" type=\"fixed\"", "\n<parent/><child link=\"b\"/>")),
+                  5,
                   {"<parent> of joint 'j' has no 'link' attribute"}},
-        ErrorCase{"UnknownParent", ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"x\"/><child link=\"b\"/>")), 4,
+        ErrorCase{"UnknownParent",
+                  ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"x\"/><child link=\"b\"/>")),
+                  4,
                   {"joint 'j': parent link 'x' is not defined"}},
-        ErrorCase{"UnknownChild", ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"a\"/><child link=\"y\"/>")), 4,
+        ErrorCase{"UnknownChild",
+                  ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"a\"/><child link=\"y\"/>")),
+                  4,
                   {"joint 'j': child link 'y' is not defined"}},
-        ErrorCase{"SelfJoint", ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"a\"/><child link=\"a\"/>")), 4,
+        ErrorCase{"SelfJoint",
+                  ab(joint("name=\"j\" type=\"fixed\"", "<parent link=\"a\"/><child link=\"a\"/>")),
+                  4,
                   {"joint 'j' has link 'a' as both parent and child"}},
-        ErrorCase{"DuplicateJoint", ab(joint("name=\"j\" type=\"fixed\"", kPC) + "\n" + joint("name=\"j\" type=\"fixed\"", kPC)),
-                  5, {"joint 'j' is defined twice (first at line 4)"}},
-        ErrorCase{"JointNamedLikeLink", ab(joint("name=\"b\" type=\"fixed\"", kPC)), 4,
+        ErrorCase{"DuplicateJoint",
+                  ab(joint("name=\"j\" type=\"fixed\"", kPC) + "\n" +
+                     joint("name=\"j\" type=\"fixed\"", kPC)),
+                  5,
+                  {"joint 'j' is defined twice (first at line 4)"}},
+        ErrorCase{"JointNamedLikeLink",
+                  ab(joint("name=\"b\" type=\"fixed\"", kPC)),
+                  4,
                   {"joint 'b' has the name of the link defined at line 3"}},
-        ErrorCase{"TwoRoots", ab("<link name=\"c\"/>\n" + joint("name=\"j\" type=\"fixed\"", kPC)), 4,
-                  {"2 links are not the child of any joint", "'a' (line 2)", "'c' (line 4)", "exactly one root"}},
-        ErrorCase{"CycleWithoutRoot",
-                  ab(joint("name=\"ab\" type=\"fixed\"", kPC) + "\n" +
-                     joint("name=\"ba\" type=\"fixed\"", "<parent link=\"b\"/><child link=\"a\"/>")),
-                  4, {"joints 'ab', 'ba' form a cycle", "no link is the root"}},
-        ErrorCase{"NonNumericXyz", ab(joint(kRev, kPC + "\n<origin xyz=\"0 abc 0\"/>" + kLim)), 5,
+        ErrorCase{"TwoRoots",
+                  ab("<link name=\"c\"/>\n" + joint("name=\"j\" type=\"fixed\"", kPC)),
+                  4,
+                  {"2 links are not the child of any joint", "'a' (line 2)", "'c' (line 4)",
+                   "exactly one root"}},
+        ErrorCase{
+            "CycleWithoutRoot",
+            ab(joint("name=\"ab\" type=\"fixed\"", kPC) + "\n" +
+               joint("name=\"ba\" type=\"fixed\"", "<parent link=\"b\"/><child link=\"a\"/>")),
+            4,
+            {"joints 'ab', 'ba' form a cycle", "no link is the root"}},
+        ErrorCase{"NonNumericXyz",
+                  ab(joint(kRev, kPC + "\n<origin xyz=\"0 abc 0\"/>" + kLim)),
+                  5,
                   {"<origin> of joint 'j'", "xyz=\"0 abc 0\"", "'abc' is not a number"}},
-        ErrorCase{"TwoNumbersXyz", ab(joint(kRev, kPC + "\n<origin xyz=\"0 1\"/>" + kLim)), 5,
+        ErrorCase{"TwoNumbersXyz",
+                  ab(joint(kRev, kPC + "\n<origin xyz=\"0 1\"/>" + kLim)),
+                  5,
                   {"<origin> of joint 'j'", "has 2 numbers; expected 3"}},
-        ErrorCase{"FourNumbersRpy", ab(joint(kRev, kPC + "\n<origin rpy=\"0 1 2 3\"/>" + kLim)), 5,
+        ErrorCase{"FourNumbersRpy",
+                  ab(joint(kRev, kPC + "\n<origin rpy=\"0 1 2 3\"/>" + kLim)),
+                  5,
                   {"rpy=\"0 1 2 3\" has 4 numbers; expected 3"}},
-        ErrorCase{"NanAxis", ab(joint(kRev, kPC + "\n<axis xyz=\"0 nan 1\"/>" + kLim)), 5,
+        ErrorCase{"NanAxis",
+                  ab(joint(kRev, kPC + "\n<axis xyz=\"0 nan 1\"/>" + kLim)),
+                  5,
                   {"<axis> of joint 'j'", "'nan' is not a number"}},
-        ErrorCase{"InfiniteOrigin", ab(joint(kRev, kPC + "\n<origin xyz=\"inf 0 0\"/>" + kLim)), 5,
+        ErrorCase{"InfiniteOrigin",
+                  ab(joint(kRev, kPC + "\n<origin xyz=\"inf 0 0\"/>" + kLim)),
+                  5,
                   {"'inf' is not finite"}},
-        ErrorCase{"ZeroAxis", ab(joint(kRev, kPC + "\n<axis xyz=\"0 0 0\"/>" + kLim)), 5,
+        ErrorCase{"ZeroAxis",
+                  ab(joint(kRev, kPC + "\n<axis xyz=\"0 0 0\"/>" + kLim)),
+                  5,
                   {"<axis> of joint 'j' has zero length"}},
-        ErrorCase{"RevoluteWithoutLimit", ab(joint(kRev, kPC)), 4, {"joint 'j' (revolute) has no <limit>"}},
-        ErrorCase{"LowerAboveUpper", ab(joint(kRev, kPC + "\n<limit lower=\"1\" upper=\"-1\"/>")), 5,
+        ErrorCase{"RevoluteWithoutLimit",
+                  ab(joint(kRev, kPC)),
+                  4,
+                  {"joint 'j' (revolute) has no <limit>"}},
+        ErrorCase{"LowerAboveUpper",
+                  ab(joint(kRev, kPC + "\n<limit lower=\"1\" upper=\"-1\"/>")),
+                  5,
                   {"<limit> of joint 'j': lower 1 is above upper -1"}},
-        ErrorCase{"NonNumericLimit", ab(joint(kRev, kPC + "\n<limit lower=\"-1\" upper=\"one\"/>")), 5,
+        ErrorCase{"NonNumericLimit",
+                  ab(joint(kRev, kPC + "\n<limit lower=\"-1\" upper=\"one\"/>")),
+                  5,
                   {"<limit> of joint 'j'", "'one' is not a number"}},
-        ErrorCase{"NegativeEffort", ab(joint(kRev, kPC + "\n<limit lower=\"-1\" upper=\"1\" effort=\"-3\"/>")), 5,
+        ErrorCase{"NegativeEffort",
+                  ab(joint(kRev, kPC + "\n<limit lower=\"-1\" upper=\"1\" effort=\"-3\"/>")),
+                  5,
                   {"<limit> of joint 'j': effort and velocity must be >= 0"}},
         ErrorCase{"MimicUnknownJoint",
-                  ab(joint(kRev, kPC + kLim + "\n<mimic joint=\"nobody\"/>")), 5,
+                  ab(joint(kRev, kPC + kLim + "\n<mimic joint=\"nobody\"/>")),
+                  5,
                   {"<mimic> of joint 'j' names joint 'nobody', which is not defined"}},
-        ErrorCase{"MimicWithoutJoint", ab(joint(kRev, kPC + kLim + "\n<mimic multiplier=\"2\"/>")), 5,
+        ErrorCase{"MimicWithoutJoint",
+                  ab(joint(kRev, kPC + kLim + "\n<mimic multiplier=\"2\"/>")),
+                  5,
                   {"<mimic> of joint 'j' has no 'joint' attribute"}},
         ErrorCase{"MimicOfFixed",
                   robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\n" +
                         joint("name=\"f\" type=\"fixed\"", kPC) + "\n" +
-                        joint("name=\"j\" type=\"continuous\"", "<parent link=\"b\"/><child link=\"c\"/>\n<mimic joint=\"f\"/>")),
-                  5, {"<mimic> of joint 'j' (continuous) mimics 'f' (fixed)"}},
+                        joint("name=\"j\" type=\"continuous\"",
+                              "<parent link=\"b\"/><child link=\"c\"/>\n<mimic joint=\"f\"/>")),
+                  5,
+                  {"<mimic> of joint 'j' (continuous) mimics 'f' (fixed)"}},
         ErrorCase{"InertialWithoutMass",
-                  robot("<link name=\"a\">\n<inertial>\n<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/>"
+                  robot("<link name=\"a\">\n<inertial>\n<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" "
+                        "iyy=\"1\" iyz=\"0\" izz=\"1\"/>"
                         "</inertial></link>"),
-                  3, {"<inertial> of link 'a' has no <mass> element"}},
+                  3,
+                  {"<inertial> of link 'a' has no <mass> element"}},
         ErrorCase{"InertiaMissingIzz",
-                  robot("<link name=\"a\"><inertial><mass value=\"1\"/>\n<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\"/>"
+                  robot("<link name=\"a\"><inertial><mass value=\"1\"/>\n<inertia ixx=\"1\" "
+                        "ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\"/>"
                         "</inertial></link>"),
-                  3, {"<inertia> of link 'a' has no 'izz' attribute"}},
-        ErrorCase{"NonNumericMass", robot("<link name=\"a\"><inertial>\n<mass value=\"heavy\"/></inertial></link>"), 3,
+                  3,
+                  {"<inertia> of link 'a' has no 'izz' attribute"}},
+        ErrorCase{"NonNumericMass",
+                  robot("<link name=\"a\"><inertial>\n<mass value=\"heavy\"/></inertial></link>"),
+                  3,
                   {"<mass> of link 'a'", "'heavy' is not a number"}},
         ErrorCase{"NegativeMass",
-                  robot("<link name=\"a\"><inertial>\n<mass value=\"-2\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+                  robot("<link name=\"a\"><inertial>\n<mass value=\"-2\"/><inertia ixx=\"1\" "
+                        "ixy=\"0\" ixz=\"0\" iyy=\"1\" "
                         "iyz=\"0\" izz=\"1\"/></inertial></link>"),
-                  3, {"<mass> of link 'a' is -2 kg; a mass must be >= 0"}},
-        ErrorCase{"NegativeDamping", ab(joint(kRev, kPC + kLim + "\n<dynamics damping=\"-0.1\"/>")), 5,
+                  3,
+                  {"<mass> of link 'a' is -2 kg; a mass must be >= 0"}},
+        ErrorCase{"NegativeDamping",
+                  ab(joint(kRev, kPC + kLim + "\n<dynamics damping=\"-0.1\"/>")),
+                  5,
                   {"<dynamics> of joint 'j' damping is -0.1; it must be >= 0"}},
-        ErrorCase{"NonNumericFriction", ab(joint(kRev, kPC + kLim + "\n<dynamics friction=\"some\"/>")), 5,
+        ErrorCase{"NonNumericFriction",
+                  ab(joint(kRev, kPC + kLim + "\n<dynamics friction=\"some\"/>")),
+                  5,
                   {"<dynamics> of joint 'j'", "'some' is not a number"}},
-        ErrorCase{"NegativeSpringStiffness", ab(joint(kRev, kPC + kLim + "\n<modyn:spring stiffness=\"-5\"/>")), 5,
+        ErrorCase{"NegativeSpringStiffness",
+                  ab(joint(kRev, kPC + kLim + "\n<modyn:spring stiffness=\"-5\"/>")),
+                  5,
                   {"<modyn:spring> of joint 'j' stiffness is -5; it must be >= 0"}},
         ErrorCase{"TransmissionOfUnknownJoint",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\">\n<joint name=\"nobody\"/></transmission>"), 6,
+                  ab(joint(kRev, kPC + kLim) +
+                     "\n<transmission name=\"t\">\n<joint name=\"nobody\"/></transmission>"),
+                  6,
                   {"transmission 't' names joint 'nobody', which is not defined"}},
-        ErrorCase{"TransmissionJointWithoutName",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\">\n<joint/></transmission>"), 6,
-                  {"<joint> of transmission 't' has no 'name' attribute"}},
+        ErrorCase{
+            "TransmissionJointWithoutName",
+            ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t\">\n<joint/></transmission>"),
+            6,
+            {"<joint> of transmission 't' has no 'name' attribute"}},
         ErrorCase{"TransmissionOfFixedJoint",
-                  ab(joint("name=\"j\" type=\"fixed\"", kPC) + "\n<transmission>\n<joint name=\"j\"/></transmission>"), 6,
-                  {"<transmission> at line 5 drives joint 'j' (fixed)", "revolute, continuous or prismatic"}},
+                  ab(joint("name=\"j\" type=\"fixed\"", kPC) +
+                     "\n<transmission>\n<joint name=\"j\"/></transmission>"),
+                  6,
+                  {"<transmission> at line 5 drives joint 'j' (fixed)",
+                   "revolute, continuous or prismatic"}},
         ErrorCase{"JointDrivenTwice",
-                  ab(joint(kRev, kPC + kLim) + "\n<transmission name=\"t1\"><joint name=\"j\"/></transmission>" +
+                  ab(joint(kRev, kPC + kLim) +
+                     "\n<transmission name=\"t1\"><joint name=\"j\"/></transmission>" +
                      "\n<transmission name=\"t2\"><joint name=\"j\"/></transmission>"),
-                  6, {"transmission 't2' drives joint 'j', which the transmission at line 5 already drives"}},
-        ErrorCase{"ZeroReduction",
-                  actuator("<mechanicalReduction>0</mechanicalReduction>"),
-                  6, {"<mechanicalReduction> of transmission 't' is 0; a gear ratio must be non-zero"}},
+                  6,
+                  {"transmission 't2' drives joint 'j', which the transmission at line 5 already "
+                   "drives"}},
+        ErrorCase{
+            "ZeroReduction",
+            actuator("<mechanicalReduction>0</mechanicalReduction>"),
+            6,
+            {"<mechanicalReduction> of transmission 't' is 0; a gear ratio must be non-zero"}},
         ErrorCase{"NonNumericReduction",
                   actuator("<mechanicalReduction>fifty</mechanicalReduction>"),
-                  6, {"<mechanicalReduction> of transmission 't' \"fifty\": 'fifty' is not a number"}},
+                  6,
+                  {"<mechanicalReduction> of transmission 't' \"fifty\": 'fifty' is not a number"}},
         ErrorCase{"EmptyReduction",
                   actuator("<mechanicalReduction/>"),
-                  6, {"<mechanicalReduction> of transmission 't' has 0 numbers; expected one"}},
+                  6,
+                  {"<mechanicalReduction> of transmission 't' has 0 numbers; expected one"}},
         ErrorCase{"NegativeRotorInertia",
                   actuator("<modyn:rotorInertia>-1e-5</modyn:rotorInertia>"),
-                  6, {"<modyn:rotorInertia> of transmission 't' is -1e-05; it must be >= 0"}}),
+                  6,
+                  {"<modyn:rotorInertia> of transmission 't' is -1e-05; it must be >= 0"}}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(UrdfErrorFiles, MessagesNameTheFileAndLine) {
@@ -502,8 +620,10 @@ TEST(UrdfErrorFiles, MessagesNameTheFileAndLine) {
       {"malformed_xml.urdf", 4, {"malformed XML: mismatched element (XMLElement name=inertial)"}},
       {"cycle.urdf", 8, {"joints 'bc', 'cd', 'db' form a cycle"}},
       {"bad_number.urdf", 8, {"<origin> of joint 'shoulder'", "'abc' is not a number"}},
-      {"two_parents.urdf", 8,
-       {"link 'tool' is the child of joint 'left_tool' (line 7) and of joint 'base_tool'", "at most one parent"}},
+      {"two_parents.urdf",
+       8,
+       {"link 'tool' is the child of joint 'left_tool' (line 7) and of joint 'base_tool'",
+        "at most one parent"}},
   };
   for (const FileCase& c : cases) {
     const std::string path = dataPath(c.file);
@@ -514,7 +634,8 @@ TEST(UrdfErrorFiles, MessagesNameTheFileAndLine) {
       const std::string msg = e.what();
       EXPECT_EQ(e.file(), path);
       EXPECT_EQ(msg.rfind(path + ":" + std::to_string(c.line) + ": ", 0), 0u) << msg;
-      for (const std::string& s : c.expected) EXPECT_NE(msg.find(s), std::string::npos) << msg << "\n  lacks: " << s;
+      for (const std::string& s : c.expected)
+        EXPECT_NE(msg.find(s), std::string::npos) << msg << "\n  lacks: " << s;
     }
   }
 }
@@ -524,8 +645,9 @@ std::string chain(int n) {
   std::string x = "<robot name=\"chain\"><link name=\"l0\"/>\n";
   for (int i = 1; i <= n; ++i) {
     const std::string k = std::to_string(i), p = std::to_string(i - 1);
-    x += "<link name=\"l" + k + "\"/><joint name=\"j" + k + "\" type=\"continuous\"><parent link=\"l" + p +
-         "\"/><child link=\"l" + k + "\"/><origin xyz=\"0 0 0.1\"/></joint>\n";
+    x += "<link name=\"l" + k + "\"/><joint name=\"j" + k +
+         "\" type=\"continuous\"><parent link=\"l" + p + "\"/><child link=\"l" + k +
+         "\"/><origin xyz=\"0 0 0.1\"/></joint>\n";
   }
   return x + "</robot>";
 }
@@ -534,11 +656,14 @@ TEST(UrdfErrors, TreeDepthIsBounded) {
   auto robot = loadUrdfString(chain(300));
   EXPECT_EQ(robot->model().nq, 300);
   Data d(robot->model());
-  const Transform& tip = framePlacement(robot->model(), d, VectorX::Zero(300), robot->model().frameId("l300"));
+  const Transform& tip =
+      framePlacement(robot->model(), d, VectorX::Zero(300), robot->model().frameId("l300"));
   EXPECT_NEAR(tip.p.z(), 30.0, 1e-12);
   const Failure f = parseFailure(chain(301));
   EXPECT_EQ(f.line, 302) << f.message;
-  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"),
+            std::string::npos)
+      << f.message;
 }
 
 // The depth is checked before the elements are read (a 100000-joint chain
@@ -546,14 +671,19 @@ TEST(UrdfErrors, TreeDepthIsBounded) {
 // not reached, and the joints may come in any order.
 TEST(UrdfErrors, TreeDepthIsCheckedBeforeTheElementsAreRead) {
   std::string x = chain(400);
-  x.insert(x.size() - std::string("</robot>").size(), "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
+  x.insert(x.size() - std::string("</robot>").size(),
+           "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
   const Failure f = parseFailure(x);
   EXPECT_EQ(f.line, 302) << f.message;
-  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"),
+            std::string::npos)
+      << f.message;
   // A chain of 300 with the bad element: that element's own error.
   std::string ok = chain(300);
-  ok.insert(ok.size() - std::string("</robot>").size(), "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
-  EXPECT_NE(parseFailure(ok).message.find("'heavy' is not a number"), std::string::npos) << parseFailure(ok).message;
+  ok.insert(ok.size() - std::string("</robot>").size(),
+            "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
+  EXPECT_NE(parseFailure(ok).message.find("'heavy' is not a number"), std::string::npos)
+      << parseFailure(ok).message;
 }
 
 // Errors init() finds (not the parser) are placed at the URDF element they are
@@ -570,7 +700,9 @@ TEST(UrdfErrorFiles, CompileTimeErrorsReportTheElementLine) {
     loadUrdfString(flat, {.strict_inertia = true}, "t.urdf");
     ADD_FAILURE() << "no error";
   } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("t.urdf:3: link 'flat': principal moments 1, 1, 3 break the triangle", 0), 0u)
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  "t.urdf:3: link 'flat': principal moments 1, 1, 3 break the triangle", 0),
+              0u)
         << e.what();
     EXPECT_EQ(e.file(), "t.urdf");
     EXPECT_EQ(e.line(), 3);
@@ -599,16 +731,19 @@ TEST(UrdfErrorFiles, CompileTimeErrorsReportTheElementLine) {
 }
 
 TEST(UrdfErrorFiles, DirectoryAndBinaryFile) {
-  const std::string dir = (std::filesystem::temp_directory_path() / "modyn_test_urdf_dir.urdf").string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "modyn_test_urdf_dir.urdf").string();
   std::filesystem::create_directories(dir);
   try {
     loadUrdf(dir);
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), dir + ": is a directory; give the path of a model file inside it");
+    EXPECT_EQ(std::string(e.what()),
+              dir + ": is a directory; give the path of a model file inside it");
   }
   std::filesystem::remove(dir);
-  const std::string bin = (std::filesystem::temp_directory_path() / "modyn_test_urdf_binary.urdf").string();
+  const std::string bin =
+      (std::filesystem::temp_directory_path() / "modyn_test_urdf_binary.urdf").string();
   {
     std::ofstream out(bin, std::ios::binary);
     out << "<robot name=\"r\"><link name=\"a\"/>" << std::string(1, '\0') << "</robot>";
@@ -617,7 +752,9 @@ TEST(UrdfErrorFiles, DirectoryAndBinaryFile) {
     loadUrdf(bin);
     ADD_FAILURE() << "no error";
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), bin + ": is a binary file, not text (byte 32 is NUL); give a YAML or URDF model file");
+    EXPECT_EQ(
+        std::string(e.what()),
+        bin + ": is a binary file, not text (byte 32 is NUL); give a YAML or URDF model file");
   }
   std::filesystem::remove(bin);
 }
@@ -627,7 +764,8 @@ TEST(UrdfErrorFiles, MissingFile) {
     loadUrdf("/nonexistent/robot.urdf");
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/robot.urdf: cannot open the file: it does not exist");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/robot.urdf: cannot open the file: it does not exist");
   }
 }
 
@@ -649,7 +787,8 @@ void expectSameModel(const Model& a, const Model& b, std::mt19937_64& rng, bool 
     EXPECT_EQ(a.joint_type[i], b.joint_type[i]) << a.joint_names[i];
     EXPECT_NEAR(a.inertia[i].mass, b.inertia[i].mass, 1e-12) << "body " << i;
     EXPECT_LT((a.inertia[i].com - b.inertia[i].com).cwiseAbs().maxCoeff(), 1e-12) << "body " << i;
-    EXPECT_LT((a.inertia[i].I_com - b.inertia[i].I_com).cwiseAbs().maxCoeff(), 1e-12) << "body " << i;
+    EXPECT_LT((a.inertia[i].I_com - b.inertia[i].I_com).cwiseAbs().maxCoeff(), 1e-12)
+        << "body " << i;
     EXPECT_EQ(a.limits[i].lower, b.limits[i].lower);
     EXPECT_EQ(a.limits[i].upper, b.limits[i].upper);
     EXPECT_EQ(a.limits[i].effort, b.limits[i].effort);
@@ -696,9 +835,11 @@ void expectSameModel(const Model& a, const Model& b, std::mt19937_64& rng, bool 
     // The dynamics, drives included.
     const VectorX v = test::randomVector(rng, a.nv), acc = test::randomVector(rng, a.nv);
     const VectorX ta = rnea(a, da, q, v, acc);
-    EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)), 1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
+    EXPECT_LT(test::maxAbsDiff(ta, rnea(b, db, q, v, acc)),
+              1e-12 * std::max(1.0, ta.cwiseAbs().maxCoeff()));
     const MatrixX Ma = crba(a, da, q);
-    EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)), 1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
+    EXPECT_LT(test::maxAbsDiff(Ma, crba(b, db, q)),
+              1e-12 * std::max(1.0, Ma.cwiseAbs().maxCoeff()));
   }
 }
 
@@ -706,7 +847,8 @@ class SharedRoundTrip : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SharedRoundTrip, ExportReimportIsTheSameModel) {
   for (bool floating : {false, true}) {
-    auto original = loadUrdf(test::sharedPath("robots/" + GetParam() + ".urdf"), {.floating_base = floating});
+    auto original =
+        loadUrdf(test::sharedPath("robots/" + GetParam() + ".urdf"), {.floating_base = floating});
     const std::string xml = toUrdf(original->model());
     auto again = loadUrdfString(xml, {}, "exported " + GetParam());
     std::mt19937_64 rng(17);
@@ -720,7 +862,8 @@ TEST_P(SharedRoundTrip, ExportReimportIsTheSameModel) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shared, SharedRoundTrip, ::testing::Values("ur5", "panda", "iiwa14", "solo12", "romeo_small"),
+INSTANTIATE_TEST_SUITE_P(Shared, SharedRoundTrip,
+                         ::testing::Values("ur5", "panda", "iiwa14", "solo12", "romeo_small"),
                          [](const auto& info) { return info.param; });
 
 TEST(UrdfRoundTrip, EdgeCasesFileAndSaveUrdf) {
@@ -767,7 +910,8 @@ TEST(UrdfRoundTrip, HandBuiltModelKeepsJointOrder) {
   auto& tool = robot.add<Body>(test::randomMassProperties(rng), "tool");
   connect(l4.frame_b, tool.frame_a);
   auto& ff = robot.add<FreeFlyerJoint>("drone_joint");
-  auto& drone = robot.add<Link>(test::randomTransform(rng), test::randomMassProperties(rng), "drone");
+  auto& drone =
+      robot.add<Link>(test::randomTransform(rng), test::randomMassProperties(rng), "drone");
   connect(l2.frame_b, ff.frame_a);
   connect(ff.frame_b, drone.frame_a);
   robot.options().mimics.push_back({"beta", "alpha", 0.5, -0.1});
@@ -778,7 +922,8 @@ TEST(UrdfRoundTrip, HandBuiltModelKeepsJointOrder) {
   robot.init();
   const Model& m = robot.model();
   // beta follows alpha (coupled): not in q.
-  ASSERT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"zeta", "yank", "drone_joint", "alpha"}));
+  ASSERT_EQ(m.jointNamesInOrder(),
+            (std::vector<std::string>{"zeta", "yank", "drone_joint", "alpha"}));
   ASSERT_EQ(m.couplings.size(), 1u);
 
   const std::string xml = toUrdf(m);
@@ -789,7 +934,8 @@ TEST(UrdfRoundTrip, HandBuiltModelKeepsJointOrder) {
   EXPECT_EQ(again->model().joint_names[again->model().couplings[0].body], "beta");
   EXPECT_NE(xml.find("<mechanicalReduction>101</mechanicalReduction>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<dynamics damping=\"0.4\" friction=\"1.5\"/>"), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<dynamics damping=\"0.3\" friction=\"0\"/>"), std::string::npos) << xml;  // the spring's
+  EXPECT_NE(xml.find("<dynamics damping=\"0.3\" friction=\"0\"/>"), std::string::npos)
+      << xml;  // the spring's
   EXPECT_NE(xml.find("<modyn:spring stiffness=\"250\" rest=\"0.05\"/>"), std::string::npos) << xml;
 }
 
@@ -812,8 +958,9 @@ TEST(UrdfRoundTrip, RefusesLoopsSpringsAndLoads) {
     Base& base = robot.add<Base>("world");
     connect(robot, base);
     auto& j = robot.add<RevoluteJoint>(Axis::Z, "j");
-    auto& l = robot.add<Link>(Transform::Translation(Vector3(0.5, 0, 0)), MassProperties{1.0, Vector3::Zero(), Matrix3::Identity() * 0.01},
-                              "l");
+    auto& l =
+        robot.add<Link>(Transform::Translation(Vector3(0.5, 0, 0)),
+                        MassProperties{1.0, Vector3::Zero(), Matrix3::Identity() * 0.01}, "l");
     connect(base.frame_b, j.frame_a);
     connect(j.frame_b, l.frame_a);
     if (variant == 0) {
@@ -825,10 +972,12 @@ TEST(UrdfRoundTrip, RefusesLoopsSpringsAndLoads) {
       connect(l.frame_b, f.frame_a);
     }
     robot.init();
-    EXPECT_EQ(refusal(robot.model()),
-              variant == 0 ? "toUrdf: model 'sprung' has spring 'tendon' between two bodies, which URDF cannot "
-                             "express"
-                           : "toUrdf: model 'sprung' has external load 'push', which URDF cannot express");
+    EXPECT_EQ(
+        refusal(robot.model()),
+        variant == 0
+            ? "toUrdf: model 'sprung' has spring 'tendon' between two bodies, which URDF cannot "
+              "express"
+            : "toUrdf: model 'sprung' has external load 'push', which URDF cannot express");
   }
 }
 
@@ -847,7 +996,8 @@ TEST(UrdfRoundTrip, RandomTrees) {
         toUrdf(m);
         ADD_FAILURE() << "screw joint exported";
       } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("is a screw joint, which URDF cannot express"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find("is a screw joint, which URDF cannot express"),
+                  std::string::npos);
       }
       ++refused;
       continue;

@@ -18,7 +18,8 @@ using namespace modyn;
 
 namespace {
 
-#define EXPECT_HAS(msg, part) EXPECT_NE(std::string(msg).find(part), std::string::npos) << "message: " << (msg)
+#define EXPECT_HAS(msg, part) \
+  EXPECT_NE(std::string(msg).find(part), std::string::npos) << "message: " << (msg)
 
 // The message of the ParseError that loading `text` as "t.yaml" throws ("" if none).
 std::string parseError(const std::string& text, const YamlOptions& o = {}) {
@@ -127,7 +128,8 @@ connect:
   const Model& m = robot->model();
 
   Manipulator twin("everything");
-  auto& base = twin.add<Base>("base", Transform::FromXyzRpy(Vector3(0.1, 0.2, 0.3), Vector3(0.1, -0.2, 0.3)));
+  auto& base = twin.add<Base>(
+      "base", Transform::FromXyzRpy(Vector3(0.1, 0.2, 0.3), Vector3(0.1, -0.2, 0.3)));
   auto& ff = twin.add<FreeFlyerJoint>("float");
   auto& off = twin.add<FixedJoint>(
       Transform(Eigen::Quaterniond(0.8, 0, 0, 0.6).toRotationMatrix(), Vector3(0, 0, 0.5)), "off");
@@ -143,8 +145,8 @@ connect:
   Rx << 1, 0, 0, 0, 0, -1, 0, 1, 0;
   l1.addPort("top", Transform::Rotation(Rx));
   auto& p1 = twin.add<PrismaticJoint>(Vector3(0, 0, -1), DRIVEN, "p1");
-  p1.setLimits({-0.2, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                std::numeric_limits<double>::infinity()});
+  p1.setLimits({-0.2, std::numeric_limits<double>::infinity(),
+                std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
   auto& s1 = twin.add<ScrewJoint>(Axis::X, 0.01, "s1");
   auto& l2 = twin.add<Link>(Transform::Translation(Vector3(0, 0.2, 0)), 1.0, Vector3::Zero(),
                             Inertia::Tensor(0.01, 0.001, 0, 0.02, 0, 0.015), "l2");
@@ -191,7 +193,8 @@ connect:
     forwardKinematics(t, dt, q);
     updateFramePlacements(t, dt);
     for (size_t f = 0; f < t.frames.size(); ++f)
-      EXPECT_TRUE(dm.oMf[m.frameId(t.frames[f].name)].isApprox(dt.oMf[f], 1e-14)) << t.frames[f].name;
+      EXPECT_TRUE(dm.oMf[m.frameId(t.frames[f].name)].isApprox(dt.oMf[f], 1e-14))
+          << t.frames[f].name;
   }
   EXPECT_TRUE(m.hasFrame("l1.side"));
   EXPECT_TRUE(m.hasFrame("l1.top"));
@@ -202,8 +205,9 @@ TEST(YamlModel, PlacementFormsAgree) {
   const Transform T = Transform::FromXyzRpy(Vector3(1, 2, 3), Vector3(0.3, -0.4, 1.1));
   const Eigen::Quaterniond q(T.R);
   auto fixedWith = [](const std::string& placement) {
-    const std::string text = "components:\n  - {name: base, type: base}\n  - {name: f, type: fixed, placement: " +
-                             placement + "}\nconnect:\n  - [base, f]\n";
+    const std::string text =
+        "components:\n  - {name: base, type: base}\n  - {name: f, type: fixed, placement: " +
+        placement + "}\nconnect:\n  - [base, f]\n";
     auto robot = loadYamlString(text);
     Data d(robot->model());
     return framePlacement(robot->model(), d, VectorX(0), robot->model().frameId("f"));
@@ -211,24 +215,34 @@ TEST(YamlModel, PlacementFormsAgree) {
   char buf[1024];
   std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], rpy: [0.3, -0.4, 1.1]}");
   EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
-  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], rotation: [[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]}",
-                T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0), T.R(2, 1), T.R(2, 2));
+  std::snprintf(buf, sizeof buf,
+                "{xyz: [1, 2, 3], rotation: [[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g], [%.17g, "
+                "%.17g, %.17g]]}",
+                T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0),
+                T.R(2, 1), T.R(2, 2));
   EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
-  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], rotation: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]}",
-                T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0), T.R(2, 1), T.R(2, 2));
+  std::snprintf(
+      buf, sizeof buf,
+      "{xyz: [1, 2, 3], rotation: [%.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g, %.17g]}",
+      T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0), T.R(2, 1),
+      T.R(2, 2));
   EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
-  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], quaternion: {x: %.17g, y: %.17g, z: %.17g, w: %.17g}}", q.x(), q.y(),
-                q.z(), q.w());
+  std::snprintf(buf, sizeof buf,
+                "{xyz: [1, 2, 3], quaternion: {x: %.17g, y: %.17g, z: %.17g, w: %.17g}}", q.x(),
+                q.y(), q.z(), q.w());
   EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
-  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], quaternion: [%.17g, %.17g, %.17g, %.17g]}", q.x(), q.y(), q.z(), q.w());
+  std::snprintf(buf, sizeof buf, "{xyz: [1, 2, 3], quaternion: [%.17g, %.17g, %.17g, %.17g]}",
+                q.x(), q.y(), q.z(), q.w());
   EXPECT_TRUE(fixedWith(buf).isApprox(T, 1e-15));
   // Defaults: no placement, or only a translation.
   EXPECT_TRUE(fixedWith("{}").isApprox(Transform::Identity(), 0.0));
-  EXPECT_TRUE(fixedWith("{xyz: [1, 2, 3]}").isApprox(Transform::Translation(Vector3(1, 2, 3)), 0.0));
+  EXPECT_TRUE(
+      fixedWith("{xyz: [1, 2, 3]}").isApprox(Transform::Translation(Vector3(1, 2, 3)), 0.0));
 }
 
 TEST(YamlModel, Gravity) {
-  const std::string moon = replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: [0, 0, -1.62]\n");
+  const std::string moon =
+      replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: [0, 0, -1.62]\n");
   EXPECT_EQ(loadYamlString(moon)->model().gravity, Vector3(0, 0, -1.62));
   EXPECT_EQ(loadYamlString(kPendulum)->model().gravity, Vector3(0, 0, -9.81));  // the default
   expectError(replaced(kPendulum, "name: pendulum\n", "name: pendulum\ngravity: -9.81\n"), 2,
@@ -271,21 +285,24 @@ std::string loadFileError(const std::string& path) {
 }
 
 TEST(YamlModel, FileReadingErrorsSayWhatThePathIs) {
-  EXPECT_EQ(loadFileError("/nonexistent/robot.yaml"), "/nonexistent/robot.yaml: cannot open the file: it does not exist");
+  EXPECT_EQ(loadFileError("/nonexistent/robot.yaml"),
+            "/nonexistent/robot.yaml: cannot open the file: it does not exist");
   const std::string dir = scratchPath("dir.yaml");
   std::filesystem::create_directories(dir);
   EXPECT_EQ(loadFileError(dir), dir + ": is a directory; give the path of a model file inside it");
   // Without a model-file extension, too (it was "unknown model file type").
   const std::string plain_dir = scratchPath("plain_dir");
   std::filesystem::create_directories(plain_dir);
-  EXPECT_EQ(loadFileError(plain_dir), plain_dir + ": is a directory; give the path of a model file inside it");
+  EXPECT_EQ(loadFileError(plain_dir),
+            plain_dir + ": is a directory; give the path of a model file inside it");
   // A binary file was read as YAML up to its first NUL byte: "the file is empty".
   const std::string bin = scratchPath("binary.yaml");
   {
     std::ofstream out(bin, std::ios::binary);
     out << std::string("\0\x01\x02ELF", 6) << "name: x\n";
   }
-  EXPECT_EQ(loadFileError(bin), bin + ": is a binary file, not text (byte 0 is NUL); give a YAML or URDF model file");
+  EXPECT_EQ(loadFileError(bin),
+            bin + ": is a binary file, not text (byte 0 is NUL); give a YAML or URDF model file");
   std::filesystem::remove(bin);
   std::filesystem::remove(dir);
   std::filesystem::remove(plain_dir);
@@ -305,20 +322,25 @@ TEST(YamlErrors, SyntaxError) {
 // (tests/test_modular_errors.cpp, SharedValueRules).
 TEST(YamlErrors, ValueRules) {
   // A zero axis: anything not longer than 1e-9.
-  expectError(replaced(kPendulum, "axis: y", "axis: [1e-10, 0, 0]"), 4, "revolute 'r1' 'axis' has zero length");
+  expectError(replaced(kPendulum, "axis: y", "axis: [1e-10, 0, 0]"), 4,
+              "revolute 'r1' 'axis' has zero length");
   EXPECT_EQ(parseError(replaced(kPendulum, "axis: y", "axis: [1e-8, 0, 0]")), "");
-  expectError(replaced(kPendulum, "mass: 1,", "mass: -0.5,"), 5, "link 'arm' 'mass' must be >= 0 kg, got '-0.5'");
-  EXPECT_EQ(parseError(replaced(kPendulum, "mass: 1, com: [0, 0, -0.5], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}",
-                                "mass: 0")),
+  expectError(replaced(kPendulum, "mass: 1,", "mass: -0.5,"), 5,
+              "link 'arm' 'mass' must be >= 0 kg, got '-0.5'");
+  EXPECT_EQ(parseError(replaced(
+                kPendulum, "mass: 1, com: [0, 0, -0.5], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}",
+                "mass: 0")),
             "");
 }
 
 // A quoted scalar is text: where a number is expected it is refused, not read
 // as the number it spells.
 TEST(YamlErrors, QuotedNumbersAreRefused) {
-  expectError(replaced(kPendulum, "mass: 1,", "mass: \"1\","), 5,
-              "link 'arm' 'mass' must be a number, got the quoted text '1'; write numbers without quotes");
-  expectError(replaced(kPendulum, "mass: 1,", "mass: '1',"), 5, "link 'arm' 'mass' must be a number, got the quoted text '1'");
+  expectError(
+      replaced(kPendulum, "mass: 1,", "mass: \"1\","), 5,
+      "link 'arm' 'mass' must be a number, got the quoted text '1'; write numbers without quotes");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: '1',"), 5,
+              "link 'arm' 'mass' must be a number, got the quoted text '1'");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{xyz: [0, 0, \"-1\"]}"), 5,
               "link 'arm' 'placement' 'xyz' entry must be a number, got the quoted text '-1'");
   expectError(replaced(kPendulum, "axis: y", "axis: y, limits: {lower: \"-1\", upper: 1}"), 4,
@@ -335,9 +357,14 @@ TEST(YamlErrors, DeepNestingIsRefusedWithItsDepth) {
            std::string(static_cast<size_t>(levels) - 1, ']') + "\n";
   };
   // gravity: at depth 2 in the top mapping; levels counts the mapping too.
-  expectError(flow(401), 2, "lists and mappings are nested more than 400 levels deep here; at most 400 levels are read");
-  expectError(flow(1500), 2, "lists and mappings are nested more than 400 levels deep here; at most 400 levels are read");
-  expectError(flow(400), 2, "'gravity' must be a list of 3 numbers");  // read, then refused as a gravity
+  expectError(
+      flow(401), 2,
+      "lists and mappings are nested more than 400 levels deep here; at most 400 levels are read");
+  expectError(
+      flow(1500), 2,
+      "lists and mappings are nested more than 400 levels deep here; at most 400 levels are read");
+  expectError(flow(400), 2,
+              "'gravity' must be a list of 3 numbers");  // read, then refused as a gravity
   std::string block;
   for (int i = 0; i < 450; ++i) block += std::string(static_cast<size_t>(i), ' ') + "k:\n";
   expectError(block, 401, "nested more than 400 levels deep here");
@@ -346,52 +373,64 @@ TEST(YamlErrors, DeepNestingIsRefusedWithItsDepth) {
   seq += "1\n";
   expectError(seq, 2, "nested more than 400 levels deep here");
   // Brackets in quotes and comments do not count.
-  expectError("name: x # " + std::string(500, '[') + "\ngravity: '" + std::string(500, '{') + "'\n", 2,
-              "'gravity' must be a list of 3 numbers");
+  expectError("name: x # " + std::string(500, '[') + "\ngravity: '" + std::string(500, '{') + "'\n",
+              2, "'gravity' must be a list of 3 numbers");
 }
 
 TEST(YamlErrors, UnknownTopLevelKey) {
   expectError(replaced(kPendulum, "connect:", "conect:"), 6,
-              "unknown key 'conect' in the model; did you mean 'connect'? valid keys: name, gravity, assemblies, "
+              "unknown key 'conect' in the model; did you mean 'connect'? valid keys: name, "
+              "gravity, assemblies, "
               "components, connect");
 }
 
 TEST(YamlErrors, UnknownComponentType) {
-  expectError(replaced(kPendulum, "type: revolute", "type: revolut"), 4,
-              "component 'r1' has unknown type 'revolut'; did you mean 'revolute'? valid types: base, revolute, "
-              "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
+  expectError(
+      replaced(kPendulum, "type: revolute", "type: revolut"), 4,
+      "component 'r1' has unknown type 'revolut'; did you mean 'revolute'? valid types: base, "
+      "revolute, "
+      "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
 }
 
 TEST(YamlErrors, UnknownParameter) {
   expectError(replaced(kPendulum, "mass: 1,", "mas: 1,"), 5,
-              "unknown key 'mas' in link 'arm'; did you mean 'mass'? valid keys: name, type, placement, mass, com, "
+              "unknown key 'mas' in link 'arm'; did you mean 'mass'? valid keys: name, type, "
+              "placement, mass, com, "
               "inertia, ports");
   expectError(replaced(kPendulum, "axis: y}", "axis: y, pitch: 0.1}"), 4,
               "unknown key 'pitch' in revolute 'r1'");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{xyz: [0, 0, -1], rpz: [0, 0, 0]}"), 5,
               "unknown key 'rpz' in link 'arm' 'placement'; did you mean 'rpy'?");
-  expectError(replaced(kPendulum, "ixx: 0.1,", "ixx: 0.1, jxy: 0,"), 5, "unknown key 'jxy' in link 'arm' 'inertia'");
+  expectError(replaced(kPendulum, "ixx: 0.1,", "ixx: 0.1, jxy: 0,"), 5,
+              "unknown key 'jxy' in link 'arm' 'inertia'");
 }
 
 TEST(YamlErrors, MissingRequiredParameter) {
-  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: revolute}"), 4,
-              "revolute 'r1': missing required key 'axis'");
-  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: screw, axis: y}"), 4,
-              "screw 'r1': missing required key 'pitch'");
-  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{type: revolute, axis: y}"), 4,
-              "missing required key 'name'");
+  expectError(
+      replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: revolute}"), 4,
+      "revolute 'r1': missing required key 'axis'");
+  expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}",
+                       "{name: r1, type: screw, axis: y}"),
+              4, "screw 'r1': missing required key 'pitch'");
+  expectError(
+      replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{type: revolute, axis: y}"), 4,
+      "missing required key 'name'");
   expectError(replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, axis: y}"), 4,
               "component 'r1': missing required key 'type'");
   expectError("name: x\n", 1, "the model: missing required key 'components'");
-  expectError(replaced(kPendulum, "inertia: {ixx: 0.1,", "inertia: {"), 5, "missing required key 'ixx'");
+  expectError(replaced(kPendulum, "inertia: {ixx: 0.1,", "inertia: {"), 5,
+              "missing required key 'ixx'");
 }
 
 TEST(YamlErrors, WrongValueTypes) {
-  expectError(replaced(kPendulum, "mass: 1,", "mass: heavy,"), 5, "link 'arm' 'mass' must be a number, got 'heavy'");
-  expectError(replaced(kPendulum, "mass: 1,", "mass: [1],"), 5, "must be a number, got a list of 1 item");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: heavy,"), 5,
+              "link 'arm' 'mass' must be a number, got 'heavy'");
+  expectError(replaced(kPendulum, "mass: 1,", "mass: [1],"), 5,
+              "must be a number, got a list of 1 item");
   expectError(replaced(kPendulum, "mass: 1,", "mass: .nan,"), 5, "'mass' must be a finite number");
   expectError(replaced(kPendulum, "mass: 1,", "mass: -1,"), 5, "'mass' must be >= 0 kg");
-  expectError(replaced(kPendulum, "axis: y", "axis: w"), 4, "'axis' must be one of x, y, z, -x, -y, -z or a list");
+  expectError(replaced(kPendulum, "axis: y", "axis: w"), 4,
+              "'axis' must be one of x, y, z, -x, -y, -z or a list");
   expectError(replaced(kPendulum, "axis: y", "axis: [0, 0, 0]"), 4, "'axis' has zero length");
   expectError(replaced(kPendulum, "axis: y", "axis: y, mode: passive"), 4,
               "'mode' must be 'driven' or 'dependent', got 'passive'");
@@ -399,27 +438,37 @@ TEST(YamlErrors, WrongValueTypes) {
               "lower limit '1' is above upper limit '-1'");
   expectError(replaced(kPendulum, "axis: y", "axis: y, limits: [1, 2]"), 4,
               "revolute 'r1' 'limits' must be a mapping");
-  expectError(replaced(kPendulum, "name: r1,", "name: r.1,"), 4, "component name 'r.1' is not a valid name");
-  expectError(replaced(kPendulum, "name: r1,", "name: [r1],"), 4, "component name must be a word or string");
+  expectError(replaced(kPendulum, "name: r1,", "name: r.1,"), 4,
+              "component name 'r.1' is not a valid name");
+  expectError(replaced(kPendulum, "name: r1,", "name: [r1],"), 4,
+              "component name must be a word or string");
 }
 
 TEST(YamlErrors, WrongVectorLengths) {
-  expectError(replaced(kPendulum, "xyz: [0, 0, -1]", "xyz: [0, -1]"), 5,
-              "link 'arm' 'placement' 'xyz' must be a list of 3 numbers [x, y, z], got a list of 2 items");
-  expectError(replaced(kPendulum, "com: [0, 0, -0.5]", "com: 0.5"), 5, "'com' must be a list of 3 numbers");
-  expectError(replaced(kPendulum, "inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}", "inertia: [0.1, 0.1, 0.01]"), 5,
-              "as a list must have 6 numbers [ixx, ixy, ixz, iyy, iyz, izz], got a list of 3 items");
-  expectError(replaced(kPendulum, "axis: y", "axis: [0, 1]"), 4, "'axis' must be a list of 3 numbers");
+  expectError(
+      replaced(kPendulum, "xyz: [0, 0, -1]", "xyz: [0, -1]"), 5,
+      "link 'arm' 'placement' 'xyz' must be a list of 3 numbers [x, y, z], got a list of 2 items");
+  expectError(replaced(kPendulum, "com: [0, 0, -0.5]", "com: 0.5"), 5,
+              "'com' must be a list of 3 numbers");
+  expectError(
+      replaced(kPendulum, "inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}", "inertia: [0.1, 0.1, 0.01]"),
+      5, "as a list must have 6 numbers [ixx, ixy, ixz, iyy, iyz, izz], got a list of 3 items");
+  expectError(replaced(kPendulum, "axis: y", "axis: [0, 1]"), 4,
+              "'axis' must be a list of 3 numbers");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0], [0, 1]]}"), 5,
               "'rotation' must be a 3x3 matrix");
-  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}"), 5,
-              "'rotation' is not a rotation matrix");
-  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}"), 5,
-              "'rotation' is not a rotation matrix: it is orthonormal, but its determinant is -1 (a mirror)");
+  expectError(
+      replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}"), 5,
+      "'rotation' is not a rotation matrix");
+  expectError(
+      replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rotation: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}"), 5,
+      "'rotation' is not a rotation matrix: it is orthonormal, but its determinant is -1 (a "
+      "mirror)");
   expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{quaternion: [0, 0, 1, 1]}"), 5,
               "'quaternion' must have unit norm");
-  expectError(replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rpy: [0, 0, 1], quaternion: [0, 0, 0, 1]}"), 5,
-              "give at most one of 'rpy', 'rotation' and 'quaternion'");
+  expectError(
+      replaced(kPendulum, "{xyz: [0, 0, -1]}", "{rpy: [0, 0, 1], quaternion: [0, 0, 0, 1]}"), 5,
+      "give at most one of 'rpy', 'rotation' and 'quaternion'");
 }
 
 TEST(YamlErrors, MultiLineEntriesReportTheValueLine) {
@@ -433,7 +482,8 @@ connect:
   - [base, arm]
 )";
   expectError(text, 6, "link 'arm' 'com' must be a list of 3 numbers");
-  expectError(replaced(text, "    com: [0, 0]\n", "    comm: [0, 0, 0]\n"), 6, "did you mean 'com'?");
+  expectError(replaced(text, "    com: [0, 0]\n", "    comm: [0, 0, 0]\n"), 6,
+              "did you mean 'com'?");
   // An init() error (a non-physical inertia) mapped back to the component's line.
   expectError(replaced(text, "    com: [0, 0]\n", "    inertia: {ixx: 1, iyy: 1, izz: 3}\n"), 3,
               "link 'arm': principal moments 1, 1, 3 break the triangle inequality");
@@ -452,22 +502,26 @@ TEST(YamlErrors, DuplicateNamesAndKeys) {
 TEST(YamlErrors, UnknownComponentOrConnectorInConnect) {
   expectError(replaced(kPendulum, "[base, r1, arm]", "[base, r2, arm]"), 7,
               "unknown component 'r2' in the model; did you mean 'r1'? components: base, r1, arm");
-  expectError(replaced(kPendulum, "[base, r1, arm]", "[base.frame_c, r1, arm]"), 7,
-              "base 'base' has no connector 'frame_c'; did you mean 'frame_b'? its connectors: frame_b");
+  expectError(
+      replaced(kPendulum, "[base, r1, arm]", "[base.frame_c, r1, arm]"), 7,
+      "base 'base' has no connector 'frame_c'; did you mean 'frame_b'? its connectors: frame_b");
   expectError(replaced(kPendulum, "[base, r1, arm]", "[base, r1, arm.tip]"), 7,
               "link 'arm' has no connector 'tip'; its connectors: frame_a, frame_b");
-  expectError(replaced(kPendulum, "[base, r1, arm]", "[r1, base]"), 7,
-              "the chain enters base 'base' through its default connector frame_a, which it does not have");
+  expectError(
+      replaced(kPendulum, "[base, r1, arm]", "[r1, base]"), 7,
+      "the chain enters base 'base' through its default connector frame_a, which it does not have");
   expectError(replaced(kPendulum, "[base, r1, arm]", "[base]"), 7, "at least two connectors");
-  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, [r1], arm]"), 7, "a 'connect' end must be a word");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, [r1], arm]"), 7,
+              "a 'connect' end must be a word");
 }
 
 TEST(YamlErrors, ConnectErrorsFromTheModel) {
   // Two A connectors, and a connection made twice: connect()'s ModelError at the entry's line.
-  expectError(replaced(kPendulum, "  - [base, r1, arm]\n", "  - [base, r1, arm]\n  - [r1.frame_a, arm.frame_a]\n"), 8,
-              "are both A connectors");
-  expectError(replaced(kPendulum, "  - [base, r1, arm]\n", "  - [base, r1, arm]\n  - [r1, arm]\n"), 8,
-              "are already connected");
+  expectError(replaced(kPendulum, "  - [base, r1, arm]\n",
+                       "  - [base, r1, arm]\n  - [r1.frame_a, arm.frame_a]\n"),
+              8, "are both A connectors");
+  expectError(replaced(kPendulum, "  - [base, r1, arm]\n", "  - [base, r1, arm]\n  - [r1, arm]\n"),
+              8, "are already connected");
 }
 
 TEST(YamlErrors, InitErrorsMapToTheComponentLine) {
@@ -475,8 +529,8 @@ TEST(YamlErrors, InitErrorsMapToTheComponentLine) {
   expectError(replaced(kPendulum, "[base, r1, arm]", "[base, r1]"), 5,
               "link 'arm' is not connected to base 'base'");
   // A joint whose frame_a is free (hanging by its frame_b).
-  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, arm]\n  - [r1.frame_b, arm.frame_a]"), 4,
-              "revolute joint 'r1': frame_a is not connected");
+  expectError(replaced(kPendulum, "[base, r1, arm]", "[base, arm]\n  - [r1.frame_b, arm.frame_a]"),
+              4, "revolute joint 'r1': frame_a is not connected");
 }
 
 TEST(YamlErrors, Assemblies) {
@@ -496,27 +550,35 @@ connect:
 )";
   EXPECT_EQ(loadYamlString(text)->model().nv, 1);
   expectError(replaced(text, "l1.frame_b}", "l1.frame_c}"), 8,
-              "link 'l1' has no connector 'frame_c'; did you mean 'frame_a'? its connectors: frame_a, frame_b");
-  expectError(replaced(text, "frame_b: l1.frame_b}", "frame_b: r1.frame_a}"), 8,
-              "port 'frame_b' is an B port but 'a/r1.frame_a' is not");  // Assembly::expose's message
+              "link 'l1' has no connector 'frame_c'; did you mean 'frame_a'? its connectors: "
+              "frame_a, frame_b");
+  expectError(
+      replaced(text, "frame_b: l1.frame_b}", "frame_b: r1.frame_a}"), 8,
+      "port 'frame_b' is an B port but 'a/r1.frame_a' is not");  // Assembly::expose's message
   expectError(replaced(text, ", frame_b: l1.frame_b}", "}") + "  - [a, base]\n", 14,
-              "the chain leaves assembly 'arm' instance 'a' through its default connector frame_b, which it does "
+              "the chain leaves assembly 'arm' instance 'a' through its default connector frame_b, "
+              "which it does "
               "not have; name one of its connectors (frame_a)");
   expectError(replaced(text, "{name: a, type: arm}", "{name: a, type: arm, mass: 1}"), 11,
-              "unknown key 'mass' in component 'a' (an instance of assembly 'arm'); valid keys: name, type");
-  expectError(replaced(text, "      - {name: r1, type: revolute, axis: z}\n",
-                       "      - {name: r1, type: revolute, axis: z}\n      - {name: inner, type: arm}\n"),
-              5, "assembly 'arm' contains itself");
-  expectError(replaced(text, "  arm:\n", "  link:\n"), 2, "assembly name 'link' is a built-in component type");
-  expectError(replaced(text, "      - {name: r1, type: revolute, axis: z}\n",
-                       "      - {name: r1, type: revolute, axis: z}\n      - {name: b, type: base}\n"),
-              5, "an assembly cannot contain a base");
+              "unknown key 'mass' in component 'a' (an instance of assembly 'arm'); valid keys: "
+              "name, type");
+  expectError(
+      replaced(text, "      - {name: r1, type: revolute, axis: z}\n",
+               "      - {name: r1, type: revolute, axis: z}\n      - {name: inner, type: arm}\n"),
+      5, "assembly 'arm' contains itself");
+  expectError(replaced(text, "  arm:\n", "  link:\n"), 2,
+              "assembly name 'link' is a built-in component type");
+  expectError(
+      replaced(text, "      - {name: r1, type: revolute, axis: z}\n",
+               "      - {name: r1, type: revolute, axis: z}\n      - {name: b, type: base}\n"),
+      5, "an assembly cannot contain a base");
   expectError(replaced(text, "    expose: {frame_a: r1.frame_a, frame_b: l1.frame_b}\n", ""), 3,
               "assembly 'arm': missing required key 'expose'");
   expectError(replaced(text, "frame_a: r1.frame_a", "frame_a: r1"), 8,
               "port 'frame_a' must name a connector as component.connector");
   // An error inside an instance is reported at the part's line in the template.
-  expectError(replaced(text, "{xyz: [1, 0, 0]}}", "{xyz: [1, 0, 0]}, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 3}}"),
+  expectError(replaced(text, "{xyz: [1, 0, 0]}}",
+                       "{xyz: [1, 0, 0]}, mass: 1, inertia: {ixx: 1, iyy: 1, izz: 3}}"),
               5, "link 'a/l1'");
 }
 
@@ -540,10 +602,14 @@ TEST(YamlErrors, DeeplyNestedAndHugeInputs) {
   // yaml-cpp's own depth guard, reported as a ParseError.
   EXPECT_HAS(parseError("components: " + std::string(5000, '[')), "t.yaml:");
   // Exponential expansion of assemblies is bounded.
-  std::string text = "assemblies:\n  t0:\n    components: [{name: l, type: link}]\n    expose: {frame_a: l.frame_a}\n";
+  std::string text =
+      "assemblies:\n  t0:\n    components: [{name: l, type: link}]\n    expose: {frame_a: "
+      "l.frame_a}\n";
   for (int k = 1; k <= 8; ++k) {
     text += "  t" + std::to_string(k) + ":\n    components: [";
-    for (int i = 0; i < 10; ++i) text += (i ? ", " : "") + std::string("{name: c") + std::to_string(i) + ", type: t" + std::to_string(k - 1) + "}";
+    for (int i = 0; i < 10; ++i)
+      text += (i ? ", " : "") + std::string("{name: c") + std::to_string(i) + ", type: t" +
+              std::to_string(k - 1) + "}";
     text += "]\n    expose: {frame_a: c0.frame_a}\n";
   }
   text += "components:\n  - {name: base, type: base}\n";
@@ -596,10 +662,12 @@ connect:
   // are a term of their own in the algorithms.
   EXPECT_NEAR(m.inertia[m.jointId("j")].mass, 1.0 + 0.5 / 6.0, 1e-15);
   EXPECT_NEAR(m.inertia[m.jointId("k")].mass, 1.0 + 0.5 / 6.0, 1e-15);
-  expectError(replaced(text, "mass: 0.5}", "mass: -1}"), 9, "connecting_rod 'rod' 'mass' must be >= 0 kg");
+  expectError(replaced(text, "mass: 0.5}", "mass: -1}"), 9,
+              "connecting_rod 'rod' 'mass' must be >= 0 kg");
   // Two dependent joints for one rod: about the first dependent joint, at its line
   // (the message lists both; no component of its own before ModelError::component()).
-  expectError(replaced(text, "{name: j, type: revolute, axis: z}", "{name: j, type: revolute, axis: z, mode: dependent}"),
+  expectError(replaced(text, "{name: j, type: revolute, axis: z}",
+                       "{name: j, type: revolute, axis: z, mode: dependent}"),
               4, "the model has 2 DEPENDENT joint(s) ('j', 'k') but 1 connecting rod(s)");
 }
 
@@ -628,7 +696,8 @@ TEST(YamlUr5, MatchesPinocchioReference) {
     for (int b = 1; b < m.nbodies; ++b) {
       int origin = -1;
       for (size_t f = 0; f < m.frames.size(); ++f)
-        if (m.frames[f].body == b && m.frames[f].placement.isApprox(Transform::Identity(), 0.0)) origin = static_cast<int>(f);
+        if (m.frames[f].body == b && m.frames[f].placement.isApprox(Transform::Identity(), 0.0))
+          origin = static_cast<int>(f);
       ASSERT_GE(origin, 0);
       const Matrix6X Jb = frameJacobian(m, d, origin, ReferenceFrame::Local);
       Matrix6X IJ(6, 6);
@@ -692,8 +761,9 @@ TEST(YamlTwoBranchTree, Structure) {
   const Model& m = robot->model();
   EXPECT_EQ(m.nv, 7);
   EXPECT_EQ(m.nq, 7);
-  EXPECT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"lift", "left/yaw", "left/pitch", "left/slide",
-                                                             "right/yaw", "right/pitch", "right/slide"}));
+  EXPECT_EQ(m.jointNamesInOrder(),
+            (std::vector<std::string>{"lift", "left/yaw", "left/pitch", "left/slide", "right/yaw",
+                                      "right/pitch", "right/slide"}));
   // Both branches hang from the body of the lift joint, and are chains.
   EXPECT_EQ(m.parent[m.jointId("left/yaw")], m.jointId("lift"));
   EXPECT_EQ(m.parent[m.jointId("right/yaw")], m.jointId("lift"));
@@ -738,7 +808,8 @@ TEST(YamlTwoBranchTree, MirroredBranchesGiveMirroredPoses) {
     q(4) = q(1) + 0.3;
     forwardKinematics(m, d, q);
     updateFramePlacements(m, d);
-    EXPECT_FALSE(d.oMf[m.frameId("right/finger.tip")].isApprox(mirrored(d.oMf[m.frameId("left/finger.tip")]), 1e-6));
+    EXPECT_FALSE(d.oMf[m.frameId("right/finger.tip")].isApprox(
+        mirrored(d.oMf[m.frameId("left/finger.tip")]), 1e-6));
   }
   EXPECT_EQ(compared, 50 * 7);  // yaw, upper, pitch, fore, slide, finger, finger.tip
 }
@@ -777,10 +848,13 @@ TEST(YamlTwoBranchTree, JacobiansMatchFiniteDifferences) {
 // ---------------------------------------------------------------------------
 // Force elements: joint gears and springs, linear springs, external loads
 
-VectorX vec1(double x) { return VectorX::Constant(1, x); }
+VectorX vec1(double x) {
+  return VectorX::Constant(1, x);
+}
 
 // Two per-body arrays of Model, entry by entry.
-void expectSameVector(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+void expectSameVector(const std::vector<double>& a, const std::vector<double>& b,
+                      const char* what) {
   ASSERT_EQ(a.size(), b.size()) << what;
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << what << "[" << i << "]";
 }
@@ -797,8 +871,8 @@ void expectSameDynamics(const Model& m, const Model& t, uint64_t seed) {
     const VectorX v = VectorX::NullaryExpr(m.nv, [&] { return u(rng); });
     const VectorX a = VectorX::NullaryExpr(m.nv, [&] { return u(rng); });
     const VectorX tm = rnea(m, dm, q, v, a), tt = rnea(t, dt, q, v, a);
-    EXPECT_LT((tm - tt).norm(), 1e-12) << "rnea at trial " << trial << ": " << tm.transpose() << " vs "
-                                       << tt.transpose();
+    EXPECT_LT((tm - tt).norm(), 1e-12)
+        << "rnea at trial " << trial << ": " << tm.transpose() << " vs " << tt.transpose();
     EXPECT_NEAR(potentialEnergy(m, dm, q), potentialEnergy(t, dt, q), 1e-12) << trial;
   }
 }
@@ -859,7 +933,8 @@ connect:
                             Inertia::Tensor(0.0001, 0, 0, 0.0002, 0, 0.0002), "l4");
   auto& tie = twin.add<Spring>(40.0, 0.1, 0.7, "tie");
   auto& tie2 = twin.add<Spring>(5.0, 0.0, 0.0, "tie2");
-  auto& push = twin.add<ExternalLoad>(Vector3(1, -2, 3), Vector3(0.1, 0.2, -0.3), ExternalLoad::Axes::World, "push");
+  auto& push = twin.add<ExternalLoad>(Vector3(1, -2, 3), Vector3(0.1, 0.2, -0.3),
+                                      ExternalLoad::Axes::World, "push");
   auto& thrust = twin.add<ExtForce>(Vector3(0, 0, 4), ExternalLoad::Axes::Local, "thrust");
   auto& twist = twin.add<ExtTorque>(Vector3(0, 0.5, 0), ExternalLoad::Axes::World, "twist");
   connect(base.frame_b, j1.frame_a);
@@ -986,16 +1061,18 @@ TEST(YamlForceElements, SprungPendulumMatchesTheClosedForm) {
     for (double qd : {-0.8, 0.6}) {
       const double qdd = 1.1;
       // Rotation q about y: the tip (l, 0, 0) goes to (l cos q, 0, -l sin q).
-      const Vector3 p(l * std::cos(q), 0, -l * std::sin(q)), dp(-l * std::sin(q), 0, -l * std::cos(q));
+      const Vector3 p(l * std::cos(q), 0, -l * std::sin(q)),
+          dp(-l * std::sin(q), 0, -l * std::cos(q));
       const Vector3 delta = p - anchor;
       const double L = delta.norm(), dL = delta.dot(dp) / L;
       const double tension = k * (L - L0) + c * dL * qd;
       const double sign = qd > 0 ? 1.0 : -1.0;
-      const double expected = (Iyy + mass * lc * lc + ratio * ratio * J) * qdd  // inertia and reflected rotor
-                              - mass * g * lc * std::cos(q)                       // gravity: V = -m g lc sin q
-                              + kj * (q - q0) + (b + cj) * qd + fc * sign          // joint spring, friction
-                              + tension * dL                                       // linear spring
-                              - dp.x() * Fx;                                       // -J^T F of the wind
+      const double expected =
+          (Iyy + mass * lc * lc + ratio * ratio * J) * qdd  // inertia and reflected rotor
+          - mass * g * lc * std::cos(q)                     // gravity: V = -m g lc sin q
+          + kj * (q - q0) + (b + cj) * qd + fc * sign       // joint spring, friction
+          + tension * dL                                    // linear spring
+          - dp.x() * Fx;                                    // -J^T F of the wind
       EXPECT_NEAR(rnea(m, d, vec1(q), vec1(qd), vec1(qdd))(0), expected, 1e-12) << q << " " << qd;
     }
   }
@@ -1031,8 +1108,9 @@ connect:
   auto& left = twin.add<Assembly>("left");
   auto& hip = left.make<RevoluteJoint>(Axis::Y, "hip");
   hip.setSpring({.stiffness = 3, .rest = 0.1});
-  auto& thigh = left.make<Link>(Transform::Translation(Vector3(0, 0, -0.4)), 1.0, Vector3(0, 0, -0.2),
-                                Inertia::Tensor(0.01, 0, 0, 0.01, 0, 0.001), "thigh");
+  auto& thigh =
+      left.make<Link>(Transform::Translation(Vector3(0, 0, -0.4)), 1.0, Vector3(0, 0, -0.2),
+                      Inertia::Tensor(0.01, 0, 0, 0.01, 0, 0.001), "thigh");
   auto& strap = left.make<Spring>(50.0, 0.3, 0.0, "strap");
   auto& mount = left.make<FixedJoint>(Transform::Translation(Vector3(0.1, 0, 0)), "mount");
   auto& kick = twin.add<ExtForce>(Vector3(0, 0, 10), ExternalLoad::Axes::Local, "kick");
@@ -1092,27 +1170,36 @@ TEST(YamlForceElementErrors, TheBaseModelLoads) {
 
 TEST(YamlForceElementErrors, UnknownKeys) {
   expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {ration: 10}"), 4,
-              "unknown key 'ration' in revolute 'r1' 'gear'; did you mean 'ratio'? valid keys: ratio, rotor_inertia, "
+              "unknown key 'ration' in revolute 'r1' 'gear'; did you mean 'ratio'? valid keys: "
+              "ratio, rotor_inertia, "
               "viscous, coulomb");
   expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: {stifness: 5}"), 4,
-              "unknown key 'stifness' in revolute 'r1' 'spring'; did you mean 'stiffness'? valid keys: stiffness, "
+              "unknown key 'stifness' in revolute 'r1' 'spring'; did you mean 'stiffness'? valid "
+              "keys: stiffness, "
               "rest, damping");
   expectError(replaced(kElements, "gear: {ratio: 10}", "gears: {ratio: 10}"), 4,
-              "unknown key 'gears' in revolute 'r1'; did you mean 'gear'? valid keys: name, type, axis, mode, limits, "
+              "unknown key 'gears' in revolute 'r1'; did you mean 'gear'? valid keys: name, type, "
+              "axis, mode, limits, "
               "gear, spring");
   expectError(replaced(kElements, "rest_length: 0.5}", "rest_lenght: 0.5}"), 6,
-              "unknown key 'rest_lenght' in spring 'tie'; did you mean 'rest_length'? valid keys: name, type, "
+              "unknown key 'rest_lenght' in spring 'tie'; did you mean 'rest_length'? valid keys: "
+              "name, type, "
               "stiffness, rest_length, damping");
   expectError(replaced(kElements, "force: [1, 0, 0]}", "forces: [1, 0, 0]}"), 7,
-              "unknown key 'forces' in external_load 'push'; did you mean 'force'? valid keys: name, type, force, "
+              "unknown key 'forces' in external_load 'push'; did you mean 'force'? valid keys: "
+              "name, type, force, "
               "torque, axes");
   // Only the 1-coordinate joints take a gear.
-  expectError(replaced(kElements, "{name: r1, type: revolute, axis: y, gear: {ratio: 10}, spring: {stiffness: 5}}",
-                       "{name: r1, type: free_flyer, gear: {ratio: 10}}"),
-              4, "unknown key 'gear' in free_flyer 'r1'");
-  expectError(replaced(kElements, "type: revolute", "type: sprng"), 4,
-              "component 'r1' has unknown type 'sprng'; did you mean 'spring'? valid types: base, revolute, "
-              "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
+  expectError(
+      replaced(kElements,
+               "{name: r1, type: revolute, axis: y, gear: {ratio: 10}, spring: {stiffness: 5}}",
+               "{name: r1, type: free_flyer, gear: {ratio: 10}}"),
+      4, "unknown key 'gear' in free_flyer 'r1'");
+  expectError(
+      replaced(kElements, "type: revolute", "type: sprng"), 4,
+      "component 'r1' has unknown type 'sprng'; did you mean 'spring'? valid types: base, "
+      "revolute, "
+      "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
   expectError(replaced(kElements, "rest_length: 0.5}", "rest_length: 0.5, length: 1}"), 6,
               "unknown key 'length' in spring 'tie'");
 }
@@ -1126,21 +1213,25 @@ TEST(YamlForceElementErrors, WrongTypesAndVectorLengths) {
               "revolute 'r1' 'gear' must be a mapping {key: value, ...}, got '10'");
   expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: [5, 0, 0]"), 4,
               "revolute 'r1' 'spring' must be a mapping");
-  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {ratio: 10, ratio: 5}"), 4, "duplicate key 'ratio'");
+  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {ratio: 10, ratio: 5}"), 4,
+              "duplicate key 'ratio'");
   expectError(replaced(kElements, "stiffness: 20,", "stiffness: stiff,"), 6,
               "spring 'tie' 'stiffness' must be a number, got 'stiff'");
   expectError(replaced(kElements, "stiffness: 20, rest_length: 0.5", "stiffness: 20"), 6,
               "spring 'tie': missing required key 'rest_length'");
   expectError(replaced(kElements, "stiffness: 20, rest_length: 0.5", "rest_length: 0.5"), 6,
               "spring 'tie': missing required key 'stiffness'");
-  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0]"), 7,
-              "external_load 'push' 'force' must be a list of 3 numbers [x, y, z], got a list of 2 items");
-  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], torque: [0, 0, 0, 1]"), 7,
-              "external_load 'push' 'torque' must be a list of 3 numbers [x, y, z], got a list of 4 items");
+  expectError(
+      replaced(kElements, "force: [1, 0, 0]", "force: [1, 0]"), 7,
+      "external_load 'push' 'force' must be a list of 3 numbers [x, y, z], got a list of 2 items");
+  expectError(
+      replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], torque: [0, 0, 0, 1]"), 7,
+      "external_load 'push' 'torque' must be a list of 3 numbers [x, y, z], got a list of 4 items");
   expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, .nan, 0]"), 7,
               "external_load 'push' 'force' entry must be a finite number");
-  expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], axes: wrld"), 7,
-              "external_load 'push' 'axes' must be 'world' or 'local', got 'wrld'; did you mean 'world'?");
+  expectError(
+      replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], axes: wrld"), 7,
+      "external_load 'push' 'axes' must be 'world' or 'local', got 'wrld'; did you mean 'world'?");
   expectError(replaced(kElements, "force: [1, 0, 0]", "force: [1, 0, 0], axes: [local]"), 7,
               "external_load 'push' 'axes' must be a word or string");
 }
@@ -1148,13 +1239,15 @@ TEST(YamlForceElementErrors, WrongTypesAndVectorLengths) {
 // A gear is read by the rule the module catalogue uses too (src/io/yaml_values.cpp):
 // refused where it is written, not later by init().
 TEST(YamlForceElementErrors, GearRangesAreCheckedWhereWritten) {
-  expectError(replaced(kElements, "ratio: 10", "ratio: 0"), 4, "revolute 'r1' 'gear' 'ratio' must be non-zero");
+  expectError(replaced(kElements, "ratio: 10", "ratio: 0"), 4,
+              "revolute 'r1' 'gear' 'ratio' must be non-zero");
   expectError(replaced(kElements, "ratio: 10", "ratio: 10, coulomb: -0.1"), 4,
               "revolute 'r1' 'gear' 'coulomb' must be >= 0, got '-0.1'");
   expectError(replaced(kElements, "ratio: 10", "ratio: 10, viscous: -1"), 4,
               "revolute 'r1' 'gear' 'viscous' must be >= 0, got '-1'");
-  expectError(replaced(kElements, "gear: {ratio: 10}", "gear: {\n    ratio: 10,\n    rotor_inertia: -1e-5}"), 6,
-              "revolute 'r1' 'gear' 'rotor_inertia' must be >= 0, got '-1e-5'");
+  expectError(replaced(kElements, "gear: {ratio: 10}",
+                       "gear: {\n    ratio: 10,\n    rotor_inertia: -1e-5}"),
+              6, "revolute 'r1' 'gear' 'rotor_inertia' must be >= 0, got '-1e-5'");
 }
 
 // init()'s ModelError names the component it is about (component(), kind());
@@ -1177,8 +1270,8 @@ connect:
   // (Not reached from the base, the cycle is reported as its first part.)
   expectError(cycle, 3, "revolute joint 'r1' is not connected to base 'base'");
   // A part not connected to the rest: its own line, not the first name in the message.
-  expectError(replaced(kPendulum, "connect:", "  - {name: loose, type: body, mass: 1}\nconnect:"), 6,
-              "body 'loose' is not connected to base 'base'");
+  expectError(replaced(kPendulum, "connect:", "  - {name: loose, type: body, mass: 1}\nconnect:"),
+              6, "body 'loose' is not connected to base 'base'");
   // Inside an assembly: the part's line.
   const std::string nested = R"(assemblies:
   arm:
@@ -1202,7 +1295,9 @@ TEST(YamlErrors, ModelErrorNamesItsComponent) {
   Manipulator robot("r");
   auto& base = robot.add<Base>("base");
   auto& j = robot.add<RevoluteJoint>(Vector3::UnitZ(), DRIVEN, "j");
-  auto& l = robot.add<Link>(Transform::Identity(), MassProperties{1.0, Vector3::Zero(), Vector3(1, 1, 5).asDiagonal()}, "l");
+  auto& l =
+      robot.add<Link>(Transform::Identity(),
+                      MassProperties{1.0, Vector3::Zero(), Vector3(1, 1, 5).asDiagonal()}, "l");
   connect(robot, base);
   connect(base.frame_b, j.frame_a);
   connect(j.frame_b, l.frame_a);
@@ -1236,28 +1331,38 @@ TEST(YamlForceElementErrors, InitErrorsMapToTheComponentLine) {
   expectError(replaced(kElements, "spring: {stiffness: 5}", "spring: {stiffness: -5}"), 4,
               "revolute joint 'r1': spring stiffness and damping must be finite and >= 0");
   // A block-style entry: the component's line, not the value's.
-  const std::string block = replaced(kElements, "  - {name: tie, type: spring, stiffness: 20, rest_length: 0.5}\n",
-                                     "  - name: tie\n    type: spring\n    stiffness: -20\n    rest_length: 0.5\n");
+  const std::string block =
+      replaced(kElements, "  - {name: tie, type: spring, stiffness: 20, rest_length: 0.5}\n",
+               "  - name: tie\n    type: spring\n    stiffness: -20\n    rest_length: 0.5\n");
   expectError(block, 6, "spring 'tie': stiffness, rest length");
   // A spring with a loose end.
-  expectError(replaced(kElements, "  - [arm, tie.frame_a2]\n", ""), 6, "spring 'tie': frame_a2 is not connected");
-  expectError(replaced(kElements, "  - [arm, push]\n", ""), 7, "external load 'push' is not connected to base 'base'");
+  expectError(replaced(kElements, "  - [arm, tie.frame_a2]\n", ""), 6,
+              "spring 'tie': frame_a2 is not connected");
+  expectError(replaced(kElements, "  - [arm, push]\n", ""), 7,
+              "external load 'push' is not connected to base 'base'");
 }
 
 TEST(YamlForceElementErrors, ConnectWithTheirConnectors) {
-  expectError(replaced(kElements, "[arm, tie.frame_a2]", "[arm, tie]"), 11,
-              "the chain enters spring 'tie' through its default connector frame_a, which it does not have; name "
-              "one of its connectors (frame_a1, frame_a2) as tie.<connector> at the end of a chain");
+  expectError(
+      replaced(kElements, "[arm, tie.frame_a2]", "[arm, tie]"), 11,
+      "the chain enters spring 'tie' through its default connector frame_a, which it does not "
+      "have; name "
+      "one of its connectors (frame_a1, frame_a2) as tie.<connector> at the end of a chain");
   expectError(replaced(kElements, "[arm, tie.frame_a2]", "[arm, tie.frame_a3]"), 11,
-              "spring 'tie' has no connector 'frame_a3'; did you mean 'frame_a1'? its connectors: frame_a1, frame_a2");
+              "spring 'tie' has no connector 'frame_a3'; did you mean 'frame_a1'? its connectors: "
+              "frame_a1, frame_a2");
   expectError(replaced(kElements, "[arm, push]", "[push, arm]"), 12,
-              "the chain leaves external_load 'push' through its default connector frame_b, which it does not have");
+              "the chain leaves external_load 'push' through its default connector frame_b, which "
+              "it does not have");
   // Two A connectors, and a spring end taken twice.
-  expectError(replaced(kElements, "[arm, tie.frame_a2]", "[tie.frame_a2, arm]"), 11, "are both A connectors");
-  expectError(replaced(kElements, "  - [arm, push]\n", "  - [arm, push]\n  - [arm, tie.frame_a1]\n"), 6,
-              "spring 'tie': frame_a1 is connected to 2 parents");
+  expectError(replaced(kElements, "[arm, tie.frame_a2]", "[tie.frame_a2, arm]"), 11,
+              "are both A connectors");
+  expectError(
+      replaced(kElements, "  - [arm, push]\n", "  - [arm, push]\n  - [arm, tie.frame_a1]\n"), 6,
+      "spring 'tie': frame_a1 is connected to 2 parents");
   // Either order, connectors spelled out.
-  auto robot = loadYamlString(replaced(kElements, "[arm, tie.frame_a2]", "[tie.frame_a2, arm.frame_b]"));
+  auto robot =
+      loadYamlString(replaced(kElements, "[arm, tie.frame_a2]", "[tie.frame_a2, arm.frame_b]"));
   auto ref = loadYamlString(kElements);
   ASSERT_EQ(robot->model().springs.size(), 1u);
   EXPECT_EQ(robot->model().springs[0].body_b, ref->model().springs[0].body_b);

@@ -1,7 +1,7 @@
 #pragma once
 // Closed loops through connecting rods, solved analytically one dependent
 // joint at a time in Model::loops order (see loop_closure.cpp). Used by the
-// tree-coordinate expansion (coupling.hpp) and by compile (branches, lengths).
+// tree-coordinate expansion (tree_coordinates.hpp) and by compile (branches, lengths).
 #include "modyn/compile/data.hpp"
 
 namespace modyn::detail {

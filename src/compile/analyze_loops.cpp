@@ -39,8 +39,8 @@ std::string names(const Model& m, const std::vector<int>& bodies) {
 
 }  // namespace
 
-void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const std::vector<int>& dependent,
-                  std::vector<PendingLoop>& loops) {
+void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
+                  const std::vector<int>& dependent, std::vector<PendingLoop>& loops) {
   const int nr = static_cast<int>(rods.size());
   std::vector<char> is_dep(model.nbodies, 0);
   for (int b : dependent) is_dep[b] = 1;
@@ -65,7 +65,8 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const
   }
   for (int b : dependent) {
     bool on_loop = false;
-    for (int r = 0; r < nr; ++r) on_loop |= std::find(paths[r].begin(), paths[r].end(), b) != paths[r].end();
+    for (int r = 0; r < nr; ++r)
+      on_loop |= std::find(paths[r].begin(), paths[r].end(), b) != paths[r].end();
     if (!on_loop)
       throw ModelError(
           "joint '" + model.joint_names[b] +
@@ -74,11 +75,12 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const
           ElementKind::Joint, model.joint_names[b]);
   }
   if (static_cast<int>(dependent.size()) != nr)
-    throw ModelError("the model has " + std::to_string(dependent.size()) + " DEPENDENT joint(s) (" +
-                         names(model, dependent) + ") but " + std::to_string(nr) +
-                         " connecting rod(s); each rod closes one loop and solves exactly one dependent joint",
-                     dependent.empty() ? ElementKind::Rod : ElementKind::Joint,
-                     dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
+    throw ModelError(
+        "the model has " + std::to_string(dependent.size()) + " DEPENDENT joint(s) (" +
+            names(model, dependent) + ") but " + std::to_string(nr) +
+            " connecting rod(s); each rod closes one loop and solves exactly one dependent joint",
+        dependent.empty() ? ElementKind::Rod : ElementKind::Joint,
+        dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
 
   // Bipartite matching rods -> dependent joints (Kuhn's augmenting paths).
   std::vector<int> rod_of(model.nbodies, -1), joint_of(nr, -1);
@@ -139,7 +141,8 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const
     if (component.size() > 1) {
       std::string list;
       for (int c : component)
-        list += (list.empty() ? "" : ", ") + rods[c].what + " (solving '" + model.joint_names[joint_of[c]] + "')";
+        list += (list.empty() ? "" : ", ") + rods[c].what + " (solving '" +
+                model.joint_names[joint_of[c]] + "')";
       throw ModelError("loops " + list +
                            " are coupled: each contains a dependent joint another one solves, so "
                            "they must be solved "

@@ -48,7 +48,8 @@ void checkPlacement(const Component& c, const Transform& T, const std::string& w
             : "its rotation has determinant " + std::to_string(det) + " (a mirror, not a rotation)";
     throw ModelError(
         c.describe() + ": " + what + " is not a rigid placement: " + why +
-        "; give a rotation matrix (orthonormal, determinant +1) and a finite translation", c);
+            "; give a rotation matrix (orthonormal, determinant +1) and a finite translation",
+        c);
   }
 }
 
@@ -289,8 +290,8 @@ class TreeBuilder {
       throw ModelError(
           j.describe() + ": gear ratio " + std::to_string(g.ratio) + " must be finite and non-zero",
           j);
-    if (!(g.rotor_inertia >= 0.0) || !(g.viscous >= 0.0) || !(g.coulomb >= 0.0) || !std::isfinite(g.rotor_inertia) ||
-        !std::isfinite(g.viscous) || !std::isfinite(g.coulomb))
+    if (!(g.rotor_inertia >= 0.0) || !(g.viscous >= 0.0) || !(g.coulomb >= 0.0) ||
+        !std::isfinite(g.rotor_inertia) || !std::isfinite(g.viscous) || !std::isfinite(g.coulomb))
       throw ModelError(
           j.describe() + ": rotor inertia and friction coefficients must be finite and >= 0", j);
     if (!(sp.stiffness >= 0.0) || !(sp.damping >= 0.0) || !std::isfinite(sp.stiffness) ||

@@ -20,7 +20,9 @@ int bodyOfJoint(const Model& model, const std::string& name, const MimicRecord& 
                    ElementKind::Joint, r.joint);
 }
 
-std::string jointLabel(const Model& m, int b) { return "joint '" + m.joint_names[b] + "'"; }
+std::string jointLabel(const Model& m, int b) {
+  return "joint '" + m.joint_names[b] + "'";
+}
 
 }  // namespace
 
@@ -31,14 +33,16 @@ void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimic
       throw ModelError(
           "mimic coupling of joint '" + r.joint + "': multiplier and offset must be finite",
           ElementKind::Joint, r.joint);
-    couplings.push_back({bodyOfJoint(model, r.joint, r), bodyOfJoint(model, r.mimicked, r), r.multiplier, r.offset});
+    couplings.push_back({bodyOfJoint(model, r.joint, r), bodyOfJoint(model, r.mimicked, r),
+                         r.multiplier, r.offset});
   }
 }
 
 // Fills follow/ratio/offset per body: q[b] = ratio[b] * q[follow[b]] + offset[b]
 // with follow[b] an independent joint, or follow[b] = -1.
-void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pending, std::vector<int>& follow,
-                      std::vector<double>& ratio, std::vector<double>& offset) {
+void resolveCouplings(const Model& model, const std::vector<PendingCoupling>& pending,
+                      std::vector<int>& follow, std::vector<double>& ratio,
+                      std::vector<double>& offset) {
   const int n = model.nbodies;
   std::vector<int> direct(n, -1);
   std::vector<double> r(n, 1.0), o(n, 0.0);

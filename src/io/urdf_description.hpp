@@ -7,7 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "modyn/model/manipulator.hpp"
+#include "modyn/manipulator.hpp"
 
 namespace modyn::urdf {
 

@@ -7,36 +7,83 @@
 
 namespace modyn {
 
+namespace {
+// The kind of element an error about component kind k is about.
+ElementKind elementKind(ComponentKind k) {
+  switch (k) {
+    case ComponentKind::Base:
+      return ElementKind::Base;
+    case ComponentKind::Joint:
+    case ComponentKind::FreeFlyer:
+    case ComponentKind::FixedJoint:
+      return ElementKind::Joint;
+    case ComponentKind::Link:
+      return ElementKind::Link;
+    case ComponentKind::Body:
+      return ElementKind::Body;
+    case ComponentKind::ConnectingRod:
+      return ElementKind::Rod;
+    case ComponentKind::Spring:
+      return ElementKind::Spring;
+    case ComponentKind::ExternalLoad:
+      return ElementKind::Load;
+    case ComponentKind::Assembly:
+      return ElementKind::Assembly;
+  }
+  return ElementKind::None;
+}
+}  // namespace
+
+// Defined here, not in errors.cpp: errors.hpp is below the describe layer.
+Error::Error(const std::string& what, const Component& c)
+    : Error(what, elementKind(c.kind()), c.fullName()) {}
+
 const char* toString(ComponentKind kind) {
   switch (kind) {
-    case ComponentKind::Base: return "base";
-    case ComponentKind::Joint: return "joint";
-    case ComponentKind::FreeFlyer: return "free-flyer joint";
-    case ComponentKind::FixedJoint: return "fixed joint";
-    case ComponentKind::Link: return "link";
-    case ComponentKind::Body: return "body";
-    case ComponentKind::ConnectingRod: return "connecting rod";
-    case ComponentKind::Spring: return "spring";
-    case ComponentKind::ExternalLoad: return "external load";
-    case ComponentKind::Assembly: return "assembly";
+    case ComponentKind::Base:
+      return "base";
+    case ComponentKind::Joint:
+      return "joint";
+    case ComponentKind::FreeFlyer:
+      return "free-flyer joint";
+    case ComponentKind::FixedJoint:
+      return "fixed joint";
+    case ComponentKind::Link:
+      return "link";
+    case ComponentKind::Body:
+      return "body";
+    case ComponentKind::ConnectingRod:
+      return "connecting rod";
+    case ComponentKind::Spring:
+      return "spring";
+    case ComponentKind::ExternalLoad:
+      return "external load";
+    case ComponentKind::Assembly:
+      return "assembly";
   }
   return "component";
 }
 
 const char* toString(JointKind kind) {
   switch (kind) {
-    case JointKind::Revolute: return "revolute";
-    case JointKind::Prismatic: return "prismatic";
-    case JointKind::Screw: return "screw";
+    case JointKind::Revolute:
+      return "revolute";
+    case JointKind::Prismatic:
+      return "prismatic";
+    case JointKind::Screw:
+      return "screw";
   }
   return "joint";
 }
 
 Vector3 unitAxis(Axis a) {
   switch (a) {
-    case Axis::X: return Vector3::UnitX();
-    case Axis::Y: return Vector3::UnitY();
-    case Axis::Z: return Vector3::UnitZ();
+    case Axis::X:
+      return Vector3::UnitX();
+    case Axis::Y:
+      return Vector3::UnitY();
+    case Axis::Z:
+      return Vector3::UnitZ();
   }
   return Vector3::UnitZ();
 }
@@ -45,7 +92,8 @@ Component::Component(ComponentKind kind, std::string name) : kind_(kind), name_(
 
 std::string Component::fullName() const {
   const std::string own = name_.empty() ? std::string("(unnamed ") + toString(kind_) + ")" : name_;
-  return assembly_ != nullptr && !assembly_->name().empty() ? assembly_->fullName() + "/" + own : own;
+  return assembly_ != nullptr && !assembly_->name().empty() ? assembly_->fullName() + "/" + own
+                                                            : own;
 }
 
 std::string Component::describe() const {
@@ -57,7 +105,8 @@ std::string Component::describe() const {
 
 Connector& Link::addPort(const std::string& name, const Transform& placement) {
   for (const auto& p : ports_)
-    if (p.connector->name() == name) throw ModelError(describe() + ": port '" + name + "' exists already");
+    if (p.connector->name() == name)
+      throw ModelError(describe() + ": port '" + name + "' exists already");
   if (name == "frame_a" || name == "frame_b")
     throw ModelError(describe() + ": port name '" + name + "' is reserved");
   ports_.push_back(Port{std::make_unique<Connector>(this, name, ConnectorSide::B), placement});

@@ -11,6 +11,7 @@
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/algorithms/simulation.hpp"
 #include "modyn/errors.hpp"
+#include "modyn/io/trajectory_csv.hpp"
 
 namespace modyn::cli {
 

@@ -60,5 +60,5 @@ class Simulator {
 
 }  // namespace modyn
 
-// The trajectory writer (TrajectoryCsv) lives with the other writers in io/.
-#include "modyn/io/trajectory_csv.hpp"
+// The trajectory writer (TrajectoryCsv) lives with the other writers, in
+// modyn/io/trajectory_csv.hpp.

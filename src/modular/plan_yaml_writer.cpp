@@ -1,5 +1,6 @@
 // A modular assembly's component plan written as a modyn model file
-// (modular::toYaml, docs/modular.md#the-model); loadYaml reads it back.
+// (modular::toYaml, docs/modular.md#the-model); loadYaml reads it back. It
+// lives with the modular types it writes (io/ is below modular/).
 #include <charconv>
 #include <cmath>
 #include <sstream>
