@@ -7,7 +7,6 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <filesystem>
 #include <random>
 
 #include "modyn/ik/numerical_ik.hpp"
@@ -138,11 +137,7 @@ PYBIND11_MODULE(modyn, m) {
   m.def(
       "load",
       [](const std::string& path, bool floating_base, bool strict_inertia) {
-        // Say so for a directory, rather than "unknown model file type".
-        std::error_code ec;
-        if (std::filesystem::is_directory(path, ec))
-          throw ParseError(
-              path, 0, "is a directory, not a model file (expected a .urdf, .yaml or .yml file)");
+        // loadModel names a directory as such (src/io/load.cpp).
         return loadModel(
             path, LoadOptions{.strict_inertia = strict_inertia, .floating_base = floating_base});
       },

@@ -72,7 +72,9 @@ TEST(Allocations, DynamicsAllocateNothing) {
     // The first call of crba sizes the mass matrix (Data::reserveMassMatrix);
     // that is set-up, and it allocates. Every later call allocates nothing.
     const std::size_t first = test::allocationsDuring(calls);
-    if (test::countsMalloc()) EXPECT_GT(first, 0u);  // Eigen allocates through malloc
+    if (test::countsMalloc()) {  // Eigen allocates through malloc
+      EXPECT_GT(first, 0u);
+    }
     const std::size_t n = test::allocationsDuring(calls);
     EXPECT_EQ(n, 0u);
   }

@@ -379,7 +379,9 @@ TEST(ClosedLoops, AlgorithmsAllocateNothing) {
   // The first calls size the mass-matrix and regressor workspaces (set-up,
   // Data::reserveMassMatrix / reserveRegressor); later calls allocate nothing.
   const std::size_t first = test::allocationsDuring(calls);
-  if (test::countsMalloc()) EXPECT_GT(first, 0u);  // Eigen allocates through malloc
+  if (test::countsMalloc()) {  // Eigen allocates through malloc
+    EXPECT_GT(first, 0u);
+  }
   const std::size_t n = test::allocationsDuring(calls);
   EXPECT_EQ(n, 0u);
 }

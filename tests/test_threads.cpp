@@ -122,7 +122,9 @@ TEST(Threads, ComparisonSeesADifferentResult) {
   const Model& model = robot->model();
   const std::vector<Input> inputs = makeInputs(model, 3.0, 1);
   std::vector<Input> changed = inputs;
-  changed[kInputs / 2].q[0] += 1e-12;
+  // Joint 2 (shoulder lift): the UR5's mass matrix does not depend on joint 1,
+  // the base's turn about the vertical.
+  changed[kInputs / 2].q[1] += 1e-12;
   const Results a = evaluate(model, inputs), b = evaluate(model, changed);
   EXPECT_GT(countDifferent(a.oMi, b.oMi), 0);
   EXPECT_GT(countDifferent(a.M, b.M), 0);
