@@ -31,22 +31,19 @@ void setFreePose(const Transform& T, double* out) {
 
 }  // namespace
 
+// The configuration space depends on the family only (not on the axis), so
+// these switch on JointFamily.
+
 void neutral(JointType t, double* q) {
-  switch (t) {
-    case JointType::Root:
+  switch (family(t)) {
+    case JointFamily::None:
       return;
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
-    case JointType::Screw:
+    case JointFamily::Revolute:
+    case JointFamily::Prismatic:
+    case JointFamily::Screw:
       q[0] = 0.0;
       return;
-    case JointType::FreeFlyer:
+    case JointFamily::Free:
       std::fill(q, q + 6, 0.0);
       q[6] = 1.0;
       return;
@@ -55,24 +52,18 @@ void neutral(JointType t, double* q) {
 
 void random(JointType t, double lower, double upper, std::mt19937_64& rng, double* q) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  switch (t) {
-    case JointType::Root:
+  switch (family(t)) {
+    case JointFamily::None:
       return;
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
-    case JointType::Screw: {
+    case JointFamily::Revolute:
+    case JointFamily::Prismatic:
+    case JointFamily::Screw: {
       const double lo = std::max(lower, -defaultSpan(t));
       const double hi = std::min(upper, defaultSpan(t));
       q[0] = lo + (hi - lo) * u(rng);
       return;
     }
-    case JointType::FreeFlyer: {
+    case JointFamily::Free: {
       std::normal_distribution<double> n(0.0, 1.0);
       for (int k = 0; k < 3; ++k) q[k] = 2.0 * u(rng) - 1.0;
       Eigen::Quaterniond quat(n(rng), n(rng), n(rng), n(rng));  // uniform on SO(3) once normalized
@@ -87,21 +78,15 @@ void random(JointType t, double lower, double upper, std::mt19937_64& rng, doubl
 }
 
 void integrate(JointType t, const double* q, const double* v, double dt, double* out) {
-  switch (t) {
-    case JointType::Root:
+  switch (family(t)) {
+    case JointFamily::None:
       return;
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
-    case JointType::Screw:
+    case JointFamily::Revolute:
+    case JointFamily::Prismatic:
+    case JointFamily::Screw:
       out[0] = q[0] + v[0] * dt;
       return;
-    case JointType::FreeFlyer: {
+    case JointFamily::Free: {
       const Eigen::Quaterniond quat(q[6], q[3], q[4], q[5]);
       const Transform T(quat.toRotationMatrix(), Vector3(q[0], q[1], q[2]));
       const Motion step(Vector3(v[0], v[1], v[2]) * dt, Vector3(v[3], v[4], v[5]) * dt);
@@ -112,21 +97,15 @@ void integrate(JointType t, const double* q, const double* v, double dt, double*
 }
 
 void difference(JointType t, const double* q0, const double* q1, double* v) {
-  switch (t) {
-    case JointType::Root:
+  switch (family(t)) {
+    case JointFamily::None:
       return;
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
-    case JointType::Screw:
+    case JointFamily::Revolute:
+    case JointFamily::Prismatic:
+    case JointFamily::Screw:
       v[0] = q1[0] - q0[0];
       return;
-    case JointType::FreeFlyer: {
+    case JointFamily::Free: {
       const Vector6 d = logSE3(freePose(q0).inverseTimes(freePose(q1))).vector();
       for (int k = 0; k < 6; ++k) v[k] = d(k);
       return;

@@ -1,8 +1,9 @@
 #pragma once
 // Motion of one joint: its placement X_J(q), its motion subspace S and the
 // projection of a wrench onto it, per joint kind. Private to modyn (compile,
-// the loop closures and the algorithms include it); every switch lists each
-// JointType with no `default:`.
+// the loop closures and the algorithms include it). The placement switches on
+// the kind (the axis-aligned kinds have their own kernels), the rest on the
+// family, which is all they depend on; no switch has a `default:`.
 //
 // Conventions: S maps the joint's rates to the twist of the child body
 // relative to the parent, in child-body axes at the child origin, as a spatial
@@ -77,49 +78,37 @@ inline bool placement(JointType t, const Vector3& ax, double pitch, const Transf
 
 // Column k of S (k < nvOf(t)).
 inline Motion subspaceColumn(JointType t, const Vector3& ax, double pitch, int k) {
-  switch (t) {
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
+  switch (family(t)) {
+    case JointFamily::None:
+      return Motion::Zero();
+    case JointFamily::Revolute:
       return Motion(Vector3::Zero(), ax);
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
+    case JointFamily::Prismatic:
       return Motion(ax, Vector3::Zero());
-    case JointType::Screw:
+    case JointFamily::Screw:
       return Motion(ax * pitch, ax);
-    case JointType::FreeFlyer: {
+    case JointFamily::Free: {
       Vector6 e = Vector6::Zero();
       e(k) = 1.0;
       return Motion::FromVector(e);
     }
-    case JointType::Root:
-      return Motion::Zero();
   }
   return Motion::Zero();
 }
 
 // S * qdot.
 inline Motion velocity(JointType t, const Vector3& ax, double pitch, const double* qd) {
-  switch (t) {
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
-      return Motion(Vector3::Zero(), ax * qd[0]);
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
-      return Motion(ax * qd[0], Vector3::Zero());
-    case JointType::Screw:
-      return Motion(ax * (pitch * qd[0]), ax * qd[0]);
-    case JointType::FreeFlyer:
-      return Motion(Vector3(qd[0], qd[1], qd[2]), Vector3(qd[3], qd[4], qd[5]));
-    case JointType::Root:
+  switch (family(t)) {
+    case JointFamily::None:
       return Motion::Zero();
+    case JointFamily::Revolute:
+      return Motion(Vector3::Zero(), ax * qd[0]);
+    case JointFamily::Prismatic:
+      return Motion(ax * qd[0], Vector3::Zero());
+    case JointFamily::Screw:
+      return Motion(ax * (pitch * qd[0]), ax * qd[0]);
+    case JointFamily::Free:
+      return Motion(Vector3(qd[0], qd[1], qd[2]), Vector3(qd[3], qd[4], qd[5]));
   }
   return Motion::Zero();
 }
@@ -127,29 +116,23 @@ inline Motion velocity(JointType t, const Vector3& ax, double pitch, const doubl
 // tau = S^T f (writes nvOf(t) entries).
 inline void projectForce(JointType t, const Vector3& ax, double pitch, const Force& f,
                          double* tau) {
-  switch (t) {
-    case JointType::RevoluteX:
-    case JointType::RevoluteY:
-    case JointType::RevoluteZ:
-    case JointType::Revolute:
+  switch (family(t)) {
+    case JointFamily::None:
+      return;
+    case JointFamily::Revolute:
       tau[0] = ax.dot(f.n);
       return;
-    case JointType::PrismaticX:
-    case JointType::PrismaticY:
-    case JointType::PrismaticZ:
-    case JointType::Prismatic:
+    case JointFamily::Prismatic:
       tau[0] = ax.dot(f.f);
       return;
-    case JointType::Screw:
+    case JointFamily::Screw:
       tau[0] = pitch * ax.dot(f.f) + ax.dot(f.n);
       return;
-    case JointType::FreeFlyer:
+    case JointFamily::Free:
       for (int k = 0; k < 3; ++k) {
         tau[k] = f.f(k);
         tau[3 + k] = f.n(k);
       }
-      return;
-    case JointType::Root:
       return;
   }
 }
