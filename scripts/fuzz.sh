@@ -53,12 +53,13 @@ for t in "${TARGETS[@]}"; do
 done
 
 # The library is instrumented too (MODYN_BUILD_FUZZ adds coverage and the
-# sanitizers to everything); nothing else is built. -O1: about twice the
+# sanitizers to everything); nothing else is built (the tool's directory is
+# configured for its parsers library, which the JSON targets link). -O1: about twice the
 # executions per second of -O0, and line numbers stay usable.
 mkdir -p "$BUILD"
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_BUILD_FUZZ=ON -DMODYN_BUILD_TESTS=OFF \
-  -DMODYN_BUILD_TOOLS=OFF -DMODYN_BUILD_EXAMPLES=OFF -DMODYN_BUILD_BENCH=OFF \
+  -DMODYN_BUILD_TOOLS=ON -DMODYN_BUILD_EXAMPLES=OFF -DMODYN_BUILD_BENCH=OFF \
   -DMODYN_BUILD_PYTHON=OFF > "$BUILD/configure.log" || { cat "$BUILD/configure.log"; exit 1; }
 cmake --build "$BUILD" -j "$JOBS" --target "${TARGETS[@]}"
 [[ $BUILD_ONLY == 1 ]] && exit 0
