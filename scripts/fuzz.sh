@@ -75,7 +75,10 @@ for t in "${TARGETS[@]}"; do
   work="$BUILD/corpus/$t"
   artifacts="$BUILD/artifacts/$t"
   mkdir -p "$work" "$artifacts"
-  common=(-max_len="$MAX_LEN" -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/")
+  # MODYN_FUZZ_SEED (default 0: libFuzzer picks one): a fixed seed with --runs
+  # makes a run repeatable, as CI's smoke run is.
+  common=(-max_len="$MAX_LEN" -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/"
+          -seed="${MODYN_FUZZ_SEED:-0}")
   dict="fuzz/dict/${t#fuzz_}.dict"
   [[ -f "$dict" ]] && common+=(-dict="$dict")
 

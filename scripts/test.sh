@@ -10,7 +10,7 @@
 #   MODYN_STYLE=0          skip the style checks
 #   MODYN_TIDY=1           also run clang-tidy on the changed files (slow; off by default)
 #   MODYN_SANITIZE_PASS=0  skip the sanitizer pass
-#   MODYN_FUZZ_SECONDS=S   seconds of fuzzing per fuzz target (default 0: skipped)
+#   MODYN_FUZZ_RUNS=N      executions per fuzz target, seed 1 (default 2000; 0 skips)
 #   MODYN_BUILD_DIR=dir    Release build directory (default build)
 set -euo pipefail
 
@@ -86,12 +86,13 @@ if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
     ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
 fi
 
-# Off by default in this landing: scripts/fuzz.sh and the two JSON targets
-# have not had a verified run yet (see the hardening issue's note).
-FUZZ_SECONDS="${MODYN_FUZZ_SECONDS:-0}"
-if [[ "$FUZZ_SECONDS" != "0" ]]; then
-  phase "fuzz: every fuzz/fuzz_*.cpp target for $FUZZ_SECONDS s, after its regression inputs"
-  MODYN_JOBS="$JOBS" bash scripts/fuzz.sh --time "$FUZZ_SECONDS"
+# A repeatable smoke run of every fuzz target: a fixed seed and a fixed number
+# of executions from the seed corpus (MODYN_FUZZ_RUNS=0 skips it). Campaigns are
+# scripts/fuzz.sh --time S or --runs N with a random seed.
+FUZZ_RUNS="${MODYN_FUZZ_RUNS:-2000}"
+if [[ "$FUZZ_RUNS" != "0" ]]; then
+  phase "fuzz: every fuzz/fuzz_*.cpp target for $FUZZ_RUNS runs (seed 1), after its regression inputs"
+  MODYN_JOBS="$JOBS" MODYN_FUZZ_SEED=1 bash scripts/fuzz.sh --runs "$FUZZ_RUNS"
 fi
 
 phase "all passed in $((SECONDS - START)) s"
