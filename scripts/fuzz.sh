@@ -4,11 +4,13 @@
 # saved regression inputs (fuzz/regressions/<target>/) and fuzz each target in
 # turn, starting from its seed corpus (fuzz/corpus/<target>/).
 #
-#   scripts/fuzz.sh [--time SECONDS | --runs N] [--build-only] [TARGET ...]
+#   scripts/fuzz.sh [--time SECONDS | --runs N] [--build-only | --no-configure] [TARGET ...]
 #
-#   --time S      fuzz each target for S seconds (default 10)
-#   --runs N      fuzz each target for N executions instead
-#   --build-only  configure and build, do not run
+#   --time S        fuzz each target for S seconds (default 10)
+#   --runs N        fuzz each target for N executions instead
+#   --build-only    configure and build, do not run
+#   --no-configure  use the build directory as it is configured (scripts/test.sh's
+#                   sanitizer build, configured with MODYN_BUILD_FUZZ=ON and clang)
 #   TARGET        only these targets (default: every fuzz/fuzz_*.cpp)
 #
 # Environment:
@@ -29,13 +31,15 @@ JOBS="${MODYN_JOBS:-2}"
 TIME=10
 RUNS=""
 BUILD_ONLY=0
+CONFIGURE=1
 TARGETS=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --time) TIME="$2"; shift 2 ;;
     --runs) RUNS="$2"; shift 2 ;;
     --build-only) BUILD_ONLY=1; shift ;;
-    -h|--help) sed -n '2,21p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --no-configure) CONFIGURE=0; shift ;;
+    -h|--help) sed -n '2,23p' "${BASH_SOURCE[0]}"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) TARGETS+=("$1"); shift ;;
   esac
@@ -56,11 +60,16 @@ done
 # sanitizers to everything); nothing else is built (the tool's directory is
 # configured for its parsers library, which the JSON targets link). -O1: about twice the
 # executions per second of -O0, and line numbers stay usable.
-mkdir -p "$BUILD"
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_BUILD_FUZZ=ON -DMODYN_BUILD_TESTS=OFF \
-  -DMODYN_BUILD_TOOLS=ON -DMODYN_BUILD_EXAMPLES=OFF -DMODYN_BUILD_BENCH=OFF \
-  -DMODYN_BUILD_PYTHON=OFF > "$BUILD/configure.log" || { cat "$BUILD/configure.log"; exit 1; }
+if [[ $CONFIGURE == 1 ]]; then
+  mkdir -p "$BUILD"
+  cmake -S . -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_BUILD_FUZZ=ON -DMODYN_BUILD_TESTS=OFF \
+    -DMODYN_BUILD_TOOLS=ON -DMODYN_BUILD_EXAMPLES=OFF -DMODYN_BUILD_BENCH=OFF \
+    -DMODYN_BUILD_PYTHON=OFF > "$BUILD/configure.log" || { cat "$BUILD/configure.log"; exit 1; }
+elif [[ ! -f "$BUILD/build.ninja" ]]; then
+  echo "fuzz.sh: --no-configure, but $BUILD is not a configured build directory" >&2
+  exit 2
+fi
 cmake --build "$BUILD" -j "$JOBS" --target "${TARGETS[@]}"
 [[ $BUILD_ONLY == 1 ]] && exit 0
 

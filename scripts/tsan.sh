@@ -14,7 +14,7 @@ BUILD="${MODYN_TSAN_BUILD_DIR:-build-tsan}"
 JOBS="${MODYN_JOBS:-2}"
 
 mkdir -p "$BUILD"
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_CXX_FLAGS="-fsanitize=thread" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=thread" \
   -DMODYN_BUILD_TOOLS=OFF -DMODYN_BUILD_EXAMPLES=OFF -DMODYN_BUILD_BENCH=OFF \
