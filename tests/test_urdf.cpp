@@ -652,16 +652,19 @@ std::string chain(int n) {
   return x + "</robot>";
 }
 
+// A 10,000-joint chain (no recursion anywhere: compile() keeps its own stack)
+// loads and evaluates; the tip of a straight chain of 0.1 m links is at n/10 m.
 TEST(UrdfErrors, TreeDepthIsBounded) {
-  auto robot = loadUrdfString(chain(300));
-  EXPECT_EQ(robot->model().nq, 300);
+  const int n = 10000;
+  auto robot = loadUrdfString(chain(n));
+  EXPECT_EQ(robot->model().nq, n);
   Data d(robot->model());
   const Transform& tip =
-      framePlacement(robot->model(), d, VectorX::Zero(300), robot->model().frameId("l300"));
-  EXPECT_NEAR(tip.p.z(), 30.0, 1e-12);
-  const Failure f = parseFailure(chain(301));
-  EXPECT_EQ(f.line, 302) << f.message;
-  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"),
+      framePlacement(robot->model(), d, VectorX::Zero(n), robot->model().frameId("l10000"));
+  EXPECT_NEAR(tip.p.z(), 1000.0, 1e-9);
+  const Failure f = parseFailure(chain(20001));
+  EXPECT_EQ(f.line, 20002) << f.message;
+  EXPECT_NE(f.message.find("the link tree is deeper than 20000 joints at joint 'j20001'"),
             std::string::npos)
       << f.message;
 }
@@ -670,15 +673,15 @@ TEST(UrdfErrors, TreeDepthIsBounded) {
 // fails in the time tinyxml2 takes to parse it): a later element's error is
 // not reached, and the joints may come in any order.
 TEST(UrdfErrors, TreeDepthIsCheckedBeforeTheElementsAreRead) {
-  std::string x = chain(400);
+  std::string x = chain(20100);
   x.insert(x.size() - std::string("</robot>").size(),
            "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");
   const Failure f = parseFailure(x);
-  EXPECT_EQ(f.line, 302) << f.message;
-  EXPECT_NE(f.message.find("the link tree is deeper than 300 joints at joint 'j301'"),
+  EXPECT_EQ(f.line, 20002) << f.message;
+  EXPECT_NE(f.message.find("the link tree is deeper than 20000 joints at joint 'j20001'"),
             std::string::npos)
       << f.message;
-  // A chain of 300 with the bad element: that element's own error.
+  // A short chain with the bad element: that element's own error.
   std::string ok = chain(300);
   ok.insert(ok.size() - std::string("</robot>").size(),
             "<link name=\"late\"><inertial><mass value=\"heavy\"/></inertial></link>\n");

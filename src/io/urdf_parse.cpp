@@ -19,9 +19,10 @@ using tinyxml2::XMLAttribute;
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
 
-// Deepest link tree accepted: compile() walks the tree recursively, and under
-// AddressSanitizer its stack overflows near 550 levels of URDF joints.
-constexpr int kMaxTreeDepth = 300;
+// Deepest link tree accepted. Nothing in modyn walks the tree recursively any
+// more (compile() keeps an explicit stack); the bound keeps a hostile file's
+// cost in check at twice the deepest chain the tests evaluate (10,000 joints).
+constexpr int kMaxTreeDepth = 20000;
 
 // A <transmission> as written; applied to its joint once all joints are read.
 struct UrdfTransmission {

@@ -5,6 +5,8 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 
@@ -134,15 +136,28 @@ ojson infoJson(const Model& m) {
   return j;
 }
 
-void printTree(const Model& m, const std::vector<std::vector<int>>& children, int b, int depth,
-               std::ostream& out) {
-  out << std::string(static_cast<size_t>(2 + 2 * depth), ' ') << m.body_names[b];
-  if (b == 0)
-    out << "  (world)";
-  else
-    out << "  <- " << m.joint_names[b] << " (" << toString(m.joint_type[b]) << ")";
-  out << "  mass " << num(m.inertia[b].mass) << "\n";
-  for (int c : children[static_cast<size_t>(b)]) printTree(m, children, c, depth + 1, out);
+// The body tree, one line per body, indented by its depth. Deep chains (a
+// 10,000-joint one) are printed with an explicit stack, and their indentation
+// stops at kMaxIndentDepth levels, where the line says its depth instead.
+constexpr int kMaxIndentDepth = 24;
+
+void printTree(const Model& m, const std::vector<std::vector<int>>& children, std::ostream& out) {
+  std::vector<std::pair<int, int>> todo{{0, 0}};  // (body, depth)
+  while (!todo.empty()) {
+    const auto [b, depth] = todo.back();
+    todo.pop_back();
+    out << std::string(static_cast<size_t>(2 + 2 * std::min(depth, kMaxIndentDepth)), ' ');
+    if (depth > kMaxIndentDepth) out << "[depth " << depth << "] ";
+    out << m.body_names[b];
+    if (b == 0)
+      out << "  (world)";
+    else
+      out << "  <- " << m.joint_names[b] << " (" << toString(m.joint_type[b]) << ")";
+    out << "  mass " << num(m.inertia[b].mass) << "\n";
+    const auto& kids = children[static_cast<size_t>(b)];
+    for (size_t k = kids.size(); k-- > 0;)
+      todo.emplace_back(kids[k], depth + 1);  // first child on top
+  }
 }
 
 void infoText(const Model& m, std::ostream& out) {
@@ -186,7 +201,7 @@ void infoText(const Model& m, std::ostream& out) {
   printTable(rows, out);
 
   out << "\ntree:\n";
-  printTree(m, childrenOf(m), 0, 0, out);
+  printTree(m, childrenOf(m), out);
 
   if (!m.couplings.empty()) {
     out << "\ncoupled joints (no coordinate of their own):\n";
