@@ -3,6 +3,9 @@
 // export to YAML and URDF.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
 #include "support/random_assembly.hpp"
@@ -352,7 +355,8 @@ aim:
 // of the link module being turned by Rz(t) about its own z axis (mate(t) =
 // Rz(t) mate(0), its own inverse): built the second way, with a copy of the
 // link module per instance and no turns, the two models are the same.
-void expectTurnsAreRotatedPorts(const Catalogue& cat, const AssemblySpec& spec, std::mt19937_64& rng) {
+void expectTurnsAreRotatedPorts(const Catalogue& cat, const AssemblySpec& spec,
+                                std::mt19937_64& rng) {
   Catalogue cat2 = cat;
   AssemblySpec spec2 = spec;
   spec2.aim_turn.setZero(spec.rows(), spec.cols());
@@ -394,7 +398,8 @@ TEST(ModularModel, TurnedModulesAreRotatedPorts) {
   expectTurnsAreRotatedPorts(cat, spec, rng);
   for (int k = 0; k < 20; ++k) {
     const test::RandomAssembly ra = test::randomAssembly(rng, 1 + k % 8);
-    if (ra.spec.aim_turn.cwiseAbs().maxCoeff() > 0.0) expectTurnsAreRotatedPorts(ra.catalogue, ra.spec, rng);
+    if (ra.spec.aim_turn.cwiseAbs().maxCoeff() > 0.0)
+      expectTurnsAreRotatedPorts(ra.catalogue, ra.spec, rng);
   }
 }
 
@@ -413,7 +418,8 @@ aim:
 TEST(ModularModel, TurnedModuleInTheAssemblyFile) {
   const std::string& head = kPlateYawExtension;
   const Catalogue cat = loadCatalogue(modelPath("modules_catalog.yaml"));
-  const AssemblySpec spec = loadAssemblyString(head + "  - [[1, 90]]\n  - [[-1, -45]]\n", "turned_assembly.yaml");
+  const AssemblySpec spec =
+      loadAssemblyString(head + "  - [[1, 90]]\n  - [[-1, -45]]\n", "turned_assembly.yaml");
   EXPECT_EQ(spec.aim(0, 0), 1);
   EXPECT_EQ(spec.aim(1, 0), -1);
   EXPECT_NEAR(spec.aim_turn(0, 0), M_PI / 2, 1e-15);
@@ -427,12 +433,15 @@ TEST(ModularModel, TurnedModuleInTheAssemblyFile) {
   // the link after it as a joint angle would: ext(q) turned = ext(q + t) plain,
   // where t is the sum of both turns (the child's is seen from the other side).
   auto turned = assemble(cat, spec);
-  auto plain = assemble(cat, loadAssemblyString(head + "  - [1]\n  - [1]\n", "plain_assembly.yaml"));
+  auto plain =
+      assemble(cat, loadAssemblyString(head + "  - [1]\n  - [1]\n", "plain_assembly.yaml"));
   Data a(turned->model()), b(plain->model());
   for (const double q : {-1.0, 0.0, 0.6}) {
-    const Transform Ta = framePlacement(turned->model(), a, VectorX::Constant(1, q), turned->model().frameId("ext"));
+    const Transform Ta =
+        framePlacement(turned->model(), a, VectorX::Constant(1, q), turned->model().frameId("ext"));
     const Transform Tb =
-        framePlacement(plain->model(), b, VectorX::Constant(1, q + M_PI / 2 - M_PI / 4), plain->model().frameId("ext"));
+        framePlacement(plain->model(), b, VectorX::Constant(1, q + M_PI / 2 - M_PI / 4),
+                       plain->model().frameId("ext"));
     EXPECT_TRUE(Ta.isApprox(Tb, 1e-14)) << q;
   }
 }
@@ -474,4 +483,27 @@ TEST(ModularModel, ReversedJointModule) {
   EXPECT_TRUE(
       framePlacement(robot->model(), a, q, robot->model().frameId("ext"))
           .isApprox(framePlacement(normal->model(), b, q, normal->model().frameId("ext")), 1e-15));
+}
+
+// The command-line tool tells assembly files from model files by their 'aim'
+// key; a model file without the word is not parsed a second time for it.
+TEST(ModularAssemblyFile, IsRecognisedByItsAimKey) {
+  const std::string models = std::string(MODYN_SOURCE_DIR) + "/models/";
+  EXPECT_TRUE(modular::isAssemblyFile(models + "modular_6dof_assembly.yaml"));
+  EXPECT_TRUE(modular::isAssemblyFile(models + "two_branch_aim_assembly.yaml"));
+  EXPECT_FALSE(modular::isAssemblyFile(models + "palletizer.yaml"));
+  EXPECT_FALSE(modular::isAssemblyFile(models + "modules_catalog.yaml"));
+  const auto dir = std::filesystem::temp_directory_path() / "modyn_is_assembly";
+  std::filesystem::create_directories(dir);
+  const auto check = [&](const std::string& text, bool expected) {
+    const std::string path = (dir / "f.yaml").string();
+    std::ofstream(path) << text;
+    EXPECT_EQ(modular::isAssemblyFile(path), expected) << text;
+  };
+  check("{name: x, catalog: c.yaml, aim: [[1]]}\n", true);  // flow style
+  check("\"aim\": [[1]]\n", true);                          // quoted key
+  check("name: aim\ncomponents: []\n", false);              // the word, not the key
+  check("name: x\nnotes: {claim: 1}\n", false);             // a longer word
+  check("name: x\nnotes: \"aim: not a key\"\n", false);     // a key inside a string: parsed, no aim
+  std::filesystem::remove_all(dir);
 }

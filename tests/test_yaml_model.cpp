@@ -515,6 +515,17 @@ TEST(YamlErrors, UnknownComponentOrConnectorInConnect) {
               "a 'connect' end must be a word");
 }
 
+// A large model's "unknown component" message lists the first kMaxListed
+// names and says how many more there are, instead of all 60.
+TEST(YamlErrors, UnknownComponentListIsCapped) {
+  std::string text = "name: many\ncomponents:\n  - {name: base, type: base}\n";
+  for (int k = 0; k < 59; ++k) text += "  - {name: f" + std::to_string(k) + ", type: fixed}\n";
+  text += "connect:\n  - [base, nothere]\n";
+  expectError(text, 64,
+              "components: base, f0, f1, f2, f3, f4, f5, f6, f7, f8, f9, f10, f11, "
+              "f12, f13, f14, f15, f16, f17, f18, ... (40 more)");
+}
+
 TEST(YamlErrors, ConnectErrorsFromTheModel) {
   // Two A connectors, and a connection made twice: connect()'s ModelError at the entry's line.
   expectError(replaced(kPendulum, "  - [base, r1, arm]\n",

@@ -30,7 +30,9 @@ std::string describeNode(const YAML::Node& n) {
 
 std::string joinList(const std::vector<std::string>& items) {
   std::string s;
-  for (const auto& i : items) s.append(s.empty() ? "" : ", ").append(i);
+  const size_t shown = std::min(items.size(), kMaxListed);
+  for (size_t k = 0; k < shown; ++k) s.append(k == 0 ? "" : ", ").append(items[k]);
+  if (items.size() > shown) s.append(", ... (" + std::to_string(items.size() - shown) + " more)");
   return s;
 }
 

@@ -32,6 +32,9 @@ std::string describeNode(const YAML::Node& n);
 // "did you mean 'mass'? " when one of `valid` is within a small edit distance.
 std::string suggestion(const std::string& word, const std::vector<std::string>& valid);
 std::string joinList(const std::vector<std::string>& items);
+// joinList shows at most this many items, then "... (N more)": a message about
+// a 10,000-component model stays one readable line.
+inline constexpr size_t kMaxListed = 20;
 // A scalar written without quotes (a quoted "1" is text, not a number).
 bool isPlainScalar(const YAML::Node& n);
 // The deepest nesting of collections in `text` and its 1-based line, or the

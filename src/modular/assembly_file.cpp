@@ -1,6 +1,7 @@
 // The assembly-file reader (docs/modular.md#the-assembly-file).
 #include "modyn/modular/assembly_file.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -162,9 +163,32 @@ AssemblySpec loadAssembly(const std::string& path) {
   return loadAssemblyString(io::readTextFile(path), path);
 }
 
+namespace {
+
+// Whether `text` may have a key "aim" anywhere: the word aim (possibly quoted)
+// followed by a colon. A file without one is no assembly, and a large model
+// file need not be parsed a second time to learn that.
+bool mayHaveAimKey(const std::string& text) {
+  for (size_t at = text.find("aim"); at != std::string::npos; at = text.find("aim", at + 1)) {
+    const auto word = [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    };
+    if (at > 0 && word(text[at - 1])) continue;
+    size_t k = at + 3;
+    if (k < text.size() && (text[k] == '"' || text[k] == '\'')) ++k;
+    while (k < text.size() && (text[k] == ' ' || text[k] == '\t')) ++k;
+    if (k < text.size() && text[k] == ':') return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 bool isAssemblyFile(const std::string& path) {
   try {
-    const YAML::Node root = YAML::Load(io::readTextFile(path));
+    const std::string text = io::readTextFile(path);
+    if (!mayHaveAimKey(text)) return false;
+    const YAML::Node root = YAML::Load(text);
     return root.IsMap() && root["aim"].IsDefined();
   } catch (const std::exception&) {
     return false;  // not YAML, or unreadable: not an assembly file

@@ -57,9 +57,11 @@ std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options) {
   try {
     robot = loadModel(options.path, load);
   } catch (const ModelError& e) {
-    // ParseErrors already start with "file:line: "; model errors name the
-    // component, so add the file.
-    throw InputError(options.path + ": invalid model: " + e.what());
+    // The readers place most model errors at "file:line: " already; the others
+    // name the component, so add the file.
+    const std::string what = e.what();
+    if (what.rfind(options.path + ":", 0) == 0) throw InputError(what);
+    throw InputError(options.path + ": invalid model: " + what);
   }
   for (const std::string& w : robot->model().warnings)
     std::cerr << "modyn: warning: " << options.path << ": " << w << "\n";

@@ -249,8 +249,12 @@ def case_errors():
     states_err({"joint_names": "shoulder_pan_joint", "states": []}, "'joint_names' must be an array")
     states_err({"joint_names": names[:5] + [3], "states": []}, "joint_names[5] must be a string")
     # The strict option rejects romeo_small's non-physical inertias.
-    expect_error(["info", robot_path("romeo_small"), "--strict-inertia"], "romeo_small.urdf",
+    # The reader places it at its line, and the file is named once.
+    romeo = robot_path("romeo_small")
+    expect_error(["info", romeo, "--strict-inertia"], f"modyn: error: {romeo}:392: link 'RShoulderYawLink'",
                  "triangle inequality")
+    p = run(["info", romeo, "--strict-inertia"], expect_ok=False)
+    check(p.stderr.count("romeo_small.urdf") == 1, f"the file is named more than once: {p.stderr!r}")
     # An empty list of states is valid.
     out = json.loads(run(["compute", ur5, "--frame", "tool0", "--states", write("none.json", {"states": []})]).stdout)
     check(out == {"joint_names": names, "frame": "tool0", "states": []}, f"empty states: {out}")
