@@ -79,19 +79,19 @@ void propagateUp(const Model& model, const Data& data, int body, ForceColumns F,
 }  // namespace
 
 VectorX inertialParameters(const Model& model) {
-  VectorX pi(10 * (model.nbodies - 1));
+  VectorX pi(10 * Eigen::Index{model.nbodies - 1});
   for (int i = 1; i < model.nbodies; ++i)
-    pi.segment<10>(10 * (i - 1)) = model.inertia[i].parameters();
+    pi.segment<10>(10 * Eigen::Index{i - 1}) = model.inertia[i].parameters();
   return pi;
 }
 
 void setInertialParameters(Model& model, const VectorX& pi) {
-  if (pi.size() != 10 * (model.nbodies - 1))
+  if (pi.size() != 10 * Eigen::Index{model.nbodies - 1})
     throw ArgumentError("setInertialParameters: expected " +
                         std::to_string(10 * (model.nbodies - 1)) + " parameters, got " +
                         std::to_string(pi.size()));
   for (int i = 1; i < model.nbodies; ++i)
-    model.inertia[i] = Inertia::FromParameters(pi.segment<10>(10 * (i - 1)));
+    model.inertia[i] = Inertia::FromParameters(pi.segment<10>(10 * Eigen::Index{i - 1}));
 }
 
 const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q,
@@ -109,7 +109,7 @@ const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorR
   Y.setZero();
   for (int i = 1; i < model.nbodies; ++i) {
     Matrix6x10 F = bodyRegressor(data.v[i], data.a[i]);
-    propagateUp(model, data, i, F, Y.middleCols<10>(10 * (i - 1)));
+    propagateUp(model, data, i, F, Y.middleCols<10>(10 * Eigen::Index{i - 1}));
   }
   if (coupled) detail::foldRows(model, data, data.Y_tree, data.Y);
   return data.Y;
@@ -164,6 +164,7 @@ BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, i
   const MatrixX R2 = R.rightCols(np - r);
   const MatrixX G = R1.triangularView<Eigen::Upper>().solve(R2);
   std::vector<std::pair<int, int>> indep;  // (column, position among pivots)
+  indep.reserve(static_cast<size_t>(r));
   for (int k = 0; k < r; ++k) indep.emplace_back(perm(k), k);
   std::sort(indep.begin(), indep.end());
   bp.K = MatrixX::Zero(r, np);

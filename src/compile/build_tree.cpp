@@ -84,13 +84,13 @@ class TreeBuilder {
   void addWorld(Base& base) {
     model_.parent.push_back(-1);
     model_.joint_type.push_back(JointType::Root);
-    model_.axis.push_back(Vector3::Zero());
+    model_.axis.emplace_back(Vector3::Zero());
     model_.pitch.push_back(0.0);
     model_.placement.push_back(Transform::Identity());
     model_.inertia.push_back(Inertia::Zero());
     model_.nq_joint.push_back(0);
     model_.nv_joint.push_back(0);
-    model_.joint_names.push_back("");
+    model_.joint_names.emplace_back();
     model_.body_names.push_back(base.fullName());
     model_.limits.push_back({});
     pushDriveDefaults();
@@ -112,7 +112,7 @@ class TreeBuilder {
     }
   }
 
-  bool visited(const Component* c) const { return visited_.count(c) != 0; }
+  bool visited(const Component* c) const { return visited_.contains(c); }
 
  private:
   struct Pending {
@@ -126,7 +126,7 @@ class TreeBuilder {
     for (Connector* child : out.resolve().peers()) children_.push_back({child, body, bodyTout});
   }
   void flushChildren() {
-    for (auto it = children_.rbegin(); it != children_.rend(); ++it) stack_.push_back(*it);
+    stack_.insert(stack_.end(), children_.rbegin(), children_.rend());
     children_.clear();
   }
 

@@ -58,7 +58,7 @@ std::vector<Component*> collectComponents(Base& base, const CompileOptions& opti
             *c);
 
   for (const Component* e : options.expected) {
-    if (e->kind() == ComponentKind::Assembly || seen.count(e) != 0) continue;
+    if (e->kind() == ComponentKind::Assembly || seen.contains(e)) continue;
     throw ModelError(e->describe() + " is not connected to " + base.describe() +
                          "; connect it or remove it from the model",
                      *e);

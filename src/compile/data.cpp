@@ -25,7 +25,7 @@ Data::Data(const Model& model)
       u(VectorX::Zero(model.nv)),
       ddq(VectorX::Zero(model.nv)),
       dtau_dparam(VectorX::Zero(model.nv)),
-      Jparam(Matrix6X::Zero(6, 9 * (model.nbodies - 1))) {
+      Jparam(Matrix6X::Zero(6, 9 * Eigen::Index{model.nbodies - 1})) {
   if (!model.hasCouplings()) return;
   const int nt = model.nv_tree;
   q_tree = VectorX::Zero(model.nq_tree);

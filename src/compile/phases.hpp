@@ -48,8 +48,8 @@ void buildTree(Base& base, const std::vector<Component*>& components, const Comp
 
 // Phase 2b: loops of the connecting rods, matching of dependent joints to
 // them, and the order of solution (loops in `loops` are in that order).
-void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods, const std::vector<int>& dependent,
-                  std::vector<PendingLoop>& loops);
+void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
+                  const std::vector<int>& dependent, std::vector<PendingLoop>& loops);
 
 // Phase 3: the couplings by name (options.mimics) turned into bodies.
 void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimics,
@@ -58,10 +58,12 @@ void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimic
 // Phase 4: couplings resolved (chains to their independent joint, cycles and
 // joint kinds checked), q/v indices (independent coordinates first), support
 // paths.
-void finalizeModel(Model& model, const std::vector<PendingCoupling>& couplings, const std::vector<int>& dependent);
+void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending,
+                   const std::vector<int>& dependent);
 
 // Phase 5: Model::loops from the analysis; rod lengths not given are taken and
 // the branch of each closure chosen at the initial configuration (q = 0).
-void setUpLoops(Model& model, const std::vector<PendingRod>& rods, const std::vector<PendingLoop>& loops);
+void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
+                const std::vector<PendingLoop>& loops);
 
 }  // namespace modyn::detail

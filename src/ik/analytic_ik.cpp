@@ -208,8 +208,8 @@ std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame) {
     const std::lock_guard<std::mutex> lock(r.mutex);
     entries = r.entries;
   }
-  for (auto it = entries.rbegin(); it != entries.rend(); ++it)
-    if (auto s = tryBuild(it->factory, model, frame)) return s;
+  for (size_t k = entries.size(); k-- > 0;)  // the newest registration first
+    if (auto s = tryBuild(entries[k].factory, model, frame)) return s;
   if (auto s = tryBuild(makeUrIk, model, frame)) return s;
   if (auto s = tryBuild(makePieperIk, model, frame)) return s;
   return nullptr;

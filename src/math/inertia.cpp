@@ -49,9 +49,10 @@ std::string checkInertia(double mass, const Matrix3& I, double tol) {
   }
   if (!I.allFinite()) return "inertia tensor has non-finite entries";
   const double scale = std::max(1.0, I.cwiseAbs().maxCoeff());
-  if ((I - I.transpose()).cwiseAbs().maxCoeff() > tol * scale) return "inertia tensor is not symmetric";
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > tol * scale)
+    return "inertia tensor is not symmetric";
   const Eigen::SelfAdjointEigenSolver<Matrix3> es(I, Eigen::EigenvaluesOnly);
-  const Vector3 e = es.eigenvalues();  // ascending
+  const Vector3& e = es.eigenvalues();  // ascending
   if (mass > 0.0 && e(0) <= 0.0 && I.cwiseAbs().maxCoeff() > 0.0) {
     os << "inertia tensor is not positive definite (principal moments " << e(0) << ", " << e(1)
        << ", " << e(2) << ")";
