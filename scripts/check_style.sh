@@ -4,10 +4,12 @@
 #
 #   scripts/check_style.sh [--all] [--write-tidy-baseline]
 #
-# By default both look only at what changed since the commit recorded in
-# scripts/style-baseline (committed, staged, unstaged and new files): most
-# files of that commit predate the checks, and clang-tidy over every file takes
-# about 12 CPU-minutes. clang-format: every changed .cpp/.hpp must be formatted.
+# By default each looks only at what changed since its baseline commit
+# (committed, staged, unstaged and new files): clang-format since the commit in
+# scripts/style-baseline (most files of that commit predate the checks),
+# clang-tidy since the commit in scripts/tidy-baseline (at which every
+# translation unit was analysed and found clean; all of them take about 12
+# CPU-minutes). clang-format: every changed .cpp/.hpp must be formatted.
 # clang-tidy: the changed .cpp files of src/ and tools/ and those that directly include a
 # changed header of include/, src/ or tools/ are analysed; a finding not listed
 # in scripts/clang-tidy-baseline.txt fails (findings are matched by file, check
@@ -16,7 +18,8 @@
 #   --write-tidy-baseline  analyse every file and record its findings as the baseline
 #
 # Environment: MODYN_JOBS=N (default 2) parallel clang-tidy processes;
-# MODYN_TIDY_BUILD_DIR=dir (default build-tidy) for the compile database.
+# MODYN_TIDY=0 skips clang-tidy; MODYN_TIDY_BUILD_DIR=dir (default build-tidy)
+# for the compile database.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -40,17 +43,29 @@ for tool in clang-format clang-tidy; do
   fi
 done
 
+# The commit recorded in $1 (a scripts/ file), which must be in this clone.
+baseOf() {
+  local base
+  base="$(grep -v '^#' "$1" | head -1)"
+  if ! git cat-file -e "$base^{commit}" 2>/dev/null; then
+    echo "check_style.sh: baseline commit $base ($1) is not in this clone" \
+      "(a shallow clone?); fetch the history or run with --all" >&2
+    return 1
+  fi
+  echo "$base"
+}
+# The files changed since commit $1, including new files.
+changedSince() {
+  { git diff --name-only --diff-filter=d "$1" --; git ls-files --others --exclude-standard; } | sort -u
+}
 if [[ $ALL == 1 ]]; then
   mapfile -t changed < <(git ls-files)
+  tidy_changed=("${changed[@]}")
 else
-  base="$(grep -v '^#' scripts/style-baseline | head -1)"
-  if ! git cat-file -e "$base^{commit}" 2>/dev/null; then
-    echo "check_style.sh: baseline commit $base (scripts/style-baseline) is not in this clone" \
-      "(a shallow clone?); fetch the history or run with --all" >&2
-    exit 1
-  fi
-  mapfile -t changed < <({ git diff --name-only --diff-filter=d "$base" --;
-                           git ls-files --others --exclude-standard; } | sort -u)
+  format_base="$(baseOf scripts/style-baseline)"
+  tidy_base="$(baseOf scripts/tidy-baseline)"
+  mapfile -t changed < <(changedSince "$format_base")
+  mapfile -t tidy_changed < <(changedSince "$tidy_base")
 fi
 sources=()
 for f in "${changed[@]}"; do
@@ -72,8 +87,6 @@ if [[ ${#unformatted[@]} -gt 0 ]]; then
 fi
 echo "clang-format: ${#sources[@]} changed files formatted"
 
-# MODYN_TIDY=0 stops here (scripts/test.sh's default until the clang-tidy
-# baseline of every file is recorded: see docs/building.md).
 if [[ "${MODYN_TIDY:-1}" == "0" ]]; then
   echo "clang-tidy: skipped (MODYN_TIDY=0)"
   exit 0
@@ -84,7 +97,8 @@ units=()
 if [[ $ALL == 1 ]]; then
   mapfile -t units < <(git ls-files 'src/*.cpp' 'tools/*.cpp')
 else
-  for f in "${sources[@]}"; do
+  for f in "${tidy_changed[@]}"; do
+    [[ -f "$f" ]] || continue
     if [[ "$f" =~ ^(src|tools)/.*\.cpp$ ]]; then
       units+=("$f")
     elif [[ "$f" =~ ^(include|src|tools)/.*\.hpp$ ]]; then
