@@ -2,14 +2,14 @@
 # Set up; check formatting and clang-tidy on what changed (scripts/check_style.sh);
 # build everything (Release, -O3) and run the whole test suite; then prove
 # find_package(modyn) works from an install prefix; then build and run the tests
-# again under AddressSanitizer + UndefinedBehaviorSanitizer; then build the fuzz
-# targets and run each for a few seconds (scripts/fuzz.sh).
+# again under AddressSanitizer + UndefinedBehaviorSanitizer (clang), and run each
+# fuzz target of that same build for a few thousand inputs (scripts/fuzz.sh).
 #
 # Environment:
 #   MODYN_JOBS=N           parallel build and test jobs (default 2)
 #   MODYN_STYLE=0          skip the style checks
-#   MODYN_TIDY=1           also run clang-tidy on the changed files (slow; off by default)
-#   MODYN_SANITIZE_PASS=0  skip the sanitizer pass
+#   MODYN_TIDY=0           skip clang-tidy (it analyses the files changed since scripts/tidy-baseline)
+#   MODYN_SANITIZE_PASS=0  skip the sanitizer pass (and the fuzz smoke run, built there)
 #   MODYN_FUZZ_RUNS=N      executions per fuzz target, seed 1 (default 2000; 0 skips)
 #   MODYN_BUILD_DIR=dir    Release build directory (default build)
 set -euo pipefail
@@ -39,9 +39,8 @@ if [[ ! -d ../shared/robots ]]; then
 fi
 
 if [[ "${MODYN_STYLE:-1}" != "0" ]]; then
-  phase "style: clang-format and clang-tidy on the files changed since scripts/style-baseline"
-  # clang-tidy is opt-in (MODYN_TIDY=1) until its baseline covers every file.
-  MODYN_TIDY="${MODYN_TIDY:-0}" bash scripts/check_style.sh
+  phase "style: clang-format and clang-tidy on the files changed since their baselines"
+  MODYN_TIDY="${MODYN_TIDY:-1}" bash scripts/check_style.sh
 fi
 
 # MODYN_REQUIRE_ALL: a missing optional dependency (KDL, MuJoCo, pybind11,
@@ -69,30 +68,40 @@ echo "installed modyn tool: ok"
 PYTHONPATH="$(echo "$TMP"/prefix/lib*/python3/dist-packages)" /usr/bin/python3 -c \
   "import modyn; m = modyn.load('../shared/robots/ur5.urdf').model; assert m.nv == 6; print('installed Python module: ok,', m)"
 
+FUZZ_RUNS="${MODYN_FUZZ_RUNS:-2000}"
 if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
-  # -O1 -g1 without NDEBUG: half the compile time of RelWithDebInfo's -O2 -g,
-  # line numbers in the reports, and Eigen's own assertions (index bounds,
-  # sizes) switched on as a third checker. No Python module there: an
-  # instrumented extension needs the ASan runtime preloaded into python3.
-  phase "configure ASan+UBSan (-O1 -g1, assertions on) in $ASAN_BUILD"
-  cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_BENCH=OFF \
-    -DMODYN_BUILD_PYTHON=OFF -DMODYN_REQUIRE_ALL=ON
+  # One clang build serves the sanitizer tests and the fuzz targets: the
+  # library and the tests get AddressSanitizer, UndefinedBehaviorSanitizer and
+  # libFuzzer's coverage instrumentation (fuzzer-no-link), the fuzz targets link
+  # libFuzzer. clang compiles these files in about 60 % of GCC's time.
+  # -O1 -g1 without NDEBUG: line numbers in the reports, and Eigen's own
+  # assertions (index bounds, sizes) switched on as a third checker. No Python
+  # module there: an instrumented extension needs the ASan runtime preloaded
+  # into python3.
+  phase "configure ASan+UBSan (clang, -O1 -g1, assertions on, fuzz targets) in $ASAN_BUILD"
+  # A directory configured by an earlier test.sh with GCC starts again.
+  if [[ -f "$ASAN_BUILD/CMakeCache.txt" ]] &&
+     ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$ASAN_BUILD/CMakeCache.txt"; then
+    rm -rf "$ASAN_BUILD"
+  fi
+  cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_FUZZ=ON \
+    -DMODYN_BUILD_BENCH=OFF -DMODYN_BUILD_PYTHON=OFF -DMODYN_REQUIRE_ALL=ON
   phase "build (sanitizers)"
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"
   ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1" \
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
     ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
-fi
 
-# A repeatable smoke run of every fuzz target: a fixed seed and a fixed number
-# of executions from the seed corpus (MODYN_FUZZ_RUNS=0 skips it). Campaigns are
-# scripts/fuzz.sh --time S or --runs N with a random seed.
-FUZZ_RUNS="${MODYN_FUZZ_RUNS:-2000}"
-if [[ "$FUZZ_RUNS" != "0" ]]; then
-  phase "fuzz: every fuzz/fuzz_*.cpp target for $FUZZ_RUNS runs (seed 1), after its regression inputs"
-  MODYN_JOBS="$JOBS" MODYN_FUZZ_SEED=1 bash scripts/fuzz.sh --runs "$FUZZ_RUNS"
+  # A repeatable smoke run of every fuzz target: a fixed seed and a fixed number
+  # of executions from the seed corpus (MODYN_FUZZ_RUNS=0 skips it). Campaigns are
+  # scripts/fuzz.sh --time S or --runs N with a random seed.
+  if [[ "$FUZZ_RUNS" != "0" ]]; then
+    phase "fuzz: every fuzz/fuzz_*.cpp target for $FUZZ_RUNS runs (seed 1), after its regression inputs"
+    MODYN_JOBS="$JOBS" MODYN_FUZZ_SEED=1 MODYN_FUZZ_BUILD_DIR="$ASAN_BUILD" \
+      bash scripts/fuzz.sh --no-configure --runs "$FUZZ_RUNS"
+  fi
 fi
 
 phase "all passed in $((SECONDS - START)) s"
