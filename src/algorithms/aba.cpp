@@ -34,6 +34,47 @@ void addArticulatedToParent(Matrix6& parent, const Matrix6& Ia, const Transform&
 // Coupled joints: the articulated-body recursion has no coupling between
 // branches, so solve M ddq = tau - b with M = G^T M_tree G from crba and the
 // bias b = G^T rnea(q, v, 0) (with the external forces) in tree coordinates.
+// Pass 2 for a joint of several coordinates (k = nv_joint, D = S^T IA S is
+// k x k): fills U, Dinv, u of the joint and, unless its parent is the world
+// (returns false then), the articulated inertia Ia and bias pa it passes on.
+// Out of line so that the one-coordinate loop stays small; fixed-capacity
+// temporaries (k <= kMaxJointNv): nothing allocates.
+[[gnu::noinline]] bool articulateJoint(const Model& model, Data& data, int i, ConstVectorRef tau,
+                                       Matrix6& Ia, Vector6& pa) {
+  const int iv = model.idx_v[i];
+  const int k = model.nv_joint[i];
+  const joint::SubspaceMatrix S = detail::jointSubspace(model, i);
+  const joint::SubspaceMatrix Uk = data.IA[i] * S;
+  const JointMatrix D = S.transpose() * Uk;
+  const Eigen::LDLT<JointMatrix> ldlt(D);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0))
+    throw ArgumentError("aba: joint '" + model.joint_names[i] + "' of model '" + model.name +
+                        "' moves no mass in some direction (its articulated inertia is singular)");
+  const JointMatrix Dinv = ldlt.solve(JointMatrix::Identity(k, k));
+  const JointVector uk = tau.segment(iv, k) - S.transpose() * data.pA[i].vector();
+  data.U.middleCols(iv, k) = Uk;
+  data.Dinv[i].topLeftCorner(k, k) = Dinv;
+  data.u.segment(iv, k) = uk;
+  if (model.parent[i] == 0) return false;
+  const joint::SubspaceMatrix UDinv = Uk * Dinv;
+  Ia = data.IA[i] - UDinv * Uk.transpose();
+  pa = data.pA[i].vector() + Ia * data.c[i].vector() + UDinv * uk;
+  return true;
+}
+
+// Pass 3 for a joint of several coordinates: its ddq and its body's acceleration.
+[[gnu::noinline]] void accelerateJoint(const Model& model, Data& data, int i, const Vector6& apv,
+                                       const Motion& ap) {
+  const int iv = model.idx_v[i];
+  const int k = model.nv_joint[i];
+  const joint::SubspaceMatrix Uk = data.U.middleCols(iv, k);
+  const JointVector rhs = data.u.segment(iv, k) - Uk.transpose() * apv;
+  const JointVector ddq = data.Dinv[i].topLeftCorner(k, k) * rhs;
+  data.ddq.segment(iv, k) = ddq;
+  data.a[i] = ap;
+  for (int c = 0; c < k; ++c) data.a[i] = data.a[i] + detail::jointAxisMotion(model, i, c) * ddq(c);
+}
+
 const VectorX& abaCoupled(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                           ConstVectorRef tau, const BodyForces* fext) {
   data.ddq.setZero();
@@ -93,25 +134,7 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
       Ia = data.IA[i] - U * U.transpose() / D;
       pa = data.pA[i].vector() + Ia * data.c[i].vector() + U * (data.u(iv) / D);
     } else {  // several coordinates: D = S^T IA S, k x k with k = nv_joint
-      // Fixed-capacity temporaries (k <= kMaxJointNv): nothing allocates.
-      const int k = model.nv_joint[i];
-      const joint::SubspaceMatrix S = detail::jointSubspace(model, i);
-      const joint::SubspaceMatrix Uk = data.IA[i] * S;
-      const JointMatrix D = S.transpose() * Uk;
-      const Eigen::LDLT<JointMatrix> ldlt(D);
-      if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0))
-        throw ArgumentError(
-            "aba: joint '" + model.joint_names[i] + "' of model '" + model.name +
-            "' moves no mass in some direction (its articulated inertia is singular)");
-      const JointMatrix Dinv = ldlt.solve(JointMatrix::Identity(k, k));
-      const JointVector uk = tau.segment(iv, k) - S.transpose() * data.pA[i].vector();
-      data.U.middleCols(iv, k) = Uk;
-      data.Dinv[i].topLeftCorner(k, k) = Dinv;
-      data.u.segment(iv, k) = uk;
-      if (parent == 0) continue;
-      const joint::SubspaceMatrix UDinv = Uk * Dinv;
-      Ia = data.IA[i] - UDinv * Uk.transpose();
-      pa = data.pA[i].vector() + Ia * data.c[i].vector() + UDinv * uk;
+      if (!articulateJoint(model, data, i, tau, Ia, pa)) continue;
     }
     addArticulatedToParent(data.IA[parent], Ia, data.liMi[i]);
     data.pA[parent] += act(data.liMi[i], Force::FromVector(pa));
@@ -126,14 +149,7 @@ const VectorX& abaImpl(const Model& model, Data& data, ConstVectorRef q, ConstVe
       data.ddq(iv) = data.Dinv[i](0, 0) * (data.u(iv) - data.U.col(iv).dot(apv));
       data.a[i] = ap + detail::jointAxisMotion(model, i, 0) * data.ddq(iv);
     } else {
-      const int k = model.nv_joint[i];
-      const joint::SubspaceMatrix Uk = data.U.middleCols(iv, k);
-      const JointVector rhs = data.u.segment(iv, k) - Uk.transpose() * apv;
-      const JointVector ddq = data.Dinv[i].topLeftCorner(k, k) * rhs;
-      data.ddq.segment(iv, k) = ddq;
-      data.a[i] = ap;
-      for (int c = 0; c < k; ++c)
-        data.a[i] = data.a[i] + detail::jointAxisMotion(model, i, c) * ddq(c);
+      accelerateJoint(model, data, i, apv, ap);
     }
   }
   return data.ddq;

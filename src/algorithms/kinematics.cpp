@@ -8,45 +8,33 @@
 
 namespace modyn {
 
-namespace {
-// The inputs are checked for NaN and infinity here, at every algorithm's
-// entry (a pass over nq + nv numbers), so that no result is NaN because an
-// input was: "q[3] is nan" instead.
-void checkFinite(ConstVectorRef x, const char* what) {
-  if (x.allFinite()) return;
+// The inputs are checked for NaN and infinity at every algorithm's entry (a
+// pass over nq + nv numbers), so that no result is NaN because an input was:
+// "q[3] is nan" instead.
+void detail::throwNotFinite(ConstVectorRef x, const char* what) {
   Eigen::Index k = 0;
-  while (std::isfinite(x(k))) ++k;
+  while (k + 1 < x.size() && std::isfinite(x(k))) ++k;
   throw ArgumentError(std::string(what) + "[" + std::to_string(k) + "] is " + std::to_string(x(k)) +
                       "; the algorithms take finite numbers only");
 }
-}  // namespace
 
-void checkConfiguration(const Model& model, ConstVectorRef q) {
-  if (q.size() != model.nq)
-    throw ArgumentError("q has " + std::to_string(q.size()) + " entries; model '" + model.name +
-                        "' takes " + std::to_string(model.nq));
-  checkFinite(q, "q");
-}
-void checkVelocity(const Model& model, ConstVectorRef v, const char* what) {
-  if (v.size() != model.nv)
-    throw ArgumentError(std::string(what) + " has " + std::to_string(v.size()) +
-                        " entries; model '" + model.name + "' takes " + std::to_string(model.nv));
-  checkFinite(v, what);
+void detail::throwBadSize(const Model& model, Eigen::Index size, Eigen::Index expected,
+                          const char* what) {
+  throw ArgumentError(std::string(what) + " has " + std::to_string(size) + " entries; model '" +
+                      model.name + "' takes " + std::to_string(expected));
 }
 
-void checkData(const Model& model, const Data& data) {
-  if (data.model_id != model.id)
-    throw ArgumentError(
-        "the Data passed with model '" + model.name +
-        "' was made for another model, or for this one before it was re-initialised; "
-        "make a new one with Data(model)");
+void detail::throwForeignData(const Model& model) {
+  throw ArgumentError("the Data passed with model '" + model.name +
+                      "' was made for another model, or for this one before it was re-initialised; "
+                      "make a new one with Data(model)");
 }
-void checkFrame(const Model& model, int frame, const char* who) {
-  if (frame < 0 || frame >= static_cast<int>(model.frames.size()))
-    throw ArgumentError(std::string(who) + ": frame index " + std::to_string(frame) +
-                        " is out of range; model '" + model.name + "' has frames 0.." +
-                        std::to_string(static_cast<int>(model.frames.size()) - 1) +
-                        " (Model::frameId finds one by name)");
+
+void detail::throwBadFrame(const Model& model, int frame, const char* who) {
+  throw ArgumentError(std::string(who) + ": frame index " + std::to_string(frame) +
+                      " is out of range; model '" + model.name + "' has frames 0.." +
+                      std::to_string(static_cast<int>(model.frames.size()) - 1) +
+                      " (Model::frameId finds one by name)");
 }
 
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {

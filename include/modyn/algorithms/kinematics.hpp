@@ -41,13 +41,40 @@ Motion frameClassicalAcceleration(const Model& model, const Data& data, int fram
                                   ReferenceFrame rf = ReferenceFrame::WorldAligned);
 
 // Checks shared by the algorithms; each throws ArgumentError naming the input.
-// Sizes of q and of a velocity-sized vector:
-void checkConfiguration(const Model& model, ConstVectorRef q);
-void checkVelocity(const Model& model, ConstVectorRef v, const char* what = "v");
+// They run at every algorithm's entry, so the passing case is inline (a
+// compare, or a pass over the numbers) and only the message is out of line.
+namespace detail {
+[[noreturn]] void throwBadSize(const Model& model, Eigen::Index size, Eigen::Index expected,
+                               const char* what);
+[[noreturn]] void throwNotFinite(ConstVectorRef x, const char* what);
+[[noreturn]] void throwForeignData(const Model& model);
+[[noreturn]] void throwBadFrame(const Model& model, int frame, const char* who);
+}  // namespace detail
+
+// Size of q (nq), finite entries.
+inline void checkConfiguration(const Model& model, ConstVectorRef q) {
+  if (q.size() != model.nq) [[unlikely]]
+    detail::throwBadSize(model, q.size(), model.nq, "q");
+  if (!q.allFinite()) [[unlikely]]
+    detail::throwNotFinite(q, "q");
+}
+// Size of a velocity-sized vector (nv), finite entries.
+inline void checkVelocity(const Model& model, ConstVectorRef v, const char* what = "v") {
+  if (v.size() != model.nv) [[unlikely]]
+    detail::throwBadSize(model, v.size(), model.nv, what);
+  if (!v.allFinite()) [[unlikely]]
+    detail::throwNotFinite(v, what);
+}
 // data was made for this model (Data(model)), not another one or the model
 // before a re-initialisation; one integer compare.
-void checkData(const Model& model, const Data& data);
+inline void checkData(const Model& model, const Data& data) {
+  if (data.model_id != model.id) [[unlikely]]
+    detail::throwForeignData(model);
+}
 // A frame index in 0 .. frames.size()-1.
-void checkFrame(const Model& model, int frame, const char* who);
+inline void checkFrame(const Model& model, int frame, const char* who) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size())) [[unlikely]]
+    detail::throwBadFrame(model, frame, who);
+}
 
 }  // namespace modyn
