@@ -25,9 +25,7 @@ namespace {
 
 constexpr double kG = 9.81;
 
-VectorX vec1(double x) {
-  return VectorX::Constant(1, x);
-}
+using test::vec1;
 Matrix3 rotZ(double a) {
   return Eigen::AngleAxisd(a, Vector3::UnitZ()).toRotationMatrix();
 }

@@ -24,9 +24,7 @@ using modyn::test::expectInitError;
 
 namespace {
 
-VectorX vec1(double x) {
-  return VectorX::Constant(1, x);
-}
+using test::vec1;
 
 // Planar 2R arm in the vertical x-y plane (joints about z, gravity -y); the
 // elbow q2 = r q1 + o. Link k: mass m_k at distance l_k along it (at the end of

@@ -11,9 +11,7 @@ using namespace modyn;
 
 namespace {
 
-VectorX vec1(double x) {
-  return VectorX::Constant(1, x);
-}
+using test::vec1;
 
 TEST(ForceElements, PendulumWithTorsionalSpring) {
   // tau = (Iyy + m l^2) qdd - m g l cos q + k (q - q0) + c qdot.

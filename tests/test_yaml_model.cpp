@@ -859,9 +859,7 @@ TEST(YamlTwoBranchTree, JacobiansMatchFiniteDifferences) {
 // ---------------------------------------------------------------------------
 // Force elements: joint gears and springs, linear springs, external loads
 
-VectorX vec1(double x) {
-  return VectorX::Constant(1, x);
-}
+using test::vec1;
 
 // Two per-body arrays of Model, entry by entry.
 void expectSameVector(const std::vector<double>& a, const std::vector<double>& b,

@@ -31,6 +31,9 @@ Transform randomTransform(std::mt19937_64& rng, double scale = 0.5);
 // n numbers uniform in [-1, 1].
 VectorX randomVector(std::mt19937_64& rng, int n);
 
+// A one-entry vector (q, v or tau of a one-joint model).
+inline VectorX vec1(double x) { return VectorX::Constant(1, x); }
+
 // Max absolute entry-wise difference.
 double maxAbsDiff(const MatrixX& a, const MatrixX& b);
 
