@@ -14,9 +14,9 @@ std::string sourcePath(const std::string& relative);
 
 struct RandomTreeOptions {
   int joints = 8;
-  bool free_flyer = false;      // root joint is a free-flyer
-  bool general_axes = true;     // also non-axis-aligned revolute/prismatic/screw axes
-  bool fixed_offsets = true;    // insert FixedJoints and links with ports
+  bool free_flyer = false;    // root joint is a free-flyer
+  bool general_axes = true;   // also non-axis-aligned revolute/prismatic/screw axes
+  bool fixed_offsets = true;  // insert FixedJoints and links with ports
 };
 
 // A random tree of random joints (revolute, prismatic, screw) with random
@@ -32,7 +32,9 @@ Transform randomTransform(std::mt19937_64& rng, double scale = 0.5);
 VectorX randomVector(std::mt19937_64& rng, int n);
 
 // A one-entry vector (q, v or tau of a one-joint model).
-inline VectorX vec1(double x) { return VectorX::Constant(1, x); }
+inline VectorX vec1(double x) {
+  return VectorX::Constant(1, x);
+}
 
 // Max absolute entry-wise difference.
 double maxAbsDiff(const MatrixX& a, const MatrixX& b);
