@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <mutex>
+#include <numbers>
 
 #include "modyn/algorithms/dh.hpp"
 #include "modyn/errors.hpp"
@@ -10,7 +11,6 @@
 namespace modyn {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 // Slack for acos / sqrt arguments that rounding pushed just outside their domain.
 constexpr double kSlack = 1e-9;
 }  // namespace
@@ -118,11 +118,13 @@ int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solution
     bool ok = true;
     for (int k = 0; k < 6 && ok; ++k) {
       const JointLimits& l = model_.limits[bodies_[k]];
-      double x = std::remainder(c[k], 2.0 * kPi);  // (-pi, pi]
+      double x = std::remainder(c[k], 2.0 * std::numbers::pi);  // (-pi, pi]
       if (!std::isfinite(x)) ok = false;
       // Into the limits by 2 pi shifts when the canonical angle is outside.
-      while (ok && x > l.upper && x - 2.0 * kPi >= l.lower) x -= 2.0 * kPi;
-      while (ok && x < l.lower && x + 2.0 * kPi <= l.upper) x += 2.0 * kPi;
+      while (ok && x > l.upper && x - 2.0 * std::numbers::pi >= l.lower)
+        x -= 2.0 * std::numbers::pi;
+      while (ok && x < l.lower && x + 2.0 * std::numbers::pi <= l.upper)
+        x += 2.0 * std::numbers::pi;
       if (!(x >= l.lower && x <= l.upper)) ok = false;
       q(model_.idx_q[bodies_[k]]) = x;
     }
@@ -151,9 +153,9 @@ bool AnalyticIk::solveNearest(const Transform& target, ConstVectorRef q_near, Ve
       const JointLimits& l = model_.limits[bodies_[k]];
       // Among x + 2 pi m within the limits, the one nearest to q_near.
       double x = s(iq);
-      const double m = std::round((q_near(iq) - x) / (2.0 * kPi));
+      const double m = std::round((q_near(iq) - x) / (2.0 * std::numbers::pi));
       for (double shift : {m, m - 1.0, m + 1.0}) {
-        const double y = s(iq) + 2.0 * kPi * shift;
+        const double y = s(iq) + 2.0 * std::numbers::pi * shift;
         if (y >= l.lower && y <= l.upper && std::abs(y - q_near(iq)) < std::abs(x - q_near(iq)))
           x = y;
       }

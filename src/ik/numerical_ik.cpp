@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "modyn/algorithms/jacobian.hpp"
 #include "modyn/errors.hpp"
@@ -65,9 +66,8 @@ std::string IkResult::message() const {
 }
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 double wrapAngle(double x) {
-  return std::remainder(x, 2.0 * kPi);
+  return std::remainder(x, 2.0 * std::numbers::pi);
 }
 }  // namespace
 
@@ -116,7 +116,7 @@ NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options
     chi_(k) = l.upper;
     lo_(chain_q_[k]) = l.lower;
     hi_(chain_q_[k]) = l.upper;
-    const double span = isPrismatic(model.joint_type[b]) ? 1.0 : kPi;
+    const double span = isPrismatic(model.joint_type[b]) ? 1.0 : std::numbers::pi;
     rlo_(k) = std::isfinite(l.lower) ? l.lower : std::min(-span, l.upper - 2 * span);
     rhi_(k) = std::isfinite(l.upper) ? l.upper : std::max(span, l.lower + 2 * span);
   }
@@ -142,7 +142,7 @@ bool NumericalIk::withinLimits(ConstVectorRef q, double eps) const {
 void NumericalIk::project(VectorX& x) const {
   for (int k = 0; k < n_; ++k) {
     if (wraps_[k]) {
-      if (std::abs(x(k)) > kPi) x(k) = wrapAngle(x(k));
+      if (std::abs(x(k)) > std::numbers::pi) x(k) = wrapAngle(x(k));
     } else if (!unconstrained_) {
       x(k) = std::min(std::max(x(k), clo_(k)), chi_(k));
     }

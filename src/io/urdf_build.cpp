@@ -13,9 +13,9 @@ namespace {
 
 using namespace urdf;
 
-class Builder {
+class UrdfBuilder {
  public:
-  explicit Builder(const UrdfDescription& d) : d_(d) {}
+  explicit UrdfBuilder(const UrdfDescription& d) : d_(d) {}
 
   std::unique_ptr<Manipulator> build(const UrdfOptions& options) {
     auto robot = std::make_unique<Manipulator>(d_.robot_name.empty() ? "robot" : d_.robot_name);
@@ -109,7 +109,7 @@ class Builder {
 
 std::unique_ptr<Manipulator> loadUrdfString(const std::string& xml, const UrdfOptions& options,
                                             const std::string& source_name) {
-  return Builder(parseUrdf(xml, source_name)).build(options);
+  return UrdfBuilder(parseUrdf(xml, source_name)).build(options);
 }
 
 std::unique_ptr<Manipulator> loadUrdf(const std::string& path, const UrdfOptions& options) {

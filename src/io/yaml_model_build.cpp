@@ -35,9 +35,9 @@ Connector& connectorNamed(Component& c, const std::string& name) {
   throw ModelError(c.describe() + " has no connector '" + name + "'");  // excluded by the reader
 }
 
-class Builder {
+class YamlBuilder {
  public:
-  Builder(const Reader& r, const ModelSpec& spec) : r_(r), spec_(spec) {}
+  YamlBuilder(const Reader& r, const ModelSpec& spec) : r_(r), spec_(spec) {}
 
   std::unique_ptr<Manipulator> build(const YamlOptions& options) {
     auto robot = std::make_unique<Manipulator>(spec_.name);
@@ -172,7 +172,7 @@ std::unique_ptr<Manipulator> loadYamlString(const std::string& text, const YamlO
   std::unique_ptr<Manipulator> robot;
   parseYaml(text, source_name, [&](const YAML::Node& root) {
     const ModelSpec spec = readModelSpec(root, r);
-    robot = Builder(r, spec).build(options);
+    robot = YamlBuilder(r, spec).build(options);
   });
   return robot;
 }

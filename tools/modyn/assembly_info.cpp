@@ -16,7 +16,7 @@ namespace {
 using ojson = nlohmann::ordered_json;
 using namespace modular;
 
-std::string num(double x) {
+std::string numNoNoise(double x) {
   if (std::abs(x) < 5e-13) x = 0.0;  // print rounding noise of pi rotations as 0
   std::ostringstream s;
   s << std::setprecision(6) << x;
@@ -24,7 +24,7 @@ std::string num(double x) {
 }
 std::string vec(const Vector3& v) {
   std::ostringstream s;
-  s << "[" << num(v.x()) << ", " << num(v.y()) << ", " << num(v.z()) << "]";
+  s << "[" << numNoNoise(v.x()) << ", " << numNoNoise(v.y()) << ", " << numNoNoise(v.z()) << "]";
   return s.str();
 }
 ojson jmatrix(const Transform& T) {
@@ -40,7 +40,7 @@ std::string aimEntry(const AssemblySpec& a, int r, int c) {
   const double t = a.turn(r, c);
   if (t == 0.0) return std::to_string(a.aim(r, c));
   std::ostringstream s;  // (not "[" + ...: GCC 12 warns falsely about that)
-  s << "[" << a.aim(r, c) << ", " << num(t * (180.0 / M_PI)) << "]";
+  s << "[" << a.aim(r, c) << ", " << numNoNoise(t * (180.0 / M_PI)) << "]";
   return s.str();
 }
 
@@ -142,7 +142,7 @@ void assemblyText(const ModularInput& in, const Model& m, const PoeModel& poe, s
       << in.catalogue_path << ")\n";
   out << "dof: " << m.nv << "  (" << a.rows() << " link modules, " << a.cols()
       << " joint modules, base '" << a.base << "')\n";
-  out << "total mass: " << num(m.totalMass()) << " kg\n";
+  out << "total mass: " << numNoNoise(m.totalMass()) << " kg\n";
 
   out << "\nlink modules (AIM rows):\n";
   std::vector<std::vector<std::string>> rows{{"#", "name", "module", "type", "ports"}};

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
@@ -66,6 +67,12 @@ std::unique_ptr<Manipulator> loadForCli(const ModelOptions& options) {
   for (const std::string& w : robot->model().warnings)
     std::cerr << "modyn: warning: " << options.path << ": " << w << "\n";
   return robot;
+}
+
+std::string num(double x) {
+  std::ostringstream s;
+  s << std::setprecision(6) << x;
+  return s.str();
 }
 
 void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out) {

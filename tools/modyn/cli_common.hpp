@@ -40,5 +40,7 @@ std::string readFile(const std::string& path, const std::string& what);
 
 // Rows of cells printed as left-aligned columns, indented by two spaces.
 void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out);
+// A number for a table or a message: 6 significant digits.
+std::string num(double x);
 
 }  // namespace modyn::cli

@@ -20,12 +20,6 @@ std::string bodyName(const Model& m, int b) {
   return b < 0 ? std::string() : m.body_names[static_cast<size_t>(b)];
 }
 
-std::string num(double x) {
-  std::ostringstream s;
-  s << std::setprecision(6) << x;
-  return s.str();
-}
-
 // "[lower, upper]" (a stream, not operator+: GCC 12 warns falsely on "[" + string&&).
 std::string interval(double lower, double upper) {
   std::ostringstream s;

@@ -26,9 +26,9 @@ class JointOrder {
   VectorX qToModel(const VectorX& q) const;
   VectorX vToModel(const VectorX& v) const;  // also for accelerations, torques
   // Model order -> file order.
-  VectorX vFromModel(const VectorX& v) const;                 // e.g. tau, qdd
-  MatrixX columnsFromModel(const MatrixX& m) const;           // e.g. a Jacobian
-  MatrixX rowsAndColumnsFromModel(const MatrixX& m) const;    // e.g. a mass matrix
+  VectorX vFromModel(const VectorX& v) const;               // e.g. tau, qdd
+  MatrixX columnsFromModel(const MatrixX& m) const;         // e.g. a Jacobian
+  MatrixX rowsAndColumnsFromModel(const MatrixX& m) const;  // e.g. a mass matrix
 
  private:
   void addJoint(const Model& model, int body);

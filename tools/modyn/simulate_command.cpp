@@ -51,13 +51,6 @@ VectorX parseVector(const std::string& text, int size, const std::string& what) 
   return x;
 }
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 // Number of steps covering [0, time] with steps of dt, the last one shorter
 // when dt does not divide time (a ratio within rounding of an integer counts
 // as dividing it).
