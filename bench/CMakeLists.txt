@@ -56,3 +56,6 @@ target_include_directories(modyn_ik_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${
 target_compile_definitions(modyn_ik_bench PRIVATE MODYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 target_compile_options(modyn_ik_bench PRIVATE ${MODYN_WARNINGS})
 target_link_libraries(modyn_ik_bench PRIVATE modyn PkgConfig::BENCH_KDL PkgConfig::BENCH_URDFDOM)
+# Not compiled as unity batches under -DCMAKE_UNITY_BUILD=ON: the benchmark
+# files each register cases with helpers of the same names.
+set_target_properties(modyn_bench modyn_ik_bench PROPERTIES UNITY_BUILD OFF)

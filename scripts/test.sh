@@ -46,7 +46,11 @@ fi
 # MODYN_REQUIRE_ALL: a missing optional dependency (KDL, MuJoCo, pybind11,
 # Google Benchmark) fails here instead of silently building less.
 phase "configure Release in $BUILD"
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMODYN_NATIVE=OFF -DMODYN_REQUIRE_ALL=ON
+# Unity batches (CMAKE_UNITY_BUILD): eight library files compile in about a
+# third of the time they take one by one (the Eigen kernels they share are
+# instantiated once); off by default, where editing one file should rebuild one.
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMODYN_NATIVE=OFF -DMODYN_REQUIRE_ALL=ON \
+  -DCMAKE_UNITY_BUILD=ON
 phase "build"
 cmake --build "$BUILD" -j "$JOBS"
 phase "test (Release)"
@@ -86,7 +90,7 @@ if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
   fi
   cmake -S . -B "$ASAN_BUILD" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMODYN_SANITIZE=ON -DMODYN_BUILD_FUZZ=ON \
-    -DMODYN_BUILD_BENCH=OFF -DMODYN_BUILD_PYTHON=OFF -DMODYN_REQUIRE_ALL=ON
+    -DMODYN_BUILD_BENCH=OFF -DMODYN_BUILD_PYTHON=OFF -DMODYN_REQUIRE_ALL=ON -DCMAKE_UNITY_BUILD=ON
   phase "build (sanitizers)"
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"
