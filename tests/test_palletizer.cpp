@@ -7,6 +7,7 @@
 // dynamics by the power balance and ABA inverting RNEA.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "../examples/palletizer.hpp"
@@ -17,7 +18,9 @@ using namespace modyn;
 
 namespace {
 
-std::unique_ptr<Manipulator> loadPalletizer() { return loadYaml(test::sourcePath("models/palletizer.yaml")); }
+std::unique_ptr<Manipulator> loadPalletizer() {
+  return loadYaml(test::sourcePath("models/palletizer.yaml"));
+}
 
 // q = [R1, R2, R3, R5]: R1, R5 any angle, R2 and R3 within +-0.5 rad of the zero pose.
 VectorX randomPose(std::mt19937_64& rng) {
@@ -50,7 +53,8 @@ TEST(Palletizer, CppAndYamlAreTheSameModel) {
   Data da(a), db(b);
   std::mt19937_64 rng(1);
   for (int t = 0; t < 20; ++t) {
-    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4), acc = test::randomVector(rng, 4);
+    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4),
+                  acc = test::randomVector(rng, 4);
     forwardKinematics(a, da, q);
     forwardKinematics(b, db, q);
     updateFramePlacements(a, da);
@@ -90,8 +94,9 @@ TEST(Palletizer, TenThousandPosesCloseWithTheFlangeLevel) {
   EXPECT_LT(level, 1e-12);
   EXPECT_LT(r6, 1e-12);
   EXPECT_LT(r4, 1e-12);
-  std::printf("palletizer, 10000 poses: rod residual %.1e m, flange z tilt %.1e, R6 %.1e, R4 %.1e rad\n", residual,
-              level, r6, r4);
+  std::printf(
+      "palletizer, 10000 poses: rod residual %.1e m, flange z tilt %.1e, R6 %.1e, R4 %.1e rad\n",
+      residual, level, r6, r4);
 }
 
 TEST(Palletizer, JacobianAndDynamics) {
@@ -101,14 +106,16 @@ TEST(Palletizer, JacobianAndDynamics) {
   const int flange = m.frameId("flange");
   std::mt19937_64 rng(3);
   for (int t = 0; t < 10; ++t) {
-    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4), a = test::randomVector(rng, 4);
+    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4),
+                  a = test::randomVector(rng, 4);
     const MatrixX J = computeFrameJacobian(m, d, q, flange);
     for (int k = 0; k < 4; ++k) {
       const double h = 1e-6;
       VectorX qp = q, qm = q;
       qp(k) += h;
       qm(k) -= h;
-      const Vector3 pp = framePlacement(m, d, qp, flange).p;  // a copy: the next call overwrites data.oMf
+      const Vector3 pp =
+          framePlacement(m, d, qp, flange).p;  // a copy: the next call overwrites data.oMf
       const Vector3 pm = framePlacement(m, d, qm, flange).p;
       const Vector3 dp = (pp - pm) / (2 * h);
       EXPECT_LT((J.col(k).head<3>() - dp).norm(), 1e-7) << "column " << k;
@@ -125,6 +132,35 @@ TEST(Palletizer, JacobianAndDynamics) {
     const double h = 1e-5, dE = (energy(h) - energy(-h)) / (2 * h);
     EXPECT_NEAR(tau.dot(v), dE, 1e-6 * (1 + std::abs(dE)));
   }
+}
+
+// Closed-loop results are a function of the inputs alone: a Data that has
+// evaluated other states before gives the same bits as a fresh one.
+TEST(Palletizer, ReusedAndFreshDataAgreeBitwise) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  Data reused(m);
+  const int flange = m.frameId("flange");
+  std::mt19937_64 rng(11);
+  const auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0;
+  };
+  int differing = 0;
+  for (int t = 0; t < 192; ++t) {
+    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4),
+                  a = test::randomVector(rng, 4);
+    Data fresh(m);
+    differing += !same(rnea(m, reused, q, v, a), rnea(m, fresh, q, v, a));
+    const VectorX tau = rnea(m, fresh, q, v, a);
+    Data fresh2(m);
+    differing += !same(aba(m, reused, q, v, tau), aba(m, fresh2, q, v, tau));
+    Data fresh3(m);
+    differing += !same(crba(m, reused, q), crba(m, fresh3, q));
+    Data fresh4(m);
+    differing += !same(computeFrameJacobian(m, reused, q, flange),
+                       computeFrameJacobian(m, fresh4, q, flange));
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace

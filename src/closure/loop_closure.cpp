@@ -97,10 +97,13 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
             far_body = joint_on_a ? l.body_b : l.body_a;
   const Vector3& near_point = joint_on_a ? l.point_a : l.point_b;
   const Vector3& far_point = joint_on_a ? l.point_b : l.point_a;
-  // The dependent joint's own placement may be stale: x below does not depend on it.
-  composeSupport(m, d, near_body);
-  // x: the near end in the dependent joint's body frame (independent of q_j).
-  const Vector3 x = d.oMi[j].actInv(d.oMi[near_body].act(near_point));
+  // x: the near end in the dependent joint's body frame (independent of q_j),
+  // composed from the near body up to j only: the dependent joint's own
+  // placement in data.liMi is left from an earlier call, and reading it (even
+  // where it cancels) would make the result depend on what was solved before.
+  Vector3 x = near_point;
+  for (int b = near_body; b != j; b = m.parent[b]) x = d.liMi[b].act(x);
+  composeSupport(m, d, m.parent[j]);
   const Transform joint_frame = d.oMi[m.parent[j]] * m.placement[j];
   composeSupport(m, d, far_body);
   const Vector3 u = joint_frame.actInv(d.oMi[far_body].act(far_point));
