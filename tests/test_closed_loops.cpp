@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <functional>
+#include <random>
 
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
@@ -43,6 +45,7 @@ struct FourBarVariant {
   JointMode crank = DRIVEN, rocker = DEPENDENT;
   bool rod_ends_on_crank = false;
   std::function<void(Manipulator&, Base&)> extra = nullptr;
+  ClosureMethod method = ClosureMethod::Auto;
 };
 
 // Four-bar in the vertical x-y plane (gravity -y): ground pivots O2 = 0 and
@@ -125,6 +128,7 @@ struct FourBar {
     if (variant.extra) variant.extra(*robot, base);
     connect(*robot, base);
     robot->options().gravity = Vector3(0, -kG, 0);
+    robot->options().closure_method = variant.method;
     return robot;
   }
 };
@@ -205,12 +209,14 @@ TEST(ClosedLoops, FourBarJacobianAndAccelerationMatchFiniteDifferences) {
   }
 }
 
-class FourBarDynamics : public ::testing::TestWithParam<double> {};
+// Coupler mass, and how the loop is closed: every test of the closed form is
+// also one of the numeric closure.
+class FourBarDynamics : public ::testing::TestWithParam<std::tuple<double, ClosureMethod>> {};
 
 TEST_P(FourBarDynamics, MatchTheLagrangian) {
   FourBar fb;
-  fb.mc = GetParam();
-  auto robot = fb.build();
+  fb.mc = std::get<0>(GetParam());
+  auto robot = fb.build({.method = std::get<1>(GetParam())});
   robot->init();
   const Model& m = robot->model();
   Data d(m);
@@ -243,8 +249,8 @@ TEST_P(FourBarDynamics, MatchTheLagrangian) {
 
 TEST_P(FourBarDynamics, PowerBalanceAndPassiveSimulation) {
   FourBar fb;
-  fb.mc = GetParam();
-  auto robot = fb.build();
+  fb.mc = std::get<0>(GetParam());
+  auto robot = fb.build({.method = std::get<1>(GetParam())});
   robot->init();
   const Model& m = robot->model();
   Data d(m);
@@ -277,10 +283,14 @@ TEST_P(FourBarDynamics, PowerBalanceAndPassiveSimulation) {
 }
 
 // A massless coupler, and one of 1.2 kg (a uniform slender rod).
-INSTANTIATE_TEST_SUITE_P(CouplerMass, FourBarDynamics, ::testing::Values(0.0, 1.2),
-                         [](const auto& info) {
-                           return info.param > 0 ? std::string("Massive") : std::string("Massless");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    CouplerMassAndMethod, FourBarDynamics,
+    ::testing::Combine(::testing::Values(0.0, 1.2),
+                       ::testing::Values(ClosureMethod::Auto, ClosureMethod::Numeric)),
+    [](const auto& info) {
+      return std::string(std::get<0>(info.param) > 0 ? "Massive" : "Massless") +
+             (std::get<1>(info.param) == ClosureMethod::Numeric ? "Numeric" : "Analytic");
+    });
 
 // Slider-crank: crank r from the origin at absolute angle t + alpha0; the slider
 // moves along x at height e, its pin at x0 + s; connecting rod from the zero
@@ -303,7 +313,7 @@ struct SliderCrank {
     return (I1() + ms * ds(t) * ds(t)) * qdd + ms * ds(t) * dds(t) * qd * qd +
            kG * m1 * r / 2.0 * std::cos(t + alpha0);
   }
-  std::unique_ptr<Manipulator> build() const {
+  std::unique_ptr<Manipulator> build(ClosureMethod method = ClosureMethod::Auto) const {
     auto robot = std::make_unique<Manipulator>("slider_crank");
     auto& base = robot->add<Base>("ground");
     auto& mount = robot->add<FixedJoint>(Transform::Rotation(rotZ(alpha0)));
@@ -327,61 +337,270 @@ struct SliderCrank {
     connect(slider.frame_b, rod.frame_a2);
     connect(*robot, base);
     robot->options().gravity = Vector3(0, -kG, 0);
+    robot->options().closure_method = method;
     robot->init();
     return robot;
   }
 };
 
-TEST(ClosedLoops, SliderCrankMatchesClosedForm) {
+class SliderCrankMethods : public ::testing::TestWithParam<ClosureMethod> {};
+
+TEST_P(SliderCrankMethods, MatchClosedForm) {
   const SliderCrank sc;
-  auto robot = sc.build();
+  auto robot = sc.build(GetParam());
   const Model& m = robot->model();
   Data d(m);
+  d.closure.follow = true;  // the numeric closure follows the crank's turn
   const int slider = m.frameId("slider");
   double worst = 0.0;
-  for (int k = 0; k <= 400; ++k) {  // whole turns of the crank
-    const double t = -M_PI + 2.0 * M_PI * k / 400.0;
+  for (int k = 0; k <= 400; ++k) {  // a whole turn of the crank
+    const double t = 2.0 * M_PI * k / 400.0;
     const Transform& T = framePlacement(m, d, vec1(t), slider);
     worst = std::max(worst, std::abs(T.p.x() - (sc.x0 + sc.s(t))));
     EXPECT_NEAR(T.p.y(), sc.e, 1e-15);
   }
   EXPECT_LT(worst, 1e-12);
+  d.closure.follow = false;
   for (double t : {-2.0, -0.5, 0.0, 1.0, 2.5}) {
-    EXPECT_NEAR(computeFrameJacobian(m, d, vec1(t), slider)(0, 0), sc.ds(t), 1e-12);
+    Data fresh(m);  // from the assembly configuration (t = 0) in one jump
+    EXPECT_NEAR(computeFrameJacobian(m, fresh, vec1(t), slider)(0, 0), sc.ds(t), 1e-12);
     const double tau0 = sc.tau(t, 0.0, 0.8);
-    EXPECT_NEAR(rnea(m, d, vec1(t), vec1(0.0), vec1(0.8))(0), tau0, 1e-12 * (1 + std::abs(tau0)));
-    EXPECT_NEAR(crba(m, d, vec1(t))(0, 0), sc.I1() + sc.ms * sc.ds(t) * sc.ds(t), 1e-13);
+    EXPECT_NEAR(rnea(m, fresh, vec1(t), vec1(0.0), vec1(0.8))(0), tau0,
+                1e-12 * (1 + std::abs(tau0)));
+    EXPECT_NEAR(crba(m, fresh, vec1(t))(0, 0), sc.I1() + sc.ms * sc.ds(t) * sc.ds(t), 1e-13);
     const double tau = sc.tau(t, 2.0, 0.8);
-    EXPECT_NEAR(rnea(m, d, vec1(t), vec1(2.0), vec1(0.8))(0), tau, 1e-8 * (1 + std::abs(tau)));
+    EXPECT_NEAR(rnea(m, fresh, vec1(t), vec1(2.0), vec1(0.8))(0), tau, 1e-8 * (1 + std::abs(tau)));
   }
 }
 
-TEST(ClosedLoops, AlgorithmsAllocateNothing) {
-  auto robot = FourBar().build();
+INSTANTIATE_TEST_SUITE_P(Closure, SliderCrankMethods,
+                         ::testing::Values(ClosureMethod::Auto, ClosureMethod::Numeric),
+                         [](const auto& info) {
+                           return std::string(info.param == ClosureMethod::Numeric ? "Numeric"
+                                                                                   : "Analytic");
+                         });
+
+// The numeric closure gives the closed form's answers: tree coordinates, G,
+// the acceleration term, poses, Jacobians and dynamics.
+TEST(NumericClosure, GivesTheClosedFormsAnswers) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-0.5, 0.5), rate(-2.0, 2.0);
+  for (double mc : {0.0, 1.2}) {
+    FourBar fb;
+    fb.mc = mc;
+    auto exact = fb.build();
+    auto numeric = fb.build({.method = ClosureMethod::Numeric});
+    exact->init();
+    numeric->init();
+    const Model& me = exact->model();
+    const Model& mn = numeric->model();
+    ASSERT_TRUE(me.closure_groups.at(0).analytic);
+    ASSERT_FALSE(mn.closure_groups.at(0).analytic);
+    Data de(me), dn(mn);
+    const int tip = me.frameId("rocker");
+    for (int k = 0; k < 50; ++k) {
+      const VectorX q = vec1(angle(rng)), v = vec1(rate(rng)), a = vec1(rate(rng));
+      forwardKinematics(me, de, q, v, a);
+      forwardKinematics(mn, dn, q, v, a);
+      EXPECT_LT((de.q_tree - dn.q_tree).norm(), 1e-12);
+      EXPECT_LT((de.G_tree - dn.G_tree).norm(), 1e-12);
+      EXPECT_LT((de.gamma_tree - dn.gamma_tree).norm(), 1e-11);
+      EXPECT_LT((de.a_tree - dn.a_tree).norm(), 1e-11);
+      for (int b = 1; b < me.nbodies; ++b)
+        EXPECT_LT((de.oMi[b].p - dn.oMi[b].p).norm() + (de.oMi[b].R - dn.oMi[b].R).norm(), 1e-12);
+      EXPECT_LT(
+          (computeFrameJacobian(me, de, q, tip) - computeFrameJacobian(mn, dn, q, tip)).norm(),
+          1e-12);
+      const VectorX te = rnea(me, de, q, v, a), tn = rnea(mn, dn, q, v, a);
+      EXPECT_LT((te - tn).norm(), 1e-12 * (1 + te.norm()));
+      EXPECT_LT((crba(me, de, q) - crba(mn, dn, q)).norm(), 1e-12);
+      EXPECT_LT((aba(me, de, q, v, te) - aba(mn, dn, q, v, te)).norm(), 1e-10);
+    }
+  }
+}
+
+// Base - j0 (driven) - l0 - j1 (dependent) - l1 - j2 (dependent) - l2, and two
+// rods from l2 to the ground: each loop contains both dependent joints, so
+// they are solved together (one block of two rods).
+std::unique_ptr<Manipulator> coupledLoops(ClosureMethod method = ClosureMethod::Auto) {
+  auto robot = std::make_unique<Manipulator>("coupled");
+  auto& base = robot->add<Base>("ground");
+  auto& j0 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "j0");
+  auto& l0 =
+      robot->add<Link>(Transform::Translation({0.1, 0, 0}),
+                       MassProperties{0.7, Vector3(0.05, 0, 0), Matrix3::Identity() * 1e-3}, "l0");
+  auto& j1 = robot->add<RevoluteJoint>(Axis::Z, DEPENDENT, "j1");
+  auto& l1 =
+      robot->add<Link>(Transform::Translation({0.3, 0, 0}),
+                       MassProperties{1.0, Vector3(0.15, 0, 0), Matrix3::Identity() * 1e-3}, "l1");
+  auto& j2 = robot->add<RevoluteJoint>(Axis::Z, DEPENDENT, "j2");
+  auto& l2 =
+      robot->add<Link>(Transform::Translation({0.3, 0, 0}),
+                       MassProperties{1.0, Vector3(0.15, 0, 0), Matrix3::Identity() * 1e-3}, "l2");
+  l2.addPort("side", Transform::Translation({0.1, 0.1, 0}));
+  auto& p1 = robot->add<FixedJoint>(Transform::Translation({0.7, 0.4, 0}), "p1");
+  auto& p2 = robot->add<FixedJoint>(Transform::Translation({0.3, 0.5, 0}), "p2");
+  auto& rod1 = robot->add<ConnectingRod>(0.0, 0.3, "rod1");
+  auto& rod2 = robot->add<ConnectingRod>(0.0, 0.0, "rod2");
+  connect(base.frame_b, j0.frame_a);
+  connect(j0.frame_b, l0.frame_a);
+  connect(l0.frame_b, j1.frame_a);
+  connect(j1.frame_b, l1.frame_a);
+  connect(l1.frame_b, j2.frame_a);
+  connect(j2.frame_b, l2.frame_a);
+  connect(base.frame_b, p1.frame_a);
+  connect(base.frame_b, p2.frame_a);
+  connect(l2.frame_b, rod1.frame_a1);
+  connect(p1.frame_b, rod1.frame_a2);
+  connect(l2.port("side"), rod2.frame_a1);
+  connect(p2.frame_b, rod2.frame_a2);
+  connect(*robot, base);
+  robot->options().gravity = Vector3(0, -kG, 0);
+  robot->options().closure_method = method;
+  robot->init();
+  return robot;
+}
+
+TEST(NumericClosure, CoupledLoopsCloseAndTheirRatesMatchFiniteDifferences) {
+  const auto robot = coupledLoops();
+  const Model& m = robot->model();
+  ASSERT_EQ(m.closure_groups.size(), 1u);
+  EXPECT_FALSE(m.closure_groups[0].analytic);
+  EXPECT_EQ(m.closure_groups[0].nloops, 2);
+  EXPECT_EQ(m.nq, 1);
+  Data d(m);
+  const int l2 = m.jointId("j2");
+  const Vector3 side(0.1, 0.1, 0), end(0.3, 0, 0), p1(0.7, 0.4, 0), p2(0.3, 0.5, 0);
+  for (double q0 : {-0.3, -0.1, 0.0, 0.15, 0.3}) {
+    const double v0 = 0.8, a0 = -1.3;
+    forwardKinematics(m, d, vec1(q0), vec1(v0), vec1(a0));
+    // The oracle: the rods' lengths (taken at q = 0).
+    EXPECT_NEAR((d.oMi[l2].act(end) - p1).norm(), m.loops[0].length, 1e-14);
+    EXPECT_NEAR((d.oMi[l2].act(side) - p2).norm(), m.loops[1].length, 1e-14);
+    const VectorX q_tree = d.q_tree, a_tree = d.a_tree;
+    const MatrixX G = d.G_tree;
+    // G = d q_tree / d q and a_tree = d/dt v_tree along q + v t + a t^2 / 2.
+    const double h = 1e-6;
+    const auto treeAt = [&](double t) -> VectorX {
+      forwardKinematics(m, d, vec1(q0 + v0 * t + 0.5 * a0 * t * t), vec1(v0 + a0 * t));
+      return d.q_tree;
+    };
+    const auto ratesAt = [&](double t) -> VectorX {
+      treeAt(t);
+      return d.v_tree;
+    };
+    EXPECT_LT(((treeAt(h) - treeAt(-h)) / (2 * h) - G * vec1(v0)).norm(), 1e-8);
+    EXPECT_LT(((ratesAt(h) - ratesAt(-h)) / (2 * h) - a_tree).norm(), 1e-7);
+    // Power balance: tau . v = d/dt (T + V).
+    const auto energy = [&](double t) {
+      const VectorX qs = vec1(q0 + v0 * t + 0.5 * a0 * t * t), vs = vec1(v0 + a0 * t);
+      return kineticEnergy(m, d, qs, vs) + potentialEnergy(m, d, qs);
+    };
+    const double dE = (energy(1e-5) - energy(-1e-5)) / 2e-5;
+    const VectorX tau = rnea(m, d, vec1(q0), vec1(v0), vec1(a0));
+    EXPECT_NEAR(tau(0) * v0, dE, 1e-7 * (1 + std::abs(dE)));
+    EXPECT_NEAR(aba(m, d, vec1(q0), vec1(v0), tau)(0), a0, 1e-9);
+    (void)q_tree;
+  }
+  // Released at rest it swings, keeping its energy and both rods' lengths.
+  Simulator sim(m, Integrator::RK4, 5e-4);
+  sim.setState(vec1(0.2), vec1(0.0));
+  const double e0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  for (int k = 0; k < 1000; ++k) sim.step();
+  const double e1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  EXPECT_NEAR(e1, e0, 1e-8 * (1 + std::abs(e0)));
+  EXPECT_GT(std::abs(sim.q()(0) - 0.2), 1e-3);
+}
+
+TEST(NumericClosure, ResultsDependOnTheReferenceOnly) {
+  const auto robot = coupledLoops();
+  const Model& m = robot->model();
+  Data reused(m);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> angle(-0.3, 0.3), rate(-2.0, 2.0);
+  const auto same = [](const VectorX& x, const VectorX& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0;
+  };
+  int differing = 0;
+  for (int k = 0; k < 100; ++k) {
+    const VectorX q = vec1(angle(rng)), v = vec1(rate(rng)), a = vec1(rate(rng));
+    Data fresh(m);
+    differing += !same(rnea(m, reused, q, v, a), rnea(m, fresh, q, v, a));
+  }
+  EXPECT_EQ(differing, 0);
+  // Accepting a solution moves the reference: the next solves start there.
+  Data d(m);
+  forwardKinematics(m, d, vec1(0.25));
+  const int before = d.closure.iterations;
+  acceptClosure(m, d);
+  forwardKinematics(m, d, vec1(0.25));
+  EXPECT_LT(d.closure.iterations, before);
+  EXPECT_EQ(d.closure.iterations, 1);  // the polishing step only
+}
+
+TEST(NumericClosure, AConfigurationThatCannotCloseIsAClosureErrorWithTheResidual) {
+  FourBar fb;
+  fb.a = 0.35;
+  fb.c = 0.2;
+  fb.alpha0 = 1.5;
+  auto robot = fb.build({.method = ClosureMethod::Numeric});
   robot->init();
   const Model& m = robot->model();
   Data d(m);
-  const int tip = m.frameId("rocker");
-  const VectorX q = vec1(0.2), v = vec1(0.5), a = vec1(-0.3);
-  const VectorX tau = rnea(m, d, q, v, a);
+  try {
+    forwardKinematics(m, d, vec1(M_PI - fb.alpha0));
+    ADD_FAILURE() << "closed an impossible configuration";
+  } catch (const ClosureError& e) {
+    EXPECT_NE(std::string(e.what()).find("loop closed by connecting rod 'coupler' (dependent "
+                                         "joint 'rocker_joint') did not close: residual "),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(" m after 30 Newton iterations"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(forwardKinematics(m, d, vec1(0.1)));
+}
+
+TEST(ClosedLoops, AlgorithmsAllocateNothing) {
+  for (ClosureMethod method : {ClosureMethod::Auto, ClosureMethod::Numeric}) {
+    auto robot = FourBar().build({.method = method});
+    robot->init();
+    const Model& m = robot->model();
+    Data d(m);
+    const int tip = m.frameId("rocker");
+    const VectorX q = vec1(0.2), v = vec1(0.5), a = vec1(-0.3);
+    const VectorX tau = rnea(m, d, q, v, a);
+    const auto calls = [&] {
+      forwardKinematics(m, d, q, v, a);
+      framePlacement(m, d, q, tip);
+      computeFrameJacobian(m, d, q, tip);
+      frameAccelerationBias(m, d, q, v, tip);
+      rnea(m, d, q, v, a);
+      crba(m, d, q);
+      aba(m, d, q, v, tau);
+      jointTorqueRegressor(m, d, q, v, a);
+    };
+    // The first calls size the mass-matrix and regressor workspaces (set-up,
+    // Data::reserveMassMatrix / reserveRegressor); later calls allocate nothing.
+    const std::size_t first = test::allocationsDuring(calls);
+    if (test::countsMalloc()) {  // Eigen allocates through malloc
+      EXPECT_GT(first, 0u);
+    }
+    const std::size_t n = test::allocationsDuring(calls);
+    EXPECT_EQ(n, 0u);
+  }
+  // The coupled block (two rods, two joints, solved together).
+  const auto coupled = coupledLoops();
+  const Model& m = coupled->model();
+  Data d(m);
+  const VectorX q = vec1(0.1), v = vec1(0.5), a = vec1(-0.3);
   const auto calls = [&] {
-    forwardKinematics(m, d, q, v, a);
-    framePlacement(m, d, q, tip);
-    computeFrameJacobian(m, d, q, tip);
-    frameAccelerationBias(m, d, q, v, tip);
     rnea(m, d, q, v, a);
     crba(m, d, q);
-    aba(m, d, q, v, tau);
-    jointTorqueRegressor(m, d, q, v, a);
+    computeFrameJacobian(m, d, q, m.frameId("l2"));
   };
-  // The first calls size the mass-matrix and regressor workspaces (set-up,
-  // Data::reserveMassMatrix / reserveRegressor); later calls allocate nothing.
-  const std::size_t first = test::allocationsDuring(calls);
-  if (test::countsMalloc()) {  // Eigen allocates through malloc
-    EXPECT_GT(first, 0u);
-  }
-  const std::size_t n = test::allocationsDuring(calls);
-  EXPECT_EQ(n, 0u);
+  test::allocationsDuring(calls);
+  EXPECT_EQ(test::allocationsDuring(calls), 0u);
 }
 
 // --- errors ---
@@ -463,10 +682,9 @@ TEST(ClosedLoopErrors, LoopAnalysisErrorsNameTheRodsAndJoints) {
   {
     // Two dependent joints on the one loop.
     auto robot = FourBar().build({.crank = DEPENDENT});
-    expectInitError(
-        *robot,
-        "the model has 2 DEPENDENT joint(s) ('crank_joint', 'rocker_joint') but 1 connecting "
-        "rod(s)");
+    expectInitError(*robot,
+                    "the model has 2 dependent coordinate(s) (DEPENDENT joints 'crank_joint', "
+                    "'rocker_joint') but 1 loop constraint(s)");
   }
   {
     // Both rod ends on the crank.
@@ -476,41 +694,7 @@ TEST(ClosedLoopErrors, LoopAnalysisErrorsNameTheRodsAndJoints) {
   }
 }
 
-// Base - j1 (dependent) - l1 - j2 (dependent) - l2, and two rods from l2 to the
-// ground: each loop contains both dependent joints, so neither loop can be
-// solved before the other.
-TEST(ClosedLoopErrors, LoopsThatMustBeSolvedTogetherAreOutsideTheAnalyticClass) {
-  Manipulator robot;
-  auto& base = robot.add<Base>("ground");
-  auto& j1 = robot.add<RevoluteJoint>(Axis::Z, DEPENDENT, "j1");
-  auto& l1 =
-      robot.add<Link>(Transform::Translation({0.3, 0, 0}),
-                      MassProperties{1.0, Vector3(0.15, 0, 0), Matrix3::Identity() * 1e-3}, "l1");
-  auto& j2 = robot.add<RevoluteJoint>(Axis::Z, DEPENDENT, "j2");
-  auto& l2 =
-      robot.add<Link>(Transform::Translation({0.3, 0, 0}),
-                      MassProperties{1.0, Vector3(0.15, 0, 0), Matrix3::Identity() * 1e-3}, "l2");
-  l2.addPort("side", Transform::Translation({0.1, 0.1, 0}));
-  auto& p1 = robot.add<FixedJoint>(Transform::Translation({0.6, 0.4, 0}), "p1");
-  auto& p2 = robot.add<FixedJoint>(Transform::Translation({0.2, 0.5, 0}), "p2");
-  auto& rod1 = robot.add<ConnectingRod>(0.0, 0.0, "rod1");
-  auto& rod2 = robot.add<ConnectingRod>(0.0, 0.0, "rod2");
-  connect(base.frame_b, j1.frame_a);
-  connect(j1.frame_b, l1.frame_a);
-  connect(l1.frame_b, j2.frame_a);
-  connect(j2.frame_b, l2.frame_a);
-  connect(base.frame_b, p1.frame_a);
-  connect(base.frame_b, p2.frame_a);
-  connect(l2.frame_b, rod1.frame_a1);
-  connect(p1.frame_b, rod1.frame_a2);
-  connect(l2.port("side"), rod2.frame_a1);
-  connect(p2.frame_b, rod2.frame_a2);
-  connect(robot, base);
-  expectInitError(robot, "are coupled: each contains a dependent joint another one solves");
-  expectInitError(robot, "outside the analytically solvable class");
-}
-
-TEST(ClosedLoopErrors, DependentScrewAndCoupledDependentJointsAreRefused) {
+TEST(ClosedLoopErrors, LooseDependentScrewAndCoupledDependentJointsAreRefused) {
   {
     Manipulator robot;
     auto& base = robot.add<Base>("ground");
@@ -521,10 +705,7 @@ TEST(ClosedLoopErrors, DependentScrewAndCoupledDependentJointsAreRefused) {
     connect(base.frame_b, s.frame_a);
     connect(s.frame_b, l.frame_a);
     connect(robot, base);
-    expectInitError(
-        robot,
-        "screw joint 'screw' is DEPENDENT; loop closures solve revolute and prismatic dependent "
-        "joints only");
+    expectInitError(robot, "joint 'screw' is DEPENDENT but lies on no loop");
   }
   {
     auto robot = FourBar().build({.extra = [](Manipulator& r, Base& base) {

@@ -163,4 +163,43 @@ TEST(Palletizer, ReusedAndFreshDataAgreeBitwise) {
   EXPECT_EQ(differing, 0);
 }
 
+// The numeric closure gives the closed forms' answers on both loops (the
+// upper one needs the lower one's R6), and its results too are the same
+// bitwise from a reused Data as from a fresh one.
+TEST(Palletizer, NumericClosureGivesTheClosedFormsAnswers) {
+  const auto exact = loadPalletizer();
+  auto numeric = loadPalletizer();
+  numeric->options().closure_method = ClosureMethod::Numeric;
+  numeric->init();
+  const Model& me = exact->model();
+  const Model& mn = numeric->model();
+  ASSERT_EQ(mn.closure_groups.size(), 2u);
+  EXPECT_FALSE(mn.closure_groups[0].analytic);
+  EXPECT_EQ(mn.joint_names[mn.loops[0].joint], "R6");
+  Data de(me), dn(mn), reused(mn);
+  const int flange = me.frameId("flange");
+  std::mt19937_64 rng(21);
+  int differing = 0;
+  for (int t = 0; t < 200; ++t) {
+    const VectorX q = randomPose(rng), v = test::randomVector(rng, 4),
+                  a = test::randomVector(rng, 4);
+    forwardKinematics(me, de, q, v, a);
+    forwardKinematics(mn, dn, q, v, a);
+    EXPECT_LT((de.q_tree - dn.q_tree).norm(), 1e-12);
+    EXPECT_LT((de.G_tree - dn.G_tree).norm(), 1e-12);
+    EXPECT_LT((de.a_tree - dn.a_tree).norm(), 1e-11 * (1 + de.a_tree.norm()));
+    EXPECT_LT(
+        (computeFrameJacobian(me, de, q, flange) - computeFrameJacobian(mn, dn, q, flange)).norm(),
+        1e-12);
+    const VectorX te = rnea(me, de, q, v, a), tn = rnea(mn, dn, q, v, a);
+    EXPECT_LT((te - tn).norm(), 1e-12 * (1 + te.norm()));
+    EXPECT_LT((crba(me, de, q) - crba(mn, dn, q)).norm(), 1e-12 * (1 + crba(me, de, q).norm()));
+    Data fresh(mn);
+    const VectorX& r = rnea(mn, reused, q, v, a);
+    const VectorX& f = rnea(mn, fresh, q, v, a);
+    differing += std::memcmp(r.data(), f.data(), sizeof(double) * 4) != 0;
+  }
+  EXPECT_EQ(differing, 0);
+}
+
 }  // namespace

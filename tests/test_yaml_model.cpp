@@ -679,7 +679,9 @@ connect:
   // (the message lists both; no component of its own before ModelError::component()).
   expectError(replaced(text, "{name: j, type: revolute, axis: z}",
                        "{name: j, type: revolute, axis: z, mode: dependent}"),
-              4, "the model has 2 DEPENDENT joint(s) ('j', 'k') but 1 connecting rod(s)");
+              4,
+              "the model has 2 dependent coordinate(s) (DEPENDENT joints 'j', 'k') but 1 loop "
+              "constraint(s)");
 }
 
 // ---------------------------------------------------------------------------

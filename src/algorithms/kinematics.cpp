@@ -37,6 +37,11 @@ void detail::throwBadFrame(const Model& model, int frame, const char* who) {
                       " (Model::frameId finds one by name)");
 }
 
+void acceptClosure(const Model& model, Data& data) {
+  checkData(model, data);
+  detail::acceptClosureReference(data);
+}
+
 void forwardKinematics(const Model& model, Data& data, ConstVectorRef q) {
   checkData(model, data);
   checkConfiguration(model, q);

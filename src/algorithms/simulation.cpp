@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "modyn/algorithms/configuration.hpp"
+#include "modyn/algorithms/kinematics.hpp"
 #include "modyn/errors.hpp"
 
 namespace modyn {
@@ -65,6 +66,7 @@ void Simulator::integrate(double h) {
   switch (integrator_) {
     case Integrator::SemiImplicitEuler:
       acceleration(t_, q_, v_, a_);
+      acceptClosure(model_, data_);  // loops solved numerically follow the step's start
       tau_start_ = tau_;
       v_ += h * a_;
       integrateInto(model_, q_, v_, h, q_);
@@ -72,6 +74,7 @@ void Simulator::integrate(double h) {
     case Integrator::RK4: {
       // Stage k: (dq_k, dv_k) = (v_k, a(q_k, v_k)), q_k = q (+) c dt dq_{k-1}.
       acceleration(t_, q_, v_, a_);
+      acceptClosure(model_, data_);
       tau_start_ = tau_;
       dq_ = v_;
       dv_ = a_;

@@ -1,3 +1,5 @@
+// Closure of loops through connecting rods, group by group: the analytic ones
+// here, the numeric ones in numeric_closure.cpp.
 // Analytic closure of loops through connecting rods. The rod keeps its two end
 // points at a fixed distance L: |p_a - p_b|^2 = L^2. Written in the joint frame
 // of the loop's dependent joint, with the end point x on the joint's side in its
@@ -13,48 +15,14 @@
 #include <cmath>
 #include <string>
 
-#include "compile/model_joints.hpp"
-#include "compile/support_path.hpp"
+#include "closure/loop_geometry.hpp"
+#include "closure/numeric_closure.hpp"
+#include "joint/joint_configuration.hpp"
 #include "modyn/errors.hpp"
 
 namespace modyn::detail {
 
 namespace {
-
-// Poses of the bodies supporting `body` (root first) from the placements in
-// data.liMi; with `from`, only that supporting body and those after it.
-void composeSupport(const Model& m, Data& d, int body, int from = -1) {
-  d.oMi[0] = Transform::Identity();
-  const std::span<const int> support = supportRootFirst(m, d, body);
-  size_t k = 0;
-  if (from >= 0)
-    while (support[k] != from) ++k;
-  for (; k < support.size(); ++k) {
-    const int i = support[k];
-    d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
-  }
-}
-
-// Poses (from data.liMi), body twists (body axes) and bias accelerations (zero
-// joint accelerations) of the bodies supporting `body`, from data.v_tree.
-void supportMotions(const Model& m, Data& d, int body) {
-  d.oMi[0] = Transform::Identity();
-  d.v[0] = Motion::Zero();
-  d.a[0] = Motion::Zero();
-  for (const int i : supportRootFirst(m, d, body)) {
-    d.oMi[i] = d.oMi[m.parent[i]] * d.liMi[i];
-    const Motion vj = jointMotion(m, i, d.v_tree.data() + m.idx_v[i]);
-    d.v[i] = actInv(d.liMi[i], d.v[m.parent[i]]) + vj;
-    d.a[i] = actInv(d.liMi[i], d.a[m.parent[i]]) + d.v[i].cross(vj);
-  }
-}
-
-// World velocity of the end point, per unit rate of joint j (one coordinate).
-Vector3 pointJacobianColumn(const Model& m, const Data& d, int j, const Vector3& p) {
-  const Motion S = jointAxisMotion(m, j, 0);
-  const Transform& T = d.oMi[j];
-  return T.R * S.v + (T.R * S.w).cross(p - T.p);
-}
 
 std::string describeLoop(const Model& m, const LoopClosure& l) {
   return "loop closed by connecting rod '" + l.rod + "' (dependent joint '" +
@@ -69,8 +37,8 @@ double wrapAngle(double x) {
 // (side > 0) or end b's.
 double rateCoefficient(const Model& m, const Data& d, int j, int side, const Vector3& pa,
                        const Vector3& pb, const Vector3& e) {
-  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, pa))
-                  : -e.dot(pointJacobianColumn(m, d, j, pb));
+  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, 0, pa))
+                  : -e.dot(pointJacobianColumn(m, d, j, 0, pb));
 }
 
 // row += scale * (d q_tree[j] / d q): joint j independent, coupled, or solved
@@ -224,73 +192,152 @@ void setLoopJoint(const Model& m, Data& d, const LoopClosure& l, double q) {
   jointPlacement(m, l.joint, &q, d.liMi[l.joint]);
 }
 
-void solveLoopPositions(const Model& m, Data& d) {
-  // The placement of every joint whose coordinate is known, once; each
-  // dependent joint's follows as its loop is solved.
-  for (int i = 1; i < m.nbodies; ++i)
-    if (!m.isDependent(i)) jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
-  for (size_t k = 0; k < m.loops.size(); ++k) {
-    const LoopClosure& l = m.loops[k];
-    setLoopJoint(m, d, l, solveLoopJoint(m, d, l, l.branch, nullptr));
-    // The solve left the far end's poses current (the joint is not on its
-    // path) and the near end's up to the joint: update those from the joint on.
-    composeSupport(m, d, l.joint_side > 0 ? l.body_a : l.body_b, l.joint);
-    // Rate row: e . (v_a - v_b) = sum_j c_j v_j = 0 solved for v_joint.
-    const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
-    const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
-    const Vector3 e = pa - pb;
-    const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
-    if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
-      throw ClosureError(describeLoop(m, l) +
-                         " is singular at this configuration: the dependent joint cannot move "
-                         "the rod's ends along the rod, so its rate is not determined");
-    const Eigen::Index row = m.idx_v[l.joint];
-    d.G_tree.row(row).setZero();
-    for (size_t p = 0; p < l.path.size(); ++p) {
-      const int b = l.path[p];
-      if (b != l.joint)
-        addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) / cj, row);
-    }
+namespace {
+
+// Loop l of an analytic group: its dependent joint in closed form and its row of G.
+void solveAnalyticLoop(const Model& m, Data& d, const LoopClosure& l) {
+  setLoopJoint(m, d, l, solveLoopJoint(m, d, l, l.branch, nullptr));
+  // The solve left the far end's poses current (the joint is not on its
+  // path) and the near end's up to the joint: update those from the joint on.
+  composeSupport(m, d, l.joint_side > 0 ? l.body_a : l.body_b, l.joint);
+  // Rate row: e . (v_a - v_b) = sum_j c_j v_j = 0 solved for v_joint.
+  const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
+  const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
+  const Vector3 e = pa - pb;
+  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
+  if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
+    throw ClosureError(describeLoop(m, l) +
+                       " is singular at this configuration: the dependent joint cannot move "
+                       "the rod's ends along the rod, so its rate is not determined");
+  const Eigen::Index row = m.idx_v[l.joint];
+  d.G_tree.row(row).setZero();
+  for (size_t p = 0; p < l.path.size(); ++p) {
+    const int b = l.path[p];
+    if (b != l.joint)
+      addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) / cj, row);
   }
 }
 
+void analyticLoopAcceleration(const Model& m, Data& d, const LoopClosure& l, ConstVectorRef a,
+                              VectorX& a_tree) {
+  // With all joint accelerations zero: the ends' velocities and bias accelerations.
+  Vector3 pa, va, aa, pb, vb, ab;
+  supportMotions(m, d, l.body_b);
+  endPointMotion(d, l.body_b, l.point_b, pb, vb, ab);
+  // Poses of side b stay current (supportMotions(a) touches only a's path and
+  // the common ancestors, which it recomputes to the same values).
+  supportMotions(m, d, l.body_a);
+  endPointMotion(d, l.body_a, l.point_a, pa, va, aa);
+  const Vector3 e = pa - pb, de = va - vb;
+  double rhs = de.squaredNorm() + e.dot(aa - ab);
+  for (size_t p = 0; p < l.path.size(); ++p) {
+    const int b = l.path[p];
+    if (b != l.joint && m.isDependent(b))
+      rhs += rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) * d.gamma_tree(m.idx_v[b]);
+  }
+  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
+  const Eigen::Index row = m.idx_v[l.joint];
+  d.gamma_tree(row) = -rhs / cj;
+  a_tree(row) = d.G_tree.row(row).dot(a) + d.gamma_tree(row);
+}
+
+}  // namespace
+
+namespace {
+
+// Every group in order, from data.q_tree's independent and mimic entries.
+// Analytic loops throw; the first numeric group that fails ends it.
+ClosureOutcome solveGroups(const Model& m, Data& d, int max_iterations) {
+  for (int i = 1; i < m.nbodies; ++i)
+    if (!m.isDependent(i)) jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
+  if (d.closure.q_ref.size() > 0) closurePredictorStep(m, d);
+  for (size_t g = 0; g < m.closure_groups.size(); ++g) {
+    const ClosureGroup& group = m.closure_groups[g];
+    if (group.analytic) {
+      solveAnalyticLoop(m, d, m.loops[group.first_loop]);
+      continue;
+    }
+    const ClosureOutcome r = solveNumericGroup(m, d, static_cast<int>(g), max_iterations);
+    if (r.status != ClosureStatus::Ok) return r;
+  }
+  return {};
+}
+
+// The closure followed from the reference to q_target along the straight path
+// of the independent coordinates, in `steps` steps (the reference moving with
+// them); the reference is restored afterwards.
+ClosureOutcome followFromReference(const Model& m, Data& d, int steps) {
+  Data::ClosureWork& w = d.closure;
+  w.q_ref = w.q_ref_kept;
+  w.G_ref = w.G_ref_kept;
+  ClosureOutcome r;
+  for (int s = 1; s <= steps && r.status == ClosureStatus::Ok; ++s) {
+    if (s == steps) {
+      d.q_tree = w.q_target;
+    } else {
+      // The independent joints a fraction s / steps of the way, the mimics following.
+      for (int i = 1; i < m.nbodies; ++i)
+        if (!m.isCoupled(i))
+          joint::integrate(m.joint_type[i], w.q_ref_kept.data() + m.idx_q[i],
+                           w.dq_way.data() + m.idx_v[i], double(s) / steps,
+                           d.q_tree.data() + m.idx_q[i]);
+      for (const JointCoupling& c : m.couplings)
+        d.q_tree(c.q) = c.ratio * d.q_tree(c.q_master) + c.offset;
+    }
+    r = solveGroups(m, d, m.closure_max_iterations);
+    w.q_ref = d.q_tree;
+    w.G_ref = d.G_tree;
+  }
+  w.q_ref = w.q_ref_kept;
+  w.G_ref = w.G_ref_kept;
+  return r;
+}
+
+}  // namespace
+
+void solveLoopPositions(const Model& m, Data& d) {
+  d.closure.iterations = 0;
+  ClosureOutcome r = solveGroups(m, d, m.closure_max_iterations);
+  if (r.status != ClosureStatus::Ok) {
+    // Newton's method from the reference did not reach this branch's solution:
+    // follow the closure there in more and more steps.
+    Data::ClosureWork& w = d.closure;
+    w.q_target = d.q_tree;
+    w.q_ref_kept = w.q_ref;
+    w.G_ref_kept = w.G_ref;
+    for (int i = 1; i < m.nbodies; ++i)
+      if (!m.isCoupled(i))
+        joint::difference(m.joint_type[i], w.q_ref.data() + m.idx_q[i],
+                          w.q_target.data() + m.idx_q[i], w.dq_way.data() + m.idx_v[i]);
+    for (int steps : {4, 16, 64}) {
+      r = followFromReference(m, d, steps);
+      if (r.status == ClosureStatus::Ok) break;
+    }
+    if (r.status != ClosureStatus::Ok) throwClosureFailure(m, r);
+  }
+  if (d.closure.follow) acceptClosureReference(d);
+}
+
+void acceptClosureReference(Data& d) {
+  if (d.closure.q_ref.size() == 0) return;  // no numeric group: nothing to follow
+  d.closure.q_ref = d.q_tree;
+  d.closure.G_ref = d.G_tree;
+}
+
 void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_tree) {
-  for (const LoopClosure& l : m.loops)
-    v_tree(m.idx_v[l.joint]) = d.G_tree.row(m.idx_v[l.joint]).dot(v);
+  for (const ClosureGroup& g : m.closure_groups)
+    for (int b : g.bodies)
+      for (int c = 0; c < m.nv_joint[b]; ++c)
+        v_tree(m.idx_v[b] + c) = d.G_tree.row(m.idx_v[b] + c).dot(v);
 }
 
 void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree) {
-  for (size_t k = 0; k < m.loops.size(); ++k) {
-    const LoopClosure& l = m.loops[k];
-    // With all joint accelerations zero: the ends' velocities and bias accelerations.
-    supportMotions(m, d, l.body_b);
-    const auto point = [&](int body, const Vector3& r, Vector3& p, Vector3& vel, Vector3& acc) {
-      const Transform& T = d.oMi[body];
-      const Motion& v = d.v[body];
-      const Motion& ab = d.a[body];
-      const Vector3 vl = v.v + v.w.cross(r);
-      p = T.act(r);
-      vel = T.R * vl;
-      acc = T.R * (ab.v + ab.w.cross(r) + v.w.cross(vl));
-    };
-    Vector3 pb, vb, ab;
-    point(l.body_b, l.point_b, pb, vb, ab);
-    supportMotions(m, d, l.body_a);
-    Vector3 pa, va, aa;
-    point(l.body_a, l.point_a, pa, va, aa);
-    const Vector3 e = pa - pb, de = va - vb;
-    // Poses of side b are still current (supportMotions(a) touched only a's path
-    // and the common ancestors, which it recomputed to the same values).
-    double rhs = de.squaredNorm() + e.dot(aa - ab);
-    for (size_t p = 0; p < l.path.size(); ++p) {
-      const int b = l.path[p];
-      if (b != l.joint && m.loop_of[b] >= 0)
-        rhs += rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) * d.loop_gamma(m.loop_of[b]);
-    }
-    const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
-    d.loop_gamma(static_cast<Eigen::Index>(k)) = -rhs / cj;
-    a_tree(m.idx_v[l.joint]) =
-        d.G_tree.row(m.idx_v[l.joint]).dot(a) + d.loop_gamma(static_cast<Eigen::Index>(k));
+  for (size_t g = 0; g < m.closure_groups.size(); ++g) {
+    const ClosureGroup& group = m.closure_groups[g];
+    if (group.analytic)
+      analyticLoopAcceleration(m, d, m.loops[group.first_loop], a, a_tree);
+    else
+      solveNumericGroupAccelerations(m, d, static_cast<int>(g), a, a_tree);
   }
 }
 

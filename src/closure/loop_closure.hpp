@@ -1,6 +1,7 @@
 #pragma once
-// Closed loops through connecting rods, solved analytically one dependent
-// joint at a time in Model::loops order (see loop_closure.cpp). Used by the
+// Closed loops through connecting rods, solved group by group in
+// Model::closure_groups order: in closed form one dependent joint at a time
+// (loop_closure.cpp) or numerically (numeric_closure.cpp). Used by the
 // tree-coordinate expansion (tree_coordinates.hpp) and by compile (branches, lengths).
 #include "modyn/compile/data.hpp"
 
@@ -25,13 +26,15 @@ void setLoopJoint(const Model& m, Data& d, const LoopClosure& l, double q);
 // mimic entries already set) and their rows of data.G_tree. Leaves every
 // joint's placement in data.liMi.
 void solveLoopPositions(const Model& m, Data& d);
+// The last solution becomes the numeric closure's reference (data.closure).
+void acceptClosureReference(Data& d);
 // Dependent entries of v_tree = G_tree v.
 void solveLoopRates(const Model& m, const Data& d, ConstVectorRef v, VectorX& v_tree);
 // Dependent entries of a_tree = G_tree a + gamma, given v_tree (all entries)
 // in d.v_tree and the placements of solveLoopPositions in d.liMi (callers
 // expand the configuration, velocities and accelerations in that order, with
 // nothing in between that sets d.liMi from another configuration); fills
-// d.loop_gamma.
+// d.gamma_tree.
 void solveLoopAccelerations(const Model& m, Data& d, ConstVectorRef a, VectorX& a_tree);
 
 // The middle third of massive rods (2 m / 3 at the mean of the ends; the end

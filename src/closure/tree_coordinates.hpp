@@ -7,7 +7,7 @@
 // (virtual work: tau = G^T tau_tree, M = G^T M_tree G, J = J_tree G).
 // Closed loops add dependent joints solved from the loop closures: their rows
 // of G depend on q (data.G_tree), and their accelerations add a velocity term
-// (data.loop_gamma).
+// (data.gamma_tree).
 // Without couplings the tree coordinates are the inputs themselves: no copy.
 #include "closure/loop_closure.hpp"
 #include "modyn/compile/data.hpp"

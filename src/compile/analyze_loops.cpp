@@ -1,9 +1,11 @@
 // Loops closed by connecting rods: for each rod, the bodies of its loop (the
 // tree paths from its two ends up to their lowest common ancestor); a matching
-// of rods to the DEPENDENT joints on their loops (augmenting paths); and an
-// order of solution such that every loop is solved after the loops whose
-// dependent joints it contains (strongly connected components: a component of
-// more than one rod is a coupled system, outside the analytic class).
+// of the rods' constraints to the coordinates of the DEPENDENT joints on their
+// loops (augmenting paths); and an order of solution: the strongly connected
+// components of "this loop contains a coordinate that loop is matched to" are
+// the blocks solved together, each after the blocks it needs. A block of one
+// rod matched to a revolute or prismatic joint, with one-coordinate joints
+// only on its loop, is solved in closed form; the others numerically.
 #include <algorithm>
 #include <functional>
 #include <string>
@@ -40,11 +42,19 @@ std::string names(const Model& m, const std::vector<int>& bodies) {
 }  // namespace
 
 void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
-                  const std::vector<int>& dependent, std::vector<PendingLoop>& loops) {
+                  const std::vector<int>& dependent, ClosureMethod method,
+                  std::vector<PendingLoop>& loops, std::vector<PendingGroup>& groups) {
   const int nr = static_cast<int>(rods.size());
   std::vector<char> is_dep(model.nbodies, 0);
   for (int b : dependent) is_dep[b] = 1;
-  // Candidates of each rod: the dependent joints on its loop.
+  // The dependent coordinates (unknowns of the closures), per dependent joint.
+  std::vector<int> first_dof(model.nbodies, -1), dof_body;
+  for (int b : dependent) {
+    first_dof[b] = static_cast<int>(dof_body.size());
+    for (int k = 0; k < nvOf(model.joint_type[b]); ++k) dof_body.push_back(b);
+  }
+  const int nd = static_cast<int>(dof_body.size());
+  // Candidates of each rod: the coordinates of the dependent joints on its loop.
   std::vector<std::vector<int>> paths(nr), candidates(nr);
   std::vector<int> lcas(nr);
   for (int r = 0; r < nr; ++r) {
@@ -56,7 +66,9 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
           ElementKind::Rod, rod.name);
     paths[r] = loopPath(model, rod.body_a, rod.body_b, lcas[r]);
     for (int b : paths[r])
-      if (is_dep[b]) candidates[r].push_back(b);
+      if (is_dep[b])
+        for (int k = 0; k < nvOf(model.joint_type[b]); ++k)
+          candidates[r].push_back(first_dof[b] + k);
     if (candidates[r].empty())
       throw ModelError(rod.what + " closes a loop with no DEPENDENT joint (its joints: " +
                            names(model, paths[r]) +
@@ -74,47 +86,56 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
               "solved by loop closures",
           ElementKind::Joint, model.joint_names[b]);
   }
-  if (static_cast<int>(dependent.size()) != nr)
+  if (nd != nr)
     throw ModelError(
-        "the model has " + std::to_string(dependent.size()) + " DEPENDENT joint(s) (" +
+        "the model has " + std::to_string(nd) + " dependent coordinate(s) (DEPENDENT joints " +
             names(model, dependent) + ") but " + std::to_string(nr) +
-            " connecting rod(s); each rod closes one loop and solves exactly one dependent joint",
+            " loop constraint(s) (each connecting rod keeps one distance); the loops determine "
+            "the dependent coordinates only when there are as many of each",
         dependent.empty() ? ElementKind::Rod : ElementKind::Joint,
         dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
 
-  // Bipartite matching rods -> dependent joints (Kuhn's augmenting paths).
-  std::vector<int> rod_of(model.nbodies, -1), joint_of(nr, -1);
+  // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting paths).
+  std::vector<int> rod_of(nd, -1), dof_of(nr, -1);
   std::vector<char> seen;
   std::function<bool(int)> augment = [&](int r) -> bool {
-    for (int b : candidates[r]) {
-      if (seen[b]) continue;
-      seen[b] = 1;
-      if (rod_of[b] < 0 || augment(rod_of[b])) {
-        rod_of[b] = r;
-        joint_of[r] = b;
+    for (int c : candidates[r]) {
+      if (seen[c]) continue;
+      seen[c] = 1;
+      if (rod_of[c] < 0 || augment(rod_of[c])) {
+        rod_of[c] = r;
+        dof_of[r] = c;
         return true;
       }
     }
     return false;
   };
   for (int r = 0; r < nr; ++r) {
-    seen.assign(model.nbodies, 0);
+    seen.assign(nd, 0);
     if (!augment(r))
       throw ModelError(
-          rods[r].what + ": no dependent joint is left for its loop (candidates " +
-              names(model, candidates[r]) +
-              " are all needed by other loops); every loop needs a dependent joint of its own",
+          rods[r].what + ": no dependent coordinate is left for its loop (the coordinates of " +
+              names(model,
+                    [&] {
+                      std::vector<int> b;
+                      for (int c : candidates[r])
+                        if (b.empty() || b.back() != dof_body[c]) b.push_back(dof_body[c]);
+                      return b;
+                    }()) +
+              " are all determined by other loops); every constraint needs a coordinate of its "
+              "own",
           ElementKind::Rod, rods[r].name);
   }
 
-  // Rod r depends on rod s when r's loop contains the joint s solves.
+  // Rod r needs rod s when r's loop contains a coordinate matched to s.
   std::vector<std::vector<int>> needs(nr);
   for (int r = 0; r < nr; ++r)
-    for (int b : paths[r])
-      if (is_dep[b] && rod_of[b] != r) needs[r].push_back(rod_of[b]);
+    for (int c : candidates[r])
+      if (rod_of[c] != r) needs[r].push_back(rod_of[c]);
   // Tarjan's SCC; components come out in reverse topological order of `needs`
   // edges, i.e. a rod's prerequisites first.
-  std::vector<int> index(nr, -1), low(nr, 0), stack, order;
+  std::vector<int> index(nr, -1), low(nr, 0), stack;
+  std::vector<std::vector<int>> components;
   std::vector<char> on_stack(nr, 0);
   int counter = 0;
   std::function<void(int)> strong = [&](int r) {
@@ -138,32 +159,36 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
       on_stack[s] = 0;
       component.push_back(s);
     } while (s != r);
-    if (component.size() > 1) {
-      std::string list;
-      for (int c : component)
-        list += (list.empty() ? "" : ", ") + rods[c].what + " (solving '" +
-                model.joint_names[joint_of[c]] + "')";
-      throw ModelError("loops " + list +
-                           " are coupled: each contains a dependent joint another one solves, so "
-                           "they must be solved "
-                           "simultaneously, which is outside the analytically solvable class (one "
-                           "loop, one joint at "
-                           "a time)",
-                       ElementKind::Rod, rods[component.front()].name);
-    }
-    order.push_back(r);
+    std::sort(component.begin(), component.end());  // the rods in the order written
+    components.push_back(std::move(component));
   };
   for (int r = 0; r < nr; ++r)
     if (index[r] < 0) strong(r);
 
   loops.clear();
-  for (int r : order) {
-    PendingLoop l;
-    l.rod = r;
-    l.joint = joint_of[r];
-    l.lca = lcas[r];
-    l.path = paths[r];
-    loops.push_back(std::move(l));
+  groups.clear();
+  for (const std::vector<int>& component : components) {
+    PendingGroup g;
+    g.first = static_cast<int>(loops.size());
+    g.n = static_cast<int>(component.size());
+    for (int r : component) {
+      PendingLoop l;
+      l.rod = r;
+      l.joint = dof_body[dof_of[r]];
+      l.lca = lcas[r];
+      l.path = paths[r];
+      if (std::find(g.bodies.begin(), g.bodies.end(), l.joint) == g.bodies.end())
+        g.bodies.push_back(l.joint);
+      loops.push_back(std::move(l));
+    }
+    std::sort(g.bodies.begin(), g.bodies.end());
+    // Closed form: one rod, one revolute or prismatic joint, one-coordinate
+    // joints on the loop (the closed form's rates assume them).
+    const PendingLoop& l = loops[g.first];
+    const JointType t = model.joint_type[l.joint];
+    g.analytic = method == ClosureMethod::Auto && g.n == 1 && (isRevolute(t) || isPrismatic(t));
+    for (int b : l.path) g.analytic = g.analytic && nvOf(model.joint_type[b]) == 1;
+    groups.push_back(std::move(g));
   }
 }
 

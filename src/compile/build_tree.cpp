@@ -141,11 +141,6 @@ class TreeBuilder {
           throw ModelError(j.describe() + ": axis (" + vec(j.axis()) +
                                ") has zero length; give a non-zero direction",
                            j);
-        if (j.mode() == JointMode::Dependent && j.jointKind() == JointKind::Screw)
-          throw ModelError(
-              j.describe() +
-                  " is DEPENDENT; loop closures solve revolute and prismatic dependent joints only",
-              j);
         if (j.mode() == JointMode::Dependent && j.coupling().master != nullptr)
           throw ModelError(j.describe() + " is DEPENDENT and coupled to " +
                                j.coupling().master->describe() +

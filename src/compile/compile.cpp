@@ -21,9 +21,10 @@ Model compile(Base& base, const CompileOptions& options) {
   if (!options.couple_mimics) extras.couplings.clear();  // recorded in model.mimics only
   model.nbodies = static_cast<int>(model.parent.size());
   std::vector<detail::PendingLoop> loops;
-  detail::analyzeLoops(model, extras.rods, extras.dependent, loops);
+  std::vector<detail::PendingGroup> groups;
+  detail::analyzeLoops(model, extras.rods, extras.dependent, options.closure_method, loops, groups);
   detail::finalizeModel(model, extras.couplings, extras.dependent);
-  detail::setUpLoops(model, extras.rods, loops);
+  detail::setUpLoops(model, extras.rods, loops, groups);
   return model;
 }
 

@@ -1,5 +1,7 @@
 #include "modyn/compile/data.hpp"
 
+#include <algorithm>
+
 namespace modyn {
 
 Data::Data(const Model& model)
@@ -37,8 +39,31 @@ Data::Data(const Model& model)
   G_tree = MatrixX::Zero(nt, model.nv);
   G_tree.topRows(model.nv).setIdentity();
   for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
-  loop_gamma = VectorX::Zero(static_cast<Eigen::Index>(model.loops.size()));
+  gamma_tree = VectorX::Zero(nt);
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
+  int most = 0;
+  for (const ClosureGroup& g : model.closure_groups)
+    if (!g.analytic) most = std::max(most, g.ndofs);
+  if (most == 0) return;
+  closure.q_ref = model.assembly_q_tree;
+  closure.G_ref = model.assembly_G;
+  closure.dq = VectorX::Zero(model.nv);
+  closure.dq_way = VectorX::Zero(model.nv);
+  closure.phi = VectorX::Zero(most);
+  closure.step = VectorX::Zero(most);
+  closure.q_save = VectorX::Zero(model.nq_tree);
+  closure.q_target = VectorX::Zero(model.nq_tree);
+  closure.q_ref_kept = VectorX::Zero(model.nq_tree);
+  closure.G_ref_kept = MatrixX::Zero(nt, model.nv);
+  closure.K = MatrixX::Zero(most, nt);
+  closure.rhs = MatrixX::Zero(most, model.nv);
+  closure.G_dep = MatrixX::Zero(most, model.nv);
+  for (const ClosureGroup& g : model.closure_groups) {
+    const int n = g.analytic ? 0 : g.ndofs;
+    closure.Kd.push_back(MatrixX::Identity(n, n));
+    closure.lu.emplace_back(n);
+    if (n > 0) closure.lu.back().compute(closure.Kd.back());  // sizes its workspace
+  }
 }
 
 void Data::reserveMassMatrix(const Model& model) {

@@ -34,6 +34,12 @@ struct PendingLoop {
   int lca = 0;
   std::vector<int> path;
 };
+// A block of loops solved together (PendingLoops first .. first + n - 1).
+struct PendingGroup {
+  bool analytic = false;
+  int first = 0, n = 0;
+  std::vector<int> bodies;  // its dependent joints
+};
 struct TreeExtras {
   std::vector<PendingCoupling> couplings;
   std::vector<PendingRod> rods;
@@ -46,10 +52,12 @@ struct TreeExtras {
 void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
                Model& model, TreeExtras& extras);
 
-// Phase 2b: loops of the connecting rods, matching of dependent joints to
-// them, and the order of solution (loops in `loops` are in that order).
+// Phase 2b: loops of the connecting rods, a matching of their constraints to
+// the dependent joints' coordinates, the blocks that must be solved together
+// and their order of solution (loops in `loops` are in that order, grouped).
 void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
-                  const std::vector<int>& dependent, std::vector<PendingLoop>& loops);
+                  const std::vector<int>& dependent, ClosureMethod method,
+                  std::vector<PendingLoop>& loops, std::vector<PendingGroup>& groups);
 
 // Phase 3: the couplings by name (options.mimics) turned into bodies.
 void addNamedCouplings(const Model& model, const std::vector<MimicRecord>& mimics,
@@ -64,6 +72,6 @@ void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending,
 // Phase 5: Model::loops from the analysis; rod lengths not given are taken and
 // the branch of each closure chosen at the initial configuration (q = 0).
 void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
-                const std::vector<PendingLoop>& loops);
+                const std::vector<PendingLoop>& loops, const std::vector<PendingGroup>& groups);
 
 }  // namespace modyn::detail

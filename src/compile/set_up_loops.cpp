@@ -1,10 +1,13 @@
-// Model::loops from the loop analysis, then, at the initial configuration
-// (every joint at 0): the length of rods given without one, and the root of
-// each closure equation the model starts on (the one nearest the dependent
-// joint's 0), which the algorithms then keep.
+// Model::loops and Model::closure_groups from the loop analysis, then, at the
+// assembly configuration (every joint at its neutral value): the length of
+// rods given without one, the closure of each group in order (analytic: the
+// root nearest the dependent joint's 0, which the algorithms then keep;
+// numeric: Newton from the dependent joints' neutral values), and the closed
+// configuration and its G, the numeric closure's first reference.
 #include <cmath>
 
 #include "closure/loop_closure.hpp"
+#include "closure/numeric_closure.hpp"
 #include "compile/model_joints.hpp"
 #include "joint/joint_configuration.hpp"
 #include "modyn/compile/data.hpp"
@@ -13,74 +16,138 @@
 
 namespace modyn::detail {
 
+namespace {
+
+// Newton steps allowed at the assembly, where the start may be far from closure.
+constexpr int kAssemblyIterations = 200;
+
+void chooseBranch(Model& model, Data& data, LoopClosure& l) {
+  double other = 0.0;
+  double root = 0.0;
+  try {
+    root = solveLoopJoint(model, data, l, 1, &other);
+  } catch (const ClosureError& e) {
+    throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)",
+                       ElementKind::Rod, l.rod);
+  }
+  const bool revolute = isAngular(model.joint_type[l.joint]);
+  const auto distance = [&](double x) {
+    return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x);
+  };
+  l.branch = distance(root) <= distance(other) ? 1 : -1;
+  setLoopJoint(model, data, l, l.branch > 0 ? root : other);
+}
+
+}  // namespace
+
 void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
-                const std::vector<PendingLoop>& loops) {
+                const std::vector<PendingLoop>& loops, const std::vector<PendingGroup>& groups) {
   model.loops.clear();
+  model.closure_groups.clear();
   model.loop_of.assign(model.nbodies, -1);
-  for (const PendingLoop& p : loops) {
-    const PendingRod& r = rods[p.rod];
-    LoopClosure l;
-    l.rod = r.name.empty() ? r.what : r.name;
-    l.body_a = r.body_a;
-    l.body_b = r.body_b;
-    l.point_a = r.point_a;
-    l.point_b = r.point_b;
-    l.length = r.length;
-    l.mass = r.mass;
-    if (r.mass > 0.0) {  // the ends' thirds, as point masses on the end bodies
-      model.inertia[r.body_a] =
-          model.inertia[r.body_a] + Inertia(r.mass / 6.0, r.point_a, Matrix3::Zero());
-      model.inertia[r.body_b] =
-          model.inertia[r.body_b] + Inertia(r.mass / 6.0, r.point_b, Matrix3::Zero());
+  model.group_of.assign(model.nbodies, -1);
+  for (const PendingGroup& pg : groups) {
+    const int gi = static_cast<int>(model.closure_groups.size());
+    ClosureGroup g;
+    g.analytic = pg.analytic;
+    g.first_loop = static_cast<int>(model.loops.size());
+    g.nloops = pg.n;
+    g.bodies = pg.bodies;
+    for (int b : g.bodies) {
+      g.offset.push_back(g.ndofs);
+      g.ndofs += model.nv_joint[b];
+      model.group_of[b] = gi;
     }
-    l.joint = p.joint;
-    l.lca = p.lca;
-    l.path = p.path;
-    // Below the lca the two ends' paths are disjoint: a path body is on end
-    // a's side when it supports body_a.
-    for (int b : l.path) {
-      int side = -1;
-      for (int s = r.body_a; s > 0; s = model.parent[s])
-        if (s == b) side = 1;
-      l.path_side.push_back(side);
-      if (b == p.joint) l.joint_side = side;
+    for (int k = pg.first; k < pg.first + pg.n; ++k) {
+      const PendingLoop& p = loops[k];
+      const PendingRod& r = rods[p.rod];
+      LoopClosure l;
+      l.rod = r.name.empty() ? r.what : r.name;
+      l.body_a = r.body_a;
+      l.body_b = r.body_b;
+      l.point_a = r.point_a;
+      l.point_b = r.point_b;
+      l.length = r.length;
+      l.mass = r.mass;
+      if (r.mass > 0.0) {  // the ends' thirds, as point masses on the end bodies
+        model.inertia[r.body_a] =
+            model.inertia[r.body_a] + Inertia(r.mass / 6.0, r.point_a, Matrix3::Zero());
+        model.inertia[r.body_b] =
+            model.inertia[r.body_b] + Inertia(r.mass / 6.0, r.point_b, Matrix3::Zero());
+      }
+      l.group = gi;
+      l.joint = p.joint;
+      l.lca = p.lca;
+      l.path = p.path;
+      // Below the lca the two ends' paths are disjoint: a path body is on end
+      // a's side when it supports body_a.
+      for (int b : l.path) {
+        int side = -1;
+        for (int s = r.body_a; s > 0; s = model.parent[s])
+          if (s == b) side = 1;
+        l.path_side.push_back(side);
+        if (b == p.joint) l.joint_side = side;
+      }
+      if (g.analytic) model.loop_of[p.joint] = static_cast<int>(model.loops.size());
+      model.loops.push_back(std::move(l));
     }
-    model.loop_of[p.joint] = static_cast<int>(model.loops.size());
-    model.loops.push_back(std::move(l));
+    model.closure_groups.push_back(std::move(g));
   }
   if (model.loops.empty()) return;
 
-  Data data(model);
-  data.q_tree.setZero();
+  // The assembly configuration before closing: every joint neutral.
+  model.assembly_q_tree = VectorX::Zero(model.nq_tree);
   for (int i = 1; i < model.nbodies; ++i)
-    joint::neutral(model.joint_type[i], data.q_tree.data() + model.idx_q[i]);
+    joint::neutral(model.joint_type[i], model.assembly_q_tree.data() + model.idx_q[i]);
+  model.assembly_G = MatrixX::Zero(model.nv_tree, model.nv);
+  model.assembly_G.topRows(model.nv).setIdentity();
+  for (const JointCoupling& c : model.couplings) model.assembly_G(c.v, c.v_master) = c.ratio;
+
+  Data data(model);
+  data.q_tree = model.assembly_q_tree;
   for (int i = 1; i < model.nbodies; ++i)
     jointPlacement(model, i, data.q_tree.data() + model.idx_q[i], data.liMi[i]);
   for (LoopClosure& l : model.loops) {
-    if (l.length <= 0.0) {
-      l.length = loopEndDistance(model, data, l);
-      if (!(l.length > 0.0))
-        throw ModelError("connecting rod '" + l.rod +
-                             "': its ends coincide at the initial configuration, so its length "
-                             "cannot be taken from it; "
-                             "give the length",
-                         ElementKind::Rod, l.rod);
-    }
-    double other = 0.0;
-    double root = 0.0;
-    try {
-      root = solveLoopJoint(model, data, l, 1, &other);
-    } catch (const ClosureError& e) {
-      throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)",
-                         ElementKind::Rod, l.rod);
-    }
-    const bool revolute = isAngular(model.joint_type[l.joint]);
-    const auto distance = [&](double x) {
-      return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x);
-    };
-    l.branch = distance(root) <= distance(other) ? 1 : -1;
-    setLoopJoint(model, data, l, l.branch > 0 ? root : other);
+    if (l.length > 0.0) continue;
+    l.length = loopEndDistance(model, data, l);
+    if (!(l.length > 0.0))
+      throw ModelError("connecting rod '" + l.rod +
+                           "': its ends coincide at the initial configuration, so its length "
+                           "cannot be taken from it; give the length",
+                       ElementKind::Rod, l.rod);
   }
+  for (ClosureGroup& g : model.closure_groups)
+    for (int k = g.first_loop; k < g.first_loop + g.nloops; ++k)
+      g.scale = std::max(g.scale, model.loops[k].length);
+  if (data.closure.q_ref.size() > 0) closurePredictorStep(model, data);  // zero: q is q_ref
+  for (size_t gi = 0; gi < model.closure_groups.size(); ++gi) {
+    const ClosureGroup& g = model.closure_groups[gi];
+    if (g.analytic) {
+      chooseBranch(model, data, model.loops[g.first_loop]);
+      continue;
+    }
+    const ClosureOutcome r =
+        solveNumericGroup(model, data, static_cast<int>(gi), kAssemblyIterations);
+    if (r.status != ClosureStatus::Ok) {
+      try {
+        throwClosureFailure(model, r);
+      } catch (const ClosureError& e) {
+        throw ClosureError(
+            std::string(e.what()) + " (at the initial configuration, all joints at 0)",
+            ElementKind::Rod, model.loops[g.first_loop].rod);
+      }
+    }
+  }
+  // The closed assembly and its G: solved again as the algorithms will, from
+  // the closed configuration; each numeric group's branch is the sign of its
+  // Jacobian's determinant there.
+  if (data.closure.q_ref.size() > 0) data.closure.q_ref = data.q_tree;
+  solveLoopPositions(model, data);
+  model.assembly_q_tree = data.q_tree;
+  model.assembly_G = data.G_tree;
+  for (size_t gi = 0; gi < model.closure_groups.size(); ++gi)
+    if (!model.closure_groups[gi].analytic)
+      model.closure_groups[gi].det_sign = data.closure.lu[gi].determinant() > 0.0 ? 1 : -1;
 }
 
 }  // namespace modyn::detail

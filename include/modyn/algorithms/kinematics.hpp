@@ -40,6 +40,14 @@ Motion frameAcceleration(const Model& model, const Data& data, int frame,
 Motion frameClassicalAcceleration(const Model& model, const Data& data, int frame,
                                   ReferenceFrame rf = ReferenceFrame::WorldAligned);
 
+// Closed loops solved numerically start Newton's method from a reference
+// configuration (Data::closure), the model's assembly configuration in a new
+// Data, so that results depend on the inputs alone. This makes the
+// configuration last evaluated with `data` the reference: call it along a
+// trajectory (the Simulator does, after every step) to follow the branch the
+// loops are on by continuity. A no-op without numeric loops.
+void acceptClosure(const Model& model, Data& data);
+
 // Checks shared by the algorithms; each throws ArgumentError naming the input.
 // They run at every algorithm's entry, so the passing case is inline (a
 // compare, or a pass over the numbers) and only the message is out of line.

@@ -32,6 +32,8 @@ struct CompileOptions {
   // Findings of the file the model came from (e.g. a URDF transmission modyn
   // does not model); they open Model::warnings.
   std::vector<std::string> source_warnings;
+  // Closed form where a loop allows it, or Newton's method for every loop.
+  ClosureMethod closure_method = ClosureMethod::Auto;
 };
 
 Model compile(Base& base, const CompileOptions& options = {});

@@ -6,6 +6,7 @@
 // costs megabytes until one asks for its mass matrix. After that first call
 // nothing here is resized.
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cstdint>
 #include <vector>
 
@@ -76,14 +77,44 @@ struct Data {
   MatrixX Y_tree;    // (nv_tree x 10*(nbodies-1); reserveRegressor)
   // Closed loops (empty without): G_tree = d q_tree / d q at the configuration
   // last solved (nv_tree x nv; identity rows for q, the ratio for mimics, the
-  // closure's rows for dependent joints); loop_gamma, each loop's dependent
-  // acceleration at zero independent acceleration (nloops); MG_tree, M_tree G
-  // (reserveMassMatrix).
+  // closure's rows for dependent joints); gamma_tree, the dependent joints'
+  // accelerations at zero independent accelerations (nv_tree, zero off the
+  // dependent entries); MG_tree, M_tree G (reserveMassMatrix).
   MatrixX G_tree;
-  VectorX loop_gamma;
+  VectorX gamma_tree;
   MatrixX MG_tree;
   Eigen::Matrix3Xd
       Jrod;  // velocity of a rod's middle per tree rate (3 x nv_tree; massive rods only)
+
+  // Workspace of the numeric loop closure (sized when the model has a numeric
+  // ClosureGroup). Newton starts each block from the reference configuration
+  // q_ref, moved to first order by G_ref (q - q_ref): the result is a function
+  // of q and the reference alone, whatever this Data evaluated before.
+  // When Newton's method from there fails or lands on another branch (the
+  // sign of the block's Jacobian determinant differs from the assembly's), the
+  // closure is followed along the straight path from q_ref to q in 4, 16 and
+  // then 64 steps. acceptClosure() makes the last solution the reference (a
+  // simulation follows its branch that way); follow = true does that after
+  // every solve.
+  struct ClosureWork {
+    VectorX q_ref;            // (nq_tree) reference configuration, Model::assembly_q_tree at first
+    MatrixX G_ref;            // (nv_tree x nv) G_tree at q_ref
+    VectorX dq;               // (nv) q - q_ref of the independent joints
+    VectorX dq_way;           // (nv) q - q_ref during a continuation
+    VectorX phi;              // (max block size) constraint residuals of a block, m
+    VectorX step;             // (max block size) Newton step
+    VectorX q_save;           // (nq_tree) configuration before a step
+    VectorX q_target;         // (nq_tree) the configuration asked for
+    VectorX q_ref_kept;       // (nq_tree) q_ref during a continuation
+    MatrixX G_ref_kept;       // (nv_tree x nv) G_ref during a continuation
+    MatrixX K;                // (max block size x nv_tree) constraint rows
+    MatrixX rhs;              // (max block size x nv) right-hand sides of G
+    MatrixX G_dep;            // (max block size x nv) the block's rows of G
+    std::vector<MatrixX> Kd;  // per group: the block's own columns
+    std::vector<Eigen::PartialPivLU<MatrixX>> lu;  // per group: factors of Kd
+    int iterations = 0;                            // Newton iterations of the last solve
+    bool follow = false;
+  } closure;
 };
 
 }  // namespace modyn

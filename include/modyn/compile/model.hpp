@@ -61,23 +61,49 @@ struct JointCoupling {
 };
 
 // A kinematic loop closed by a connecting rod: the rod keeps its end points
-// (point_a on body_a, point_b on body_b) `length` apart, which determines the
-// loop's dependent joint. Solved analytically, in Model::loops order.
+// (point_a on body_a, point_b on body_b) `length` apart, one constraint on the
+// loop's dependent joints. Loops are solved by ClosureGroup, in Model::loops order.
 struct LoopClosure {
   std::string rod;  // name of the connecting rod
   int body_a = 0, body_b = 0;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // rod ends in body axes
   double length = 0.0;                                           // m
-  int joint = 0;               // body of the dependent joint the loop solves
+  int group = 0;                                                 // ClosureGroup that solves it
+  int joint = 0;               // body of the dependent joint matched to it (the one it solves
+                               // when its group is analytic)
   int joint_side = 1;          // +1: the joint moves end a (it supports body_a), -1: end b
   int lca = 0;                 // lowest common ancestor of body_a and body_b
   std::vector<int> path;       // bodies of the loop: body_a and body_b up to the lca (excluded)
   std::vector<int> path_side;  // per path body: +1 on end a's side, -1 on end b's
-  int branch = 1;  // which root of the closure equation (chosen at the initial configuration)
+  int branch = 1;  // analytic groups: which root of the closure equation (chosen at assembly)
   // A uniform slender rod of `mass` is three point masses: mass/6 at each end
   // (added to body_a's and body_b's inertia) and 2 mass/3 at its middle, which
   // moves with the mean of the ends (this term, in the algorithms).
   double mass = 0.0;  // kg
+};
+
+// Loops that are solved together: a block of the loop analysis (its loops
+// contain each other's dependent joints), solved after the blocks whose
+// dependent joints its loops contain. A block of one rod and one revolute or
+// prismatic joint, on a loop of one-coordinate joints, is solved in closed
+// form; every other block by Newton's method on its constraints (numeric).
+struct ClosureGroup {
+  bool analytic = false;
+  int first_loop = 0, nloops = 0;  // Model::loops[first_loop, first_loop + nloops)
+  std::vector<int> bodies;         // the dependent joints it solves
+  std::vector<int> offset;         // per body: first of its entries in the group's unknowns
+  int ndofs = 0;                   // unknowns (the bodies' velocity entries) = its constraints
+  double scale = 1.0;              // characteristic length (m): the longest rod
+  // Numeric groups: sign of det K_d (the constraint Jacobian over its own
+  // unknowns) at the assembly. It cannot change without passing a singular
+  // configuration, so a solution of the other sign is on another branch.
+  int det_sign = 0;
+};
+
+// How compile() closes loops.
+enum class ClosureMethod : std::uint8_t {
+  Auto,    // in closed form where a block allows it, else numerically
+  Numeric  // every block numerically (a check of the closed forms, and an escape hatch)
 };
 
 struct Model {
@@ -130,15 +156,24 @@ struct Model {
   std::vector<Frame> frames;
   // --- coupled joints (nq_tree - nq of them) ---
   std::vector<JointCoupling> couplings;
-  // --- closed loops (one dependent joint each), in solution order ---
+  // --- closed loops, in solution order (grouped by ClosureGroup) ---
   std::vector<LoopClosure> loops;
-  std::vector<int> loop_of;  // loop solving the body's joint, -1 if none (nbodies)
+  std::vector<ClosureGroup> closure_groups;
+  std::vector<int> loop_of;   // analytic loop solving the body's joint, -1 if none (nbodies)
+  std::vector<int> group_of;  // group solving the body's joint, -1 if none (nbodies)
+  // The assembly configuration: the tree coordinates the loops were closed at
+  // by compile() (every independent joint at its neutral value), and G_tree
+  // there. The numeric closure starts from it (Data::closure.q_ref).
+  VectorX assembly_q_tree;
+  MatrixX assembly_G;
+  // Newton iterations a numeric block may take before its closure fails.
+  int closure_max_iterations = 30;
 
   // Tree coordinates differ from q: mimic couplings or loop-dependent joints.
   bool hasCouplings() const { return !couplings.empty() || !loops.empty(); }
   // The body's joint has no entry in q: coupled to another, or solved by a loop.
   bool isCoupled(int body) const { return body > 0 && idx_v[body] >= nv; }
-  bool isDependent(int body) const { return body > 0 && loop_of[body] >= 0; }
+  bool isDependent(int body) const { return body > 0 && group_of[body] >= 0; }
   bool hasMassiveRods() const {
     for (const LoopClosure& l : loops)
       if (l.mass > 0.0) return true;

@@ -1,0 +1,239 @@
+// Numeric closure of a block of loops. Unknowns: the velocity coordinates of
+// the block's dependent joints (n of them, as many as its rods). Residual of
+// rod k, scaled to metres: phi_k = (|e|^2 - L^2) / (2 L), e = p_a - p_b; its
+// row of the constraint Jacobian over the tree rates, K_k = e . (J_a - J_b) / L
+// (J: the end points' world velocities per rate). Newton's method on the
+// block's own columns K_d, stepping each joint along its own integrate (a
+// quaternion stays unit), with at most four halvings of a step that does not
+// reduce |phi|. Once |phi| <= 1e-10 scale, one more step takes it to rounding.
+// Then K_d G_dep = -K_rest G_rest gives the block's rows of G, and at the
+// accelerations K_d gamma = -(|de|^2 + e . (acc_a - acc_b)) / L - K_rest gamma_rest.
+// The start is a function of q and the reference (data.closure.q_ref): the
+// reference's dependent values moved by G_ref (q - q_ref).
+#include "closure/numeric_closure.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "closure/loop_geometry.hpp"
+#include "joint/joint_configuration.hpp"
+#include "modyn/errors.hpp"
+
+namespace modyn::detail {
+
+namespace {
+
+std::string describeGroup(const Model& m, const ClosureGroup& g) {
+  std::string rods, joints;
+  for (int k = g.first_loop; k < g.first_loop + g.nloops; ++k)
+    rods += (rods.empty() ? "'" : ", '") + m.loops[k].rod + "'";
+  for (int b : g.bodies) joints += (joints.empty() ? "'" : ", '") + m.joint_names[b] + "'";
+  return std::string(g.nloops > 1 ? "loops closed by connecting rods "
+                                  : "loop closed by connecting rod ") +
+         rods + " (dependent joint" + (g.bodies.size() > 1 ? "s " : " ") + joints + ")";
+}
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+// Residuals into closure.phi and constraint rows into closure.K at the
+// group's coordinates in data.q_tree; returns max |phi|.
+double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
+  for (int b : g.bodies) jointPlacement(m, b, d.q_tree.data() + m.idx_q[b], d.liMi[b]);
+  double worst = 0.0;
+  for (int k = 0; k < g.nloops; ++k) {
+    const LoopClosure& l = m.loops[g.first_loop + k];
+    composeSupport(m, d, l.body_a);
+    const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
+    composeSupport(m, d, l.body_b);  // leaves end a's side below the lca as it was
+    const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
+    const Vector3 e = pa - pb;
+    const double phi = (e.squaredNorm() - l.length * l.length) / (2.0 * l.length);
+    d.closure.phi(k) = phi;
+    worst = std::max(worst, std::abs(phi));
+    auto row = d.closure.K.row(k);
+    row.setZero();
+    for (size_t p = 0; p < l.path.size(); ++p) {
+      const int b = l.path[p];
+      const bool on_a = l.path_side[p] > 0;
+      for (int c = 0; c < m.nv_joint[b]; ++c) {
+        const double s = e.dot(pointJacobianColumn(m, d, b, c, on_a ? pa : pb)) / l.length;
+        row(m.idx_v[b] + c) = on_a ? s : -s;
+      }
+    }
+  }
+  return worst;
+}
+
+// Factor the group's own columns of closure.K.
+void factor(const Model& m, Data& d, int group) {
+  const ClosureGroup& g = m.closure_groups[group];
+  MatrixX& Kd = d.closure.Kd[group];
+  for (size_t i = 0; i < g.bodies.size(); ++i) {
+    const int b = g.bodies[i];
+    for (int c = 0; c < m.nv_joint[b]; ++c)
+      Kd.col(g.offset[i] + c) = d.closure.K.col(m.idx_v[b] + c).head(g.ndofs);
+  }
+  d.closure.lu[group].compute(Kd);
+}
+
+// q_tree of the group's joints = saved (+) scale * step.
+void applyStep(const Model& m, Data& d, const ClosureGroup& g, double scale) {
+  for (size_t i = 0; i < g.bodies.size(); ++i) {
+    const int b = g.bodies[i];
+    double v[kMaxJointNv];
+    for (int c = 0; c < m.nv_joint[b]; ++c) v[c] = scale * d.closure.step(g.offset[i] + c);
+    joint::integrate(m.joint_type[b], d.closure.q_save.data() + m.idx_q[b], v, 1.0,
+                     d.q_tree.data() + m.idx_q[b]);
+  }
+}
+
+void saveGroup(const Model& m, Data& d, const ClosureGroup& g) {
+  for (int b : g.bodies)
+    d.closure.q_save.segment(m.idx_q[b], m.nq_joint[b]) =
+        d.q_tree.segment(m.idx_q[b], m.nq_joint[b]);
+}
+
+}  // namespace
+
+void closurePredictorStep(const Model& m, Data& d) {
+  for (int i = 1; i < m.nbodies; ++i)
+    if (!m.isCoupled(i))
+      joint::difference(m.joint_type[i], d.closure.q_ref.data() + m.idx_q[i],
+                        d.q_tree.data() + m.idx_q[i], d.closure.dq.data() + m.idx_v[i]);
+}
+
+void throwClosureFailure(const Model& m, const ClosureOutcome& r) {
+  const std::string what = describeGroup(m, m.closure_groups[r.group]);
+  switch (r.status) {
+    case ClosureStatus::NoConvergence:
+      throw ClosureError(what + " did not close: residual " + number(r.residual) + " m after " +
+                         std::to_string(r.iterations) + " Newton iterations");
+    case ClosureStatus::Singular:
+      throw ClosureError(what +
+                         " is singular at this configuration: its dependent joints cannot move "
+                         "the rods' ends along every rod, so their rates are not determined");
+    case ClosureStatus::BranchChanged:
+      throw ClosureError(what +
+                         " closes here only on another branch than the model's: the way from the "
+                         "reference configuration passes a singular configuration, where two "
+                         "branches meet");
+    case ClosureStatus::Ok:
+      break;
+  }
+  throw ClosureError(what + ": closure failed");  // not reached
+}
+
+ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_iterations) {
+  const ClosureGroup& g = m.closure_groups[group];
+  const int n = g.ndofs;
+  ClosureOutcome out;
+  out.group = group;
+  // Start: the reference moved to first order.
+  for (int b : g.bodies) {
+    double v[kMaxJointNv];
+    for (int c = 0; c < m.nv_joint[b]; ++c)
+      v[c] = d.closure.G_ref.row(m.idx_v[b] + c).dot(d.closure.dq);
+    joint::integrate(m.joint_type[b], d.closure.q_ref.data() + m.idx_q[b], v, 1.0,
+                     d.q_tree.data() + m.idx_q[b]);
+  }
+  const double tolerance = 1e-10 * g.scale;
+  double residual = evaluate(m, d, g);
+  bool polished = false;
+  while (!polished) {
+    if (!std::isfinite(residual) || out.iterations == max_iterations) {
+      out.status = ClosureStatus::NoConvergence;
+      out.residual = residual;
+      d.closure.iterations += out.iterations;
+      return out;
+    }
+    polished = residual <= tolerance;  // this step is the last
+    factor(m, d, group);
+    d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi.head(n));
+    d.closure.step.head(n) *= -1.0;
+    saveGroup(m, d, g);
+    applyStep(m, d, g, 1.0);
+    double next = evaluate(m, d, g);
+    for (int h = 1; !polished && h <= 4 && !(next < residual); ++h) {
+      applyStep(m, d, g, std::ldexp(1.0, -h));
+      next = evaluate(m, d, g);
+    }
+    residual = next;
+    ++out.iterations;
+  }
+  d.closure.iterations += out.iterations;
+  out.residual = residual;
+  if (!(residual <= tolerance)) {
+    out.status = ClosureStatus::NoConvergence;
+    return out;
+  }
+  // G rows at the solution (closure.K is current).
+  factor(m, d, group);
+  const auto& lu = d.closure.lu[group];
+  const auto U = lu.matrixLU().diagonal().cwiseAbs();
+  if (!(U.minCoeff() > 1e-10 * std::max(1.0, U.maxCoeff()))) {
+    out.status = ClosureStatus::Singular;
+    return out;
+  }
+  if (g.det_sign != 0 && (lu.determinant() > 0.0 ? 1 : -1) != g.det_sign) {
+    out.status = ClosureStatus::BranchChanged;
+    return out;
+  }
+  auto rhs = d.closure.rhs.topRows(n);
+  rhs.setZero();
+  for (int k = 0; k < n; ++k) {
+    const LoopClosure& l = m.loops[g.first_loop + k];
+    for (const int b : l.path)
+      if (m.group_of[b] != group)
+        for (int c = 0; c < m.nv_joint[b]; ++c)
+          rhs.row(k) -= d.closure.K(k, m.idx_v[b] + c) * d.G_tree.row(m.idx_v[b] + c);
+  }
+  d.closure.G_dep.topRows(n) = lu.solve(rhs);
+  for (size_t i = 0; i < g.bodies.size(); ++i) {
+    const int b = g.bodies[i];
+    for (int c = 0; c < m.nv_joint[b]; ++c)
+      d.G_tree.row(m.idx_v[b] + c) = d.closure.G_dep.row(g.offset[i] + c);
+  }
+  return out;
+}
+
+void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVectorRef a,
+                                    VectorX& a_tree) {
+  const ClosureGroup& g = m.closure_groups[group];
+  const int n = g.ndofs;
+  for (int k = 0; k < n; ++k) {
+    const LoopClosure& l = m.loops[g.first_loop + k];
+    Vector3 pa, va, aa, pb, vb, ab;
+    supportMotions(m, d, l.body_b);
+    endPointMotion(d, l.body_b, l.point_b, pb, vb, ab);
+    supportMotions(m, d, l.body_a);  // end b's side below the lca is left as it was
+    endPointMotion(d, l.body_a, l.point_a, pa, va, aa);
+    const Vector3 e = pa - pb, de = va - vb;
+    double rhs = (de.squaredNorm() + e.dot(aa - ab)) / l.length;
+    for (size_t p = 0; p < l.path.size(); ++p) {
+      const int b = l.path[p];
+      if (m.group_of[b] < 0 || m.group_of[b] == group) continue;  // gamma is 0 off dependents
+      const bool on_a = l.path_side[p] > 0;
+      for (int c = 0; c < m.nv_joint[b]; ++c) {
+        const double s = e.dot(pointJacobianColumn(m, d, b, c, on_a ? pa : pb)) / l.length;
+        rhs += (on_a ? s : -s) * d.gamma_tree(m.idx_v[b] + c);
+      }
+    }
+    d.closure.phi(k) = -rhs;
+  }
+  d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi.head(n));
+  for (size_t i = 0; i < g.bodies.size(); ++i) {
+    const int b = g.bodies[i];
+    for (int c = 0; c < m.nv_joint[b]; ++c) {
+      const int row = m.idx_v[b] + c;
+      d.gamma_tree(row) = d.closure.step(g.offset[i] + c);
+      a_tree(row) = d.G_tree.row(row).dot(a) + d.gamma_tree(row);
+    }
+  }
+}
+
+}  // namespace modyn::detail
