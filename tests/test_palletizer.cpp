@@ -11,6 +11,8 @@
 #include <random>
 
 #include "../examples/palletizer.hpp"
+#include "modyn/ik/numerical_ik.hpp"
+#include "modyn/math/lie.hpp"
 #include "modyn/modyn.hpp"
 #include "support/test_models.hpp"
 
@@ -200,6 +202,41 @@ TEST(Palletizer, NumericClosureGivesTheClosedFormsAnswers) {
     differing += std::memcmp(r.data(), f.data(), sizeof(double) * 4) != 0;
   }
   EXPECT_EQ(differing, 0);
+}
+
+// Inverse kinematics through the loops: the unknowns are R1, R2, R3 and R5
+// (R2 and R3 move the flange through R4, which the loops solve). Targets are
+// the flange poses of random configurations within the limits where the loops
+// close; every solution is checked by forward kinematics on a fresh Data.
+TEST(Palletizer, NumericalIkSolvesReachableFlangePoses) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  const int flange = m.frameId("flange");
+  NumericalIk ik(m, flange);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Data d(m), check(m);
+  IkResult r;
+  int tried = 0, solved = 0;
+  double worst = 0.0;
+  while (tried < 10000) {
+    VectorX q(4);
+    q << 3.14 * u(rng), 0.9 * u(rng), 0.9 * u(rng), 6.28 * u(rng);
+    Transform target;
+    try {
+      target = framePlacement(m, d, q, flange);
+    } catch (const ClosureError&) {
+      continue;  // not an assembled configuration: no target
+    }
+    ++tried;
+    if (!ik.solve(target, VectorX::Zero(4), r)) continue;
+    ++solved;
+    const Transform& T = framePlacement(m, check, r.q, flange);
+    worst = std::max(worst, (T.p - target.p).norm() + logSO3(target.R * T.R.transpose()).norm());
+    EXPECT_TRUE(ik.withinLimits(r.q, 1e-12));
+  }
+  EXPECT_GE(solved, 9990) << "of " << tried;  // at least 99.9 %
+  EXPECT_LT(worst, 3e-6);
 }
 
 }  // namespace

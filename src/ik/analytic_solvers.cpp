@@ -15,7 +15,9 @@ namespace {
 
 constexpr double kTol = 1e-9;
 
-bool parallel(const Vector3& a, const Vector3& b) { return a.cross(b).norm() < kTol; }
+bool parallel(const Vector3& a, const Vector3& b) {
+  return a.cross(b).norm() < kTol;
+}
 
 // Closest point between two non-parallel lines (midpoint) and their distance.
 double lineDistance(const Vector3& p1, const Vector3& w1, const Vector3& p2, const Vector3& w2,
@@ -34,7 +36,9 @@ double distanceToLine(const Vector3& x, const Vector3& p, const Vector3& w) {
   return (r - w.dot(r) * w).norm();
 }
 
-Matrix3 rot(const Vector3& w, double t) { return expSO3(w * t); }
+Matrix3 rot(const Vector3& w, double t) {
+  return expSO3(w * t);
+}
 
 // e_k(t) as a transform: rotation t about the line (p, w).
 Transform screw(const Vector3& p, const Vector3& w, double t) {
@@ -86,12 +90,14 @@ class UrIk final : public AnalyticIk {
         const Vector3 u = R5.transpose() * n;
         const Vector3 v = G.R.transpose() * n_1;
         // Wrist singular (axis 6 along n): only q4 + q6 matters; take q6 = 0.
-        const double q6 = (u - w_[5].dot(u) * w_[5]).norm() < 1e-12 ? 0.0 : ik::subproblem1(w_[5], v, u);
+        const double q6 =
+            (u - w_[5].dot(u) * w_[5]).norm() < 1e-12 ? 0.0 : ik::subproblem1(w_[5], v, u);
         const Matrix3 R6 = rot(w_[5], q6);
         const Matrix3 R234 = R1.transpose() * G.R * R6.transpose() * R5.transpose();
         const Vector3 x = n.unitOrthogonal();
         const double phi = ik::subproblem1(n, x, R234 * x);
-        const Transform G4 = G * screw(p_[5], w_[5], q6).inverse() * screw(p_[4], w_[4], t5[i5]).inverse();
+        const Transform G4 =
+            G * screw(p_[5], w_[5], q6).inverse() * screw(p_[4], w_[4], t5[i5]).inverse();
         const Vector3 p4 = G4.act(p_[3]);
         const Vector3 p = R1.transpose() * (p4 - p_[0]) + p_[0];  // e1^-1 p4
         const Vector3 u3 = p_[3] - p_[2], d3 = p_[1] - p_[2];

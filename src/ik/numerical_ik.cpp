@@ -69,6 +69,33 @@ namespace {
 double wrapAngle(double x) {
   return std::remainder(x, 2.0 * std::numbers::pi);
 }
+
+// The joints that move the frame, root first: those on its path and, through
+// loops, those on the loops that solve its path's dependent joints (and,
+// transitively, the loops those need).
+std::vector<int> movingJoints(const Model& model, int frame) {
+  std::vector<int> path = chainJoints(model, frame);
+  if (model.loops.empty()) return path;
+  std::vector<char> in(model.nbodies, 0);
+  for (int b : path) in[b] = 1;
+  std::vector<char> group_done(model.closure_groups.size(), 0);
+  for (size_t k = 0; k < path.size(); ++k) {  // grows while it is walked
+    const int b = path[k];
+    if (!model.isDependent(b) || group_done[model.group_of[b]]) continue;
+    const ClosureGroup& g = model.closure_groups[model.group_of[b]];
+    group_done[model.group_of[b]] = 1;
+    for (int l = g.first_loop; l < g.first_loop + g.nloops; ++l)
+      for (int j : model.loops[l].path)
+        if (!in[j]) {
+          in[j] = 1;
+          path.push_back(j);
+        }
+  }
+  std::vector<int> out;
+  for (int b = 1; b < model.nbodies; ++b)  // parents come before children
+    if (in[b] && !model.isDependent(b) && model.nv_joint[b] > 0) out.push_back(b);
+  return out;
+}
 }  // namespace
 
 NumericalIk::NumericalIk(const Model& model, const std::string& frame, const IkOptions& options)
@@ -76,7 +103,11 @@ NumericalIk::NumericalIk(const Model& model, const std::string& frame, const IkO
 
 NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options)
     : model_(model), frame_(frame), options_(options), data_(model), rng_(options.seed) {
-  const std::vector<int> bodies = chainJoints(model, frame);
+  const std::vector<int> bodies = movingJoints(model, frame);
+  if (!model.loops.empty() && options_.formulation == Formulation::DenavitHartenberg)
+    throw ArgumentError(
+        "inverse kinematics: the Denavit-Hartenberg formulation takes serial chains; model '" +
+        model.name + "' has closed loops");
   for (int b : bodies) {
     if (model.joint_type[b] == JointType::FreeFlyer)
       throw ArgumentError("inverse kinematics: joint '" + model.joint_names[b] +
@@ -154,13 +185,22 @@ void NumericalIk::randomChain(VectorX& x) {
   for (int k = 0; k < n_; ++k) x(k) = rlo_(k) + (rhi_(k) - rlo_(k)) * u(rng_);
 }
 
-void NumericalIk::evalPose(const VectorX& x) {
+bool NumericalIk::evalPose(const VectorX& x) {
   if (!dh_.empty()) {
     dh_.poseAndJacobian(x.data(), T_, Jd_);
-    return;
+    return true;
   }
   for (int k = 0; k < n_; ++k) qfull_(chain_q_[k]) = x(k);
-  T_ = framePlacement(model_, data_, qfull_, frame_);
+  if (model_.loops.empty()) {
+    T_ = framePlacement(model_, data_, qfull_, frame_);
+    return true;
+  }
+  try {
+    T_ = framePlacement(model_, data_, qfull_, frame_);
+  } catch (const ClosureError&) {
+    return false;
+  }
+  return true;
 }
 
 void NumericalIk::evalJacobian() {
@@ -212,7 +252,8 @@ bool NumericalIk::attempt(const Transform& target, int& iterations,
   Vector6 e, en;
   double perr, oerr, nperr, noerr;
   project(qc_);
-  evalPose(qc_);
+  if (!evalPose(qc_)) return false;  // the loops do not close at the start: restart
+  acceptClosure(model_, data_);
   double E = evalError(target, e, perr, oerr);
   if (E < best_cost_) {
     best_cost_ = E;
@@ -271,10 +312,12 @@ bool NumericalIk::attempt(const Transform& target, int& iterations,
     }
     qn_ = qc_ + dq_;
     project(qn_);
-    evalPose(qn_);
+    const bool closes = evalPose(qn_);
     ++iterations;
-    const double En = evalError(target, en, nperr, noerr);
+    const double En =
+        closes ? evalError(target, en, nperr, noerr) : std::numeric_limits<double>::infinity();
     if (En < E) {
+      acceptClosure(model_, data_);  // the loops follow the accepted steps
       slow = (En > 0.9 * E) ? slow + 1 : 0;
       qc_.swap(qn_);
       e = en;
@@ -289,7 +332,8 @@ bool NumericalIk::attempt(const Transform& target, int& iterations,
       }
       if (slow >= 5 && !converged(perr, oerr)) return false;  // stagnation: restart
     } else {
-      // qc_ stays; the model data now holds qn_, but J_ (a copy) is still J(qc_).
+      // qc_ stays; the model data now holds qn_ (or a failed closure), but J_
+      // (a copy) is still J(qc_).
       mu *= 8.0;
       if (mu > 1e6) return false;
     }

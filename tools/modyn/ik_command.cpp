@@ -2,14 +2,18 @@
 //                [--solver auto|numerical|analytic]
 //
 // FILE.json: {"targets": [{"pose": [16 numbers, 4x4 row-major world_T_frame],
-//                          "q0": [...] (optional initial guess, model joint order)}]}
+//                          "q0": [...] (optional initial guess, model joint order)}]};
+//            "position": [x, y, z] instead of "pose" asks for the frame origin only.
 // Output:    {"joint_names": [...], "solver": ..., "results": [{"success": bool, "q": [...],
 //             "position_error": m, "orientation_error": rad, "iterations": k,
 //             "restarts": r, "time_us": t, "reason": "..." (failures only)}]}
 // A result is a success only after forward kinematics of the returned q
-// reproduces the target to 1e-5 m and 1e-4 rad with q within the joint limits.
+// reproduces the target to 1e-5 m and 1e-4 rad (position targets: 1e-5 m)
+// with q within the joint limits. Closed-loop models: q holds the
+// independent joints, the loops closed by every evaluation.
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -34,7 +38,7 @@ constexpr double kMaxTimeoutMs = 86'400'000.0;
 VectorX middleOfLimits(const Model& model) {
   VectorX q = VectorX::Zero(model.nq);
   for (int i = 1; i < model.nbodies; ++i) {
-    if (model.nq_joint[i] != 1) continue;
+    if (model.nq_joint[i] != 1 || model.isCoupled(i)) continue;  // coupled: not in q
     const JointLimits& l = model.limits[i];
     if (std::isfinite(l.lower) && std::isfinite(l.upper))
       q(model.idx_q[i]) = 0.5 * (l.lower + l.upper);
@@ -48,7 +52,7 @@ VectorX middleOfLimits(const Model& model) {
 
 bool withinLimits(const Model& model, const VectorX& q) {
   for (int i = 1; i < model.nbodies; ++i) {
-    if (model.nq_joint[i] != 1) continue;
+    if (model.nq_joint[i] != 1 || model.isCoupled(i)) continue;
     const double x = q(model.idx_q[i]);
     if (!(x >= model.limits[i].lower && x <= model.limits[i].upper)) return false;
   }
@@ -82,6 +86,7 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
   // Also with a closed form: when it has no solution, the numerical solver
   // looks for the best configuration to report.
   NumericalIk numerical(model, frame, io);
+  std::unique_ptr<NumericalIk> position_ik;  // made for the first position target
 
   Data check(model);
   const VectorX middle = middleOfLimits(model);
@@ -91,7 +96,15 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
     const VectorX& q0 = t.has_q0 ? t.q0 : middle;
     std::string reason;
     bool claimed = false;
-    if (analytic) {
+    if (t.position_only) {
+      if (!position_ik) {
+        IkOptions po = io;
+        po.target = IkTarget::Position;
+        position_ik = std::make_unique<NumericalIk>(model, frame, po);
+      }
+      claimed = position_ik->solve(t.pose, q0, r);
+      if (!claimed) reason = r.message();
+    } else if (analytic) {
       const auto t0 = std::chrono::steady_clock::now();
       r.q = q0;
       claimed = analytic->solveNearest(t.pose, q0, r.q);
@@ -117,7 +130,7 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
     const double perr = (T.p - t.pose.p).stableNorm();
     const double oerr = Eigen::AngleAxisd(t.pose.R * T.R.transpose()).angle();
     bool success = claimed;
-    if (claimed && !(perr <= kCheckPosition && oerr <= kCheckOrientation)) {
+    if (claimed && !(perr <= kCheckPosition && (t.position_only || oerr <= kCheckOrientation))) {
       success = false;
       reason = "the solution failed the forward-kinematics check (1e-5 m, 1e-4 rad)";
     }
@@ -133,7 +146,10 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
       throw InputError(options.targets_path + ": target " + std::to_string(results.size()) +
                        ": the solver's result is not finite");
     res["position_error"] = perr;
-    res["orientation_error"] = oerr;
+    if (t.position_only)
+      res["orientation_error"] = nullptr;  // not asked for
+    else
+      res["orientation_error"] = oerr;
     res["iterations"] = r.iterations;
     res["restarts"] = r.restarts;
     res["time_us"] = r.time_us;

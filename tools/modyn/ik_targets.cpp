@@ -56,26 +56,39 @@ std::vector<IkTargetEntry> parseIkTargets(const std::string& text, const std::st
       }
       return x;
     };
-    if (!t.contains("pose")) throw InputError(where + "missing key 'pose'");
-    const std::vector<double> p = numbers("pose", 16, "a 4x4 matrix, row-major");
-    Matrix4 M;
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) M(r, c) = p[4 * r + c];
-    if (std::abs(M(3, 0)) + std::abs(M(3, 1)) + std::abs(M(3, 2)) + std::abs(M(3, 3) - 1.0) > 1e-9)
-      throw InputError(where + "'pose' bottom row must be [0, 0, 0, 1]");
-    const double distance = M.topRightCorner<3, 1>().stableNorm();
-    if (!(distance <= kMaxTargetDistance))
-      throw InputError(where + "'pose' position is " + shortNumber(distance) +
-                       " m from the origin; at most 1e6 m is accepted (a unit or typing error?)");
-    const Matrix3 R = M.topLeftCorner<3, 3>();
-    const double orth = (R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff();
-    if (orth > 1e-6 || R.determinant() < 0.0)
-      throw InputError(where + "'pose' rotation is not a rotation matrix (|R^T R - I| = " +
-                       std::to_string(orth) + ", det " + std::to_string(R.determinant()) + ")");
     IkTargetEntry tg;
-    // Re-orthonormalise the accepted rotation so that FK round-off in the file does not count.
-    const Eigen::Quaterniond q(R);
-    tg.pose = Transform(q.normalized().toRotationMatrix(), M.topRightCorner<3, 1>());
+    if (t.contains("pose") && t.contains("position"))
+      throw InputError(where + "give 'pose' or 'position', not both");
+    if (t.contains("position")) {
+      const std::vector<double> p = numbers("position", 3, "x, y, z of the frame origin, m");
+      tg.position_only = true;
+      tg.pose = Transform::Translation(Vector3(p[0], p[1], p[2]));
+      const double distance = tg.pose.p.stableNorm();
+      if (!(distance <= kMaxTargetDistance))
+        throw InputError(where + "'position' is " + shortNumber(distance) +
+                         " m from the origin; at most 1e6 m is accepted (a unit or typing error?)");
+    } else {
+      if (!t.contains("pose")) throw InputError(where + "missing key 'pose' (or 'position')");
+      const std::vector<double> p = numbers("pose", 16, "a 4x4 matrix, row-major");
+      Matrix4 M;
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) M(r, c) = p[4 * r + c];
+      if (std::abs(M(3, 0)) + std::abs(M(3, 1)) + std::abs(M(3, 2)) + std::abs(M(3, 3) - 1.0) >
+          1e-9)
+        throw InputError(where + "'pose' bottom row must be [0, 0, 0, 1]");
+      const double distance = M.topRightCorner<3, 1>().stableNorm();
+      if (!(distance <= kMaxTargetDistance))
+        throw InputError(where + "'pose' position is " + shortNumber(distance) +
+                         " m from the origin; at most 1e6 m is accepted (a unit or typing error?)");
+      const Matrix3 R = M.topLeftCorner<3, 3>();
+      const double orth = (R.transpose() * R - Matrix3::Identity()).cwiseAbs().maxCoeff();
+      if (orth > 1e-6 || R.determinant() < 0.0)
+        throw InputError(where + "'pose' rotation is not a rotation matrix (|R^T R - I| = " +
+                         std::to_string(orth) + ", det " + std::to_string(R.determinant()) + ")");
+      // Re-orthonormalise the accepted rotation so that FK round-off in the file does not count.
+      const Eigen::Quaterniond q(R);
+      tg.pose = Transform(q.normalized().toRotationMatrix(), M.topRightCorner<3, 1>());
+    }
     if (t.contains("q0") && !t["q0"].is_null()) {
       const std::vector<double> q0 =
           numbers("q0", static_cast<size_t>(model.nq),

@@ -1,6 +1,7 @@
 #pragma once
 // Input of `modyn ik`: {"targets": [{"pose": [16 numbers, 4x4 row-major
-// world_T_frame], "q0": [...] (optional, model joint order)}, ...]}.
+// world_T_frame], "q0": [...] (optional, model joint order)}, ...]}; a target
+// may give "position": [x, y, z] instead of "pose" (the frame origin only).
 #include <string>
 #include <vector>
 
@@ -14,7 +15,8 @@ namespace modyn::cli {
 constexpr double kMaxTargetDistance = 1e6;
 
 struct IkTargetEntry {
-  Transform pose;
+  Transform pose;              // the rotation is the identity for a position target
+  bool position_only = false;  // "position" instead of "pose"
   bool has_q0 = false;
   VectorX q0;  // model.nq entries when has_q0
 };

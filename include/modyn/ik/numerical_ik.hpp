@@ -16,9 +16,17 @@
 // decreasing the solver restarts from a random configuration within the limits
 // (seeded RNG), until it converges or the time budget (steady_clock) runs out.
 //
+// Closed loops: the unknowns are the independent joints that move the frame,
+// those on its path and those on the loops that its path's dependent joints
+// are solved from; every evaluation closes the loops (a configuration where
+// they cannot close is a rejected step, or a restart), and each accepted step
+// becomes the closure's reference (acceptClosure), so the iteration follows
+// the loops' branch. Dependent joints' limits are not enforced.
+//
 // Construct once (everything is allocated there), then call solve() as often as
 // needed: solve() allocates nothing when `result.q` already has model.nq entries
-// (tests/test_ik_numerical.cpp counts operator new around it).
+// and the model has no loops (tests/test_ik_numerical.cpp counts operator new
+// around it; a loop that cannot close at a trial step throws internally).
 #include <chrono>
 #include <cstdint>
 #include <random>
@@ -120,8 +128,9 @@ class NumericalIk {
   // One attempt from qc_ (chain coordinates); true when converged.
   bool attempt(const Transform& target, int& iterations,
                const std::chrono::steady_clock::time_point& deadline);
-  // Pose of the frame at chain coordinates x, into T_.
-  void evalPose(const VectorX& x);
+  // Pose of the frame at chain coordinates x, into T_; false when the model's
+  // loops cannot close there.
+  bool evalPose(const VectorX& x);
   // Jacobian (6 x n) at the coordinates last passed to evalPose, into J_.
   void evalJacobian();
   // Error vector e_ from T_ and the target; returns the cost E = e^T e / 2.

@@ -3,7 +3,9 @@
 
   ik_tests.py --modyn EXE --shared DIR --work DIR CASE
 
-CASE: ik_ur5, ik_panda (targets are forward-kinematics poses of random
+CASE: ik_palletizer (a closed-loop model: flange poses and positions of
+random configurations from `modyn compute`, solved and re-checked through
+`modyn compute`), ik_ur5, ik_panda (targets are forward-kinematics poses of random
 configurations within the URDF limits, plus an unreachable one; every reported
 success is re-checked here: 1e-5 m, 1e-4 rad, within the limits; failures
 carry a reason; no NaN anywhere), ik_errors (bad input gives a clear message
@@ -224,9 +226,47 @@ def case_errors():
     r = json.loads(run(["ik", ur5, "--frame", "tool0", "--targets",
                         write("far_ok.json", {"targets": [{"pose": pose_at(9e5)}]})]).stdout)["results"][0]
     check(not r["success"] and abs(r["position_error"] - 9e5) < 10, f"far target: {r}")
+    # Position targets: three numbers, and not together with a pose.
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets",
+                  write("pos2.json", {"targets": [{"position": [0.3, 0.1]}]})],
+                 "target 0: 'position' has 2 entries, expected 3")
+    expect_error(["ik", ur5, "--frame", "tool0", "--targets",
+                  write("both.json", {"targets": [{"pose": good, "position": [0.3, 0.1, 0.4]}]})],
+                 "give 'pose' or 'position', not both")
     # An empty list is valid.
     out = json.loads(run(["ik", ur5, "--frame", "tool0", "--targets", write("none.json", {"targets": []})]).stdout)
     check(out["results"] == [], f"empty targets: {out}")
+
+
+def case_palletizer():
+    model = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "models",
+                         "palletizer.yaml")
+    rng = random.Random(5)
+    qs = [[rng.uniform(-3.1, 3.1), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-6, 6)]
+          for _ in range(30)]
+
+    def poses(q_list):
+        states = write("pal_states.json", {"states": [{"q": q} for q in q_list]})
+        out = json.loads(run(["compute", model, "--frame", "flange", "--states", states]).stdout)
+        return [s["pose"] for s in out["states"]]
+
+    targets = poses(qs)
+    entries = [{"pose": t} if k % 2 == 0 else {"position": [t[3], t[7], t[11]]}
+               for k, t in enumerate(targets)]
+    out = json.loads(run(["ik", model, "--frame", "flange", "--targets",
+                          write("pal_targets.json", {"targets": entries}), "--timeout-ms", "1000"]).stdout)
+    check(out["joint_names"] == ["R1", "R2", "R3", "R5"], f"joint_names {out['joint_names']}")
+    res = out["results"]
+    check(all(r["success"] for r in res), f"unsolved: {[r for r in res if not r['success']]}")
+    for k, (r, g) in enumerate(zip(res, poses([r["q"] for r in res]))):
+        t = targets[k]
+        dp = math.dist([g[3], g[7], g[11]], [t[3], t[7], t[11]])
+        check(dp <= 1e-5, f"target {k}: FK of q misses by {dp:.2e} m")
+        if k % 2 == 0:
+            check(rotation_angle(g, t) <= 1e-4, f"target {k}: orientation off by {rotation_angle(g, t)}")
+        else:
+            check(r["orientation_error"] is None, f"position target {k}: orientation_error {r}")
+    print(f"palletizer: {len(res)}/{len(res)} flange targets solved through the loops")
 
 
 def main():
@@ -240,7 +280,8 @@ def main():
     # One work directory per test case: ctest runs cases in parallel.
     ARGS.work = os.path.join(ARGS.work, ARGS.case)
     os.makedirs(ARGS.work, exist_ok=True)
-    cases = {"ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
+    cases = {"ik_palletizer": case_palletizer,
+             "ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
              "ik_panda": lambda: ik_case("panda", "panda_hand_tcp", "numerical"),
              "ik_errors": case_errors}
     try:
