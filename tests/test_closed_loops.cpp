@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <random>
 
 #include "modyn/modyn.hpp"
@@ -46,6 +47,8 @@ struct FourBarVariant {
   bool rod_ends_on_crank = false;
   std::function<void(Manipulator&, Base&)> extra = nullptr;
   ClosureMethod method = ClosureMethod::Auto;
+  std::optional<double> crank_assembly = std::nullopt;
+  double coupler_length = 0.0;  // 0: from the assembly configuration
 };
 
 // Four-bar in the vertical x-y plane (gravity -y): ground pivots O2 = 0 and
@@ -116,7 +119,8 @@ struct FourBar {
     auto& rocker = robot->add<Link>(
         Transform::Translation({c, 0, 0}),
         MassProperties{m4, Vector3(c / 2, 0, 0), Vector3(Izz4, Izz4, Izz4).asDiagonal()}, "rocker");
-    auto& coupler = robot->add<ConnectingRod>(0.0, mc, "coupler");
+    auto& coupler = robot->add<ConnectingRod>(variant.coupler_length, mc, "coupler");
+    if (variant.crank_assembly) crank_joint.setAssembly(*variant.crank_assembly);
     connect(base.frame_b, crank_mount.frame_a);
     connect(crank_mount.frame_b, crank_joint.frame_a);
     connect(crank_joint.frame_b, crank.frame_a);
@@ -601,6 +605,106 @@ TEST(ClosedLoops, AlgorithmsAllocateNothing) {
   };
   test::allocationsDuring(calls);
   EXPECT_EQ(test::allocationsDuring(calls), 0u);
+}
+
+// A parallelogram drawn the natural way, every joint at 0 along +x: ground
+// pivots O2 = 0 and O4 = (d, 0), crank and rocker of length a, the coupler
+// between their tips. Its zero configuration is the flat one where the
+// parallelogram and the crossed (anti-parallelogram) branches meet.
+std::unique_ptr<Manipulator> parallelogram(std::optional<double> crank,
+                                           std::optional<double> rocker,
+                                           ClosureMethod method = ClosureMethod::Auto,
+                                           double length = 0.0) {
+  const double a = 0.2, d = 0.5;
+  auto robot = std::make_unique<Manipulator>("parallelogram");
+  auto& base = robot->add<Base>("ground");
+  auto& crank_joint = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "crank");
+  auto& crank_link = robot->add<Link>(
+      Transform::Translation({a, 0, 0}),
+      MassProperties{1.0, Vector3(a / 2, 0, 0), Matrix3::Identity() * 1e-3}, "crank_link");
+  auto& mount = robot->add<FixedJoint>(Transform::Translation({d, 0, 0}));
+  auto& rocker_joint = robot->add<RevoluteJoint>(Axis::Z, DEPENDENT, "rocker");
+  auto& rocker_link = robot->add<Link>(
+      Transform::Translation({a, 0, 0}),
+      MassProperties{1.0, Vector3(a / 2, 0, 0), Matrix3::Identity() * 1e-3}, "rocker_link");
+  auto& coupler = robot->add<ConnectingRod>(length, 0.0, "coupler");
+  if (crank) crank_joint.setAssembly(*crank);
+  if (rocker) rocker_joint.setAssembly(*rocker);
+  connect(base.frame_b, crank_joint.frame_a);
+  connect(crank_joint.frame_b, crank_link.frame_a);
+  connect(base.frame_b, mount.frame_a);
+  connect(mount.frame_b, rocker_joint.frame_a);
+  connect(rocker_joint.frame_b, rocker_link.frame_a);
+  connect(crank_link.frame_b, coupler.frame_a1);
+  connect(rocker_link.frame_b, coupler.frame_a2);
+  connect(*robot, base);
+  robot->options().closure_method = method;
+  robot->init();
+  return robot;
+}
+
+bool warns(const Model& m, const std::string& part) {
+  for (const std::string& w : m.warnings)
+    if (w.find(part) != std::string::npos) return true;
+  return false;
+}
+
+TEST(AssemblyMode, ParallelogramDrawnFlatWarnsAndTheAssemblyPicksTheBranch) {
+  // Flat: init() says so.
+  {
+    const auto robot = parallelogram(std::nullopt, std::nullopt);
+    EXPECT_TRUE(warns(robot->model(),
+                      "loop closed by connecting rod 'coupler' (dependent joint 'rocker') is at or "
+                      "near a singular configuration where it is closed (at the initial "
+                      "configuration, all joints at 0): its two branches meet there"))
+        << (robot->model().warnings.empty() ? "" : robot->model().warnings.front());
+  }
+  const double a = 0.2, d = 0.5;
+  // The crossed branch's rocker angle: the parallelogram's tip mirrored in the
+  // line from the crank tip to O4.
+  const auto crossed = [&](double t) {
+    const Vector3 A = a * dir(t), O4(d, 0, 0), w = a * dir(t);
+    const Vector3 u = (O4 - A).normalized();
+    const Vector3 B = 2.0 * u.dot(w) * u - w;
+    return std::atan2(B.y(), B.x());
+  };
+  for (ClosureMethod method : {ClosureMethod::Auto, ClosureMethod::Numeric}) {
+    const auto open = parallelogram(0.3, 0.3, method);
+    // A guess off the branch: the rod's length must then be given (it is
+    // measured at the assembly configuration, guesses included).
+    const auto cross = parallelogram(0.3, -0.4, method, d);
+    for (const auto* r : {open.get(), cross.get()}) EXPECT_TRUE(r->model().warnings.empty());
+    Data dopen(open->model()), dcross(cross->model());
+    dopen.closure.follow = dcross.closure.follow = true;  // one sweep, followed
+    double worst_open = 0.0, worst_cross = 0.0;
+    for (int k = 0; k <= 100; ++k) {  // away from the flat poses at 0 and pi
+      const double t = 0.3 + (k <= 50 ? 2.7 * k / 50.0 : -0.2 * (k - 50) / 50.0);
+      forwardKinematics(open->model(), dopen, vec1(t));
+      forwardKinematics(cross->model(), dcross, vec1(t));
+      const int ro = open->model().jointId("rocker"), rc = cross->model().jointId("rocker");
+      worst_open = std::max(worst_open, std::abs(wrap(dopen.q_tree(open->model().idx_q[ro]) - t)));
+      worst_cross = std::max(worst_cross,
+                             std::abs(wrap(dcross.q_tree(cross->model().idx_q[rc]) - crossed(t))));
+    }
+    EXPECT_LT(worst_open, 1e-12);
+    EXPECT_LT(worst_cross, 1e-12);
+  }
+}
+
+TEST(AssemblyMode, AnAssemblyWhereTheRodCannotCloseNamesIt) {
+  // The long-crank four-bar with its coupler length given: pointing away from
+  // the rocker's pivot, the crank's tip is out of the coupler's reach.
+  FourBar fb;
+  fb.a = 0.35;
+  fb.c = 0.2;
+  fb.alpha0 = 1.5;
+  for (ClosureMethod method : {ClosureMethod::Auto, ClosureMethod::Numeric}) {
+    auto robot =
+        fb.build({.method = method, .crank_assembly = M_PI - fb.alpha0, .coupler_length = fb.b()});
+    expectInitError<ClosureError>(*robot,
+                                  "(at the assembly configuration: 'crank_joint' 1.64, the other "
+                                  "joints at 0)");
+  }
 }
 
 // --- errors ---

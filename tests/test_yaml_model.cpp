@@ -1380,4 +1380,35 @@ TEST(YamlForceElementErrors, ConnectWithTheirConnectors) {
   EXPECT_EQ(robot->model().springs[0].point_b, ref->model().springs[0].point_b);
 }
 
+// `assembly:` on a joint: where init() closes the loops, and the dependent
+// joint's guess that picks the branch. The parallelogram drawn flat closes on
+// its parallelogram branch with it, and warns without it.
+TEST(YamlClosedLoops, AssemblyPicksTheBranch) {
+  const std::string text = R"(name: parallelogram
+components:
+  - {name: base, type: base}
+  - {name: crank, type: revolute, axis: z, assembly: 0.3}
+  - {name: l1, type: link, placement: {xyz: [0.2, 0, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
+  - {name: off, type: fixed, placement: {xyz: [0.5, 0, 0]}}
+  - {name: rocker, type: revolute, axis: z, mode: dependent, assembly: 0.3}
+  - {name: l2, type: link, placement: {xyz: [0.2, 0, 0]}, mass: 1, inertia: {ixx: 1e-3, iyy: 1e-3, izz: 1e-3}}
+  - {name: coupler, type: connecting_rod}
+connect:
+  - [base, crank, l1, coupler.frame_a1]
+  - [base, off, rocker, l2, coupler.frame_a2]
+)";
+  auto robot = loadYamlString(text);
+  const Model& m = robot->model();
+  EXPECT_TRUE(m.warnings.empty());
+  Data d(m);
+  forwardKinematics(m, d, VectorX::Constant(1, 1.1));
+  EXPECT_NEAR(d.q_tree(m.idx_q[m.jointId("rocker")]), 1.1, 1e-12);
+  auto flat =
+      loadYamlString(replaced(replaced(text, ", assembly: 0.3}", "}"), ", assembly: 0.3}", "}"));
+  ASSERT_EQ(flat->model().warnings.size(), 1u);
+  EXPECT_NE(flat->model().warnings[0].find("near a singular configuration"), std::string::npos);
+  expectError(replaced(text, "assembly: 0.3}", "assembly: up}"), 4,
+              "revolute 'crank' 'assembly' must be a number");
+}
+
 }  // namespace

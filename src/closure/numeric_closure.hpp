@@ -28,7 +28,7 @@ struct ClosureOutcome {
 // (ClosureGroup::det_sign) is BranchChanged.
 ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_iterations);
 // The ClosureError for an outcome that is not Ok, naming the group's rods.
-[[noreturn]] void throwClosureFailure(const Model& m, const ClosureOutcome& outcome);
+[[noreturn]] void throwClosureFailure(const Model& m, const ClosureOutcome& r);
 // The group's dependent entries of data.gamma_tree and of a_tree = G_tree a +
 // gamma_tree, given data.v_tree and the placements of the last solve.
 void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVectorRef a,

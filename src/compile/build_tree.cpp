@@ -1,3 +1,4 @@
+#include <cmath>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -61,6 +62,7 @@ class TreeBuilder {
   void collectLoops(TreeExtras& out) const {
     out.rods = rods_;
     out.dependent = dependent_;
+    out.assembly = assembly_;
   }
 
   // Joint::couple settings, by body, once the whole tree is known.
@@ -154,6 +156,11 @@ class TreeBuilder {
         const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch());
         joint_body_[&j] = b;
         if (j.mode() == JointMode::Dependent) dependent_.push_back(b);
+        if (j.assembly()) {
+          if (!std::isfinite(*j.assembly()))
+            throw ModelError(j.describe() + ": assembly value is not finite", j);
+          assembly_.push_back({b, *j.assembly()});
+        }
         if (j.coupling().master != nullptr) coupled_.emplace_back(b, &j);
         model_.limits.back() = j.limits();
         setDrive(j);
@@ -348,6 +355,7 @@ class TreeBuilder {
   std::unordered_map<const Joint*, int> joint_body_;   // body of each one-coordinate joint
   std::vector<std::pair<int, const Joint*>> coupled_;  // joints with Joint::couple set, by body
   std::vector<int> dependent_;                         // bodies of DEPENDENT joints
+  std::vector<PendingAssembly> assembly_;              // Joint::setAssembly values
   std::vector<PendingRod> rods_;
   std::unordered_map<const Component*, size_t> rod_index_;
   std::unordered_set<std::string> frame_names_;

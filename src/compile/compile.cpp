@@ -24,7 +24,7 @@ Model compile(Base& base, const CompileOptions& options) {
   std::vector<detail::PendingGroup> groups;
   detail::analyzeLoops(model, extras.rods, extras.dependent, options.closure_method, loops, groups);
   detail::finalizeModel(model, extras.couplings, extras.dependent);
-  detail::setUpLoops(model, extras.rods, loops, groups);
+  detail::setUpLoops(model, extras.rods, loops, groups, extras.assembly);
   return model;
 }
 

@@ -60,7 +60,7 @@ Data::Data(const Model& model)
   closure.G_dep = MatrixX::Zero(most, model.nv);
   for (const ClosureGroup& g : model.closure_groups) {
     const int n = g.analytic ? 0 : g.ndofs;
-    closure.Kd.push_back(MatrixX::Identity(n, n));
+    closure.Kd.emplace_back(MatrixX::Identity(n, n));
     closure.lu.emplace_back(n);
     if (n > 0) closure.lu.back().compute(closure.Kd.back());  // sizes its workspace
   }

@@ -40,10 +40,16 @@ struct PendingGroup {
   int first = 0, n = 0;
   std::vector<int> bodies;  // its dependent joints
 };
+// A joint's value in the assembly configuration (Joint::setAssembly).
+struct PendingAssembly {
+  int body = 0;
+  double value = 0.0;
+};
 struct TreeExtras {
   std::vector<PendingCoupling> couplings;
   std::vector<PendingRod> rods;
   std::vector<int> dependent;  // bodies of DEPENDENT joints
+  std::vector<PendingAssembly> assembly;
 };
 
 // Phase 2: walk the tree from the base depth-first, creating one body per
@@ -70,8 +76,10 @@ void finalizeModel(Model& model, const std::vector<PendingCoupling>& pending,
                    const std::vector<int>& dependent);
 
 // Phase 5: Model::loops from the analysis; rod lengths not given are taken and
-// the branch of each closure chosen at the initial configuration (q = 0).
+// the branch of each closure chosen at the assembly configuration (every
+// joint at its Joint::setAssembly value, else 0).
 void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
-                const std::vector<PendingLoop>& loops, const std::vector<PendingGroup>& groups);
+                const std::vector<PendingLoop>& loops, const std::vector<PendingGroup>& groups,
+                const std::vector<PendingAssembly>& assembly);
 
 }  // namespace modyn::detail

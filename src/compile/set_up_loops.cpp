@@ -1,10 +1,15 @@
 // Model::loops and Model::closure_groups from the loop analysis, then, at the
-// assembly configuration (every joint at its neutral value): the length of
-// rods given without one, the closure of each group in order (analytic: the
-// root nearest the dependent joint's 0, which the algorithms then keep;
-// numeric: Newton from the dependent joints' neutral values), and the closed
-// configuration and its G, the numeric closure's first reference.
+// assembly configuration (every joint at its Joint::setAssembly value, else
+// its neutral one): the length of rods given without one, the closure of each
+// group in order (analytic: the root nearest the dependent joint's assembly
+// value, which the algorithms then keep; numeric: Newton from the dependent
+// joints' assembly values), a warning for each group closed at or near a
+// singular configuration (its branches meet there, so the branch is a matter
+// of rounding), and the closed configuration and its G, the numeric
+// closure's first reference.
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "closure/loop_closure.hpp"
 #include "closure/numeric_closure.hpp"
@@ -20,28 +25,60 @@ namespace {
 
 // Newton steps allowed at the assembly, where the start may be far from closure.
 constexpr int kAssemblyIterations = 200;
+// Closer than this (rad or m) the two roots of a closed-form loop, or below
+// this the pivot ratio of a numeric group's Jacobian: a warning.
+constexpr double kNearSingular = 1e-3;
 
-void chooseBranch(Model& model, Data& data, LoopClosure& l) {
+std::string fixed3(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+// "(at the initial configuration, all joints at 0)" or the joints given.
+std::string whereAssembled(const Model& model, const std::vector<PendingAssembly>& assembly) {
+  if (assembly.empty()) return " (at the initial configuration, all joints at 0)";
+  std::string s;
+  for (const PendingAssembly& a : assembly)
+    s += (s.empty() ? "'" : ", '") + model.joint_names[a.body] + "' " + fixed3(a.value);
+  return " (at the assembly configuration: " + s + ", the other joints at 0)";
+}
+
+const char* advice =
+    "; give an assembly configuration (Joint::setAssembly, `assembly:` on a joint in YAML) "
+    "away from it, with the dependent joints near the branch meant";
+
+// The root nearest the dependent joint's assembly value; warns when the
+// other root is within kNearSingular of it.
+void chooseBranch(Model& model, Data& data, LoopClosure& l, const std::string& where) {
   double other = 0.0;
   double root = 0.0;
   try {
     root = solveLoopJoint(model, data, l, 1, &other);
   } catch (const ClosureError& e) {
-    throw ClosureError(std::string(e.what()) + " (at the initial configuration, all joints at 0)",
-                       ElementKind::Rod, l.rod);
+    throw ClosureError(std::string(e.what()) + where, ElementKind::Rod, l.rod);
   }
   const bool revolute = isAngular(model.joint_type[l.joint]);
-  const auto distance = [&](double x) {
-    return std::abs(revolute ? std::remainder(x, 2.0 * M_PI) : x);
+  const auto distance = [&](double x, double y) {
+    return std::abs(revolute ? std::remainder(x - y, 2.0 * M_PI) : x - y);
   };
-  l.branch = distance(root) <= distance(other) ? 1 : -1;
+  const double guess = data.q_tree(model.idx_q[l.joint]);
+  l.branch = distance(root, guess) <= distance(other, guess) ? 1 : -1;
+  const double gap = distance(root, other);
+  if (gap < kNearSingular)
+    model.warnings.push_back("loop closed by connecting rod '" + l.rod + "' (dependent joint '" +
+                             model.joint_names[l.joint] + "') is at or near a singular " +
+                             "configuration where it is closed" + where +
+                             ": its two branches meet there (the other root is " + fixed3(gap) +
+                             (revolute ? " rad" : " m") + " away)" + advice);
   setLoopJoint(model, data, l, l.branch > 0 ? root : other);
 }
 
 }  // namespace
 
 void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
-                const std::vector<PendingLoop>& loops, const std::vector<PendingGroup>& groups) {
+                const std::vector<PendingLoop>& loops, const std::vector<PendingGroup>& groups,
+                const std::vector<PendingAssembly>& assembly) {
   model.loops.clear();
   model.closure_groups.clear();
   model.loop_of.assign(model.nbodies, -1);
@@ -95,10 +132,15 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
   }
   if (model.loops.empty()) return;
 
-  // The assembly configuration before closing: every joint neutral.
+  // The assembly configuration before closing: every joint at its assembly
+  // value, else neutral (the dependent joints' values are the guesses).
   model.assembly_q_tree = VectorX::Zero(model.nq_tree);
   for (int i = 1; i < model.nbodies; ++i)
     joint::neutral(model.joint_type[i], model.assembly_q_tree.data() + model.idx_q[i]);
+  for (const PendingAssembly& a : assembly) model.assembly_q_tree(model.idx_q[a.body]) = a.value;
+  for (const JointCoupling& c : model.couplings)
+    model.assembly_q_tree(c.q) = c.ratio * model.assembly_q_tree(c.q_master) + c.offset;
+  const std::string where = whereAssembled(model, assembly);
   model.assembly_G = MatrixX::Zero(model.nv_tree, model.nv);
   model.assembly_G.topRows(model.nv).setIdentity();
   for (const JointCoupling& c : model.couplings) model.assembly_G(c.v, c.v_master) = c.ratio;
@@ -111,9 +153,8 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     if (l.length > 0.0) continue;
     l.length = loopEndDistance(model, data, l);
     if (!(l.length > 0.0))
-      throw ModelError("connecting rod '" + l.rod +
-                           "': its ends coincide at the initial configuration, so its length "
-                           "cannot be taken from it; give the length",
+      throw ModelError("connecting rod '" + l.rod + "': its ends coincide" + where +
+                           ", so its length cannot be taken from there; give the length",
                        ElementKind::Rod, l.rod);
   }
   for (ClosureGroup& g : model.closure_groups)
@@ -123,7 +164,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
   for (size_t gi = 0; gi < model.closure_groups.size(); ++gi) {
     const ClosureGroup& g = model.closure_groups[gi];
     if (g.analytic) {
-      chooseBranch(model, data, model.loops[g.first_loop]);
+      chooseBranch(model, data, model.loops[g.first_loop], where);
       continue;
     }
     const ClosureOutcome r =
@@ -132,10 +173,20 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       try {
         throwClosureFailure(model, r);
       } catch (const ClosureError& e) {
-        throw ClosureError(
-            std::string(e.what()) + " (at the initial configuration, all joints at 0)",
-            ElementKind::Rod, model.loops[g.first_loop].rod);
+        throw ClosureError(std::string(e.what()) + where, ElementKind::Rod,
+                           model.loops[g.first_loop].rod);
       }
+    }
+    const auto U = data.closure.lu[gi].matrixLU().diagonal().cwiseAbs();
+    const double ratio = U.minCoeff() / U.maxCoeff();
+    if (ratio < kNearSingular) {
+      std::string rods;
+      for (int k = g.first_loop; k < g.first_loop + g.nloops; ++k)
+        rods += (rods.empty() ? "'" : ", '") + model.loops[k].rod + "'";
+      model.warnings.push_back("the loops closed by connecting rods " + rods +
+                               " are at or near a singular configuration where they are closed" +
+                               where + " (pivot ratio of their Jacobian " + fixed3(ratio) +
+                               "): branches meet there" + advice);
     }
   }
   // The closed assembly and its G: solved again as the algorithms will, from

@@ -149,7 +149,9 @@ class YamlBuilder {
 
   // Limits, gear and spring of a 1-coordinate joint.
   static Joint& joint(Joint& j, const ComponentSpec& c) {
-    return j.setLimits(c.limits).setGear(c.gear).setSpring(c.joint_spring);
+    j.setLimits(c.limits).setGear(c.gear).setSpring(c.joint_spring);
+    if (c.assembly) j.setAssembly(*c.assembly);
+    return j;
   }
 
   // The line of the component an init() error is about (0 if it is about none).

@@ -31,15 +31,15 @@ const std::vector<TypeInfo>& builtinTypes() {
       {"base", Kind::Base, {"placement"}, {"frame_b"}},
       {"revolute",
        Kind::Revolute,
-       {"axis", "mode", "limits", "gear", "spring", "mimic"},
+       {"axis", "mode", "limits", "gear", "spring", "mimic", "assembly"},
        {"frame_a", "frame_b"}},
       {"prismatic",
        Kind::Prismatic,
-       {"axis", "mode", "limits", "gear", "spring", "mimic"},
+       {"axis", "mode", "limits", "gear", "spring", "mimic", "assembly"},
        {"frame_a", "frame_b"}},
       {"screw",
        Kind::Screw,
-       {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic"},
+       {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic", "assembly"},
        {"frame_a", "frame_b"}},
       {"free_flyer", Kind::FreeFlyer, {}, {"frame_a", "frame_b"}},
       {"fixed", Kind::Fixed, {"placement"}, {"frame_a", "frame_b"}},
@@ -242,6 +242,8 @@ class ModelReader {
         else
           r_.fail(*m, what + " 'mode' must be 'driven' or 'dependent', got '" + mode + "'");
       }
+      if (const YAML::Node* a = optional("assembly"))
+        c.assembly = r_.number(*a, what + " 'assembly'");
       if (const YAML::Node* l = optional("limits")) c.limits = r_.limits(*l, what + " 'limits'");
       if (const YAML::Node* g = optional("gear")) c.gear = r_.gear(*g, what + " 'gear'");
       if (const YAML::Node* mm = optional("mimic")) {

@@ -3,6 +3,7 @@
 // line numbers, that yaml_model_parse.cpp reads from the document and
 // yaml_model_build.cpp builds components from. Reference: docs/model-format.md.
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -45,9 +46,10 @@ struct ComponentSpec {
   double pitch = 0.0;
   JointMode mode = JointMode::Driven;
   JointLimits limits;
-  Gear gear;                 // joints
-  JointSpring joint_spring;  // joints
-  std::string mimic_joint;   // joints: `mimic:` master in the same scope ("" none)
+  Gear gear;                       // joints
+  JointSpring joint_spring;        // joints
+  std::optional<double> assembly;  // joints: `assembly:` value
+  std::string mimic_joint;         // joints: `mimic:` master in the same scope ("" none)
   double mimic_multiplier = 1.0, mimic_offset = 0.0;
   int mimic_line = 0;
   MassProperties mass;

@@ -119,12 +119,18 @@ ojson infoJson(const Model& m) {
   for (const LoopClosure& l : m.loops) {
     ojson path = ojson::array();
     for (int b : l.path) path.push_back(m.joint_names[b]);
+    const ClosureGroup& g = m.closure_groups[l.group];
+    // The branch: the dependent joint's value where init() closed the loop.
+    const double assembled = m.assembly_q_tree(m.idx_q[l.joint]);
     j["loops"].push_back({{"rod", l.rod},
                           {"dependent_joint", m.joint_names[l.joint]},
                           {"length", l.length},
                           {"body_a", m.body_names[l.body_a]},
                           {"body_b", m.body_names[l.body_b]},
-                          {"joints", std::move(path)}});
+                          {"joints", std::move(path)},
+                          {"group", l.group},
+                          {"method", g.analytic ? "analytic" : "numeric"},
+                          {"assembly_value", assembled}});
   }
   j["warnings"] = m.warnings;
   return j;
@@ -214,8 +220,14 @@ void infoText(const Model& m, std::ostream& out) {
     for (const LoopClosure& l : m.loops) {
       std::string joints;
       for (int b : l.path) joints += (joints.empty() ? "" : ", ") + m.joint_names[b];
+      const ClosureGroup& g = m.closure_groups[l.group];
       out << "  " << k++ << ". rod " << l.rod << " (" << num(l.length) << " m) gives "
-          << m.joint_names[l.joint] << "; loop joints: " << joints << "\n";
+          << m.joint_names[l.joint] << " ("
+          << (g.analytic      ? std::string("closed form")
+              : g.nloops == 1 ? std::string("numeric")
+                              : "numeric, with " + std::to_string(g.nloops - 1) + " other rod(s)")
+          << "; assembled at " << num(m.assembly_q_tree(m.idx_q[l.joint]))
+          << "); loop joints: " << joints << "\n";
     }
   }
   out << "\nwarnings:" << (m.warnings.empty() ? " none" : "") << "\n";

@@ -3,6 +3,7 @@
 // six-coordinate free-flyer of a floating base. At q = 0 frame_b coincides with
 // frame_a; the axis is given in frame_a.
 #include <limits>
+#include <optional>
 
 #include "modyn/math/types.hpp"
 #include "modyn/model/component.hpp"
@@ -85,6 +86,15 @@ class Joint : public Component {
     spring_ = s;
     return *this;
   }
+  // The joint's value in the assembly configuration, where init() closes the
+  // model's loops (unset: 0). For a DEPENDENT joint it is the guess that picks
+  // the loop's branch (assembly mode); for the others, where the loops are
+  // closed. Rod lengths given as 0 are measured there.
+  Joint& setAssembly(double q) {
+    assembly_ = q;
+    return *this;
+  }
+  const std::optional<double>& assembly() const { return assembly_; }
   std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
 
  protected:
@@ -104,6 +114,7 @@ class Joint : public Component {
   Gear gear_;
   JointSpring spring_;
   Coupling coupling_;
+  std::optional<double> assembly_;
 };
 
 class RevoluteJoint : public Joint {
@@ -119,8 +130,7 @@ class PrismaticJoint : public Joint {
  public:
   explicit PrismaticJoint(Axis a, JointMode mode = DRIVEN, std::string name = "")
       : PrismaticJoint(unitAxis(a), mode, std::move(name)) {}
-  PrismaticJoint(Axis a, std::string name)
-      : PrismaticJoint(unitAxis(a), DRIVEN, std::move(name)) {}
+  PrismaticJoint(Axis a, std::string name) : PrismaticJoint(unitAxis(a), DRIVEN, std::move(name)) {}
   explicit PrismaticJoint(const Vector3& axis, JointMode mode = DRIVEN, std::string name = "")
       : Joint(JointKind::Prismatic, axis, 0.0, mode, std::move(name)) {}
 };
@@ -140,7 +150,8 @@ class ScrewJoint : public Joint {
 // in frame_a), v = [linear; angular] velocity of frame_b in frame_b axes.
 class FreeFlyerJoint : public Component {
  public:
-  explicit FreeFlyerJoint(std::string name = "") : Component(ComponentKind::FreeFlyer, std::move(name)) {}
+  explicit FreeFlyerJoint(std::string name = "")
+      : Component(ComponentKind::FreeFlyer, std::move(name)) {}
   Connector frame_a{this, "frame_a", ConnectorSide::A};
   Connector frame_b{this, "frame_b", ConnectorSide::B};
   std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
