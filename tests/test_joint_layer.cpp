@@ -21,8 +21,8 @@ namespace {
 constexpr JointType kAllKinds[] = {
     JointType::Root,      JointType::RevoluteX,  JointType::RevoluteY,  JointType::RevoluteZ,
     JointType::Revolute,  JointType::PrismaticX, JointType::PrismaticY, JointType::PrismaticZ,
-    JointType::Prismatic, JointType::Screw,      JointType::FreeFlyer};
-static_assert(static_cast<int>(JointType::FreeFlyer) + 1 == std::size(kAllKinds),
+    JointType::Prismatic, JointType::Screw,      JointType::FreeFlyer,  JointType::Spherical};
+static_assert(static_cast<int>(JointType::Spherical) + 1 == std::size(kAllKinds),
               "a JointType is missing from kAllKinds");
 
 // The axis a kind runs about: the aligned kinds take +-x, +-y, +-z, the others
@@ -45,6 +45,7 @@ Vector3 axisFor(JointType t, std::mt19937_64& rng) {
       return test::randomVector(rng, 3).normalized();
     case JointType::Root:
     case JointType::FreeFlyer:
+    case JointType::Spherical:
       return Vector3::Zero();
   }
   return Vector3::Zero();
@@ -77,6 +78,10 @@ TEST(JointLayer, CountsFollowTheFamily) {
   }
   EXPECT_EQ(nqOf(JointType::FreeFlyer), 7);
   EXPECT_EQ(nvOf(JointType::FreeFlyer), 6);
+  EXPECT_EQ(nqOf(JointType::Spherical), 4);
+  EXPECT_EQ(nvOf(JointType::Spherical), 3);
+  EXPECT_FALSE(isScalar(JointType::Spherical));
+  EXPECT_STREQ(toString(JointType::Spherical), "spherical");
   EXPECT_EQ(nvOf(JointType::Root), 0);
 }
 
@@ -179,4 +184,63 @@ TEST(JointLayer, FreeFlyerRefusesANonUnitQuaternion) {
   Transform out;
   EXPECT_FALSE(
       joint::placement(JointType::FreeFlyer, Vector3::Zero(), 0.0, Transform::Identity(), q, out));
+}
+
+TEST(JointLayer, SphericalRefusesANonUnitQuaternion) {
+  const double q[4] = {0.1, 0.0, 0.0, 0.5};
+  Transform out;
+  EXPECT_FALSE(
+      joint::placement(JointType::Spherical, Vector3::Zero(), 0.0, Transform::Identity(), q, out));
+}
+
+// The spherical joint against closed forms: the quaternion is the rotation of
+// the child in the joint frame (x y z w), the origin does not move, S = [0; I3]
+// (rates are the angular velocity in child axes), S^T f is the torque.
+TEST(JointLayer, SphericalPlacementSubspaceAndForceInClosedForm) {
+  std::mt19937_64 rng(25);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Transform P = test::randomTransform(rng);
+    const Eigen::Quaterniond quat(test::randomTransform(rng).R);
+    const double q[4] = {quat.x(), quat.y(), quat.z(), quat.w()};
+    const Transform T = placementAt(JointType::Spherical, Vector3::Zero(), 0.0, P, q);
+    EXPECT_LT((T.R - P.R * quat.toRotationMatrix()).norm(), 1e-14);
+    EXPECT_EQ(T.p, P.p);
+    const joint::SubspaceMatrix S = joint::subspace(JointType::Spherical, Vector3::Zero(), 0.0);
+    Eigen::Matrix<double, 6, 3> expected = Eigen::Matrix<double, 6, 3>::Zero();
+    expected.bottomRows<3>().setIdentity();
+    EXPECT_EQ(S, expected);
+    const Force f = Force::FromVector(test::randomVector(rng, 6));
+    double tau[3];
+    joint::projectForce(JointType::Spherical, Vector3::Zero(), 0.0, f, tau);
+    EXPECT_EQ(Vector3(tau[0], tau[1], tau[2]), f.n);
+  }
+}
+
+// integrate turns the child about its own axes: R(q (+) w dt) = R(q) exp(w dt),
+// whatever the size of the step, and the result has unit norm even from a
+// slightly denormalised q; difference is log(R0^T R1) whichever sign either
+// quaternion has.
+TEST(JointLayer, SphericalIntegrateIsARotationInChildAxes) {
+  std::mt19937_64 rng(26);
+  for (int trial = 0; trial < 50; ++trial) {
+    double q[4];
+    joint::random(JointType::Spherical, 0.0, 0.0, rng, q);
+    const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+    EXPECT_NEAR(quat.norm(), 1.0, 1e-15);
+    const Vector3 w = test::randomVector(rng, 3) * (trial % 5 == 0 ? 1e-9 : 2.0);
+    double q1[4];
+    joint::integrate(JointType::Spherical, q, w.data(), 0.7, q1);
+    const Eigen::Quaterniond quat1(q1[3], q1[0], q1[1], q1[2]);
+    EXPECT_NEAR(quat1.norm(), 1.0, 1e-15);
+    EXPECT_LT((quat1.toRotationMatrix() - quat.toRotationMatrix() * expSO3(w * 0.7)).norm(), 1e-14);
+    const double flipped[4] = {-q1[0], -q1[1], -q1[2], -q1[3]};
+    Vector3 back;
+    joint::difference(JointType::Spherical, q, flipped, back.data());
+    if (w.norm() * 0.7 < M_PI) {
+      EXPECT_LT((back - w * 0.7).norm(), 1e-12);
+    }
+    const double drifted[4] = {q[0] * 1.001, q[1] * 1.001, q[2] * 1.001, q[3] * 1.001};
+    joint::integrate(JointType::Spherical, drifted, w.data(), 0.1, q1);
+    EXPECT_NEAR(Eigen::Quaterniond(q1[3], q1[0], q1[1], q1[2]).norm(), 1.0, 1e-15);
+  }
 }

@@ -44,6 +44,7 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
       switch (family(t)) {
         case JointFamily::None:
         case JointFamily::Free:
+        case JointFamily::Spherical:
           return J;  // no axis
         case JointFamily::Revolute:
           dw = leftJacobianSO3(a * qi) * qi;

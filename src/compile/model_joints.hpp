@@ -11,10 +11,13 @@
 
 namespace modyn::detail {
 
+// The quaternion is the last four entries of the joint's q: after the position
+// of a free-flyer, all of a spherical joint's.
 [[noreturn]] inline void throwNonUnitQuaternion(const Model& m, int i) {
-  throw ArgumentError("free-flyer joint '" + m.joint_names[i] + "': quaternion (q[" +
-                      std::to_string(m.idx_q[i] + 3) + ".." + std::to_string(m.idx_q[i] + 6) +
-                      "]) is not of unit norm");
+  const int first = m.idx_q[i] + m.nq_joint[i] - 4;
+  throw ArgumentError(std::string(toString(m.joint_type[i])) + " joint '" + m.joint_names[i] +
+                      "': quaternion (q[" + std::to_string(first) + ".." +
+                      std::to_string(first + 3) + "]) is not of unit norm");
 }
 
 // parent_T_body = placement * X_J(q) of the joint into body i.

@@ -78,10 +78,11 @@ NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options
     : model_(model), frame_(frame), options_(options), data_(model), rng_(options.seed) {
   const std::vector<int> bodies = chainJoints(model, frame);
   for (int b : bodies) {
-    if (model.joint_type[b] == JointType::FreeFlyer)
+    if (!isScalar(model.joint_type[b]))
       throw ArgumentError("inverse kinematics: joint '" + model.joint_names[b] +
-                          "' on the path to frame '" + model.frames[frame].name +
-                          "' is a free-flyer; only one-coordinate joints are supported");
+                          "' on the path to frame '" + model.frames[frame].name + "' is a " +
+                          toString(model.joint_type[b]) +
+                          " joint; only one-coordinate joints are supported");
     if (model.isCoupled(b))
       throw ArgumentError(
           "inverse kinematics: joint '" + model.joint_names[b] + "' on the path to frame '" +

@@ -23,14 +23,20 @@ std::string num(double x) {
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, r.ptr);
 }
-std::string num3(const Vector3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+std::string num3(const Vector3& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
 
 // Declared on <robot> for modyn's extension elements (<modyn:spring>,
 // <modyn:rotorInertia>), which other URDF readers skip.
 constexpr const char* kModynNamespace = "urn:modyn:urdf";
 
-bool isIdentity(const Transform& T) { return T.R == Matrix3::Identity() && T.p == Vector3::Zero(); }
-bool equal(const Transform& a, const Transform& b) { return a.R == b.R && a.p == b.p; }
+bool isIdentity(const Transform& T) {
+  return T.R == Matrix3::Identity() && T.p == Vector3::Zero();
+}
+bool equal(const Transform& a, const Transform& b) {
+  return a.R == b.R && a.p == b.p;
+}
 
 // A fixed URDF joint hanging from the link of a body: a named frame, or an
 // attachment point that keeps the joint order.
@@ -49,14 +55,21 @@ class Writer {
 
   std::string write() {
     const std::string model = "toUrdf: model '" + m_.name + "'";
-    for (int b = 1; b < m_.nbodies; ++b)
+    for (int b = 1; b < m_.nbodies; ++b) {
       if (m_.joint_type[b] == JointType::Screw)
-        throw Error(model + ": joint '" + m_.joint_names[b] + "' is a screw joint, which URDF cannot express");
+        throw Error(model + ": joint '" + m_.joint_names[b] +
+                    "' is a screw joint, which URDF cannot express");
+      if (m_.joint_type[b] == JointType::Spherical)
+        throw Error(
+            model + ": joint '" + m_.joint_names[b] +
+            "' is a spherical joint, which URDF cannot express (URDF has no spherical joint)");
+    }
     // URDF describes trees of rigid bodies; what it cannot hold is refused
     // rather than dropped, so that the file always re-imports to the same model.
     if (!m_.loops.empty())
-      throw Error(model + " has " + std::to_string(m_.loops.size()) + " closed loop" + (m_.loops.size() == 1 ? "" : "s") +
-                  " (connecting rod '" + m_.loops.front().rod + "'), which URDF cannot express");
+      throw Error(model + " has " + std::to_string(m_.loops.size()) + " closed loop" +
+                  (m_.loops.size() == 1 ? "" : "s") + " (connecting rod '" + m_.loops.front().rod +
+                  "'), which URDF cannot express");
     if (!m_.springs.empty())
       throw Error(model + " has spring '" + m_.springs.front().name +
                   "' between two bodies, which URDF cannot express");
@@ -79,7 +92,8 @@ class Writer {
   // A name that no frame or joint of the model has and none written so far.
   std::string fresh(const std::string& wanted) {
     std::string n = wanted;
-    for (int k = 2; reserved_.contains(n) || emitted_.contains(n); ++k) n = wanted + "_" + std::to_string(k);
+    for (int k = 2; reserved_.contains(n) || emitted_.contains(n); ++k)
+      n = wanted + "_" + std::to_string(k);
     emitted_.insert(n);
     return n;
   }
@@ -92,7 +106,8 @@ class Writer {
       joint_name_[b] = own(m_.joint_names[b]);
       for (size_t f = 0; f < m_.frames.size(); ++f) {
         const Frame& fr = m_.frames[f];
-        if (fr.body == b && fr.kind == FrameKind::Joint && fr.name == m_.joint_names[b] && isIdentity(fr.placement))
+        if (fr.body == b && fr.kind == FrameKind::Joint && fr.name == m_.joint_names[b] &&
+            isIdentity(fr.placement))
           used_[f] = true;
       }
     }
@@ -101,7 +116,8 @@ class Writer {
       int pick = -1;
       for (size_t f = 0; f < m_.frames.size(); ++f) {
         const Frame& fr = m_.frames[f];
-        if (used_[f] || fr.body != b || fr.kind != FrameKind::Link || !isIdentity(fr.placement)) continue;
+        if (used_[f] || fr.body != b || fr.kind != FrameKind::Link || !isIdentity(fr.placement))
+          continue;
         if (pick < 0 || fr.name == m_.body_names[b]) pick = static_cast<int>(f);
         if (fr.name == m_.body_names[b]) break;
       }
@@ -138,7 +154,8 @@ class Writer {
         // A fixed joint and the link after it share a pose: one URDF pair.
         for (size_t g = f + 1; g < m_.frames.size(); ++g) {
           const Frame& gr = m_.frames[g];
-          if (!used_[g] && gr.body == fr.body && gr.kind == FrameKind::Link && equal(gr.placement, fr.placement)) {
+          if (!used_[g] && gr.body == fr.body && gr.kind == FrameKind::Link &&
+              equal(gr.placement, fr.placement)) {
             used_[g] = true;
             c.link = own(gr.name);
             break;
@@ -180,7 +197,8 @@ class Writer {
         };
         consider(-1, Key(n, ""));
         if (best == -2)
-          for (size_t k = 0; k < fixed_[b].size(); ++k) consider(static_cast<int>(k), Key(fixed_[b][k].joint, n));
+          for (size_t k = 0; k < fixed_[b].size(); ++k)
+            consider(static_cast<int>(k), Key(fixed_[b][k].joint, n));
         if (best == -2) {
           const std::string j = fresh(last.first + "_" + n);
           fixed_[b].push_back(FixedChild{j, fresh(j + "_link"), Transform::Identity()});
@@ -235,8 +253,9 @@ class Writer {
     t->SetAttribute("iyz", num(I(1, 2)).c_str());
     t->SetAttribute("izz", num(I(2, 2)).c_str());
   }
-  tinyxml2::XMLElement* addJoint(tinyxml2::XMLElement* robot, const std::string& name, const char* type,
-                                 const std::string& parent, const std::string& child, const Transform& origin) {
+  tinyxml2::XMLElement* addJoint(tinyxml2::XMLElement* robot, const std::string& name,
+                                 const char* type, const std::string& parent,
+                                 const std::string& child, const Transform& origin) {
     auto* j = add(robot, "joint");
     j->SetAttribute("name", name.c_str());
     j->SetAttribute("type", type);
@@ -271,7 +290,8 @@ class Writer {
     a->SetAttribute("name", fresh(joint_name_[b] + "_motor").c_str());
     add(a, "mechanicalReduction")->SetText(num(m_.gear_ratio[b]).c_str());
     const double r = m_.gear_ratio[b];
-    if (m_.armature[b] != 0.0) add(a, "modyn:rotorInertia")->SetText(num(m_.armature[b] / (r * r)).c_str());
+    if (m_.armature[b] != 0.0)
+      add(a, "modyn:rotorInertia")->SetText(num(m_.armature[b] / (r * r)).c_str());
     transmissions_.push_back(t);
   }
 
@@ -298,7 +318,9 @@ class Writer {
       const JointLimits& lim = m_.limits[b];
       const char* type = "floating";
       if (isRevolute(t))
-        type = std::isinf(lim.lower) && lim.lower < 0 && std::isinf(lim.upper) && lim.upper > 0 ? "continuous" : "revolute";
+        type = std::isinf(lim.lower) && lim.lower < 0 && std::isinf(lim.upper) && lim.upper > 0
+                   ? "continuous"
+                   : "revolute";
       else if (isPrismatic(t))
         type = "prismatic";
       std::string parent = body_link_[p];
@@ -324,7 +346,8 @@ class Writer {
       if (auto it = mimic.find(m_.joint_names[b]); it != mimic.end()) {
         auto* mm = add(j, "mimic");
         auto e = exported.find(it->second->mimicked);
-        mm->SetAttribute("joint", e != exported.end() ? e->second.c_str() : it->second->mimicked.c_str());
+        mm->SetAttribute("joint",
+                         e != exported.end() ? e->second.c_str() : it->second->mimicked.c_str());
         mm->SetAttribute("multiplier", num(it->second->multiplier).c_str());
         mm->SetAttribute("offset", num(it->second->offset).c_str());
       }
@@ -349,7 +372,9 @@ class Writer {
 
 }  // namespace
 
-std::string toUrdf(const Model& model) { return Writer(model).write(); }
+std::string toUrdf(const Model& model) {
+  return Writer(model).write();
+}
 
 void saveUrdf(const Model& model, const std::string& path) {
   const std::string text = toUrdf(model);

@@ -8,7 +8,9 @@
 // Conventions: S maps the joint's rates to the twist of the child body
 // relative to the parent, in child-body axes at the child origin, as a spatial
 // motion [linear; angular]. The free-flyer's rates are that body twist itself
-// (S = identity); its q is position (3) and quaternion x y z w (4).
+// (S = identity); its q is position (3) and quaternion x y z w (4). The
+// spherical joint's rates are the angular velocity of the child in child axes
+// (S = [0; I3]); its q is the quaternion x y z w (4), the origin stays put.
 #include <cmath>
 
 #include "modyn/joint/joint_type.hpp"
@@ -18,8 +20,9 @@ namespace modyn::joint {
 
 // out = P * X_J(q): the child body in the parent, given the joint frame P in
 // the parent. Axis-aligned kinds cost a sine, a cosine and two column updates.
-// Returns false only for a free-flyer whose quaternion is not of unit norm
-// (out is then unspecified); callers name the joint in their error.
+// Returns false only for a free-flyer or spherical joint whose quaternion is
+// not of unit norm (out is then unspecified); callers name the joint in their
+// error.
 inline bool placement(JointType t, const Vector3& ax, double pitch, const Transform& P,
                       const double* q, Transform& out) {
   switch (t) {
@@ -69,6 +72,13 @@ inline bool placement(JointType t, const Vector3& ax, double pitch, const Transf
       out.p = P.p + P.R * Vector3(q[0], q[1], q[2]);
       return true;
     }
+    case JointType::Spherical: {
+      const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+      if (!(std::abs(quat.squaredNorm() - 1.0) < 1e-6)) return false;
+      out.R.noalias() = P.R * quat.toRotationMatrix();
+      out.p = P.p;
+      return true;
+    }
     case JointType::Root:
       out = P;
       return true;
@@ -92,6 +102,8 @@ inline Motion subspaceColumn(JointType t, const Vector3& ax, double pitch, int k
       e(k) = 1.0;
       return Motion::FromVector(e);
     }
+    case JointFamily::Spherical:
+      return Motion(Vector3::Zero(), Vector3::Unit(k));
   }
   return Motion::Zero();
 }
@@ -109,6 +121,8 @@ inline Motion velocity(JointType t, const Vector3& ax, double pitch, const doubl
       return Motion(ax * (pitch * qd[0]), ax * qd[0]);
     case JointFamily::Free:
       return Motion(Vector3(qd[0], qd[1], qd[2]), Vector3(qd[3], qd[4], qd[5]));
+    case JointFamily::Spherical:
+      return Motion(Vector3::Zero(), Vector3(qd[0], qd[1], qd[2]));
   }
   return Motion::Zero();
 }
@@ -133,6 +147,9 @@ inline void projectForce(JointType t, const Vector3& ax, double pitch, const For
         tau[k] = f.f(k);
         tau[3 + k] = f.n(k);
       }
+      return;
+    case JointFamily::Spherical:
+      for (int k = 0; k < 3; ++k) tau[k] = f.n(k);
       return;
   }
 }

@@ -26,6 +26,8 @@ const char* toString(JointType t) {
       return "screw";
     case JointType::FreeFlyer:
       return "free-flyer";
+    case JointType::Spherical:
+      return "spherical";
   }
   return "?";
 }
@@ -42,6 +44,8 @@ const char* toString(JointFamily f) {
       return "screw";
     case JointFamily::Free:
       return "free";
+    case JointFamily::Spherical:
+      return "spherical";
   }
   return "?";
 }

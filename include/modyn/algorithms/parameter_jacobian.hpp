@@ -15,12 +15,14 @@ enum class KinematicParameter { Translation, Rotation, Axis };
 
 // 6 x 3 sensitivity of `frame` to the parameters `kind` of body `body`, from the
 // poses in data.oMi (run forwardKinematics(q) first). Zero when the body does
-// not support the frame, and for the axis of a free-flyer.
-Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Data& data, ConstVectorRef q,
-                                                   int frame, int body, KinematicParameter kind);
+// not support the frame, and for the axis of a free-flyer or spherical joint.
+Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Data& data,
+                                                   ConstVectorRef q, int frame, int body,
+                                                   KinematicParameter kind);
 
 // All of them: 6 x 9*(nbodies-1), columns [translation(3) rotation(3) axis(3)]
 // for body 1, then body 2, ... Fills data.Jparam; runs forwardKinematics(q).
-const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, ConstVectorRef q, int frame);
+const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, ConstVectorRef q,
+                                                int frame);
 
 }  // namespace modyn

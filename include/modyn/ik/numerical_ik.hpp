@@ -83,7 +83,7 @@ struct IkResult {
 class NumericalIk {
  public:
   // Throws ArgumentError for an unknown frame, a frame that no joint moves, or
-  // free-flyer joints on the path to the frame.
+  // free-flyer or spherical joints on the path to the frame.
   NumericalIk(const Model& model, int frame, const IkOptions& options = {});
   NumericalIk(const Model& model, const std::string& frame, const IkOptions& options = {});
 

@@ -24,7 +24,8 @@ enum class JointType : std::uint8_t {
   PrismaticZ,
   Prismatic,  // general unit axis
   Screw,
-  FreeFlyer
+  FreeFlyer,
+  Spherical  // ball joint: unit quaternion (x y z w) of the child in the parent
 };
 
 // The family of motion a kind belongs to: what its coordinate means.
@@ -33,7 +34,8 @@ enum class JointFamily : std::uint8_t {
   Revolute,   // one angle about the axis (rad)
   Prismatic,  // one displacement along the axis (m)
   Screw,      // one angle about the axis with `pitch` m of travel per rad
-  Free        // position (3) and unit quaternion (x y z w) of a floating body
+  Free,       // position (3) and unit quaternion (x y z w) of a floating body
+  Spherical   // unit quaternion (x y z w) of the child; rates: its angular velocity (3)
 };
 
 constexpr JointFamily family(JointType t) {
@@ -54,6 +56,8 @@ constexpr JointFamily family(JointType t) {
       return JointFamily::Screw;
     case JointType::FreeFlyer:
       return JointFamily::Free;
+    case JointType::Spherical:
+      return JointFamily::Spherical;
   }
   return JointFamily::None;  // not reached: every kind is listed above
 }
@@ -69,6 +73,8 @@ constexpr int nqOf(JointFamily f) {
       return 1;
     case JointFamily::Free:
       return 7;
+    case JointFamily::Spherical:
+      return 4;
   }
   return 0;
 }
@@ -82,6 +88,8 @@ constexpr int nvOf(JointFamily f) {
       return 1;
     case JointFamily::Free:
       return 6;
+    case JointFamily::Spherical:
+      return 3;
   }
   return 0;
 }
