@@ -168,7 +168,15 @@ class TreeBuilder {
       case ComponentKind::FreeFlyer: {
         auto& f = static_cast<FreeFlyerJoint&>(c);
         const int b = addBody(c, body, bodyTin, JointType::FreeFlyer, Vector3::Zero(), 0.0);
+        if (f.mode() == JointMode::Dependent) dependent_.push_back(b);
         walk(f.frame_b, b, Transform::Identity());
+        break;
+      }
+      case ComponentKind::Spherical: {
+        auto& s = static_cast<SphericalJoint&>(c);
+        const int b = addBody(c, body, bodyTin, JointType::Spherical, Vector3::Zero(), 0.0);
+        if (s.mode() == JointMode::Dependent) dependent_.push_back(b);
+        walk(s.frame_b, b, Transform::Identity());
         break;
       }
       case ComponentKind::FixedJoint: {

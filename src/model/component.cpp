@@ -15,6 +15,7 @@ ElementKind elementKind(ComponentKind k) {
       return ElementKind::Base;
     case ComponentKind::Joint:
     case ComponentKind::FreeFlyer:
+    case ComponentKind::Spherical:
     case ComponentKind::FixedJoint:
       return ElementKind::Joint;
     case ComponentKind::Link:
@@ -46,6 +47,8 @@ const char* toString(ComponentKind kind) {
       return "joint";
     case ComponentKind::FreeFlyer:
       return "free-flyer joint";
+    case ComponentKind::Spherical:
+      return "spherical joint";
     case ComponentKind::FixedJoint:
       return "fixed joint";
     case ComponentKind::Link:

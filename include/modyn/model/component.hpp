@@ -15,6 +15,7 @@ enum class ComponentKind {
   Base,           // the root: world frame of the robot
   Joint,          // revolute, prismatic or screw joint (one coordinate)
   FreeFlyer,      // six-coordinate joint of a floating base
+  Spherical,      // three-coordinate ball joint (unit quaternion)
   FixedJoint,     // a massless rigid offset
   Link,           // a rigid body between its A and B frames, with ports
   Body,           // a payload: mass properties at its A frame

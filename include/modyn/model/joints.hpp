@@ -1,7 +1,8 @@
 #pragma once
-// Joints: one-coordinate revolute, prismatic and screw joints, and the
-// six-coordinate free-flyer of a floating base. At q = 0 frame_b coincides with
-// frame_a; the axis is given in frame_a.
+// Joints: one-coordinate revolute, prismatic and screw joints, the
+// three-coordinate spherical (ball) joint and the six-coordinate free-flyer of a
+// floating base. At q = 0 (identity quaternion) frame_b coincides with frame_a;
+// the axis is given in frame_a.
 #include <limits>
 
 #include "modyn/math/types.hpp"
@@ -119,8 +120,7 @@ class PrismaticJoint : public Joint {
  public:
   explicit PrismaticJoint(Axis a, JointMode mode = DRIVEN, std::string name = "")
       : PrismaticJoint(unitAxis(a), mode, std::move(name)) {}
-  PrismaticJoint(Axis a, std::string name)
-      : PrismaticJoint(unitAxis(a), DRIVEN, std::move(name)) {}
+  PrismaticJoint(Axis a, std::string name) : PrismaticJoint(unitAxis(a), DRIVEN, std::move(name)) {}
   explicit PrismaticJoint(const Vector3& axis, JointMode mode = DRIVEN, std::string name = "")
       : Joint(JointKind::Prismatic, axis, 0.0, mode, std::move(name)) {}
 };
@@ -138,12 +138,39 @@ class ScrewJoint : public Joint {
 
 // Floating base: q = [x y z qx qy qz qw] (position, unit quaternion of frame_b
 // in frame_a), v = [linear; angular] velocity of frame_b in frame_b axes.
+// DEPENDENT: solved by a loop closure (which loops can be is the closures' to
+// say); it takes no limits, gear, spring or coupling (one-coordinate joints only).
 class FreeFlyerJoint : public Component {
  public:
-  explicit FreeFlyerJoint(std::string name = "") : Component(ComponentKind::FreeFlyer, std::move(name)) {}
+  explicit FreeFlyerJoint(std::string name = "") : FreeFlyerJoint(DRIVEN, std::move(name)) {}
+  explicit FreeFlyerJoint(JointMode mode, std::string name = "")
+      : Component(ComponentKind::FreeFlyer, std::move(name)), mode_(mode) {}
   Connector frame_a{this, "frame_a", ConnectorSide::A};
   Connector frame_b{this, "frame_b", ConnectorSide::B};
+  JointMode mode() const { return mode_; }
   std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
+
+ private:
+  JointMode mode_;
+};
+
+// Ball joint: frame_b turns about the common origin of the two frames.
+// q = [qx qy qz qw] (unit quaternion of frame_b in frame_a), v = angular
+// velocity of frame_b in frame_b axes. As the free-flyer, it takes no limits
+// (random configurations are uniform over all orientations), gear, spring or
+// coupling.
+class SphericalJoint : public Component {
+ public:
+  explicit SphericalJoint(JointMode mode = DRIVEN, std::string name = "")
+      : Component(ComponentKind::Spherical, std::move(name)), mode_(mode) {}
+  explicit SphericalJoint(std::string name) : SphericalJoint(DRIVEN, std::move(name)) {}
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+  JointMode mode() const { return mode_; }
+  std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
+
+ private:
+  JointMode mode_;
 };
 
 }  // namespace modyn
