@@ -112,12 +112,13 @@ components:
       top: {rotation: [1, 0, 0, 0, 0, -1, 0, 1, 0]}
   - {name: p1, type: prismatic, axis: -z, limits: {lower: -0.2, upper: .inf}}
   - {name: s1, type: screw, axis: x, pitch: 0.01}
+  - {name: ball, type: spherical, mode: driven}
   - {name: l2, type: link, placement: {xyz: [0, 0.2, 0]}, mass: 1.0, inertia: {ixx: 0.01, iyy: 0.02, izz: 0.015, ixy: 0.001}}
   - {name: tool, type: body, mass: 0.5, com: [0, 0, 0.05], inertia: {ixx: 0.001, iyy: 0.001, izz: 0.001}}
   - {name: r2, type: revolute, axis: -y, mode: driven}
   - {name: l3, type: link, placement: {xyz: [0.05, 0, 0]}}
 connect:
-  - [base, float, off, r1, l1, p1, s1, l2, tool]
+  - [base, float, off, r1, l1, p1, s1, ball, l2, tool]
   - [l1.side, r2, l3]
   - [l1.top, l3.frame_a]
 )";
@@ -148,6 +149,7 @@ connect:
   p1.setLimits({-0.2, std::numeric_limits<double>::infinity(),
                 std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
   auto& s1 = twin.add<ScrewJoint>(Axis::X, 0.01, "s1");
+  auto& ball = twin.add<SphericalJoint>("ball");
   auto& l2 = twin.add<Link>(Transform::Translation(Vector3(0, 0.2, 0)), 1.0, Vector3::Zero(),
                             Inertia::Tensor(0.01, 0.001, 0, 0.02, 0, 0.015), "l2");
   auto& tool = twin.add<Body>(0.5, Vector3(0, 0, 0.05), Matrix3::Identity() * 0.001, "tool");
@@ -159,7 +161,8 @@ connect:
   connect(r1.frame_b, l1.frame_a);
   connect(l1.frame_b, p1.frame_a);
   connect(p1.frame_b, s1.frame_a);
-  connect(s1.frame_b, l2.frame_a);
+  connect(s1.frame_b, ball.frame_a);
+  connect(ball.frame_b, l2.frame_a);
   connect(l2.frame_b, tool.frame_a);
   connect(side, r2.frame_a);
   connect(r2.frame_b, l3.frame_a);
@@ -198,6 +201,48 @@ connect:
   }
   EXPECT_TRUE(m.hasFrame("l1.side"));
   EXPECT_TRUE(m.hasFrame("l1.top"));
+}
+
+// `spherical` and `free_flyer` take `mode` as the one-coordinate joints do, and
+// nothing else of theirs.
+TEST(YamlModel, SphericalAndFreeFlyerJoints) {
+  const std::string ball =
+      replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: spherical}");
+  auto robot = loadYamlString(ball);
+  const Model& m = robot->model();
+  ASSERT_EQ(m.nbodies, 2);
+  EXPECT_EQ(m.joint_type[1], JointType::Spherical);
+  EXPECT_EQ(m.nq, 4);
+  EXPECT_EQ(m.nv, 3);
+  EXPECT_NO_THROW(loadYamlString(replaced(ball, "spherical}", "spherical, mode: driven}")));
+  expectError(replaced(ball, "spherical}", "spherical, mode: dependent}"), 4,
+              "joint 'r1' is DEPENDENT but lies on no loop closed by a connecting rod");
+  expectError(replaced(ball, "spherical}", "spherical, mode: dependant}"), 4,
+              "spherical 'r1' 'mode' must be 'driven' or 'dependent', got 'dependant'");
+  expectError(replaced(ball, "spherical}", "spherical, axis: y}"), 4,
+              "unknown key 'axis' in spherical 'r1'");
+  expectError(replaced(ball, "spherical}", "spherical, limits: {lower: -1}}"), 4,
+              "unknown key 'limits' in spherical 'r1'");
+  expectError(replaced(ball, "spherical}", "spherical, gear: {ratio: 2}}"), 4,
+              "unknown key 'gear' in spherical 'r1'");
+  const std::string flyer =
+      replaced(kPendulum, "{name: r1, type: revolute, axis: y}", "{name: r1, type: free_flyer}");
+  EXPECT_EQ(loadYamlString(replaced(flyer, "free_flyer}", "free_flyer, mode: driven}"))
+                ->model()
+                .joint_type[1],
+            JointType::FreeFlyer);
+  expectError(replaced(flyer, "free_flyer}", "free_flyer, mode: dependent}"), 4,
+              "joint 'r1' is DEPENDENT but lies on no loop closed by a connecting rod");
+  expectError(replaced(flyer, "free_flyer}", "free_flyer, mode: fixed}"), 4,
+              "free_flyer 'r1' 'mode' must be 'driven' or 'dependent', got 'fixed'");
+  // A mimic of a ball joint is refused where it is written.
+  const std::string mimic =
+      replaced(ball, "  - [base, r1, arm]\n", "  - [base, r1, arm, r2, tip]\n");
+  expectError(replaced(mimic, "components:\n",
+                       "components:\n  - {name: r2, type: revolute, axis: z, mimic: {joint: r1}}\n"
+                       "  - {name: tip, type: link, mass: 1, inertia: {ixx: 0.1, iyy: 0.1, izz: "
+                       "0.1}}\n"),
+              3, "'r1' is not a revolute, prismatic or screw joint");
 }
 
 TEST(YamlModel, PlacementFormsAgree) {
@@ -389,7 +434,8 @@ TEST(YamlErrors, UnknownComponentType) {
       replaced(kPendulum, "type: revolute", "type: revolut"), 4,
       "component 'r1' has unknown type 'revolut'; did you mean 'revolute'? valid types: base, "
       "revolute, "
-      "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
+      "prismatic, screw, spherical, free_flyer, fixed, link, body, connecting_rod, spring, "
+      "external_load");
 }
 
 TEST(YamlErrors, UnknownParameter) {
@@ -1204,11 +1250,11 @@ TEST(YamlForceElementErrors, UnknownKeys) {
                "{name: r1, type: revolute, axis: y, gear: {ratio: 10}, spring: {stiffness: 5}}",
                "{name: r1, type: free_flyer, gear: {ratio: 10}}"),
       4, "unknown key 'gear' in free_flyer 'r1'");
-  expectError(
-      replaced(kElements, "type: revolute", "type: sprng"), 4,
-      "component 'r1' has unknown type 'sprng'; did you mean 'spring'? valid types: base, "
-      "revolute, "
-      "prismatic, screw, free_flyer, fixed, link, body, connecting_rod, spring, external_load");
+  expectError(replaced(kElements, "type: revolute", "type: sprng"), 4,
+              "component 'r1' has unknown type 'sprng'; did you mean 'spring'? valid types: base, "
+              "revolute, "
+              "prismatic, screw, spherical, free_flyer, fixed, link, body, connecting_rod, spring, "
+              "external_load");
   expectError(replaced(kElements, "rest_length: 0.5}", "rest_length: 0.5, length: 1}"), 6,
               "unknown key 'length' in spring 'tie'");
 }

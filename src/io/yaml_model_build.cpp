@@ -124,8 +124,10 @@ class YamlBuilder {
         return joint(owner.make<PrismaticJoint>(c.axis, c.mode, c.name), c);
       case Kind::Screw:
         return joint(owner.make<ScrewJoint>(c.axis, c.pitch, c.mode, c.name), c);
+      case Kind::Spherical:
+        return owner.make<SphericalJoint>(c.mode, c.name);
       case Kind::FreeFlyer:
-        return owner.make<FreeFlyerJoint>(c.name);
+        return owner.make<FreeFlyerJoint>(c.mode, c.name);
       case Kind::Fixed:
         return owner.make<FixedJoint>(c.placement, c.name);
       case Kind::Link: {

@@ -41,7 +41,8 @@ const std::vector<TypeInfo>& builtinTypes() {
        Kind::Screw,
        {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic"},
        {"frame_a", "frame_b"}},
-      {"free_flyer", Kind::FreeFlyer, {}, {"frame_a", "frame_b"}},
+      {"spherical", Kind::Spherical, {"mode"}, {"frame_a", "frame_b"}},
+      {"free_flyer", Kind::FreeFlyer, {"mode"}, {"frame_a", "frame_b"}},
       {"fixed", Kind::Fixed, {"placement"}, {"frame_a", "frame_b"}},
       {"link",
        Kind::Link,
@@ -229,19 +230,20 @@ class ModelReader {
     };
     if (const YAML::Node* p = optional("placement"))
       c.placement = r_.placement(*p, what + " 'placement'");
+    // Every joint type takes `mode` (the type's keys say which are joints).
+    if (const YAML::Node* m = optional("mode")) {
+      const std::string mode = r_.text(*m, what + " 'mode'");
+      if (mode == "driven")
+        c.mode = JointMode::Driven;
+      else if (mode == "dependent")
+        c.mode = JointMode::Dependent;
+      else
+        r_.fail(*m, what + " 'mode' must be 'driven' or 'dependent', got '" + mode + "'");
+    }
     if (c.kind == Kind::Revolute || c.kind == Kind::Prismatic || c.kind == Kind::Screw) {
       c.axis = r_.axis(r_.require(f, "axis", what), what + " 'axis'");
       if (c.kind == Kind::Screw)
         c.pitch = r_.number(r_.require(f, "pitch", what), what + " 'pitch'");
-      if (const YAML::Node* m = optional("mode")) {
-        const std::string mode = r_.text(*m, what + " 'mode'");
-        if (mode == "driven")
-          c.mode = JointMode::Driven;
-        else if (mode == "dependent")
-          c.mode = JointMode::Dependent;
-        else
-          r_.fail(*m, what + " 'mode' must be 'driven' or 'dependent', got '" + mode + "'");
-      }
       if (const YAML::Node* l = optional("limits")) c.limits = r_.limits(*l, what + " 'limits'");
       if (const YAML::Node* g = optional("gear")) c.gear = r_.gear(*g, what + " 'gear'");
       if (const YAML::Node* mm = optional("mimic")) {

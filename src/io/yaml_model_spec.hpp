@@ -17,6 +17,7 @@ enum class Kind {
   Revolute,
   Prismatic,
   Screw,
+  Spherical,
   FreeFlyer,
   Fixed,
   Link,
@@ -43,7 +44,7 @@ struct ComponentSpec {
   Transform placement;
   Vector3 axis = Vector3::UnitZ();
   double pitch = 0.0;
-  JointMode mode = JointMode::Driven;
+  JointMode mode = JointMode::Driven;  // revolute, prismatic, screw, spherical, free_flyer
   JointLimits limits;
   Gear gear;                 // joints
   JointSpring joint_spring;  // joints

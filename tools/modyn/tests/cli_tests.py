@@ -168,6 +168,22 @@ def case_info_yaml():
     check(branch_points, f"no body with two children: {parents}")
     check(info["warnings"] == [], f"unexpected warnings {info['warnings']}")
     print(f"two_branch_tree: dof {info['dof']}, branches at {branch_points}, joints {info['joint_names']}")
+    # A ball joint: its kind is named "spherical", with 4 entries in q and 3 in v.
+    ball = write("ball.yaml", """name: ball
+components:
+  - {name: base, type: base}
+  - {name: ball, type: spherical}
+  - {name: bob, type: link, mass: 1, com: [0, 0, -0.5], inertia: {ixx: 0.1, iyy: 0.1, izz: 0.01}}
+connect:
+  - [base, ball, bob]
+""")
+    info = json.loads(run(["info", ball, "--json"]).stdout)
+    j = info["joints"][0]
+    check(j["type"] == "spherical" and j["nq"] == 4 and j["nv"] == 3, f"ball joint {j}")
+    check(info["nq"] == 4 and info["nv"] == 3 and info["joint_names"] == ["ball"], f"ball model {info}")
+    text = run(["info", ball]).stdout
+    check("<- ball (spherical)" in text, f"info text of the ball joint:\n{text}")
+    print(f"ball: {j['type']}, nq {j['nq']}, nv {j['nv']}")
 
 
 def case_closed_loop():
