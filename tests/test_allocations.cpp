@@ -9,8 +9,9 @@ using namespace modyn;
 
 TEST(Allocations, KinematicsAndJacobiansAllocateNothing) {
   std::mt19937_64 rng(5);
-  for (bool ff : {false, true}) {
-    auto robot = test::randomTree(rng, {.joints = 12, .free_flyer = ff});
+  for (int tree = 0; tree < 4; ++tree) {  // fixed, floating; then both with spherical joints
+    auto robot =
+        test::randomTree(rng, {.joints = 12, .free_flyer = tree % 2 == 1, .spherical = tree >= 2});
     const Model& m = robot->model();
     Data d(m);
     const VectorX q = randomConfiguration(m, rng);
@@ -47,8 +48,9 @@ TEST(Allocations, KinematicsAndJacobiansAllocateNothing) {
 
 TEST(Allocations, DynamicsAllocateNothing) {
   std::mt19937_64 rng(6);
-  for (bool ff : {false, true}) {
-    auto robot = test::randomTree(rng, {.joints = 12, .free_flyer = ff});
+  for (int tree = 0; tree < 4; ++tree) {  // fixed, floating; then both with spherical joints
+    auto robot =
+        test::randomTree(rng, {.joints = 12, .free_flyer = tree % 2 == 1, .spherical = tree >= 2});
     const Model& m = robot->model();
     Data d(m);
     const VectorX q = randomConfiguration(m, rng);

@@ -14,17 +14,30 @@ using namespace modyn;
 namespace {
 
 using test::randomVector;
-double relErr(const VectorX& a, const VectorX& b) { return (a - b).norm() / (1.0 + b.norm()); }
+double relErr(const VectorX& a, const VectorX& b) {
+  return (a - b).norm() / (1.0 + b.norm());
+}
 
-class DynamicsTrees : public ::testing::TestWithParam<bool> {};
+// The trees of a case: fixed or floating base, with or without spherical joints.
+struct DynamicsCase {
+  bool free_flyer;
+  bool spherical;
+  int seed() const { return (free_flyer ? 1 : 0) + (spherical ? 2 : 0); }  // 0, 1 as before
+};
+test::RandomTreeOptions dynamicsTree(const DynamicsCase& c, int joints) {
+  return {.joints = joints, .free_flyer = c.free_flyer, .spherical = c.spherical};
+}
+
+class DynamicsTrees : public ::testing::TestWithParam<DynamicsCase> {};
 
 TEST_P(DynamicsTrees, RneaEqualsMassMatrixTimesAccelerationPlusNonlinearEffects) {
-  std::mt19937_64 rng(100 + GetParam());
+  std::mt19937_64 rng(100 + GetParam().seed());
   for (int trial = 0; trial < 30; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 1 + trial % 12, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, dynamicsTree(GetParam(), 1 + trial % 12));
     const Model& m = robot->model();
     Data d(m);
-    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv), a = randomVector(rng, m.nv);
+    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv),
+                  a = randomVector(rng, m.nv);
     const VectorX tau = rnea(m, d, q, v, a);
     const MatrixX M = crba(m, d, q);
     const VectorX h = nonLinearEffects(m, d, q, v);
@@ -43,12 +56,13 @@ TEST_P(DynamicsTrees, RneaEqualsMassMatrixTimesAccelerationPlusNonlinearEffects)
 }
 
 TEST_P(DynamicsTrees, AbaInvertsRneaAndMatchesCholesky) {
-  std::mt19937_64 rng(200 + GetParam());
+  std::mt19937_64 rng(200 + GetParam().seed());
   for (int trial = 0; trial < 30; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 1 + trial % 12, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, dynamicsTree(GetParam(), 1 + trial % 12));
     const Model& m = robot->model();
     Data d(m);
-    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv), a = randomVector(rng, m.nv);
+    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv),
+                  a = randomVector(rng, m.nv);
     const VectorX tau = rnea(m, d, q, v, a);
     EXPECT_LT(relErr(aba(m, d, q, v, tau), a), 1e-10);
     const VectorX tau2 = randomVector(rng, m.nv) * 10.0;
@@ -58,9 +72,9 @@ TEST_P(DynamicsTrees, AbaInvertsRneaAndMatchesCholesky) {
 }
 
 TEST_P(DynamicsTrees, GravityIsGradientOfPotentialEnergy) {
-  std::mt19937_64 rng(300 + GetParam());
+  std::mt19937_64 rng(300 + GetParam().seed());
   for (int trial = 0; trial < 10; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, dynamicsTree(GetParam(), 2 + trial));
     const Model& m = robot->model();
     Data d(m);
     const VectorX q = randomConfiguration(m, rng);
@@ -68,7 +82,9 @@ TEST_P(DynamicsTrees, GravityIsGradientOfPotentialEnergy) {
     const double h = 1e-6;
     for (int k = 0; k < m.nv; ++k) {
       const VectorX e = VectorX::Unit(m.nv, k) * h;
-      const double dV = (potentialEnergy(m, d, integrate(m, q, e)) - potentialEnergy(m, d, integrate(m, q, -e))) / (2 * h);
+      const double dV =
+          (potentialEnergy(m, d, integrate(m, q, e)) - potentialEnergy(m, d, integrate(m, q, -e))) /
+          (2 * h);
       EXPECT_NEAR(g(k), dV, 1e-6 * (1.0 + std::abs(dV)));
     }
   }
@@ -76,12 +92,13 @@ TEST_P(DynamicsTrees, GravityIsGradientOfPotentialEnergy) {
 
 TEST_P(DynamicsTrees, PowerBalance) {
   // Along q(t) with velocity v + a t: tau . v = d/dt (T + V).
-  std::mt19937_64 rng(400 + GetParam());
+  std::mt19937_64 rng(400 + GetParam().seed());
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 1 + trial % 10, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, dynamicsTree(GetParam(), 1 + trial % 10));
     const Model& m = robot->model();
     Data d(m);
-    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv), a = randomVector(rng, m.nv);
+    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv),
+                  a = randomVector(rng, m.nv);
     const double power = rnea(m, d, q, v, a).dot(v);
     const double h = 1e-5;
     auto energy = [&](double t) {
@@ -95,12 +112,13 @@ TEST_P(DynamicsTrees, PowerBalance) {
 }
 
 TEST_P(DynamicsTrees, ExternalWrenchMapsThroughTransposedJacobian) {
-  std::mt19937_64 rng(500 + GetParam());
+  std::mt19937_64 rng(500 + GetParam().seed());
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial % 10, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, dynamicsTree(GetParam(), 2 + trial % 10));
     const Model& m = robot->model();
     Data d(m);
-    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv), a = randomVector(rng, m.nv);
+    const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv),
+                  a = randomVector(rng, m.nv);
     const int frame = static_cast<int>(m.frames.size()) - 1;
     const Force w = Force::FromVector(Vector6(randomVector(rng, 6) * 5.0));
     forwardKinematics(m, d, q);
@@ -114,8 +132,13 @@ TEST_P(DynamicsTrees, ExternalWrenchMapsThroughTransposedJacobian) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Trees, DynamicsTrees, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "Floating" : "Fixed"; });
+INSTANTIATE_TEST_SUITE_P(Trees, DynamicsTrees,
+                         ::testing::Values(DynamicsCase{false, false}, DynamicsCase{true, false},
+                                           DynamicsCase{false, true}, DynamicsCase{true, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.free_flyer ? "Floating" : "Fixed") +
+                                  (info.param.spherical ? "Spherical" : "");
+                         });
 
 TEST(Dynamics, PendulumClosedForm) {
   // Mass m with its com at distance l on the x axis of a joint about +y (gravity
@@ -134,7 +157,8 @@ TEST(Dynamics, PendulumClosedForm) {
   Data d(m);
   for (double q : {-1.0, 0.0, 0.4, 2.5}) {
     const double qd = 0.7, qdd = -1.3;
-    const VectorX Q = VectorX::Constant(1, q), V = VectorX::Constant(1, qd), A = VectorX::Constant(1, qdd);
+    const VectorX Q = VectorX::Constant(1, q), V = VectorX::Constant(1, qd),
+                  A = VectorX::Constant(1, qdd);
     const double expected = (Iyy + mass * l * l) * qdd - mass * g * l * std::cos(q);
     EXPECT_NEAR(rnea(m, d, Q, V, A)(0), expected, 1e-12);
     EXPECT_NEAR(crba(m, d, Q)(0, 0), Iyy + mass * l * l, 1e-14);
@@ -165,7 +189,8 @@ TEST(Dynamics, BadInputsAreReported) {
   } catch (const ArgumentError& e) {
     EXPECT_NE(std::string(e.what()).find("joint 'massless'"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(forwardDynamicsCholesky(empty.model(), de, VectorX::Zero(1), VectorX::Zero(1), VectorX::Zero(1)),
+  EXPECT_THROW(forwardDynamicsCholesky(empty.model(), de, VectorX::Zero(1), VectorX::Zero(1),
+                                       VectorX::Zero(1)),
                ArgumentError);
 }
 

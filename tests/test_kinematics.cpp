@@ -20,6 +20,7 @@ Vector6 worldAlignedRate(const Transform& T0, const Transform& T1, double h) {
 struct Case {
   bool free_flyer;
   bool general_axes;
+  bool spherical = false;
 };
 
 class RandomTrees : public ::testing::TestWithParam<Case> {};
@@ -27,8 +28,10 @@ class RandomTrees : public ::testing::TestWithParam<Case> {};
 TEST_P(RandomTrees, JacobianMatchesFiniteDifferences) {
   std::mt19937_64 rng(11 + GetParam().free_flyer);
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 3 + trial % 8, .free_flyer = GetParam().free_flyer,
-                                        .general_axes = GetParam().general_axes});
+    auto robot = test::randomTree(rng, {.joints = 3 + trial % 8,
+                                        .free_flyer = GetParam().free_flyer,
+                                        .general_axes = GetParam().general_axes,
+                                        .spherical = GetParam().spherical});
     const Model& m = robot->model();
     Data d(m), d2(m);
     const VectorX q = randomConfiguration(m, rng);
@@ -51,7 +54,9 @@ TEST_P(RandomTrees, JacobianMatchesFiniteDifferences) {
       const Matrix6X Jw = frameJacobian(m, d, fid, ReferenceFrame::World);
       for (int k = 0; k < m.nv; ++k) {
         const Motion wa = Motion::FromVector(J.col(k));
-        EXPECT_LT((Motion(T.R.transpose() * wa.v, T.R.transpose() * wa.w).vector() - Jl.col(k)).norm(), 1e-12);
+        EXPECT_LT(
+            (Motion(T.R.transpose() * wa.v, T.R.transpose() * wa.w).vector() - Jl.col(k)).norm(),
+            1e-12);
         EXPECT_LT((Motion(wa.v + T.p.cross(wa.w), wa.w).vector() - Jw.col(k)).norm(), 1e-12);
       }
     }
@@ -61,8 +66,10 @@ TEST_P(RandomTrees, JacobianMatchesFiniteDifferences) {
 TEST_P(RandomTrees, PartialAndFullKinematicsAgree) {
   std::mt19937_64 rng(21);
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial, .free_flyer = GetParam().free_flyer,
-                                        .general_axes = GetParam().general_axes});
+    auto robot = test::randomTree(rng, {.joints = 2 + trial,
+                                        .free_flyer = GetParam().free_flyer,
+                                        .general_axes = GetParam().general_axes,
+                                        .spherical = GetParam().spherical});
     const Model& m = robot->model();
     Data full(m), part(m);
     const VectorX q = randomConfiguration(m, rng);
@@ -77,8 +84,10 @@ TEST_P(RandomTrees, VelocityIsJacobianTimesQdot) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial, .free_flyer = GetParam().free_flyer,
-                                        .general_axes = GetParam().general_axes});
+    auto robot = test::randomTree(rng, {.joints = 2 + trial,
+                                        .free_flyer = GetParam().free_flyer,
+                                        .general_axes = GetParam().general_axes,
+                                        .spherical = GetParam().spherical});
     const Model& m = robot->model();
     Data d(m);
     const VectorX q = randomConfiguration(m, rng);
@@ -86,7 +95,8 @@ TEST_P(RandomTrees, VelocityIsJacobianTimesQdot) {
     forwardKinematics(m, d, q, v);
     for (size_t f = 0; f < m.frames.size(); ++f) {
       const int fid = static_cast<int>(f);
-      for (ReferenceFrame rf : {ReferenceFrame::WorldAligned, ReferenceFrame::Local, ReferenceFrame::World}) {
+      for (ReferenceFrame rf :
+           {ReferenceFrame::WorldAligned, ReferenceFrame::Local, ReferenceFrame::World}) {
         const Vector6 Jv = frameJacobian(m, d, fid, rf) * v;
         EXPECT_LT((frameVelocity(m, d, fid, rf).vector() - Jv).norm(), 1e-12);
       }
@@ -98,8 +108,10 @@ TEST_P(RandomTrees, AccelerationMatchesFiniteDifferenceOfVelocity) {
   std::mt19937_64 rng(41);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial, .free_flyer = GetParam().free_flyer,
-                                        .general_axes = GetParam().general_axes});
+    auto robot = test::randomTree(rng, {.joints = 2 + trial,
+                                        .free_flyer = GetParam().free_flyer,
+                                        .general_axes = GetParam().general_axes,
+                                        .spherical = GetParam().spherical});
     const Model& m = robot->model();
     Data d(m), dp(m), dm(m), dj(m);
     const VectorX q = randomConfiguration(m, rng);
@@ -126,10 +138,12 @@ TEST_P(RandomTrees, AccelerationMatchesFiniteDifferenceOfVelocity) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Trees, RandomTrees,
-                         ::testing::Values(Case{false, false}, Case{false, true}, Case{true, true}),
+                         ::testing::Values(Case{false, false}, Case{false, true}, Case{true, true},
+                                           Case{false, true, true}, Case{true, true, true}),
                          [](const auto& info) {
                            return std::string(info.param.free_flyer ? "Floating" : "Fixed") +
-                                  (info.param.general_axes ? "GeneralAxes" : "AlignedAxes");
+                                  (info.param.general_axes ? "GeneralAxes" : "AlignedAxes") +
+                                  (info.param.spherical ? "Spherical" : "");
                          });
 
 TEST(Kinematics, TwoLinkPlanarArmClosedForm) {

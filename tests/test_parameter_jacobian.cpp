@@ -26,12 +26,21 @@ void generalizeJointTypes(Model& m) {
   }
 }
 
-class ParameterJacobian : public ::testing::TestWithParam<bool> {};
+// The trees of a case: fixed or floating base, with or without spherical joints
+// (which have no axis: their axis columns are zero, as the perturbation shows).
+struct ParameterJacobianCase {
+  bool free_flyer;
+  bool spherical;
+};
+
+class ParameterJacobian : public ::testing::TestWithParam<ParameterJacobianCase> {};
 
 TEST_P(ParameterJacobian, MatchesFiniteDifferencesOfPerturbedModels) {
-  std::mt19937_64 rng(900 + GetParam());
+  const ParameterJacobianCase c = GetParam();
+  std::mt19937_64 rng(900 + (c.free_flyer ? 1 : 0) + (c.spherical ? 2 : 0));
   for (int trial = 0; trial < 10; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial % 6, .free_flyer = GetParam()});
+    auto robot = test::randomTree(
+        rng, {.joints = 2 + trial % 6, .free_flyer = c.free_flyer, .spherical = c.spherical});
     const Model& m0 = robot->model();
     Data d(m0);
     const VectorX q = randomConfiguration(m0, rng);
@@ -46,9 +55,12 @@ TEST_P(ParameterJacobian, MatchesFiniteDifferencesOfPerturbedModels) {
         auto perturbed = [&](double s) {
           Model mp = m;
           const Vector3 e = Vector3::Unit(k % 3) * s;
-          if (k < 3) mp.placement[i].p += e;
-          else if (k < 6) mp.placement[i].R = mp.placement[i].R * expSO3(e);
-          else mp.axis[i] += e;
+          if (k < 3)
+            mp.placement[i].p += e;
+          else if (k < 6)
+            mp.placement[i].R = mp.placement[i].R * expSO3(e);
+          else
+            mp.axis[i] += e;
           return framePlacement(mp, dp, q, frame);
         };
         const Vector6 fd = poseRate(perturbed(-h), perturbed(h), 2 * h);
@@ -59,8 +71,15 @@ TEST_P(ParameterJacobian, MatchesFiniteDifferencesOfPerturbedModels) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Trees, ParameterJacobian, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "Floating" : "Fixed"; });
+INSTANTIATE_TEST_SUITE_P(Trees, ParameterJacobian,
+                         ::testing::Values(ParameterJacobianCase{false, false},
+                                           ParameterJacobianCase{true, false},
+                                           ParameterJacobianCase{false, true},
+                                           ParameterJacobianCase{true, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.free_flyer ? "Floating" : "Fixed") +
+                                  (info.param.spherical ? "Spherical" : "");
+                         });
 
 TEST(ParameterJacobian, AllocatesNothing) {
   std::mt19937_64 rng(3);

@@ -13,12 +13,22 @@ using namespace modyn;
 namespace {
 
 using test::randomVector;
-class RegressorTrees : public ::testing::TestWithParam<bool> {};
+// The trees of a case: fixed or floating base, with or without spherical joints.
+struct RegressorCase {
+  bool free_flyer;
+  bool spherical;
+  int seed() const { return (free_flyer ? 1 : 0) + (spherical ? 2 : 0); }  // 0, 1 as before
+};
+test::RandomTreeOptions regressorTree(const RegressorCase& c, int joints) {
+  return {.joints = joints, .free_flyer = c.free_flyer, .spherical = c.spherical};
+}
+
+class RegressorTrees : public ::testing::TestWithParam<RegressorCase> {};
 
 TEST_P(RegressorTrees, RegressorTimesParametersIsTau) {
-  std::mt19937_64 rng(600 + GetParam());
+  std::mt19937_64 rng(600 + GetParam().seed());
   for (int trial = 0; trial < 20; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 1 + trial % 10, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, regressorTree(GetParam(), 1 + trial % 10));
     const Model& m = robot->model();
     Data d(m);
     const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv),
@@ -30,9 +40,9 @@ TEST_P(RegressorTrees, RegressorTimesParametersIsTau) {
 }
 
 TEST_P(RegressorTrees, ColumnsAreFiniteDifferencesOfTau) {
-  std::mt19937_64 rng(700 + GetParam());
+  std::mt19937_64 rng(700 + GetParam().seed());
   for (int trial = 0; trial < 5; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + trial, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, regressorTree(GetParam(), 2 + trial));
     Model m = robot->model();  // a copy whose parameters we perturb
     Data d(m);
     const VectorX q = randomConfiguration(m, rng), v = randomVector(rng, m.nv),
@@ -56,9 +66,9 @@ TEST_P(RegressorTrees, ColumnsAreFiniteDifferencesOfTau) {
 }
 
 TEST_P(RegressorTrees, BaseParametersReproduceTau) {
-  std::mt19937_64 rng(800 + GetParam());
+  std::mt19937_64 rng(800 + GetParam().seed());
   for (int trial = 0; trial < 5; ++trial) {
-    auto robot = test::randomTree(rng, {.joints = 2 + 2 * trial, .free_flyer = GetParam()});
+    auto robot = test::randomTree(rng, regressorTree(GetParam(), 2 + 2 * trial));
     const Model& m = robot->model();
     Data d(m);
     const BaseParameters bp = computeBaseParameters(m, rng);
@@ -77,8 +87,13 @@ TEST_P(RegressorTrees, BaseParametersReproduceTau) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Trees, RegressorTrees, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "Floating" : "Fixed"; });
+INSTANTIATE_TEST_SUITE_P(Trees, RegressorTrees,
+                         ::testing::Values(RegressorCase{false, false}, RegressorCase{true, false},
+                                           RegressorCase{false, true}, RegressorCase{true, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.free_flyer ? "Floating" : "Fixed") +
+                                  (info.param.spherical ? "Spherical" : "");
+                         });
 
 std::unique_ptr<Manipulator> singleJoint(Axis axis) {
   auto robot = std::make_unique<Manipulator>("single");

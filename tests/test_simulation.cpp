@@ -48,6 +48,37 @@ TEST(Simulation, PassiveUr5ConservesEnergyWithRk4) {
   EXPECT_LT(relative, 1e-6);
 }
 
+// Ball joints through the same integrator: the q step goes along the body
+// angular velocity (integrate), the quaternions stay unit, and the energy of a
+// passive tree is conserved as the UR5's is.
+TEST(Simulation, PassiveTreeWithSphericalJointsConservesEnergyWithRk4) {
+  std::mt19937_64 rng(8);
+  auto robot = test::randomTree(rng, {.joints = 5, .spherical = true});
+  const Model& m = robot->model();
+  Data d(m);
+  Simulator sim(m, Integrator::RK4, 1e-3);
+  const VectorX q0 = randomConfiguration(m, rng);
+  const VectorX v0 = test::randomVector(rng, m.nv);
+  sim.setState(q0, v0);
+  const double E0 = totalEnergy(m, d, q0, v0);
+  double Vmin = potentialEnergy(m, d, q0), Vmax = Vmin, drift = 0.0, norm_error = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    const double V = potentialEnergy(m, d, sim.q());
+    Vmin = std::min(Vmin, V);
+    Vmax = std::max(Vmax, V);
+    drift = std::max(drift, std::abs(totalEnergy(m, d, sim.q(), sim.v()) - E0));
+    for (int b = 1; b < m.nbodies; ++b)
+      if (m.joint_type[b] == JointType::Spherical)
+        norm_error = std::max(norm_error, std::abs(sim.q().segment<4>(m.idx_q[b]).norm() - 1.0));
+  }
+  std::printf("spherical tree passive RK4 dt=1ms 2s: max |E - E0| = %.3e J, swing %.3e J\n", drift,
+              Vmax - Vmin);
+  EXPECT_GT(Vmax - Vmin, 0.1);  // it moves
+  EXPECT_LT(drift / (Vmax - Vmin), 1e-6);
+  EXPECT_LT(norm_error, 1e-14);
+}
+
 TEST(Simulation, SemiImplicitEulerKeepsEnergyBounded) {
   auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
   const Model& m = robot->model();

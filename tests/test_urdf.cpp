@@ -1011,6 +1011,29 @@ TEST(UrdfRoundTrip, RandomTrees) {
   }
   EXPECT_GE(exported, 15);
   EXPECT_GE(refused, 1);
+  // Trees with ball joints (every one has at least one) are refused, naming the
+  // first joint URDF cannot express.
+  int spherical_refused = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    auto robot = test::randomTree(rng, {.joints = 2 + trial % 5, .spherical = true});
+    const Model& m = robot->model();
+    int first = 1;
+    while (m.joint_type[first] != JointType::Screw && m.joint_type[first] != JointType::Spherical)
+      ++first;
+    const bool spherical = m.joint_type[first] == JointType::Spherical;
+    spherical_refused += spherical ? 1 : 0;
+    const std::string expected =
+        "joint '" + m.joint_names[first] + "' is a " +
+        (spherical ? "spherical joint, which URDF cannot express (URDF has no spherical joint)"
+                   : "screw joint, which URDF cannot express");
+    try {
+      toUrdf(m);
+      ADD_FAILURE() << "spherical joint exported";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GE(spherical_refused, 5);
 }
 
 }  // namespace

@@ -4,8 +4,12 @@
 
 namespace modyn::test {
 
-std::string sharedPath(const std::string& relative) { return std::string(MODYN_SHARED_DIR) + "/" + relative; }
-std::string sourcePath(const std::string& relative) { return std::string(MODYN_SOURCE_DIR) + "/" + relative; }
+std::string sharedPath(const std::string& relative) {
+  return std::string(MODYN_SHARED_DIR) + "/" + relative;
+}
+std::string sourcePath(const std::string& relative) {
+  return std::string(MODYN_SOURCE_DIR) + "/" + relative;
+}
 
 Transform randomTransform(std::mt19937_64& rng, double scale) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -46,7 +50,8 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
     outs.push_back(&base.frame_b);
   }
   for (int k = 0; k < o.joints; ++k) {
-    Connector* parent = outs[static_cast<size_t>(u(rng) * static_cast<double>(outs.size())) % outs.size()];
+    Connector* parent =
+        outs[static_cast<size_t>(u(rng) * static_cast<double>(outs.size())) % outs.size()];
     if (o.fixed_offsets && u(rng) < 0.3) {
       auto& fj = robot->add<FixedJoint>(randomTransform(rng), "f" + std::to_string(k));
       connect(*parent, fj.frame_a);
@@ -57,16 +62,25 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
     if (o.general_axes && u(rng) < 0.4) axis = Vector3(n(rng), n(rng), n(rng)).normalized();
     const double kind = u(rng);
     const std::string jn = "j" + std::to_string(k);
-    Joint* j;
-    if (kind < 0.6)
-      j = &robot->add<RevoluteJoint>(axis, DRIVEN, jn);
-    else if (kind < 0.85)
-      j = &robot->add<PrismaticJoint>(axis, DRIVEN, jn);
-    else
-      j = &robot->add<ScrewJoint>(axis, 0.2 * n(rng), DRIVEN, jn);
-    connect(*parent, j->frame_a);
-    auto& link = robot->add<Link>(randomTransform(rng), randomMassProperties(rng), "l" + std::to_string(k));
-    connect(j->frame_b, link.frame_a);
+    Connector* joint_b = nullptr;
+    if (o.spherical && (k == 0 || u(rng) < 0.3)) {
+      auto& s = robot->add<SphericalJoint>(jn);
+      connect(*parent, s.frame_a);
+      joint_b = &s.frame_b;
+    } else {
+      Joint* j;
+      if (kind < 0.6)
+        j = &robot->add<RevoluteJoint>(axis, DRIVEN, jn);
+      else if (kind < 0.85)
+        j = &robot->add<PrismaticJoint>(axis, DRIVEN, jn);
+      else
+        j = &robot->add<ScrewJoint>(axis, 0.2 * n(rng), DRIVEN, jn);
+      connect(*parent, j->frame_a);
+      joint_b = &j->frame_b;
+    }
+    auto& link =
+        robot->add<Link>(randomTransform(rng), randomMassProperties(rng), "l" + std::to_string(k));
+    connect(*joint_b, link.frame_a);
     outs.push_back(&link.frame_b);
     if (o.fixed_offsets && u(rng) < 0.3) {
       Connector& port = link.addPort("side", randomTransform(rng));

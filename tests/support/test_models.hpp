@@ -17,11 +17,14 @@ struct RandomTreeOptions {
   bool free_flyer = false;    // root joint is a free-flyer
   bool general_axes = true;   // also non-axis-aligned revolute/prismatic/screw axes
   bool fixed_offsets = true;  // insert FixedJoints and links with ports
+  bool spherical = false;     // also spherical joints: the first joint, then about one in three
 };
 
-// A random tree of random joints (revolute, prismatic, screw) with random
-// placements and physically valid random inertias; every joint named "j<k>",
-// every link "l<k>", plus a few payload bodies "p<k>".
+// A random tree of random joints (revolute, prismatic, screw; spherical on
+// request) with random placements and physically valid random inertias; every
+// joint named "j<k>", every link "l<k>", plus a few payload bodies "p<k>".
+// Without `spherical` the draws (and so the trees of a seed) are those of the
+// options before it existed.
 std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOptions& o = {});
 
 // Random valid mass properties.
