@@ -55,10 +55,15 @@ class Writer {
 
   std::string write() {
     const std::string model = "toUrdf: model '" + m_.name + "'";
-    for (int b = 1; b < m_.nbodies; ++b)
+    for (int b = 1; b < m_.nbodies; ++b) {
       if (m_.joint_type[b] == JointType::Screw)
         throw Error(model + ": joint '" + m_.joint_names[b] +
                     "' is a screw joint, which URDF cannot express");
+      if (m_.joint_type[b] == JointType::Spherical)
+        throw Error(
+            model + ": joint '" + m_.joint_names[b] +
+            "' is a spherical joint, which URDF cannot express (URDF has no spherical joint)");
+    }
     // URDF describes trees of rigid bodies; what it cannot hold is refused
     // rather than dropped, so that the file always re-imports to the same model.
     if (!m_.loops.empty())
