@@ -3,7 +3,8 @@
 
   ik_tests.py --modyn EXE --shared DIR --work DIR CASE
 
-CASE: ik_palletizer (a closed-loop model: flange poses and positions of
+CASE: ik_delta (position targets of the Delta, against a closed form
+written here), ik_palletizer (a closed-loop model: flange poses and positions of
 random configurations from `modyn compute`, solved and re-checked through
 `modyn compute`), ik_ur5, ik_panda (targets are forward-kinematics poses of random
 configurations within the URDF limits, plus an unreachable one; every reported
@@ -269,6 +270,48 @@ def case_palletizer():
     print(f"palletizer: {len(res)}/{len(res)} flange targets solved through the loops")
 
 
+def case_delta():
+    """models/delta.yaml: position targets within 0.25 m of home (every motor at
+    0.3 rad), solved through the loops; the angles against this script's own
+    closed-form inverse kinematics of the stated geometry (elbows out)."""
+    model = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "models", "delta.yaml")
+    R, L1, L2, r = 0.20, 0.30, 0.80, 0.05
+
+    def radial(i):
+        phi = 2 * math.pi * i / 3
+        return (math.cos(phi), math.sin(phi), 0.0)
+
+    def inverse(p):
+        out = []
+        for i in range(3):
+            u = radial(i)
+            c = [p[k] + (r - R) * u[k] for k in range(3)]
+            A, B = sum(u[k] * c[k] for k in range(3)), -c[2]
+            C = (L1 * L1 + sum(x * x for x in c) - L2 * L2) / (2 * L1)
+            out.append(math.remainder(math.atan2(B, A) - math.acos(C / math.hypot(A, B)), 2 * math.pi))
+        return out
+
+    # Home from modyn compute at 0.3 rad, checked against the closed form.
+    states = write("delta_home.json", {"states": [{"q": [0.3, 0.3, 0.3]}]})
+    pose = json.loads(run(["compute", model, "--frame", "platform", "--states", states]).stdout)["states"][0]["pose"]
+    home = [pose[3], pose[7], pose[11]]
+    check(max(abs(t - 0.3) for t in inverse(home)) < 1e-9, f"home {home}: closed form {inverse(home)}")
+    rng = random.Random(4)
+    targets = []
+    while len(targets) < 40:
+        d = [rng.uniform(-0.25, 0.25) for _ in range(3)]
+        if math.sqrt(sum(x * x for x in d)) <= 0.25:
+            targets.append([home[k] + d[k] for k in range(3)])
+    out = json.loads(run(["ik", model, "--frame", "platform", "--targets",
+                          write("delta_targets.json", {"targets": [{"position": p} for p in targets]})]).stdout)
+    check(out["joint_names"] == ["motor1", "motor2", "motor3"], f"joint_names {out['joint_names']}")
+    for k, (res, p) in enumerate(zip(out["results"], targets)):
+        check(res["success"], f"target {k} {p}: {res}")
+        dq = max(abs(a - b) for a, b in zip(res["q"], inverse(p)))
+        check(dq <= 1e-6, f"target {k}: q {res['q']} vs closed form {inverse(p)}")
+    print(f"delta: {len(targets)}/{len(targets)} platform positions solved, angles as the closed form's")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -281,6 +324,7 @@ def main():
     ARGS.work = os.path.join(ARGS.work, ARGS.case)
     os.makedirs(ARGS.work, exist_ok=True)
     cases = {"ik_palletizer": case_palletizer,
+             "ik_delta": case_delta,
              "ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
              "ik_panda": lambda: ik_case("panda", "panda_hand_tcp", "numerical"),
              "ik_errors": case_errors}
