@@ -34,7 +34,8 @@ add_executable(modyn_bench main.cpp bench_common.cpp bench_dynamics.cpp
   ${BENCH_MODYN_SOURCES} ${BENCH_KDL_SOURCES} ${BENCH_MUJOCO_SOURCES})
 target_include_directories(modyn_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
   ${MUJOCO_INCLUDE_DIR})
-target_compile_definitions(modyn_bench PRIVATE MODYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_compile_definitions(modyn_bench PRIVATE MODYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+                                                   MODYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(modyn_bench PRIVATE ${MODYN_WARNINGS})
 target_link_libraries(modyn_bench PRIVATE benchmark::benchmark ${MUJOCO_LIBRARY}
   PkgConfig::BENCH_KDL PkgConfig::BENCH_URDFDOM)

@@ -2,7 +2,11 @@
 // two parallelogram loops solved for R6 and R4, massive rods) next to an open
 // chain with the same 4 independent joints (the palletizer's primary chain
 // without the wrist joint, the elbow plate and the rods). Forward kinematics
-// of the flange and inverse dynamics, each from q (and v, a).
+// of the flange, its Jacobian and inverse dynamics, each from q (and v, a);
+// the palletizer also with its loops closed numerically (ClosureMethod::
+// Numeric) and the pose of a frame before any loop (the turret: partial
+// kinematics solves no loop); the Delta (models/delta.yaml: six rods, the
+// platform's six coordinates solved together by Newton's method).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -16,20 +20,26 @@ namespace {
 
 std::unique_ptr<Manipulator> openChain() {
   auto robot = std::make_unique<Manipulator>("open_chain");
-  auto inertia = [](double ixx, double iyy, double izz) -> Matrix3 { return Vector3(ixx, iyy, izz).asDiagonal(); };
+  auto inertia = [](double ixx, double iyy, double izz) -> Matrix3 {
+    return Vector3(ixx, iyy, izz).asDiagonal();
+  };
   auto& base = robot->add<Base>("base");
   auto& r1 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "R1");
-  auto& turret = robot->add<Link>(Transform::Translation({0.35, 0, 0.75}),
-                                  MassProperties{350.0, {0.10, 0, 0.40}, inertia(38.0, 42.0, 30.0)}, "turret");
+  auto& turret =
+      robot->add<Link>(Transform::Translation({0.35, 0, 0.75}),
+                       MassProperties{350.0, {0.10, 0, 0.40}, inertia(38.0, 42.0, 30.0)}, "turret");
   auto& r2 = robot->add<RevoluteJoint>(Axis::Y, DRIVEN, "R2");
-  auto& lower = robot->add<Link>(Transform::Translation({0, 0, 1.25}),
-                                 MassProperties{90.0, {0, 0, 0.625}, inertia(12.0, 12.0, 0.6)}, "lower_arm");
+  auto& lower =
+      robot->add<Link>(Transform::Translation({0, 0, 1.25}),
+                       MassProperties{90.0, {0, 0, 0.625}, inertia(12.0, 12.0, 0.6)}, "lower_arm");
   auto& r3 = robot->add<RevoluteJoint>(Axis::Y, DRIVEN, "R3");
-  auto& upper = robot->add<Link>(Transform::Translation({1.40, 0, -0.25}),
-                                 MassProperties{95.0, {0.70, 0, 0}, inertia(0.8, 14.0, 14.0)}, "upper_arm");
+  auto& upper =
+      robot->add<Link>(Transform::Translation({1.40, 0, -0.25}),
+                       MassProperties{95.0, {0.70, 0, 0}, inertia(0.8, 14.0, 14.0)}, "upper_arm");
   auto& r5 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "R5");
-  auto& flange = robot->add<Link>(Transform::Identity(), MassProperties{8.0, {0, 0, -0.05}, inertia(0.05, 0.05, 0.08)},
-                                  "flange");
+  auto& flange =
+      robot->add<Link>(Transform::Identity(),
+                       MassProperties{8.0, {0, 0, -0.05}, inertia(0.05, 0.05, 0.08)}, "flange");
   connect(base.frame_b, r1.frame_a);
   connect(r1.frame_b, turret.frame_a);
   connect(turret.frame_b, r2.frame_a);
@@ -46,21 +56,22 @@ std::unique_ptr<Manipulator> openChain() {
 struct LoopCase {
   std::unique_ptr<Manipulator> robot;
   std::unique_ptr<Data> data;
-  int flange = 0;
+  int flange = 0;  // the frame of the pose and Jacobian rows
   std::vector<VectorX> q, v, a;
 };
 
-LoopCase makeCase(std::unique_ptr<Manipulator> robot) {
+LoopCase makeCase(std::unique_ptr<Manipulator> robot, const char* frame = "flange",
+                  double lo = -0.5, double hi = 0.5) {
   LoopCase c;
   c.robot = std::move(robot);
   const Model& m = c.robot->model();
   c.data = std::make_unique<Data>(m);
-  c.flange = m.frameId("flange");
+  c.flange = m.frameId(frame);
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> mid(-0.5, 0.5);
+  std::uniform_real_distribution<double> mid(lo, hi);
   for (int k = 0; k < 64; ++k) {
-    VectorX q(4), v(4), a(4);
-    for (int j = 0; j < 4; ++j) q(j) = mid(rng), v(j) = mid(rng), a(j) = mid(rng);
+    VectorX q(m.nq), v(m.nv), a(m.nv);
+    for (int j = 0; j < m.nq; ++j) q(j) = mid(rng), v(j) = mid(rng), a(j) = mid(rng);
     c.q.push_back(q);
     c.v.push_back(v);
     c.a.push_back(a);
@@ -76,12 +87,40 @@ LoopCase& chain() {
   static LoopCase c = makeCase(openChain());
   return c;
 }
+LoopCase& palletizerNumeric() {
+  static LoopCase c = [] {
+    auto robot = examples::buildPalletizer();
+    robot->options().closure_method = ClosureMethod::Numeric;
+    robot->init();
+    return makeCase(std::move(robot));
+  }();
+  return c;
+}
+LoopCase& palletizerTurret() {
+  static LoopCase c = makeCase(examples::buildPalletizer(), "turret");
+  return c;
+}
+LoopCase& delta() {
+  static LoopCase c = makeCase(loadYaml(std::string(MODYN_SOURCE_DIR) + "/models/delta.yaml"),
+                               "platform", -0.4, 0.8);
+  return c;
+}
 
 void flangePose(benchmark::State& st, LoopCase& (*get)()) {
   LoopCase& c = get();
   size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(framePlacement(c.robot->model(), *c.data, c.q[k & 63], c.flange).p.data());
+    benchmark::DoNotOptimize(
+        framePlacement(c.robot->model(), *c.data, c.q[k & 63], c.flange).p.data());
+    ++k;
+  }
+}
+void flangeJacobian(benchmark::State& st, LoopCase& (*get)()) {
+  LoopCase& c = get();
+  size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(
+        computeFrameJacobian(c.robot->model(), *c.data, c.q[k & 63], c.flange).data());
     ++k;
   }
 }
@@ -89,7 +128,8 @@ void inverseDynamics(benchmark::State& st, LoopCase& (*get)()) {
   LoopCase& c = get();
   size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(rnea(c.robot->model(), *c.data, c.q[k & 63], c.v[k & 63], c.a[k & 63]).data());
+    benchmark::DoNotOptimize(
+        rnea(c.robot->model(), *c.data, c.q[k & 63], c.v[k & 63], c.a[k & 63]).data());
     ++k;
   }
 }
@@ -97,8 +137,16 @@ void inverseDynamics(benchmark::State& st, LoopCase& (*get)()) {
 }  // namespace
 
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_Palletizer, &palletizer);
+BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_PalletizerNumeric, &palletizerNumeric);
+BENCHMARK_CAPTURE(flangePose, Loops_TurretPose_Palletizer, &palletizerTurret);
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_OpenChain4, &chain);
+BENCHMARK_CAPTURE(flangePose, Loops_PlatformPose_Delta, &delta);
+BENCHMARK_CAPTURE(flangeJacobian, Loops_FlangeJacobian_Palletizer, &palletizer);
+BENCHMARK_CAPTURE(flangeJacobian, Loops_FlangeJacobian_OpenChain4, &chain);
+BENCHMARK_CAPTURE(flangeJacobian, Loops_PlatformJacobian_Delta, &delta);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Palletizer, &palletizer);
+BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_PalletizerNumeric, &palletizerNumeric);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_OpenChain4, &chain);
+BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Delta, &delta);
 
 }  // namespace modyn::bench

@@ -7,6 +7,7 @@
 // dynamics by the power balance and ABA inverting RNEA.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <random>
 
@@ -212,7 +213,12 @@ TEST(Palletizer, NumericalIkSolvesReachableFlangePoses) {
   const auto robot = loadPalletizer();
   const Model& m = robot->model();
   const int flange = m.frameId("flange");
-  NumericalIk ik(m, flange);
+  // Restarts bounded by count, not by time, so that the result does not
+  // depend on the machine's load.
+  IkOptions o;
+  o.time_budget = std::chrono::seconds(10);
+  o.max_restarts = 20;
+  NumericalIk ik(m, flange, o);
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Data d(m), check(m);
@@ -236,7 +242,33 @@ TEST(Palletizer, NumericalIkSolvesReachableFlangePoses) {
     EXPECT_TRUE(ik.withinLimits(r.q, 1e-12));
   }
   EXPECT_GE(solved, 9990) << "of " << tried;  // at least 99.9 %
+  std::printf("palletizer numerical IK: %d of %d flange poses solved\n", solved, tried);
   EXPECT_LT(worst, 3e-6);
+}
+
+// Partial kinematics solves only the loops a frame's pose needs: none for the
+// turret, the lower one for the plate, both for the flange; the poses are
+// those of full forward kinematics, bit for bit.
+TEST(Palletizer, PartialKinematicsSolvesOnlyTheLoopsItNeeds) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  Data full(m), part(m);
+  std::mt19937_64 rng(23);
+  for (int t = 0; t < 20; ++t) {
+    const VectorX q = randomPose(rng);
+    forwardKinematics(m, full, q);
+    updateFramePlacements(m, full);
+    for (const auto& [frame, groups] :
+         {std::pair<const char*, int>{"turret", 0}, {"plate", 1}, {"flange", 2}}) {
+      const int f = m.frameId(frame);
+      const Transform& T = framePlacement(m, part, q, f);
+      EXPECT_EQ(part.groups_solved, groups) << frame;
+      EXPECT_EQ(std::memcmp(T.p.data(), full.oMf[f].p.data(), sizeof(double) * 3), 0) << frame;
+      EXPECT_EQ(std::memcmp(T.R.data(), full.oMf[f].R.data(), sizeof(double) * 9), 0) << frame;
+      const MatrixX J = computeFrameJacobian(m, part, q, f);
+      EXPECT_EQ(J, computeFrameJacobian(m, full, q, f)) << frame;
+    }
+  }
 }
 
 }  // namespace

@@ -175,6 +175,8 @@ TEST(Delta, PositionIkThroughTheLoopsGivesTheClosedFormAngles) {
   IkOptions o;
   o.target = IkTarget::Position;
   o.position_tolerance = 1e-9;
+  o.time_budget = std::chrono::seconds(10);  // restarts bounded by count, not by the load
+  o.max_restarts = 20;
   NumericalIk ik(m, "platform", o);
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> box(-0.25, 0.25);

@@ -99,8 +99,8 @@ const Transform& framePlacement(const Model& model, Data& data, ConstVectorRef q
   checkData(model, data);
   checkFrame(model, frame, "framePlacement");
   checkConfiguration(model, q);
-  const detail::TreeRef qt = detail::treeConfiguration(model, data, q);
   const int body = model.frames[frame].body;
+  const detail::TreeRef qt = detail::treeConfigurationFor(model, data, q, body);
   data.oMi[0] = Transform::Identity();
   for (const int i : detail::supportRootFirst(model, data, body)) {
     detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);

@@ -247,11 +247,15 @@ namespace {
 
 // Every group in order, from data.q_tree's independent and mimic entries.
 // Analytic loops throw; the first numeric group that fails ends it.
-ClosureOutcome solveGroups(const Model& m, Data& d, int max_iterations) {
+// With `marked`, only the groups marked in data.group_mark.
+ClosureOutcome solveGroups(const Model& m, Data& d, int max_iterations, bool marked) {
   for (int i = 1; i < m.nbodies; ++i)
     if (!m.isDependent(i)) jointPlacement(m, i, d.q_tree.data() + m.idx_q[i], d.liMi[i]);
   if (d.closure.q_ref.size() > 0) closurePredictorStep(m, d);
+  d.groups_solved = 0;
   for (size_t g = 0; g < m.closure_groups.size(); ++g) {
+    if (marked && d.group_mark[g] == 0) continue;
+    ++d.groups_solved;
     const ClosureGroup& group = m.closure_groups[g];
     if (group.analytic) {
       solveAnalyticLoop(m, d, m.loops[group.first_loop]);
@@ -266,7 +270,7 @@ ClosureOutcome solveGroups(const Model& m, Data& d, int max_iterations) {
 // The closure followed from the reference to q_target along the straight path
 // of the independent coordinates, in `steps` steps (the reference moving with
 // them); the reference is restored afterwards.
-ClosureOutcome followFromReference(const Model& m, Data& d, int steps) {
+ClosureOutcome followFromReference(const Model& m, Data& d, int steps, bool marked) {
   Data::ClosureWork& w = d.closure;
   w.q_ref = w.q_ref_kept;
   w.G_ref = w.G_ref_kept;
@@ -284,7 +288,7 @@ ClosureOutcome followFromReference(const Model& m, Data& d, int steps) {
       for (const JointCoupling& c : m.couplings)
         d.q_tree(c.q) = c.ratio * d.q_tree(c.q_master) + c.offset;
     }
-    r = solveGroups(m, d, m.closure_max_iterations);
+    r = solveGroups(m, d, m.closure_max_iterations, marked);
     w.q_ref = d.q_tree;
     w.G_ref = d.G_tree;
   }
@@ -295,9 +299,11 @@ ClosureOutcome followFromReference(const Model& m, Data& d, int steps) {
 
 }  // namespace
 
-void solveLoopPositions(const Model& m, Data& d) {
+namespace {
+
+void solvePositions(const Model& m, Data& d, bool marked) {
   d.closure.iterations = 0;
-  ClosureOutcome r = solveGroups(m, d, m.closure_max_iterations);
+  ClosureOutcome r = solveGroups(m, d, m.closure_max_iterations, marked);
   if (r.status != ClosureStatus::Ok) {
     // Newton's method from the reference did not reach this branch's solution:
     // follow the closure there in more and more steps.
@@ -310,12 +316,37 @@ void solveLoopPositions(const Model& m, Data& d) {
         joint::difference(m.joint_type[i], w.q_ref.data() + m.idx_q[i],
                           w.q_target.data() + m.idx_q[i], w.dq_way.data() + m.idx_v[i]);
     for (int steps : {4, 16, 64}) {
-      r = followFromReference(m, d, steps);
+      r = followFromReference(m, d, steps, marked);
       if (r.status == ClosureStatus::Ok) break;
     }
     if (r.status != ClosureStatus::Ok) throwClosureFailure(m, r);
   }
-  if (d.closure.follow) acceptClosureReference(d);
+  // A partial solve leaves other groups' entries stale: it is no reference.
+  if (d.closure.follow && !marked) acceptClosureReference(d);
+}
+
+}  // namespace
+
+void solveLoopPositions(const Model& m, Data& d) {
+  solvePositions(m, d, false);
+}
+
+void solveLoopPositionsFor(const Model& m, Data& d, int body) {
+  std::fill(d.group_mark.begin(), d.group_mark.end(), 0);
+  bool any = false;
+  for (int b = body; b > 0; b = m.parent[b])
+    if (m.isDependent(b)) any = d.group_mark[m.group_of[b]] = 1;
+  // Groups come after those they need: marking from the last one down reaches
+  // every prerequisite.
+  for (size_t g = m.closure_groups.size(); g-- > 0;)
+    if (d.group_mark[g] != 0)
+      for (int h : m.closure_groups[g].needs) d.group_mark[h] = 1;
+  if (!any) {
+    // No loop on the path: only the placements the pose reads.
+    d.groups_solved = 0;
+    return;
+  }
+  solvePositions(m, d, true);
 }
 
 void acceptClosureReference(Data& d) {

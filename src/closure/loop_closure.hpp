@@ -26,6 +26,10 @@ void setLoopJoint(const Model& m, Data& d, const LoopClosure& l, double q);
 // mimic entries already set) and their rows of data.G_tree. Leaves every
 // joint's placement in data.liMi.
 void solveLoopPositions(const Model& m, Data& d);
+// Only the groups that the pose of `body` needs (those solving dependent
+// joints on its support, and the groups those need): the other dependent
+// entries of data.q_tree and rows of data.G_tree are left as they were.
+void solveLoopPositionsFor(const Model& m, Data& d, int body);
 // The last solution becomes the numeric closure's reference (data.closure).
 void acceptClosureReference(Data& d);
 // Dependent entries of v_tree = G_tree v.

@@ -24,6 +24,17 @@ inline TreeRef treeConfiguration(const Model& m, Data& d, ConstVectorRef q) {
   return d.q_tree;
 }
 
+// The configuration as far as the pose of `body` needs it: the loops its
+// support depends on only (the other dependent entries are left stale, so
+// only the support's bodies may be read afterwards).
+inline TreeRef treeConfigurationFor(const Model& m, Data& d, ConstVectorRef q, int body) {
+  if (!m.hasCouplings()) return q;
+  d.q_tree.head(m.nq) = q;
+  for (const JointCoupling& c : m.couplings) d.q_tree(c.q) = c.ratio * q(c.q_master) + c.offset;
+  if (!m.loops.empty()) solveLoopPositionsFor(m, d, body);
+  return d.q_tree;
+}
+
 // Velocities: into data.v_tree (nv_tree). Needs the configuration expanded first.
 inline TreeRef treeVelocity(const Model& m, Data& d, ConstVectorRef v) {
   if (!m.hasCouplings()) return v;

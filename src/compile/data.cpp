@@ -40,6 +40,7 @@ Data::Data(const Model& model)
   G_tree.topRows(model.nv).setIdentity();
   for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
   gamma_tree = VectorX::Zero(nt);
+  group_mark.assign(model.closure_groups.size(), 0);
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
   int most = 0;
   for (const ClosureGroup& g : model.closure_groups)

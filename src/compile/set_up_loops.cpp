@@ -7,6 +7,7 @@
 // singular configuration (its branches meet there, so the branch is a matter
 // of rounding), and the closed configuration and its G, the numeric
 // closure's first reference.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -131,6 +132,16 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     model.closure_groups.push_back(std::move(g));
   }
   if (model.loops.empty()) return;
+  for (size_t gi = 0; gi < model.closure_groups.size(); ++gi) {
+    ClosureGroup& g = model.closure_groups[gi];
+    for (int k = g.first_loop; k < g.first_loop + g.nloops; ++k)
+      for (int b : model.loops[k].path) {
+        const int h = model.group_of[b];
+        if (h >= 0 && h != static_cast<int>(gi) &&
+            std::find(g.needs.begin(), g.needs.end(), h) == g.needs.end())
+          g.needs.push_back(h);
+      }
+  }
 
   // The assembly configuration before closing: every joint at its assembly
   // value, else neutral (the dependent joints' values are the guesses).

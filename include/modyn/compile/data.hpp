@@ -83,6 +83,10 @@ struct Data {
   MatrixX G_tree;
   VectorX gamma_tree;
   MatrixX MG_tree;
+  // Partial evaluations: the groups a body's pose needs (one mark per group),
+  // and how many groups the last closure solved.
+  std::vector<char> group_mark;
+  int groups_solved = 0;
   Eigen::Matrix3Xd
       Jrod;  // velocity of a rod's middle per tree rate (3 x nv_tree; massive rods only)
 

@@ -93,6 +93,7 @@ struct ClosureGroup {
   std::vector<int> bodies;         // the dependent joints it solves
   std::vector<int> offset;         // per body: first of its entries in the group's unknowns
   int ndofs = 0;                   // unknowns (the bodies' velocity entries) = its constraints
+  std::vector<int> needs;          // groups solving dependent joints on its loops (earlier ones)
   double scale = 1.0;              // characteristic length (m): the longest rod
   // Numeric groups: sign of det K_d (the constraint Jacobian over its own
   // unknowns) at the assembly. It cannot change without passing a singular
