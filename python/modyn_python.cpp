@@ -203,6 +203,13 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
       "inverse dynamics tau");
   m.def(
+      "rod_forces",
+      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
+        return VectorX(rodForces(model, dataFor(model, d), q, v, a));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
+      "axial force of each connecting rod (model loops order), N, tension positive");
+  m.def(
       "crba",
       [](const Model& model, PyData& d, const VectorX& q) {
         return MatrixX(crba(model, dataFor(model, d), q));

@@ -707,6 +707,47 @@ TEST(AssemblyMode, AnAssemblyWhereTheRodCannotCloseNamesIt) {
   }
 }
 
+// Rod forces against free-body balances derived by hand: the four-bar's
+// rocker about its pivot (I4 theta4'' = moment of the rod + gravity's), with
+// theta4 and its rates from the closed form; the slider-crank's slider along
+// its guide (m_s x'' = the rod's force along x). Tension positive.
+TEST(RodForces, MatchTheFreeBodyBalances) {
+  for (ClosureMethod method : {ClosureMethod::Auto, ClosureMethod::Numeric}) {
+    const FourBar fb;
+    auto robot = fb.build({.method = method});
+    robot->init();
+    const Model& m = robot->model();
+    Data d(m);
+    const Vector3 g(0, -kG, 0), O4 = fb.O4();
+    for (double t2 : {-0.4, 0.0, 0.35}) {
+      for (const auto& [qd, qdd] : {std::pair{0.0, 0.0}, std::pair{1.3, -0.7}}) {
+        const double t4 = fb.t4(t2) + fb.phi0;
+        const Vector3 A = fb.A(t2), B = O4 + fb.c * dir(t4), n = (A - B).normalized();
+        const double t4dd = fb.ratio(t2) * qdd + fb.dratio(t2) * qd * qd;
+        const Vector3 cm = O4 + 0.5 * fb.c * dir(t4);
+        const double gravity = (cm - O4).cross(fb.m4 * g).z();
+        const double F = (gravity - fb.I4() * t4dd) / (B - O4).cross(n).z();  // compression
+        const double tension = rodForces(m, d, vec1(t2), vec1(qd), vec1(qdd))(0);
+        EXPECT_NEAR(tension, -F, 1e-6 * (1 + std::abs(F))) << t2 << " " << qd;
+      }
+    }
+  }
+  const SliderCrank sc;
+  for (ClosureMethod method : {ClosureMethod::Auto, ClosureMethod::Numeric}) {
+    auto robot = sc.build(method);
+    const Model& m = robot->model();
+    Data d(m);
+    for (double t : {-2.0, -0.5, 0.4, 2.5}) {
+      const double qd = 2.0, qdd = 0.8;
+      const Vector3 A = sc.r * dir(t + sc.alpha0), P(sc.x0 + sc.s(t), sc.e, 0);
+      const Vector3 n = (A - P).normalized();
+      const double xdd = sc.ds(t) * qdd + sc.dds(t) * qd * qd;
+      const double tension = rodForces(m, d, vec1(t), vec1(qd), vec1(qdd))(0);
+      EXPECT_NEAR(tension, sc.ms * xdd / n.x(), 1e-6 * (1 + std::abs(sc.ms * xdd))) << t;
+    }
+  }
+}
+
 // --- errors ---
 
 TEST(ClosedLoopErrors, ClosureThatCannotCloseIsAClosureError) {

@@ -41,6 +41,13 @@ Data::Data(const Model& model)
   for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
   gamma_tree = VectorX::Zero(nt);
   group_mark.assign(model.closure_groups.size(), 0);
+  const auto nl = static_cast<Eigen::Index>(model.loops.size());
+  rod_force = VectorX::Zero(nl);
+  K_loops = MatrixX::Zero(nl, nt);
+  K_dep = MatrixX::Identity(nl, nl);
+  lu_loops = Eigen::PartialPivLU<MatrixX>(nl);
+  lu_loops.compute(K_dep);  // sizes its workspace
+  tau_dep = VectorX::Zero(nl);
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
   int most = 0;
   for (const ClosureGroup& g : model.closure_groups)

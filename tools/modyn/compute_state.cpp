@@ -1,5 +1,9 @@
 #include "compute_state.hpp"
 
+#include "modyn/errors.hpp"
+
+#include <cmath>
+
 #include "cli_common.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 #include "modyn/algorithms/jacobian.hpp"
@@ -41,6 +45,19 @@ nlohmann::ordered_json computeState(const ComputeContext& ctx, Data& data, const
   put(out, "tau", ctx.order.vFromModel(tau).transpose());
   put(out, "mass_matrix", ctx.order.rowsAndColumnsFromModel(crba(ctx.model, data, state.q)));
   put(out, "qdd", ctx.order.vFromModel(aba(ctx.model, data, state.q, state.v, tau)).transpose());
+  // Closed loops: each connecting rod's axial force in this motion (tension
+  // positive), by rod name.
+  if (!ctx.model.loops.empty()) {
+    const VectorX& F = rodForces(ctx.model, data, state.q, state.v, state.a);
+    nlohmann::ordered_json forces = nlohmann::ordered_json::object();
+    for (size_t k = 0; k < ctx.model.loops.size(); ++k) {
+      const double f = F(static_cast<Eigen::Index>(k));
+      if (!std::isfinite(f))
+        throw Error("the force of connecting rod '" + ctx.model.loops[k].rod + "' is not finite");
+      forces[ctx.model.loops[k].rod] = f;
+    }
+    out["constraint_forces"] = std::move(forces);
+  }
   return out;
 }
 

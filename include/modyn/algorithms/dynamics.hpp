@@ -18,6 +18,18 @@ const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVecto
                     ConstVectorRef a);
 const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                     ConstVectorRef a, const BodyForces& fext);
+// Axial force of each connecting rod (Model::loops order), N, tension
+// positive, in the motion (q, v, a) of the independent coordinates (after
+// forward dynamics: a = the accelerations aba() returned). Runs rnea: the
+// dependent joints are passive, so their rows of tau_tree are the rods'
+// forces through the constraints, K_dep^T F = tau_tree,dep, solved for F
+// (compression positive, reported with the opposite sign). For a rod with mass
+// it is the force of its length constraint: the two ends' forces then differ
+// by the rod's own inertia. Fills data.rod_force.
+const VectorX& rodForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                         ConstVectorRef a);
+const VectorX& rodForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                         ConstVectorRef a, const BodyForces& fext);
 // Generalized gravity g(q) = rnea(q, 0, 0). Fills data.g.
 const VectorX& computeGeneralizedGravity(const Model& model, Data& data, ConstVectorRef q);
 // Nonlinear effects h(q, v) = C(q, v) v + g(q) = rnea(q, v, 0). Fills data.nle.

@@ -249,6 +249,10 @@ def case_palletizer():
     def poses(q_list):
         states = write("pal_states.json", {"states": [{"q": q} for q in q_list]})
         out = json.loads(run(["compute", model, "--frame", "flange", "--states", states]).stdout)
+        for s in out["states"]:  # the rods' forces come with every state of a loop model
+            f = s.get("constraint_forces", {})
+            check(sorted(f) == ["lower_rod", "upper_rod"] and finite(list(f.values())),
+                  f"constraint_forces {f}")
         return [s["pose"] for s in out["states"]]
 
     targets = poses(qs)
