@@ -86,11 +86,11 @@ struct Data {
   // Constraint forces (rodForces; sized when the model has loops): each rod's
   // axial force, its constraint rows over the tree rates at the last call,
   // their columns of the dependent coordinates and its factors.
-  VectorX rod_force;           // (nloops) N, tension positive
-  MatrixX K_loops;             // (nloops x nv_tree)
-  MatrixX K_dep;               // (nloops x nloops)
+  VectorX rod_force;  // (nloops) N, tension positive
+  MatrixX K_loops;    // (nloops x nv_tree)
+  MatrixX K_dep;      // (nloops x nloops)
   Eigen::PartialPivLU<MatrixX> lu_loops;
-  VectorX tau_dep;             // (nloops) tau_tree over the dependent coordinates
+  VectorX tau_dep;  // (nloops) tau_tree over the dependent coordinates
   // Partial evaluations: the groups a body's pose needs (one mark per group),
   // and how many groups the last closure solved.
   std::vector<char> group_mark;
