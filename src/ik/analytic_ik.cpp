@@ -82,14 +82,28 @@ int subproblem4(const Vector3& w, const Vector3& a, const Vector3& b, double c, 
 
 }  // namespace ik
 
+namespace {
+// The frame's chain when it has exactly 6 joints (the 6R solvers).
+std::vector<int> sixJoints(const Model& model, int frame, const char* solver) {
+  std::vector<int> bodies = chainJoints(model, frame);
+  if (bodies.size() != 6)
+    throw ArgumentError(std::string("analytic IK '") + solver + "' for frame '" +
+                        model.frames[frame].name + "': " + std::to_string(bodies.size()) +
+                        " joints move the frame; the closed form needs exactly 6");
+  return bodies;
+}
+}  // namespace
+
 AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
-    : model_(model), frame_(frame), data_(model) {
-  bodies_ = chainJoints(model, frame);
+    : AnalyticIk(model, frame, solver, sixJoints(model, frame, solver)) {}
+
+AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver, std::vector<int> bodies)
+    : model_(model), frame_(frame), bodies_(std::move(bodies)), data_(model) {
   const std::string who =
       std::string("analytic IK '") + solver + "' for frame '" + model.frames[frame].name + "': ";
-  if (bodies_.size() != 6)
+  if (bodies_.empty() || bodies_.size() > 6)
     throw ArgumentError(who + std::to_string(bodies_.size()) +
-                        " joints move the frame; the closed form needs exactly 6");
+                        " joints move the frame; a closed form takes 1 to 6");
   for (int b : bodies_) {
     if (!isRevolute(model.joint_type[b]))
       throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is not revolute");
@@ -98,8 +112,12 @@ AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver)
                           "' is coupled (mimic) to another joint");
   }
   const VectorX q0 = VectorX::Zero(model.nq);
-  M_ = framePlacement(model, data_, q0, frame);
-  for (int k = 0; k < 6; ++k) {
+  try {
+    M_ = framePlacement(model, data_, q0, frame);
+  } catch (const ClosureError& e) {
+    throw ArgumentError(who + "the loops do not close at q = 0: " + e.what());
+  }
+  for (size_t k = 0; k < bodies_.size(); ++k) {
     const Transform& oMi = data_.oMi[bodies_[k]];
     w_[k] = (oMi.R * model.axis[bodies_[k]]).normalized();
     p_[k] = oMi.p;
@@ -116,7 +134,7 @@ int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solution
   VectorX q = VectorX::Zero(model_.nq);
   for (const auto& c : cand_) {
     bool ok = true;
-    for (int k = 0; k < 6 && ok; ++k) {
+    for (int k = 0; k < size() && ok; ++k) {
       const JointLimits& l = model_.limits[bodies_[k]];
       double x = std::remainder(c[k], 2.0 * std::numbers::pi);  // (-pi, pi]
       if (!std::isfinite(x)) ok = false;
@@ -129,7 +147,12 @@ int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solution
       q(model_.idx_q[bodies_[k]]) = x;
     }
     if (!ok) continue;
-    const Transform& T = framePlacement(model_, data_, q, frame_);
+    Transform T;
+    try {
+      T = framePlacement(model_, data_, q, frame_);
+    } catch (const ClosureError&) {
+      continue;  // the loops do not close there: no configuration
+    }
     if ((T.p - target.p).norm() > 1e-8 || logSO3(target.R * T.R.transpose()).norm() > 1e-8)
       continue;
     bool distinct = true;
@@ -148,7 +171,7 @@ bool AnalyticIk::solveNearest(const Transform& target, ConstVectorRef q_near, Ve
   VectorX cand = q_near;
   for (const VectorX& s : all) {
     double dist = 0.0;
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < size(); ++k) {
       const int iq = model_.idx_q[bodies_[k]];
       const JointLimits& l = model_.limits[bodies_[k]];
       // Among x + 2 pi m within the limits, the one nearest to q_near.

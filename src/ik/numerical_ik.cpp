@@ -8,6 +8,7 @@
 #include "modyn/algorithms/jacobian.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/math/lie.hpp"
+#include "moving_joints.hpp"
 
 namespace modyn {
 
@@ -70,10 +71,11 @@ double wrapAngle(double x) {
   return std::remainder(x, 2.0 * std::numbers::pi);
 }
 
-// The joints that move the frame, root first: those on its path and, through
-// loops, those on the loops that solve its path's dependent joints (and,
-// transitively, the loops those need).
-std::vector<int> movingJoints(const Model& model, int frame) {
+}  // namespace
+
+namespace detail {
+
+std::vector<int> ikMovingJoints(const Model& model, int frame) {
   std::vector<int> path = chainJoints(model, frame);
   if (model.loops.empty()) return path;
   std::vector<char> in(model.nbodies, 0);
@@ -96,14 +98,15 @@ std::vector<int> movingJoints(const Model& model, int frame) {
     if (in[b] && !model.isDependent(b) && model.nv_joint[b] > 0) out.push_back(b);
   return out;
 }
-}  // namespace
+
+}  // namespace detail
 
 NumericalIk::NumericalIk(const Model& model, const std::string& frame, const IkOptions& options)
     : NumericalIk(model, model.frameId(frame), options) {}
 
 NumericalIk::NumericalIk(const Model& model, int frame, const IkOptions& options)
     : model_(model), frame_(frame), options_(options), data_(model), rng_(options.seed) {
-  const std::vector<int> bodies = movingJoints(model, frame);
+  const std::vector<int> bodies = detail::ikMovingJoints(model, frame);
   if (!model.loops.empty() && options_.formulation == Formulation::DenavitHartenberg)
     throw ArgumentError(
         "inverse kinematics: the Denavit-Hartenberg formulation takes serial chains; model '" +

@@ -1,7 +1,7 @@
 #pragma once
 // Closed-form inverse kinematics as plug-ins.
 //
-// An AnalyticIk returns every solution of the 6 joints moving one frame of a
+// An AnalyticIk returns every solution of the joints moving one frame of a
 // Model, and the one nearest to a given configuration. Solvers are found
 // through a registry of factories: each factory looks at the model's geometry
 // (joint axes at q = 0) and either builds a solver or declines, so an assembly
@@ -16,9 +16,9 @@
 //              and whose axes 1 and 2 intersect (PUMA-type shoulder; arms
 //              with an offset between axes 1 and 2, like KUKA KR, are not covered).
 // Both give up to 8 solutions. Each candidate is checked by forward kinematics
-// on the model (1e-8 m / rad) before it is returned; angles are reported in
-// (-pi, pi], moved by 2 pi into the joint limits when needed, and solutions
-// outside the limits are dropped.
+// on the model (1e-8 m / rad; loops closed) before it is returned; angles are
+// reported in (-pi, pi], moved by 2 pi into the joint limits when needed, and
+// solutions outside the limits are dropped.
 #include <array>
 #include <functional>
 #include <memory>
@@ -50,11 +50,14 @@ class AnalyticIk {
 
   const Model& model() const { return model_; }
   int frame() const { return frame_; }
-  // Bodies of the 6 joints, root first.
+  // Bodies of the unknown joints (6 for the 6R solvers), root first.
   const std::vector<int>& chain() const { return bodies_; }
+  // Their number.
+  int size() const { return static_cast<int>(bodies_.size()); }
 
   // All solutions (model.nq entries each; joints off the chain are 0), at most
-  // 8, distinct, within the joint limits. Returns their number.
+  // 8, distinct, within the joint limits. Returns their number. On closed-loop
+  // models a candidate where the loops do not close is dropped.
   int solveAll(const Transform& target, std::vector<VectorX>& solutions);
   // The solution nearest to q_near (2 pi shifts within the limits chosen to be
   // nearest too); joints off the chain keep their q_near values. False (q
@@ -65,15 +68,21 @@ class AnalyticIk {
   // Checks that the frame is moved by exactly 6 revolute joints; throws
   // ArgumentError naming `solver` otherwise. Fills the zero-configuration axes.
   AnalyticIk(const Model& model, int frame, const char* solver);
-  // Candidate chain angles (6 each) for the target, before checking.
+  // A solver whose unknowns are the given joints (1 to 6 one-coordinate
+  // revolute joints in q, root first; for closed-loop models the independent
+  // joints that move the frame through the loops). Throws ArgumentError naming
+  // `solver` otherwise. Fills the zero-configuration axes of those joints.
+  AnalyticIk(const Model& model, int frame, const char* solver, std::vector<int> bodies);
+  // Candidate chain angles for the target, before checking: the first size()
+  // entries of each array are used.
   virtual void candidates(const Transform& target,
                           std::vector<std::array<double, 6>>& out) const = 0;
 
   const Model& model_;
   int frame_;
   std::vector<int> bodies_;
-  std::array<Vector3, 6> w_;  // axis directions at q = 0, world
-  std::array<Vector3, 6> p_;  // a point on each axis at q = 0, world
+  std::array<Vector3, 6> w_;  // axis directions at q = 0, world (first size())
+  std::array<Vector3, 6> p_;  // a point on each axis at q = 0, world (first size())
   Transform M_;               // world_T_frame at q = 0
   Data data_;
   std::vector<std::array<double, 6>> cand_;
