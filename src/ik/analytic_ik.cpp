@@ -237,6 +237,7 @@ std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame) {
     if (auto s = tryBuild(entries[k].factory, model, frame)) return s;
   if (auto s = tryBuild(makeUrIk, model, frame)) return s;
   if (auto s = tryBuild(makePieperIk, model, frame)) return s;
+  if (auto s = tryBuild(makePalletizerIk, model, frame)) return s;
   return nullptr;
 }
 

@@ -4,10 +4,15 @@
 // With G = T_target M^-1 = e1 ... e6, each solver peels joints off with
 // Paden-Kahan-type subproblems (ik::subproblem1..4).
 #include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
 
+#include "modyn/algorithms/jacobian.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/ik/analytic_ik.hpp"
 #include "modyn/math/lie.hpp"
+#include "moving_joints.hpp"
 
 namespace modyn {
 
@@ -170,6 +175,183 @@ class PieperIk final : public AnalyticIk {
   Vector3 wrist_, c12_;
 };
 
+// ---------------------------------------------------------------------------
+// Palletizer type (closed loops keep the flange level): the independent joints
+// moving the frame are R1 (axis vertical), R2, R3 (parallel, horizontal) and
+// R5 (vertical); the frame cannot tilt. Nothing of the linkage is read from
+// its parts: the arm is identified from the model's forward kinematics (loops
+// closed) and the identification checked at random configurations.
+//  c:  the point of axis 5 level with the frame origin, c = p - R r (r the
+//      origin's offset from axis 5, constant in the flange);
+//  R1: rotates the arm rigidly about axis 1 (e_z through p_1); in the arm
+//      frame (u, v, e_z) at R1 = 0 the horizontal part of c - p_1 is
+//      x u + l v with l constant (the offset along axis 2), so x = +-sqrt(|h|^2 - l^2) and R1 the
+//      angle that turns (x, l) onto the target's horizontal h (two solutions);
+//  R2, R3: in the plane normal to axis 2 (complex coordinates P, a rotation
+//      about axis 2 by t multiplies by e^{it}) the point is
+//      P = C + e^{i q2} (A + B e^{i s q3}), s = +-1 the sense of axis 3: A the
+//      elbow, B the upper arm, C the offset the last parallelogram carries
+//      without turning it (the flange below the wrist axis); A, B, C from
+//      P(0, 0), P(0, t) and P(t, 0). |P - C| gives q3 (two elbows), then
+//      arg(P - C) gives q2;
+//  R5: the frame's yaw about e_z is s1 q1 + s5 q5 (+ its yaw at q = 0).
+class PalletizerIk final : public AnalyticIk {
+ public:
+  PalletizerIk(const Model& model, int frame, std::vector<int> bodies)
+      : AnalyticIk(model, frame, "palletizer", std::move(bodies)) {
+    const std::string who = "analytic IK 'palletizer': ";
+    if (size() != 4) throw ArgumentError(who + "the frame is not moved by 4 joints");
+    const Vector3 z = Vector3::UnitZ();
+    const auto named = [&](int k) { return "'" + model.joint_names[bodies_[k]] + "'"; };
+    if (!parallel(w_[0], z) || !parallel(w_[3], z))
+      throw ArgumentError(who + "the axes of joints " + named(0) + " and " + named(3) +
+                          " (first and last) are not vertical at q = 0");
+    if (!parallel(w_[1], w_[2]) || std::abs(w_[1].dot(z)) > kTol)
+      throw ArgumentError(who + "the axes of joints " + named(1) + " and " + named(2) +
+                          " are not parallel and horizontal at q = 0");
+    ez_ = w_[0].dot(z) > 0 ? w_[0] : Vector3(-w_[0]);
+    s1_ = w_[0].dot(ez_) > 0 ? 1.0 : -1.0;
+    s5_ = w_[3].dot(ez_) > 0 ? 1.0 : -1.0;
+    s3_ = w_[2].dot(w_[1]) > 0 ? 1.0 : -1.0;
+    u_ = w_[1].cross(ez_).normalized();
+    v_ = ez_.cross(u_);
+    ea_ = u_;
+    eb_ = w_[1].cross(ea_);
+    // The frame origin's offset from axis 5, in the flange.
+    const Vector3 d5 = M_.p - p_[3];
+    r_ = M_.R.transpose() * (d5 - w_[3].dot(d5) * w_[3]);
+
+    Data d(model);
+    VectorX q = VectorX::Zero(model.nq);
+    const std::complex<double> P0 = arm(d, q);
+    l_ = v_.dot(point(d, q) - p_[0]);
+    d_ = w_[1].dot(point(d, q) - p_[1]);
+    bool identified = false;
+    for (double t : {0.25, -0.25, 0.1, -0.1}) {
+      try {
+        q.setZero();
+        q(model.idx_q[bodies_[2]]) = t;
+        B_ = (arm(d, q) - P0) / (std::polar(1.0, s3_ * t) - 1.0);
+        q.setZero();
+        q(model.idx_q[bodies_[1]]) = t;
+        A_ = (arm(d, q) - P0) / (std::polar(1.0, t) - 1.0) - B_;
+        C_ = P0 - A_ - B_;
+        identified = true;
+        break;
+      } catch (const ClosureError&) {
+      }
+    }
+    if (!identified) throw ArgumentError(who + "the loops do not close near q = 0");
+    if (std::abs(A_) < 1e-6 || std::abs(B_) < 1e-6)
+      throw ArgumentError(who + "the arm has a link of zero length");
+
+    // Check at random configurations within the limits. Where the loops hold
+    // the frame level (the angular x, y rows of its Jacobian vanish: the
+    // parallelogram branch), the identified model must reproduce its pose. The
+    // loops may close on another branch in part of the limits (a crossed
+    // parallelogram, the flange tilted): those poses have no solution here,
+    // but they must stay a minority of the samples.
+    std::mt19937_64 rng(20261218);
+    int level = 0, tilted = 0;
+    for (int attempt = 0; attempt < 400 && level + tilted < 40; ++attempt) {
+      for (int k = 0; k < 4; ++k) {
+        const JointLimits& lim = model.limits[bodies_[k]];
+        const double lo = std::isfinite(lim.lower) ? lim.lower : -std::numbers::pi;
+        const double hi = std::isfinite(lim.upper) ? lim.upper : std::numbers::pi;
+        q(model.idx_q[bodies_[k]]) = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      try {
+        const Transform T = framePlacement(model, d, q, frame);
+        const Matrix6X& J = computeFrameJacobian(model, d, q, frame);
+        if (J.block(3, 0, 2, J.cols()).cwiseAbs().maxCoeff() > kTol) {
+          ++tilted;
+          continue;
+        }
+        std::array<double, 4> a;
+        for (int k = 0; k < 4; ++k) a[k] = q(model.idx_q[bodies_[k]]);
+        const Transform F = forward(a);
+        const double dp = (F.p - T.p).norm(), dr = (F.R - T.R).cwiseAbs().maxCoeff();
+        if (!(dp <= kTol && dr <= kTol))
+          throw ArgumentError(
+              who +
+              "the frame's pose is not a 2R function of the middle joints turned by "
+              "the first and last (at a random configuration: off by " +
+              std::to_string(dp) + " m, " + std::to_string(dr) + " in R)");
+        ++level;
+      } catch (const ClosureError&) {
+      }
+    }
+    if (level < 5 || tilted * 4 > level + tilted)
+      throw ArgumentError(who +
+                          "the frame tilts (its angular x, y Jacobian rows are not zero) at " +
+                          std::to_string(tilted) + " of " + std::to_string(level + tilted) +
+                          " random configurations where the loops close");
+  }
+  const char* name() const override { return "palletizer"; }
+
+ protected:
+  void candidates(const Transform& target, std::vector<std::array<double, 6>>& out) const override {
+    const Vector3 c = target.p - target.R * r_;
+    const Vector3 rel = c - p_[0];
+    const double hz = ez_.dot(rel);
+    const Vector3 h = rel - hz * ez_;
+    const double x2 = h.squaredNorm() - l_ * l_;
+    if (x2 < -kTol * std::max(1.0, h.squaredNorm())) return;
+    const double xr = std::sqrt(std::max(x2, 0.0));
+    const double ah = std::atan2(v_.dot(h), u_.dot(h));
+    // Yaw of the target relative to the frame at q = 0, about e_z.
+    const Matrix3 Rrel = target.R * M_.R.transpose();
+    const double yaw = ik::subproblem1(ez_, u_, Rrel * u_);
+    const double a2 = std::norm(A_), b2 = std::norm(B_);
+    const double beta = std::arg(std::conj(A_) * B_);
+    for (double x : {xr, -xr}) {
+      const double alpha = ah - std::atan2(l_, x);
+      const double q1 = s1_ * alpha;
+      // The point in the arm plane at R1 = 0, relative to axis 2.
+      const Vector3 g = p_[0] + x * u_ + l_ * v_ + hz * ez_ - p_[1];
+      const std::complex<double> P = std::complex<double>(ea_.dot(g), eb_.dot(g)) - C_;
+      double cphi = (std::norm(P) - a2 - b2) / (2.0 * std::sqrt(a2 * b2));
+      if (std::abs(cphi) > 1.0 + 1e-9) continue;
+      cphi = std::clamp(cphi, -1.0, 1.0);
+      const double phi = std::acos(cphi);
+      for (double sg : {1.0, -1.0}) {
+        const double q3 = s3_ * (sg * phi - beta);
+        const double q2 = std::arg(P) - std::arg(A_ + B_ * std::polar(1.0, s3_ * q3));
+        const double q5 = s5_ * (yaw - alpha);
+        out.push_back({q1, q2, q3, q5, 0.0, 0.0});
+        if (phi < 1e-12) break;
+      }
+      if (xr == 0.0) break;
+    }
+  }
+
+ private:
+  // The point of axis 5 level with the frame origin, world, at q.
+  Vector3 point(Data& d, const VectorX& q) const {
+    const Transform& T = framePlacement(model_, d, q, frame_);
+    return T.p - T.R * r_;
+  }
+  // That point in the plane normal to axis 2 (R1 = 0), relative to axis 2.
+  std::complex<double> arm(Data& d, const VectorX& q) const {
+    const Vector3 g = point(d, q) - p_[1];
+    return {ea_.dot(g), eb_.dot(g)};
+  }
+  // The identified forward kinematics, a = (q1, q2, q3, q5).
+  Transform forward(const std::array<double, 4>& a) const {
+    const std::complex<double> P =
+        C_ + std::polar(1.0, a[1]) * (A_ + B_ * std::polar(1.0, s3_ * a[2]));
+    const Vector3 g = p_[1] + P.real() * ea_ + P.imag() * eb_ + d_ * w_[1] - p_[0];
+    const Matrix3 R1 = rot(ez_, s1_ * a[0]);
+    const Matrix3 R = rot(ez_, s1_ * a[0] + s5_ * a[3]) * M_.R;
+    const Vector3 c = p_[0] + R1 * g;
+    return Transform(R, c + R * r_);
+  }
+
+  Vector3 ez_, u_, v_, ea_, eb_, r_;
+  double s1_ = 1.0, s3_ = 1.0, s5_ = 1.0, l_ = 0.0, d_ = 0.0;
+  std::complex<double> A_, B_, C_;
+};
+
 }  // namespace
 
 std::unique_ptr<AnalyticIk> makeUrIk(const Model& model, int frame) {
@@ -177,6 +359,16 @@ std::unique_ptr<AnalyticIk> makeUrIk(const Model& model, int frame) {
 }
 std::unique_ptr<AnalyticIk> makePieperIk(const Model& model, int frame) {
   return std::make_unique<PieperIk>(model, frame);
+}
+std::unique_ptr<AnalyticIk> makePalletizerIk(const Model& model, int frame) {
+  if (model.loops.empty())
+    throw ArgumentError("analytic IK 'palletizer': the model has no closed loops");
+  std::vector<int> bodies = detail::ikMovingJoints(model, frame);
+  if (bodies.size() != 4)
+    throw ArgumentError("analytic IK 'palletizer': " + std::to_string(bodies.size()) +
+                        " independent joints move frame '" + model.frames[frame].name +
+                        "'; the closed form needs exactly 4");
+  return std::make_unique<PalletizerIk>(model, frame, std::move(bodies));
 }
 
 }  // namespace modyn

@@ -2,9 +2,10 @@
 // Closed-form inverse kinematics as plug-ins.
 //
 // An AnalyticIk returns every solution of the joints moving one frame of a
-// Model, and the one nearest to a given configuration. Solvers are found
-// through a registry of factories: each factory looks at the model's geometry
-// (joint axes at q = 0) and either builds a solver or declines, so an assembly
+// Model (6 for the 6R solvers, 4 for the palletizer), and the one nearest to a
+// given configuration. Solvers are found through a registry of factories: each
+// factory looks at the model (joint axes at q = 0; for the palletizer also its
+// forward kinematics) and either builds a solver or declines, so an assembly
 // that knows its own closed form registers a factory and `modyn ik` (and any
 // caller of findAnalyticIk) uses it in place of the numerical solver.
 //
@@ -14,11 +15,18 @@
 //              them, and axes 5 and 6 intersecting (Universal Robots type);
 //  - "pieper": 6R arms whose axes 4, 5, 6 meet in one point (spherical wrist)
 //              and whose axes 1 and 2 intersect (PUMA-type shoulder; arms
-//              with an offset between axes 1 and 2, like KUKA KR, are not covered).
-// Both give up to 8 solutions. Each candidate is checked by forward kinematics
-// on the model (1e-8 m / rad; loops closed) before it is returned; angles are
-// reported in (-pi, pi], moved by 2 pi into the joint limits when needed, and
-// solutions outside the limits are dropped.
+//              with an offset between axes 1 and 2, like KUKA KR, are not covered);
+//  - "palletizer": closed-loop 4-axis arms whose loops keep the flange level
+//              (parallelogram palletizers): the independent joints moving the
+//              frame are R1 (vertical), R2, R3 (parallel, horizontal) and R5
+//              (vertical), and the frame's position is a 2R function of
+//              (R2, R3) turned by R1, identified from the model's forward
+//              kinematics and checked at random configurations (docs/ik.md).
+// The 6R solvers give up to 8 solutions, the palletizer up to 4. Each
+// candidate is checked by forward kinematics on the model (1e-8 m / rad; loops
+// closed) before it is returned; angles are reported in (-pi, pi], moved by
+// 2 pi into the joint limits when needed, and solutions outside the limits are
+// dropped.
 #include <array>
 #include <functional>
 #include <memory>
@@ -50,7 +58,7 @@ class AnalyticIk {
 
   const Model& model() const { return model_; }
   int frame() const { return frame_; }
-  // Bodies of the unknown joints (6 for the 6R solvers), root first.
+  // Bodies of the unknown joints (6, or 4 for the palletizer), root first.
   const std::vector<int>& chain() const { return bodies_; }
   // Their number.
   int size() const { return static_cast<int>(bodies_.size()); }
@@ -101,5 +109,6 @@ std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame);
 // The built-in solvers; throw ArgumentError saying which geometric condition fails.
 std::unique_ptr<AnalyticIk> makeUrIk(const Model& model, int frame);
 std::unique_ptr<AnalyticIk> makePieperIk(const Model& model, int frame);
+std::unique_ptr<AnalyticIk> makePalletizerIk(const Model& model, int frame);
 
 }  // namespace modyn
