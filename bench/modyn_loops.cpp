@@ -2,12 +2,17 @@
 // two parallelogram loops solved for R6 and R4, massive rods) next to an open
 // chain with the same 4 independent joints (the palletizer's primary chain
 // without the wrist joint, the elbow plate and the rods). Forward kinematics
-// of the flange and inverse dynamics, each from q (and v, a).
+// of the flange and inverse dynamics, each from q (and v, a). Inverse
+// kinematics of the palletizer's flange: the closed form ("palletizer",
+// solveNearest) and NumericalIk, each seeded at q = 0, on the flange poses of
+// the 64 configurations (time per target).
 #include <benchmark/benchmark.h>
 
 #include <random>
 
 #include "../examples/palletizer.hpp"
+#include "modyn/ik/analytic_ik.hpp"
+#include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modyn.hpp"
 
 namespace modyn::bench {
@@ -16,20 +21,26 @@ namespace {
 
 std::unique_ptr<Manipulator> openChain() {
   auto robot = std::make_unique<Manipulator>("open_chain");
-  auto inertia = [](double ixx, double iyy, double izz) -> Matrix3 { return Vector3(ixx, iyy, izz).asDiagonal(); };
+  auto inertia = [](double ixx, double iyy, double izz) -> Matrix3 {
+    return Vector3(ixx, iyy, izz).asDiagonal();
+  };
   auto& base = robot->add<Base>("base");
   auto& r1 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "R1");
-  auto& turret = robot->add<Link>(Transform::Translation({0.35, 0, 0.75}),
-                                  MassProperties{350.0, {0.10, 0, 0.40}, inertia(38.0, 42.0, 30.0)}, "turret");
+  auto& turret =
+      robot->add<Link>(Transform::Translation({0.35, 0, 0.75}),
+                       MassProperties{350.0, {0.10, 0, 0.40}, inertia(38.0, 42.0, 30.0)}, "turret");
   auto& r2 = robot->add<RevoluteJoint>(Axis::Y, DRIVEN, "R2");
-  auto& lower = robot->add<Link>(Transform::Translation({0, 0, 1.25}),
-                                 MassProperties{90.0, {0, 0, 0.625}, inertia(12.0, 12.0, 0.6)}, "lower_arm");
+  auto& lower =
+      robot->add<Link>(Transform::Translation({0, 0, 1.25}),
+                       MassProperties{90.0, {0, 0, 0.625}, inertia(12.0, 12.0, 0.6)}, "lower_arm");
   auto& r3 = robot->add<RevoluteJoint>(Axis::Y, DRIVEN, "R3");
-  auto& upper = robot->add<Link>(Transform::Translation({1.40, 0, -0.25}),
-                                 MassProperties{95.0, {0.70, 0, 0}, inertia(0.8, 14.0, 14.0)}, "upper_arm");
+  auto& upper =
+      robot->add<Link>(Transform::Translation({1.40, 0, -0.25}),
+                       MassProperties{95.0, {0.70, 0, 0}, inertia(0.8, 14.0, 14.0)}, "upper_arm");
   auto& r5 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "R5");
-  auto& flange = robot->add<Link>(Transform::Identity(), MassProperties{8.0, {0, 0, -0.05}, inertia(0.05, 0.05, 0.08)},
-                                  "flange");
+  auto& flange =
+      robot->add<Link>(Transform::Identity(),
+                       MassProperties{8.0, {0, 0, -0.05}, inertia(0.05, 0.05, 0.08)}, "flange");
   connect(base.frame_b, r1.frame_a);
   connect(r1.frame_b, turret.frame_a);
   connect(turret.frame_b, r2.frame_a);
@@ -81,7 +92,8 @@ void flangePose(benchmark::State& st, LoopCase& (*get)()) {
   LoopCase& c = get();
   size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(framePlacement(c.robot->model(), *c.data, c.q[k & 63], c.flange).p.data());
+    benchmark::DoNotOptimize(
+        framePlacement(c.robot->model(), *c.data, c.q[k & 63], c.flange).p.data());
     ++k;
   }
 }
@@ -89,13 +101,56 @@ void inverseDynamics(benchmark::State& st, LoopCase& (*get)()) {
   LoopCase& c = get();
   size_t k = 0;
   for (auto _ : st) {
-    benchmark::DoNotOptimize(rnea(c.robot->model(), *c.data, c.q[k & 63], c.v[k & 63], c.a[k & 63]).data());
+    benchmark::DoNotOptimize(
+        rnea(c.robot->model(), *c.data, c.q[k & 63], c.v[k & 63], c.a[k & 63]).data());
     ++k;
   }
 }
 
+std::vector<Transform> flangeTargets(LoopCase& c) {
+  std::vector<Transform> t;
+  for (const VectorX& q : c.q) t.push_back(framePlacement(c.robot->model(), *c.data, q, c.flange));
+  return t;
+}
+
+void palletizerClosedFormIk(benchmark::State& st) {
+  LoopCase& c = palletizer();
+  const std::vector<Transform> targets = flangeTargets(c);
+  const auto ik = findAnalyticIk(c.robot->model(), c.flange);
+  if (!ik) {
+    st.SkipWithError("no closed form found for the palletizer");
+    return;
+  }
+  const VectorX q0 = VectorX::Zero(4);
+  VectorX q(4);
+  size_t k = 0, failed = 0;
+  for (auto _ : st) {
+    failed += !ik->solveNearest(targets[k & 63], q0, q);
+    benchmark::DoNotOptimize(q.data());
+    ++k;
+  }
+  if (failed) st.SkipWithError("a target was not solved");
+}
+
+void palletizerNumericalIk(benchmark::State& st) {
+  LoopCase& c = palletizer();
+  const std::vector<Transform> targets = flangeTargets(c);
+  NumericalIk ik(c.robot->model(), c.flange);
+  const VectorX q0 = VectorX::Zero(4);
+  IkResult r;
+  size_t k = 0, failed = 0;
+  for (auto _ : st) {
+    failed += !ik.solve(targets[k & 63], q0, r);
+    benchmark::DoNotOptimize(r.q.data());
+    ++k;
+  }
+  if (failed) st.SkipWithError("a target was not solved");
+}
+
 }  // namespace
 
+BENCHMARK(palletizerClosedFormIk)->Name("Loops_IkClosedForm_Palletizer");
+BENCHMARK(palletizerNumericalIk)->Name("Loops_IkNumerical_Palletizer");
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_Palletizer, &palletizer);
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_OpenChain4, &chain);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Palletizer, &palletizer);
