@@ -77,7 +77,8 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
   if (options.solver != "numerical") analytic = findAnalyticIk(model, frame);
   if (options.solver == "analytic" && !analytic)
     throw InputError("--solver analytic: no closed-form solver accepts frame '" + options.frame +
-                     "' of this model (built in: 6R UR-type and 6R spherical-wrist arms)");
+                     "' of this model (built in: 6R UR-type and 6R spherical-wrist arms, 4-axis "
+                     "parallelogram palletizers)");
   IkOptions io;
   io.time_budget = std::chrono::microseconds(std::llround(options.timeout_ms * 1000.0));
   io.seed = options.seed;

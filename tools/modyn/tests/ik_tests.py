@@ -253,20 +253,27 @@ def case_palletizer():
     targets = poses(qs)
     entries = [{"pose": t} if k % 2 == 0 else {"position": [t[3], t[7], t[11]]}
                for k, t in enumerate(targets)]
-    out = json.loads(run(["ik", model, "--frame", "flange", "--targets",
-                          write("pal_targets.json", {"targets": entries}), "--timeout-ms", "1000"]).stdout)
-    check(out["joint_names"] == ["R1", "R2", "R3", "R5"], f"joint_names {out['joint_names']}")
-    res = out["results"]
-    check(all(r["success"] for r in res), f"unsolved: {[r for r in res if not r['success']]}")
-    for k, (r, g) in enumerate(zip(res, poses([r["q"] for r in res]))):
-        t = targets[k]
-        dp = math.dist([g[3], g[7], g[11]], [t[3], t[7], t[11]])
-        check(dp <= 1e-5, f"target {k}: FK of q misses by {dp:.2e} m")
-        if k % 2 == 0:
-            check(rotation_angle(g, t) <= 1e-4, f"target {k}: orientation off by {rotation_angle(g, t)}")
-        else:
-            check(r["orientation_error"] is None, f"position target {k}: orientation_error {r}")
-    print(f"palletizer: {len(res)}/{len(res)} flange targets solved through the loops")
+    targets_path = write("pal_targets.json", {"targets": entries})
+    # --solver auto finds the closed form (the pose targets; position targets
+    # go to the numerical solver); --solver numerical must still solve them all.
+    for solver, name in (("auto", "analytic:palletizer"), ("numerical", "numerical")):
+        out = json.loads(run(["ik", model, "--frame", "flange", "--targets", targets_path,
+                              "--timeout-ms", "1000", "--solver", solver]).stdout)
+        check(out["solver"] == name, f"--solver {solver}: solver {out['solver']}, expected {name}")
+        check(out["joint_names"] == ["R1", "R2", "R3", "R5"], f"joint_names {out['joint_names']}")
+        res = out["results"]
+        check(all(r["success"] for r in res), f"unsolved: {[r for r in res if not r['success']]}")
+        for k, (r, g) in enumerate(zip(res, poses([r["q"] for r in res]))):
+            t = targets[k]
+            dp = math.dist([g[3], g[7], g[11]], [t[3], t[7], t[11]])
+            check(dp <= 1e-5, f"target {k}: FK of q misses by {dp:.2e} m")
+            if k % 2 == 0:
+                check(rotation_angle(g, t) <= 1e-4, f"target {k}: orientation off by {rotation_angle(g, t)}")
+                if solver == "auto":
+                    check(r["iterations"] == 0, f"target {k}: not the closed form's answer: {r}")
+            else:
+                check(r["orientation_error"] is None, f"position target {k}: orientation_error {r}")
+        print(f"palletizer ({out['solver']}): {len(res)}/{len(res)} flange targets solved through the loops")
 
 
 def main():
