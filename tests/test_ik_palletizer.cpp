@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "../examples/palletizer.hpp"
 #include "modyn/ik/analytic_ik.hpp"
 #include "modyn/math/lie.hpp"
 #include "modyn/modyn.hpp"
@@ -50,6 +51,20 @@ TEST(PalletizerIk, FoundByFindAnalyticIk) {
   std::vector<std::string> names;
   for (int b : ik->chain()) names.push_back(m.joint_names[b]);
   EXPECT_EQ(names, (std::vector<std::string>{"R1", "R2", "R3", "R5"}));
+  // The C++ twin (examples/palletizer.hpp) is found alike and gives the same answers.
+  const auto cpp = examples::buildPalletizer();
+  const Model& mc = cpp->model();
+  const auto ikc = findAnalyticIk(mc, mc.frameId("flange"));
+  ASSERT_NE(ikc, nullptr);
+  EXPECT_STREQ(ikc->name(), "palletizer");
+  Data d(m);
+  VectorX q(4), a(4), b(4);
+  q << 0.3, -0.2, 0.4, 1.0;
+  const Transform target = framePlacement(m, d, q, m.frameId("flange"));
+  ASSERT_TRUE(ik->solveNearest(target, VectorX::Zero(4), a));
+  ASSERT_TRUE(ikc->solveNearest(target, VectorX::Zero(4), b));
+  EXPECT_LT((a - q).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((b - q).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(PalletizerIk, SolvesTenThousandReachableFlangePoses) {
