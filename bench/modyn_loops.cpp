@@ -7,11 +7,16 @@
 // Numeric) and the pose of a frame before any loop (the turret: partial
 // kinematics solves no loop); the Delta (models/delta.yaml: six rods, the
 // platform's six coordinates solved together by Newton's method).
+// Inverse kinematics of the palletizer's flange: the closed form ("palletizer",
+// solveNearest) and NumericalIk, each seeded at q = 0, on the flange poses of
+// the 64 configurations (time per target).
 #include <benchmark/benchmark.h>
 
 #include <random>
 
 #include "../examples/palletizer.hpp"
+#include "modyn/ik/analytic_ik.hpp"
+#include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modyn.hpp"
 
 namespace modyn::bench {
@@ -134,8 +139,50 @@ void inverseDynamics(benchmark::State& st, LoopCase& (*get)()) {
   }
 }
 
+std::vector<Transform> flangeTargets(LoopCase& c) {
+  std::vector<Transform> t;
+  for (const VectorX& q : c.q) t.push_back(framePlacement(c.robot->model(), *c.data, q, c.flange));
+  return t;
+}
+
+void palletizerClosedFormIk(benchmark::State& st) {
+  LoopCase& c = palletizer();
+  const std::vector<Transform> targets = flangeTargets(c);
+  const auto ik = findAnalyticIk(c.robot->model(), c.flange);
+  if (!ik) {
+    st.SkipWithError("no closed form found for the palletizer");
+    return;
+  }
+  const VectorX q0 = VectorX::Zero(4);
+  VectorX q(4);
+  size_t k = 0, failed = 0;
+  for (auto _ : st) {
+    failed += !ik->solveNearest(targets[k & 63], q0, q);
+    benchmark::DoNotOptimize(q.data());
+    ++k;
+  }
+  if (failed) st.SkipWithError("a target was not solved");
+}
+
+void palletizerNumericalIk(benchmark::State& st) {
+  LoopCase& c = palletizer();
+  const std::vector<Transform> targets = flangeTargets(c);
+  NumericalIk ik(c.robot->model(), c.flange);
+  const VectorX q0 = VectorX::Zero(4);
+  IkResult r;
+  size_t k = 0, failed = 0;
+  for (auto _ : st) {
+    failed += !ik.solve(targets[k & 63], q0, r);
+    benchmark::DoNotOptimize(r.q.data());
+    ++k;
+  }
+  if (failed) st.SkipWithError("a target was not solved");
+}
+
 }  // namespace
 
+BENCHMARK(palletizerClosedFormIk)->Name("Loops_IkClosedForm_Palletizer");
+BENCHMARK(palletizerNumericalIk)->Name("Loops_IkNumerical_Palletizer");
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_Palletizer, &palletizer);
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_PalletizerNumeric, &palletizerNumeric);
 BENCHMARK_CAPTURE(flangePose, Loops_TurretPose_Palletizer, &palletizerTurret);
