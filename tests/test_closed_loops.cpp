@@ -839,6 +839,32 @@ TEST(ClosedLoopErrors, LoopAnalysisErrorsNameTheRodsAndJoints) {
   }
 }
 
+// A simulation driven into a configuration where the loop cannot close stops
+// with a ClosureError naming the rod and the time, whichever closure.
+TEST(ClosedLoopErrors, ASimulationThatCannotCloseSaysWhen) {
+  FourBar fb;
+  fb.a = 0.35;
+  fb.c = 0.2;
+  fb.alpha0 = 1.5;
+  for (ClosureMethod method : {ClosureMethod::Auto, ClosureMethod::Numeric}) {
+    auto robot = fb.build({.method = method});
+    robot->init();
+    const Model& m = robot->model();
+    Simulator sim(m, Integrator::RK4, 1e-3);
+    sim.setController([](double, const VectorX&, const VectorX&, VectorX& tau) { tau(0) = 20.0; });
+    sim.setState(vec1(0.0), vec1(0.0));
+    try {
+      for (int k = 0; k < 5000; ++k) sim.step();
+      ADD_FAILURE() << "the crank turned through a configuration the coupler cannot reach";
+    } catch (const ClosureError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("Simulator: at t = "), std::string::npos) << what;
+      EXPECT_NE(what.find("connecting rod 'coupler'"), std::string::npos) << what;
+      EXPECT_EQ(e.component(), "coupler");
+    }
+  }
+}
+
 TEST(ClosedLoopErrors, LooseDependentScrewAndCoupledDependentJointsAreRefused) {
   {
     Manipulator robot;

@@ -41,7 +41,13 @@ void Simulator::setState(const VectorX& q, const VectorX& v, double t) {
 void Simulator::acceleration(double t, const VectorX& q, const VectorX& v, VectorX& out) {
   tau_.setZero();
   if (controller_) controller_(t, q, v, tau_);
-  out = aba(model_, data_, q, v, tau_);
+  try {
+    out = aba(model_, data_, q, v, tau_);
+  } catch (const ClosureError& e) {
+    // The loops cannot close (or are singular) on the way: say when.
+    throw ClosureError("Simulator: at t = " + std::to_string(t) + " s: " + e.what(), e.kind(),
+                       e.component());
+  }
   if (!out.allFinite())
     throw ArgumentError("Simulator: non-finite joint acceleration at t = " + std::to_string(t));
 }

@@ -86,8 +86,10 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
       if (disc < -1e-12 * (L2 + w.squaredNorm()))
         throw ClosureError(
             describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
-            std::to_string(l.length) + " m cannot reach along the joint axis (closest miss " +
-            std::to_string(std::sqrt(std::max(0.0, w.squaredNorm() - b * b)) - l.length) + " m)");
+                std::to_string(l.length) + " m cannot reach along the joint axis (closest miss " +
+                std::to_string(std::sqrt(std::max(0.0, w.squaredNorm() - b * b)) - l.length) +
+                " m)",
+            ElementKind::Rod, l.rod);
       disc = 0.0;
     }
     roots[0] = -b + std::sqrt(disc);
@@ -100,15 +102,17 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
     const double rho = std::hypot(P, Q);
     if (!(rho > 1e-12 * (x.squaredNorm() + u.squaredNorm() + L2)))
       throw ClosureError(describeLoop(m, l) +
-                         ": the joint does not change the rod's end distance at this "
-                         "configuration (its end lies on the joint axis)");
+                             ": the joint does not change the rod's end distance at this "
+                             "configuration (its end lies on the joint axis)",
+                         ElementKind::Rod, l.rod);
     double c = -K / rho;
     if (std::abs(c) > 1.0) {
       if (std::abs(c) > 1.0 + 1e-10)
         throw ClosureError(
             describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
-            std::to_string(l.length) + " m is " + (c > 0 ? "too long" : "too short") +
-            " for the loop (closure equation needs cos = " + std::to_string(c) + ")");
+                std::to_string(l.length) + " m is " + (c > 0 ? "too long" : "too short") +
+                " for the loop (closure equation needs cos = " + std::to_string(c) + ")",
+            ElementKind::Rod, l.rod);
       c = c > 0 ? 1.0 : -1.0;
     }
     const double theta = std::atan2(Q, P), s = std::acos(c);
@@ -207,8 +211,9 @@ void solveAnalyticLoop(const Model& m, Data& d, const LoopClosure& l) {
   const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
   if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
     throw ClosureError(describeLoop(m, l) +
-                       " is singular at this configuration: the dependent joint cannot move "
-                       "the rod's ends along the rod, so its rate is not determined");
+                           " is singular at this configuration: the dependent joint cannot move "
+                           "the rod's ends along the rod, so its rate is not determined",
+                       ElementKind::Rod, l.rod);
   const Eigen::Index row = m.idx_v[l.joint];
   d.G_tree.row(row).setZero();
   for (size_t p = 0; p < l.path.size(); ++p) {

@@ -109,23 +109,28 @@ void closurePredictorStep(const Model& m, Data& d) {
 
 void throwClosureFailure(const Model& m, const ClosureOutcome& r) {
   const std::string what = describeGroup(m, m.closure_groups[r.group]);
+  const std::string& rod = m.loops[m.closure_groups[r.group].first_loop].rod;
   switch (r.status) {
     case ClosureStatus::NoConvergence:
       throw ClosureError(what + " did not close: residual " + number(r.residual) + " m after " +
-                         std::to_string(r.iterations) + " Newton iterations");
+                             std::to_string(r.iterations) + " Newton iterations",
+                         ElementKind::Rod, rod);
     case ClosureStatus::Singular:
       throw ClosureError(what +
-                         " is singular at this configuration: its dependent joints cannot move "
-                         "the rods' ends along every rod, so their rates are not determined");
+                             " is singular at this configuration: its dependent joints cannot move "
+                             "the rods' ends along every rod, so their rates are not determined",
+                         ElementKind::Rod, rod);
     case ClosureStatus::BranchChanged:
-      throw ClosureError(what +
-                         " closes here only on another branch than the model's: the way from the "
-                         "reference configuration passes a singular configuration, where two "
-                         "branches meet");
+      throw ClosureError(
+          what +
+              " closes here only on another branch than the model's: the way from the "
+              "reference configuration passes a singular configuration, where two "
+              "branches meet",
+          ElementKind::Rod, rod);
     case ClosureStatus::Ok:
       break;
   }
-  throw ClosureError(what + ": closure failed");  // not reached
+  throw ClosureError(what + ": closure failed", ElementKind::Rod, rod);  // not reached
 }
 
 ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_iterations) {
