@@ -2,6 +2,9 @@
 // kinematics of models with perturbed placements and axes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <random>
+
 #include "modyn/algorithms/parameter_jacobian.hpp"
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
@@ -68,6 +71,61 @@ TEST_P(ParameterJacobian, MatchesFiniteDifferencesOfPerturbedModels) {
             << "body " << i << " parameter " << k;
       }
     }
+  }
+}
+
+// Through closed loops: a parameter moves the rods' ends too and the
+// dependent joints re-solve. Every column against finite differences of
+// perturbed models (the closed-form palletizer and slider-crank, the numeric
+// Delta), at random configurations.
+TEST(ParameterJacobian, ThroughLoopsMatchesFiniteDifferencesOfPerturbedModels) {
+  struct LoopModel {
+    const char* path;
+    const char* frame;
+    double lo, hi;
+  };
+  for (const LoopModel& c : {LoopModel{"models/palletizer.yaml", "flange", -0.4, 0.4},
+                             LoopModel{"tests/data/yaml/slider_crank.yaml", "slider", -2.0, 2.0},
+                             LoopModel{"models/delta.yaml", "platform", -0.3, 0.7}}) {
+    const auto robot = loadYaml(test::sourcePath(c.path));
+    const Model& m0 = robot->model();
+    Data d(m0);
+    // The perturbed copies close every loop numerically: the closed forms
+    // assume unit axes, which a perturbation along an axis does not keep.
+    Model m = m0;
+    generalizeJointTypes(m);
+    for (ClosureGroup& g : m.closure_groups) g.analytic = false;
+    Data dp(m);
+    const int frame = m.frameId(c.frame);
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(c.lo, c.hi);
+    double worst = 0.0;
+    for (int trial = 0; trial < 3; ++trial) {
+      VectorX q(m.nq);
+      for (int j = 0; j < m.nq; ++j) q(j) = u(rng);
+      const Matrix6X J = frameKinematicParameterJacobian(m0, d, q, frame);
+      const double h = 1e-6;
+      for (int i = 1; i < m.nbodies; ++i) {
+        for (int k = 0; k < 9; ++k) {
+          auto perturbed = [&](double s) {
+            Model mp = m;
+            const Vector3 e = Vector3::Unit(k % 3) * s;
+            if (k < 3)
+              mp.placement[i].p += e;
+            else if (k < 6)
+              mp.placement[i].R = mp.placement[i].R * expSO3(e);
+            else
+              mp.axis[i] += e;
+            return framePlacement(mp, dp, q, frame);
+          };
+          const Vector6 fd = poseRate(perturbed(-h), perturbed(h), 2 * h);
+          const double err = (J.col(9 * (i - 1) + k) - fd).norm() / (1.0 + fd.norm());
+          worst = std::max(worst, err);
+          EXPECT_LT(err, 1e-6) << c.path << " body " << m.body_names[i] << " parameter " << k;
+        }
+      }
+    }
+    std::printf("%s: worst relative error %.2e\n", c.path, worst);
   }
 }
 

@@ -2,27 +2,24 @@
 // the whole subtree of i rigidly: a translation of the joint frame, a rotation
 // about its origin, or (axis) a change of the joint motion X_J(q) itself.
 #include "modyn/algorithms/parameter_jacobian.hpp"
+#include "closure/loop_closure.hpp"
 #include "closure/tree_coordinates.hpp"
 #include "compile/model_joints.hpp"
+#include "modyn/algorithms/jacobian.hpp"
 
 namespace modyn {
 
-Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Data& data,
-                                                   ConstVectorRef q, int frame, int body,
-                                                   KinematicParameter kind) {
-  checkData(model, data);
-  checkFrame(model, frame, "frameParameterJacobian");
-  checkConfiguration(model, q);
-  if (body < 1 || body >= model.nbodies)
-    throw ArgumentError("frameParameterJacobian: body must be in 1.." +
-                        std::to_string(model.nbodies - 1));
-  Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
-  const Frame& f = model.frames.at(static_cast<size_t>(frame));
-  bool supports = false;
-  for (int s = f.body; s > 0; s = model.parent[s]) supports |= s == body;
-  if (!supports) return J;
+namespace {
 
-  const Vector3 pf = data.oMi[f.body].act(f.placement.p);
+// Sensitivity (6 x 3, world-aligned twist at pf) of the world point pf moving
+// with body `point_body` to the parameters `kind` of body `body`.
+Eigen::Matrix<double, 6, 3> pointSensitivity(const Model& model, const Data& data, ConstVectorRef q,
+                                             int point_body, const Vector3& pf, int body,
+                                             KinematicParameter kind) {
+  Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
+  bool supports = false;
+  for (int s = point_body; s > 0; s = model.parent[s]) supports |= s == body;
+  if (!supports) return J;
   const Transform& parent = data.oMi[model.parent[body]];
   const Matrix3 RJ = parent.R * model.placement[body].R;  // joint frame axes in the world
   switch (kind) {
@@ -67,6 +64,51 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
   return J;
 }
 
+// Through the loops: a parameter also moves the rods' ends, and the
+// dependent coordinates re-solve, K_dep dq_dep = -dPhi/dp (the independent
+// ones held), which moves the frame by J_tree,dep dq_dep.
+void addLoopTerms(const Model& model, Data& data, ConstVectorRef q, int frame) {
+  detail::loopConstraintRows(model, data);  // the poses of forwardKinematics(q)
+  data.lu_loops.compute(data.K_dep);
+  data.Phi_param.setZero();
+  for (size_t k = 0; k < model.loops.size(); ++k) {
+    const LoopClosure& l = model.loops[k];
+    const Vector3 pa = data.oMi[l.body_a].act(l.point_a), pb = data.oMi[l.body_b].act(l.point_b);
+    const Vector3 n = (pa - pb) / l.length;
+    for (int side = 0; side < 2; ++side) {
+      const int end = side == 0 ? l.body_a : l.body_b;
+      const Vector3& p = side == 0 ? pa : pb;
+      const double sign = side == 0 ? 1.0 : -1.0;
+      for (int i = end; i > 0; i = model.parent[i])
+        for (int kind = 0; kind < 3; ++kind)
+          data.Phi_param.block<1, 3>(static_cast<Eigen::Index>(k), 9 * (i - 1) + 3 * kind) +=
+              sign * n.transpose() *
+              pointSensitivity(model, data, q, end, p, i, static_cast<KinematicParameter>(kind))
+                  .topRows<3>();
+    }
+  }
+  data.dq_param = data.lu_loops.solve(data.Phi_param);
+  frameJacobian(model, data, frame, ReferenceFrame::WorldAligned);  // data.J_tree: tree columns
+  detail::forEachDependentColumn(model, [&](Eigen::Index j, int v) {
+    data.Jparam.noalias() -= data.J_tree.col(v) * data.dq_param.row(j);
+  });
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Data& data,
+                                                   ConstVectorRef q, int frame, int body,
+                                                   KinematicParameter kind) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameParameterJacobian");
+  checkConfiguration(model, q);
+  if (body < 1 || body >= model.nbodies)
+    throw ArgumentError("frameParameterJacobian: body must be in 1.." +
+                        std::to_string(model.nbodies - 1));
+  const Frame& f = model.frames.at(static_cast<size_t>(frame));
+  return pointSensitivity(model, data, q, f.body, data.oMi[f.body].act(f.placement.p), body, kind);
+}
+
 const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, ConstVectorRef q,
                                                 int frame) {
   checkData(model, data);
@@ -83,6 +125,7 @@ const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, 
     data.Jparam.middleCols<3>(c + 6) =
         frameParameterJacobian(model, data, q, frame, i, KinematicParameter::Axis);
   }
+  if (!model.loops.empty()) addLoopTerms(model, data, q, frame);
   return data.Jparam;
 }
 

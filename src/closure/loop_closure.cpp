@@ -354,6 +354,25 @@ void solveLoopPositionsFor(const Model& m, Data& d, int body) {
   solvePositions(m, d, true);
 }
 
+void loopConstraintRows(const Model& m, Data& d) {
+  for (size_t k = 0; k < m.loops.size(); ++k) {
+    const LoopClosure& l = m.loops[k];
+    const Vector3 pa = d.oMi[l.body_a].act(l.point_a), pb = d.oMi[l.body_b].act(l.point_b);
+    const Vector3 n = (pa - pb) / l.length;
+    auto row = d.K_loops.row(static_cast<Eigen::Index>(k));
+    row.setZero();
+    for (size_t p = 0; p < l.path.size(); ++p) {
+      const int b = l.path[p];
+      const bool on_a = l.path_side[p] > 0;
+      for (int c = 0; c < m.nv_joint[b]; ++c) {
+        const double s = n.dot(pointJacobianColumn(m, d, b, c, on_a ? pa : pb));
+        row(m.idx_v[b] + c) = on_a ? s : -s;
+      }
+    }
+  }
+  forEachDependentColumn(m, [&](Eigen::Index j, int v) { d.K_dep.col(j) = d.K_loops.col(v); });
+}
+
 void acceptClosureReference(Data& d) {
   if (d.closure.q_ref.size() == 0) return;  // no numeric group: nothing to follow
   d.closure.q_ref = d.q_tree;

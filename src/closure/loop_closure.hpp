@@ -30,6 +30,20 @@ void solveLoopPositions(const Model& m, Data& d);
 // joints on its support, and the groups those need): the other dependent
 // entries of data.q_tree and rows of data.G_tree are left as they were.
 void solveLoopPositionsFor(const Model& m, Data& d, int body);
+// Every rod's constraint row over the tree rates, n . (J_a - J_b) with n the
+// unit vector from end b to end a, at the poses in data.oMi (all bodies),
+// into data.K_loops; its columns of the dependent coordinates, group by group
+// (see dependentColumn), into data.K_dep.
+void loopConstraintRows(const Model& m, Data& d);
+// The tree velocity index of each column of data.K_dep, in order: calls
+// f(column, tree index).
+template <class F>
+void forEachDependentColumn(const Model& m, F&& f) {
+  Eigen::Index j = 0;
+  for (const ClosureGroup& g : m.closure_groups)
+    for (int b : g.bodies)
+      for (int c = 0; c < m.nv_joint[b]; ++c, ++j) f(j, m.idx_v[b] + c);
+}
 // The last solution becomes the numeric closure's reference (data.closure).
 void acceptClosureReference(Data& d);
 // Dependent entries of v_tree = G_tree v.

@@ -48,6 +48,8 @@ Data::Data(const Model& model)
   lu_loops = Eigen::PartialPivLU<MatrixX>(nl);
   lu_loops.compute(K_dep);  // sizes its workspace
   tau_dep = VectorX::Zero(nl);
+  Phi_param = MatrixX::Zero(nl, 9 * Eigen::Index{model.nbodies - 1});
+  dq_param = MatrixX::Zero(nl, 9 * Eigen::Index{model.nbodies - 1});
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
   int most = 0;
   for (const ClosureGroup& g : model.closure_groups)

@@ -91,6 +91,10 @@ struct Data {
   MatrixX K_dep;      // (nloops x nloops)
   Eigen::PartialPivLU<MatrixX> lu_loops;
   VectorX tau_dep;  // (nloops) tau_tree over the dependent coordinates
+  // Kinematic parameter Jacobian through the loops (sized with the loops):
+  // the rods' residuals per parameter, and the dependent coordinates' change.
+  MatrixX Phi_param;  // (nloops x 9*(nbodies-1))
+  MatrixX dq_param;   // (nloops x 9*(nbodies-1))
   // Partial evaluations: the groups a body's pose needs (one mark per group),
   // and how many groups the last closure solved.
   std::vector<char> group_mark;
