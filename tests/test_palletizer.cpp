@@ -271,4 +271,32 @@ TEST(Palletizer, PartialKinematicsSolvesOnlyTheLoopsItNeeds) {
   }
 }
 
+// Released from rest the palletizer falls until its upper parallelogram
+// folds flat (a singular configuration, where the crossed branch meets it):
+// the energy is held until then, and the simulation stops there with an
+// error naming the rod instead of going on on either branch.
+TEST(Palletizer, PassiveSimulationHoldsItsEnergyAndStopsAtTheSingularity) {
+  const auto robot = loadPalletizer();
+  const Model& m = robot->model();
+  Data d(m);
+  Simulator sim(m, Integrator::RK4, 1e-4);
+  sim.setState(VectorX::Zero(4), VectorX::Zero(4));
+  const double e0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  double worst = 0.0;
+  try {
+    for (int k = 0; k < 20000; ++k) {
+      sim.step();
+      const double e = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+      worst = std::max(worst, std::abs(e - e0) / std::abs(e0));
+    }
+    ADD_FAILURE() << "no singular configuration in 2 s";
+  } catch (const ClosureError& e) {
+    EXPECT_NE(std::string(e.what()).find("connecting rod 'upper_rod' is at a singular"),
+              std::string::npos)
+        << e.what();
+    EXPECT_GT(sim.time(), 0.5);
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
 }  // namespace

@@ -10,6 +10,11 @@
 
 namespace modyn {
 
+namespace {
+// Below this closure margin (Data::closure_margin) a simulation stops.
+constexpr double kLoopSingularMargin = 1e-3;
+}  // namespace
+
 Simulator::Simulator(const Model& model, Integrator integrator, double dt)
     : model_(model),
       data_(model),
@@ -104,6 +109,16 @@ void Simulator::integrate(double h) {
       break;
     }
   }
+  // A loop at (or within a step of) a singular configuration: its branches
+  // meet there, and going on could change branch without a sign.
+  if (!model_.loops.empty() && data_.closure_margin < kLoopSingularMargin)
+    throw ClosureError(
+        "Simulator: at t = " + std::to_string(t_) + " s: the loop closed by connecting rod '" +
+            model_.loops[data_.closure_margin_loop].rod +
+            "' is at a singular configuration (margin " + std::to_string(data_.closure_margin) +
+            "), where two of its branches meet; the simulation stops rather than continue on "
+            "either",
+        ElementKind::Rod, model_.loops[data_.closure_margin_loop].rod);
   // Velocities can overflow with finite accelerations (a step far too large).
   if (!q_.allFinite() || !v_.allFinite())
     throw ArgumentError(

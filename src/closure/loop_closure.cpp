@@ -56,6 +56,15 @@ double loopEndDistance(const Model& m, Data& d, const LoopClosure& l) {
   return (pa - d.oMi[l.body_b].act(l.point_b)).norm();
 }
 
+namespace {
+void noteMargin(const Model& m, Data& d, const LoopClosure& l, double margin) {
+  if (margin < d.closure_margin) {
+    d.closure_margin = margin;
+    d.closure_margin_loop = static_cast<int>(&l - m.loops.data());
+  }
+}
+}  // namespace
+
 double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
                       double* other_root) {
   const int j = l.joint;
@@ -94,6 +103,8 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
     }
     roots[0] = -b + std::sqrt(disc);
     roots[1] = -b - std::sqrt(disc);
+    // Half the roots' distance against the rod: 0 where the two branches meet.
+    noteMargin(m, d, l, std::sqrt(disc) / l.length);
   } else {
     const double ax = a.dot(x), au = a.dot(u);
     const double P = -2.0 * (u.dot(x) - ax * au);
@@ -118,6 +129,7 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
     const double theta = std::atan2(Q, P), s = std::acos(c);
     roots[0] = wrapAngle(theta + s);
     roots[1] = wrapAngle(theta - s);
+    noteMargin(m, d, l, std::sin(s));  // 0 where the roots meet
   }
   if (other_root != nullptr) *other_root = roots[branch > 0 ? 1 : 0];
   return roots[branch > 0 ? 0 : 1];
@@ -308,6 +320,8 @@ namespace {
 
 void solvePositions(const Model& m, Data& d, bool marked) {
   d.closure.iterations = 0;
+  d.closure_margin = 1.0;
+  d.closure_margin_loop = -1;
   ClosureOutcome r = solveGroups(m, d, m.closure_max_iterations, marked);
   if (r.status != ClosureStatus::Ok) {
     // Newton's method from the reference did not reach this branch's solution:

@@ -180,6 +180,10 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
   factor(m, d, group);
   const auto& lu = d.closure.lu[group];
   const auto U = lu.matrixLU().diagonal().cwiseAbs();
+  if (U.minCoeff() / U.maxCoeff() < d.closure_margin) {
+    d.closure_margin = U.minCoeff() / U.maxCoeff();
+    d.closure_margin_loop = g.first_loop;
+  }
   if (!(U.minCoeff() > 1e-10 * std::max(1.0, U.maxCoeff()))) {
     out.status = ClosureStatus::Singular;
     return out;

@@ -99,6 +99,13 @@ struct Data {
   // and how many groups the last closure solved.
   std::vector<char> group_mark;
   int groups_solved = 0;
+  // How far the last closure was from a singular configuration, where two
+  // branches meet (1 far, 0 at one): the least over the loops solved of
+  // sin(half the angle between the two roots) for a closed-form revolute loop,
+  // half the roots' distance over the rod for a prismatic one, and the pivot
+  // ratio of the block's Jacobian for a numeric one.
+  double closure_margin = 1.0;
+  int closure_margin_loop = -1;  // the loop (Model::loops) of that least margin
   Eigen::Matrix3Xd
       Jrod;  // velocity of a rod's middle per tree rate (3 x nv_tree; massive rods only)
 

@@ -314,7 +314,8 @@ def case_delta():
         if math.sqrt(sum(x * x for x in d)) <= 0.25:
             targets.append([home[k] + d[k] for k in range(3)])
     out = json.loads(run(["ik", model, "--frame", "platform", "--targets",
-                          write("delta_targets.json", {"targets": [{"position": p} for p in targets]})]).stdout)
+                          write("delta_targets.json", {"targets": [{"position": p} for p in targets]}),
+                          "--timeout-ms", "2000"]).stdout)
     check(out["joint_names"] == ["motor1", "motor2", "motor3"], f"joint_names {out['joint_names']}")
     for k, (res, p) in enumerate(zip(out["results"], targets)):
         check(res["success"], f"target {k} {p}: {res}")
