@@ -73,21 +73,15 @@ TEST(PalletizerIk, SolvesTenThousandReachableFlangePoses) {
   const int flange = m.frameId("flange");
   const auto ik = makePalletizerIk(m, flange);
   std::mt19937_64 rng(29);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   Data d(m);
   std::vector<VectorX> sols;
   int tried = 0, crossed = 0, solved = 0, generating = 0, nearest_ok = 0, nearest_tried = 0;
   double worst = 0.0;
   size_t most = 0;
   while (tried < 10000) {
-    VectorX q(4);
-    q << 3.14 * u(rng), 0.9 * u(rng), 0.9 * u(rng), 6.28 * u(rng);
+    VectorX q;
     Transform target;
-    try {
-      target = framePlacement(m, d, q, flange);
-    } catch (const ClosureError&) {
-      continue;  // not an assembled configuration: no target
-    }
+    test::randomPalletizerFlangeTarget(m, d, flange, rng, q, target);
     const bool level = (target.R.col(2) - Vector3::UnitZ()).norm() < 1e-9;
     const int n = ik->solveAll(target, sols);
     if (!level) {

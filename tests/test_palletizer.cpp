@@ -220,20 +220,14 @@ TEST(Palletizer, NumericalIkSolvesReachableFlangePoses) {
   o.max_restarts = 20;
   NumericalIk ik(m, flange, o);
   std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   Data d(m), check(m);
   IkResult r;
   int tried = 0, solved = 0;
   double worst = 0.0;
   while (tried < 10000) {
-    VectorX q(4);
-    q << 3.14 * u(rng), 0.9 * u(rng), 0.9 * u(rng), 6.28 * u(rng);
+    VectorX q;
     Transform target;
-    try {
-      target = framePlacement(m, d, q, flange);
-    } catch (const ClosureError&) {
-      continue;  // not an assembled configuration: no target
-    }
+    test::randomPalletizerFlangeTarget(m, d, flange, rng, q, target);
     ++tried;
     if (!ik.solve(target, VectorX::Zero(4), r)) continue;
     ++solved;

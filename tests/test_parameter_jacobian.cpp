@@ -38,6 +38,21 @@ struct ParameterJacobianCase {
 
 class ParameterJacobian : public ::testing::TestWithParam<ParameterJacobianCase> {};
 
+// The frame's pose in a copy of m whose body-i parameter k (0-2 translation,
+// 3-5 rotation, 6-8 axis; see parameter_jacobian.hpp) is moved by s.
+Transform perturbedPose(const Model& m, Data& d, const VectorX& q, int frame, int i, int k,
+                        double s) {
+  Model mp = m;
+  const Vector3 e = Vector3::Unit(k % 3) * s;
+  if (k < 3)
+    mp.placement[i].p += e;
+  else if (k < 6)
+    mp.placement[i].R = mp.placement[i].R * expSO3(e);
+  else
+    mp.axis[i] += e;
+  return framePlacement(mp, d, q, frame);
+}
+
 TEST_P(ParameterJacobian, MatchesFiniteDifferencesOfPerturbedModels) {
   const ParameterJacobianCase c = GetParam();
   std::mt19937_64 rng(900 + (c.free_flyer ? 1 : 0) + (c.spherical ? 2 : 0));
@@ -55,18 +70,8 @@ TEST_P(ParameterJacobian, MatchesFiniteDifferencesOfPerturbedModels) {
     const double h = 1e-6;
     for (int i = 1; i < m.nbodies; ++i) {
       for (int k = 0; k < 9; ++k) {
-        auto perturbed = [&](double s) {
-          Model mp = m;
-          const Vector3 e = Vector3::Unit(k % 3) * s;
-          if (k < 3)
-            mp.placement[i].p += e;
-          else if (k < 6)
-            mp.placement[i].R = mp.placement[i].R * expSO3(e);
-          else
-            mp.axis[i] += e;
-          return framePlacement(mp, dp, q, frame);
-        };
-        const Vector6 fd = poseRate(perturbed(-h), perturbed(h), 2 * h);
+        const Vector6 fd = poseRate(perturbedPose(m, dp, q, frame, i, k, -h),
+                                    perturbedPose(m, dp, q, frame, i, k, h), 2 * h);
         EXPECT_LT((J.col(9 * (i - 1) + k) - fd).norm(), 1e-7 * (1.0 + fd.norm()))
             << "body " << i << " parameter " << k;
       }
@@ -107,18 +112,8 @@ TEST(ParameterJacobian, ThroughLoopsMatchesFiniteDifferencesOfPerturbedModels) {
       const double h = 1e-6;
       for (int i = 1; i < m.nbodies; ++i) {
         for (int k = 0; k < 9; ++k) {
-          auto perturbed = [&](double s) {
-            Model mp = m;
-            const Vector3 e = Vector3::Unit(k % 3) * s;
-            if (k < 3)
-              mp.placement[i].p += e;
-            else if (k < 6)
-              mp.placement[i].R = mp.placement[i].R * expSO3(e);
-            else
-              mp.axis[i] += e;
-            return framePlacement(mp, dp, q, frame);
-          };
-          const Vector6 fd = poseRate(perturbed(-h), perturbed(h), 2 * h);
+          const Vector6 fd = poseRate(perturbedPose(m, dp, q, frame, i, k, -h),
+                                      perturbedPose(m, dp, q, frame, i, k, h), 2 * h);
           const double err = (J.col(9 * (i - 1) + k) - fd).norm() / (1.0 + fd.norm());
           worst = std::max(worst, err);
           EXPECT_LT(err, 1e-6) << c.path << " body " << m.body_names[i] << " parameter " << k;

@@ -105,4 +105,19 @@ double maxAbsDiff(const MatrixX& a, const MatrixX& b) {
   return (a - b).cwiseAbs().maxCoeff();
 }
 
+void randomPalletizerFlangeTarget(const Model& m, Data& d, int flange, std::mt19937_64& rng,
+                                  VectorX& q, Transform& target) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  q.resize(4);
+  for (;;) {
+    q << 3.14 * u(rng), 0.9 * u(rng), 0.9 * u(rng), 6.28 * u(rng);
+    try {
+      target = framePlacement(m, d, q, flange);
+      return;
+    } catch (const ClosureError&) {
+      // not an assembled configuration: no target; draw again
+    }
+  }
+}
+
 }  // namespace modyn::test

@@ -42,4 +42,10 @@ inline VectorX vec1(double x) {
 // Max absolute entry-wise difference.
 double maxAbsDiff(const MatrixX& a, const MatrixX& b);
 
+// A reachable flange pose of the palletizer (models/palletizer.yaml): the pose
+// of a configuration drawn uniformly within its limits (R1 +-3.14, R2 and R3
+// +-0.9, R5 +-6.28), drawn again while its loops cannot close. Into q, target.
+void randomPalletizerFlangeTarget(const Model& m, Data& d, int flange, std::mt19937_64& rng,
+                                  VectorX& q, Transform& target);
+
 }  // namespace modyn::test
