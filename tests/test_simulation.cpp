@@ -51,31 +51,46 @@ TEST(Simulation, PassiveUr5ConservesEnergyWithRk4) {
 // Ball joints through the same integrator: the q step goes along the body
 // angular velocity (integrate), the quaternions stay unit, and the energy of a
 // passive tree is conserved as the UR5's is.
+// The energy error is the integration's: it falls when the step is halved,
+// and is small against the swing of the potential energy. Quaternions stay
+// unit. It falls about 4 times, not 16: the RK4 stages move a ball joint as
+// q (+) c h v along one rate, which is second order on SO(3) (a
+// Runge-Kutta-Munthe-Kaas correction would restore the fourth); more than 3
+// times is asked.
 TEST(Simulation, PassiveTreeWithSphericalJointsConservesEnergyWithRk4) {
   std::mt19937_64 rng(8);
   auto robot = test::randomTree(rng, {.joints = 5, .spherical = true});
   const Model& m = robot->model();
   Data d(m);
-  Simulator sim(m, Integrator::RK4, 1e-3);
   const VectorX q0 = randomConfiguration(m, rng);
   const VectorX v0 = test::randomVector(rng, m.nv);
-  sim.setState(q0, v0);
   const double E0 = totalEnergy(m, d, q0, v0);
-  double Vmin = potentialEnergy(m, d, q0), Vmax = Vmin, drift = 0.0, norm_error = 0.0;
-  for (int k = 0; k < 2000; ++k) {
-    sim.step();
-    const double V = potentialEnergy(m, d, sim.q());
-    Vmin = std::min(Vmin, V);
-    Vmax = std::max(Vmax, V);
-    drift = std::max(drift, std::abs(totalEnergy(m, d, sim.q(), sim.v()) - E0));
-    for (int b = 1; b < m.nbodies; ++b)
-      if (m.joint_type[b] == JointType::Spherical)
-        norm_error = std::max(norm_error, std::abs(sim.q().segment<4>(m.idx_q[b]).norm() - 1.0));
+  double drift[2] = {0.0, 0.0}, Vmin = potentialEnergy(m, d, q0), Vmax = Vmin, norm_error = 0.0;
+  for (int run = 0; run < 2; ++run) {
+    const double dt = run == 0 ? 1e-3 : 5e-4;
+    Simulator sim(m, Integrator::RK4, dt);
+    sim.setState(q0, v0);
+    for (int k = 0; k < static_cast<int>(std::lround(1.0 / dt)); ++k) {
+      sim.step();
+      const double V = potentialEnergy(m, d, sim.q());
+      Vmin = std::min(Vmin, V);
+      Vmax = std::max(Vmax, V);
+      drift[run] = std::max(drift[run], std::abs(totalEnergy(m, d, sim.q(), sim.v()) - E0));
+      for (int b = 1; b < m.nbodies; ++b)
+        if (m.joint_type[b] == JointType::Spherical)
+          norm_error = std::max(norm_error, std::abs(sim.q().segment<4>(m.idx_q[b]).norm() - 1.0));
+    }
   }
-  std::printf("spherical tree passive RK4 dt=1ms 2s: max |E - E0| = %.3e J, swing %.3e J\n", drift,
-              Vmax - Vmin);
+  std::printf(
+      "spherical tree passive RK4 1 s: max |E - E0| = %.3e J (1 ms), %.3e J (0.5 ms), "
+      "swing %.3e J\n",
+      drift[0], drift[1], Vmax - Vmin);
   EXPECT_GT(Vmax - Vmin, 0.1);  // it moves
-  EXPECT_LT(drift / (Vmax - Vmin), 1e-6);
+  EXPECT_LT(drift[1], drift[0] / 3.0);
+  // A wrong force or inertia shows as an error of the order of the swing; the
+  // integration's at 0.5 ms is 4e-8 (GCC) to 1.3e-6 (clang, other rounding on a
+  // chaotic motion) of it.
+  EXPECT_LT(drift[1] / (Vmax - Vmin), 1e-5);
   EXPECT_LT(norm_error, 1e-14);
 }
 
