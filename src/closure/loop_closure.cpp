@@ -33,14 +33,6 @@ double wrapAngle(double x) {
   return std::remainder(x, 2.0 * M_PI);
 }
 
-// Coefficient of joint j's rate in e . (v_a - v_b); j is on end a's path
-// (side > 0) or end b's.
-double rateCoefficient(const Model& m, const Data& d, int j, int side, const Vector3& pa,
-                       const Vector3& pb, const Vector3& e) {
-  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, 0, pa))
-                  : -e.dot(pointJacobianColumn(m, d, j, 0, pb));
-}
-
 // row += scale * (d q_tree[j] / d q): joint j independent, coupled, or solved
 // by an earlier loop (its row of G_tree is current).
 void addJointRow(const Model& m, Data& d, int j, double scale, Eigen::Index row) {
@@ -220,7 +212,7 @@ void solveAnalyticLoop(const Model& m, Data& d, const LoopClosure& l) {
   const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
   const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
   const Vector3 e = pa - pb;
-  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
+  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, 0, pa, pb, e);
   if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
     throw ClosureError(describeLoop(m, l) +
                            " is singular at this configuration: the dependent joint cannot move "
@@ -231,7 +223,7 @@ void solveAnalyticLoop(const Model& m, Data& d, const LoopClosure& l) {
   for (size_t p = 0; p < l.path.size(); ++p) {
     const int b = l.path[p];
     if (b != l.joint)
-      addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) / cj, row);
+      addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], 0, pa, pb, e) / cj, row);
   }
 }
 
@@ -250,9 +242,9 @@ void analyticLoopAcceleration(const Model& m, Data& d, const LoopClosure& l, Con
   for (size_t p = 0; p < l.path.size(); ++p) {
     const int b = l.path[p];
     if (b != l.joint && m.isDependent(b))
-      rhs += rateCoefficient(m, d, b, l.path_side[p], pa, pb, e) * d.gamma_tree(m.idx_v[b]);
+      rhs += rateCoefficient(m, d, b, l.path_side[p], 0, pa, pb, e) * d.gamma_tree(m.idx_v[b]);
   }
-  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, pa, pb, e);
+  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, 0, pa, pb, e);
   const Eigen::Index row = m.idx_v[l.joint];
   d.gamma_tree(row) = -rhs / cj;
   a_tree(row) = d.G_tree.row(row).dot(a) + d.gamma_tree(row);
@@ -354,7 +346,10 @@ void solveLoopPositionsFor(const Model& m, Data& d, int body) {
   std::fill(d.group_mark.begin(), d.group_mark.end(), 0);
   bool any = false;
   for (int b = body; b > 0; b = m.parent[b])
-    if (m.isDependent(b)) any = d.group_mark[m.group_of[b]] = 1;
+    if (m.isDependent(b)) {
+      d.group_mark[m.group_of[b]] = 1;
+      any = true;
+    }
   // Groups come after those they need: marking from the last one down reaches
   // every prerequisite.
   for (size_t g = m.closure_groups.size(); g-- > 0;)
@@ -377,11 +372,8 @@ void loopConstraintRows(const Model& m, Data& d) {
     row.setZero();
     for (size_t p = 0; p < l.path.size(); ++p) {
       const int b = l.path[p];
-      const bool on_a = l.path_side[p] > 0;
-      for (int c = 0; c < m.nv_joint[b]; ++c) {
-        const double s = n.dot(pointJacobianColumn(m, d, b, c, on_a ? pa : pb));
-        row(m.idx_v[b] + c) = on_a ? s : -s;
-      }
+      for (int c = 0; c < m.nv_joint[b]; ++c)
+        row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, n);
     }
   }
   forEachDependentColumn(m, [&](Eigen::Index j, int v) { d.K_dep.col(j) = d.K_loops.col(v); });

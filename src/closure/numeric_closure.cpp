@@ -22,6 +22,12 @@
 
 namespace modyn::detail {
 
+std::string threeDigits(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
 namespace {
 
 std::string describeGroup(const Model& m, const ClosureGroup& g) {
@@ -32,12 +38,6 @@ std::string describeGroup(const Model& m, const ClosureGroup& g) {
   return std::string(g.nloops > 1 ? "loops closed by connecting rods "
                                   : "loop closed by connecting rod ") +
          rods + " (dependent joint" + (g.bodies.size() > 1 ? "s " : " ") + joints + ")";
-}
-
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
 }
 
 // Residuals into closure.phi and constraint rows into closure.K at the
@@ -51,7 +51,7 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
     const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
     composeSupport(m, d, l.body_b);  // leaves end a's side below the lca as it was
     const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
-    const Vector3 e = pa - pb;
+    const Vector3 e = pa - pb, n = e / l.length;
     const double phi = (e.squaredNorm() - l.length * l.length) / (2.0 * l.length);
     d.closure.phi(k) = phi;
     worst = std::max(worst, std::abs(phi));
@@ -59,11 +59,8 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
     row.setZero();
     for (size_t p = 0; p < l.path.size(); ++p) {
       const int b = l.path[p];
-      const bool on_a = l.path_side[p] > 0;
-      for (int c = 0; c < m.nv_joint[b]; ++c) {
-        const double s = e.dot(pointJacobianColumn(m, d, b, c, on_a ? pa : pb)) / l.length;
-        row(m.idx_v[b] + c) = on_a ? s : -s;
-      }
+      for (int c = 0; c < m.nv_joint[b]; ++c)
+        row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, n);
     }
   }
   return worst;
@@ -112,8 +109,8 @@ void throwClosureFailure(const Model& m, const ClosureOutcome& r) {
   const std::string& rod = m.loops[m.closure_groups[r.group].first_loop].rod;
   switch (r.status) {
     case ClosureStatus::NoConvergence:
-      throw ClosureError(what + " did not close: residual " + number(r.residual) + " m after " +
-                             std::to_string(r.iterations) + " Newton iterations",
+      throw ClosureError(what + " did not close: residual " + threeDigits(r.residual) +
+                             " m after " + std::to_string(r.iterations) + " Newton iterations",
                          ElementKind::Rod, rod);
     case ClosureStatus::Singular:
       throw ClosureError(what +
@@ -221,16 +218,14 @@ void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVec
     endPointMotion(d, l.body_b, l.point_b, pb, vb, ab);
     supportMotions(m, d, l.body_a);  // end b's side below the lca is left as it was
     endPointMotion(d, l.body_a, l.point_a, pa, va, aa);
-    const Vector3 e = pa - pb, de = va - vb;
+    const Vector3 e = pa - pb, de = va - vb, n = e / l.length;
     double rhs = (de.squaredNorm() + e.dot(aa - ab)) / l.length;
     for (size_t p = 0; p < l.path.size(); ++p) {
       const int b = l.path[p];
       if (m.group_of[b] < 0 || m.group_of[b] == group) continue;  // gamma is 0 off dependents
-      const bool on_a = l.path_side[p] > 0;
-      for (int c = 0; c < m.nv_joint[b]; ++c) {
-        const double s = e.dot(pointJacobianColumn(m, d, b, c, on_a ? pa : pb)) / l.length;
-        rhs += (on_a ? s : -s) * d.gamma_tree(m.idx_v[b] + c);
-      }
+      for (int c = 0; c < m.nv_joint[b]; ++c)
+        rhs +=
+            rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, n) * d.gamma_tree(m.idx_v[b] + c);
     }
     d.closure.phi(k) = -rhs;
   }

@@ -4,10 +4,14 @@
 // dependent joints' coordinates (any joint kind) given every joint solved
 // before (see numeric_closure.cpp).
 #include <cstdint>
+#include <string>
 
 #include "modyn/compile/data.hpp"
 
 namespace modyn::detail {
+
+// x with three significant digits, for messages.
+std::string threeDigits(double x);
 
 // data.closure.dq = q - q_ref over the independent joints (from data.q_tree):
 // the predictor's step. Once per configuration, before the groups are solved.

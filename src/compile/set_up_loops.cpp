@@ -9,7 +9,6 @@
 // closure's first reference.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "closure/loop_closure.hpp"
@@ -30,18 +29,12 @@ constexpr int kAssemblyIterations = 200;
 // this the pivot ratio of a numeric group's Jacobian: a warning.
 constexpr double kNearSingular = 1e-3;
 
-std::string fixed3(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
-
 // "(at the initial configuration, all joints at 0)" or the joints given.
 std::string whereAssembled(const Model& model, const std::vector<PendingAssembly>& assembly) {
   if (assembly.empty()) return " (at the initial configuration, all joints at 0)";
   std::string s;
   for (const PendingAssembly& a : assembly)
-    s += (s.empty() ? "'" : ", '") + model.joint_names[a.body] + "' " + fixed3(a.value);
+    s += (s.empty() ? "'" : ", '") + model.joint_names[a.body] + "' " + threeDigits(a.value);
   return " (at the assembly configuration: " + s + ", the other joints at 0)";
 }
 
@@ -70,8 +63,8 @@ void chooseBranch(Model& model, Data& data, LoopClosure& l, const std::string& w
     model.warnings.push_back("loop closed by connecting rod '" + l.rod + "' (dependent joint '" +
                              model.joint_names[l.joint] + "') is at or near a singular " +
                              "configuration where it is closed" + where +
-                             ": its two branches meet there (the other root is " + fixed3(gap) +
-                             (revolute ? " rad" : " m") + " away)" + advice);
+                             ": its two branches meet there (the other root is " +
+                             threeDigits(gap) + (revolute ? " rad" : " m") + " away)" + advice);
   setLoopJoint(model, data, l, l.branch > 0 ? root : other);
 }
 
@@ -196,7 +189,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
         rods += (rods.empty() ? "'" : ", '") + model.loops[k].rod + "'";
       model.warnings.push_back("the loops closed by connecting rods " + rods +
                                " are at or near a singular configuration where they are closed" +
-                               where + " (pivot ratio of their Jacobian " + fixed3(ratio) +
+                               where + " (pivot ratio of their Jacobian " + threeDigits(ratio) +
                                "): branches meet there" + advice);
     }
   }
