@@ -208,7 +208,16 @@ PYBIND11_MODULE(modyn, m) {
         return VectorX(rodForces(model, dataFor(model, d), q, v, a));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
-      "axial force of each connecting rod (model loops order), N, tension positive");
+      "per element (model loops order): a connecting rod's axial force, N, tension positive; a "
+      "cut joint's force magnitude");
+  m.def(
+      "constraint_forces",
+      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
+        return VectorX(constraintForces(model, dataFor(model, d), q, v, a));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
+      "per constraint: a rod's tension; a spherical cut's force on its frame_a2 end (world, 3 "
+      "entries), N");
   m.def(
       "crba",
       [](const Model& model, PyData& d, const VectorX& q) {

@@ -30,6 +30,8 @@ const char* toString(ElementKind kind) {
       return "frame";
     case ElementKind::Rod:
       return "connecting rod";
+    case ElementKind::CutJoint:
+      return "cut joint";
     case ElementKind::Spring:
       return "spring";
     case ElementKind::Load:

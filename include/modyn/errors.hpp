@@ -9,7 +9,19 @@ namespace modyn {
 class Component;
 
 // What an error is about.
-enum class ElementKind { None, Base, Joint, Link, Body, Frame, Rod, Spring, Load, Assembly };
+enum class ElementKind {
+  None,
+  Base,
+  Joint,
+  Link,
+  Body,
+  Frame,
+  Rod,
+  CutJoint,
+  Spring,
+  Load,
+  Assembly
+};
 const char* toString(ElementKind kind);
 
 class Error : public std::runtime_error {

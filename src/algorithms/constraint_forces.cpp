@@ -1,12 +1,16 @@
-// Forces in the connecting rods. With the rods' forces F along n = (p_a -
-// p_b) / L (compression positive: +F n on end a, -F n on end b), the tree's
-// equations of motion are M a + h = tau_joint + K^T F, K the rods' constraint
-// rows e . (J_a - J_b) / L over the tree rates. RNEA over the tree gives the
-// left side (with the joints' own springs and friction moved to it), and the
-// dependent joints are passive (tau_joint = 0 there), so the dependent
-// columns give K_dep^T F = tau_tree,dep: one square solve.
+// Forces in the loop-closing elements. With multipliers F along the
+// constraints' directions dir (constraint_rows.hpp: +F dir on end a, -F dir on
+// end b), the tree's equations of motion are M a + h = tau_joint + K^T F, K
+// the constraint rows dir . (J_a - J_b) over the tree rates. RNEA over the
+// tree gives the left side (with the joints' own springs and friction moved
+// to it), and the dependent joints are passive (tau_joint = 0 there), so the
+// dependent columns give K_dep^T F = tau_tree,dep: one square solve. -F is
+// what each constraint transmits to end b: a rod's tension (dir = (p_a -
+// p_b) / L), a spherical cut's force components (dir = the world axes).
+#include <string>
 #include "closure/loop_closure.hpp"
 #include "modyn/algorithms/dynamics.hpp"
+
 #include "modyn/errors.hpp"
 
 namespace modyn {
@@ -21,28 +25,51 @@ const VectorX& rodForcesFromTree(const Model& model, Data& data) {
   detail::forEachDependentColumn(
       model, [&](Eigen::Index j, int v) { data.tau_dep(j) = data.tau_tree(v); });
   data.lu_loops.compute(data.K_dep.transpose());
-  data.rod_force = data.lu_loops.solve(data.tau_dep);
-  data.rod_force *= -1.0;  // tension positive
+  data.constraint_force = data.lu_loops.solve(data.tau_dep);
+  data.constraint_force *= -1.0;
+  for (size_t k = 0; k < model.loops.size(); ++k) {
+    const LoopClosure& l = model.loops[k];
+    data.rod_force(static_cast<Eigen::Index>(k)) =
+        l.kind == ConstraintKind::Distance ? data.constraint_force(l.row)
+                                           : data.constraint_force.segment<3>(l.row).norm();
+  }
   return data.rod_force;
 }
 
-void needLoops(const Model& model) {
+void needLoops(const Model& model, const char* who) {
   if (model.loops.empty())
-    throw ArgumentError("rodForces: model '" + model.name + "' has no connecting rod");
+    throw ArgumentError(std::string(who) + ": model '" + model.name +
+                        "' has no connecting rod or cut joint");
 }
 
 }  // namespace
 
+const VectorX& constraintForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                ConstVectorRef a) {
+  needLoops(model, "constraintForces");
+  rnea(model, data, q, v, a);
+  rodForcesFromTree(model, data);
+  return data.constraint_force;
+}
+
+const VectorX& constraintForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                ConstVectorRef a, const BodyForces& fext) {
+  needLoops(model, "constraintForces");
+  rnea(model, data, q, v, a, fext);
+  rodForcesFromTree(model, data);
+  return data.constraint_force;
+}
+
 const VectorX& rodForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                          ConstVectorRef a) {
-  needLoops(model);
+  needLoops(model, "rodForces");
   rnea(model, data, q, v, a);
   return rodForcesFromTree(model, data);
 }
 
 const VectorX& rodForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                          ConstVectorRef a, const BodyForces& fext) {
-  needLoops(model);
+  needLoops(model, "rodForces");
   rnea(model, data, q, v, a, fext);
   return rodForcesFromTree(model, data);
 }

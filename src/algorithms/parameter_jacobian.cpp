@@ -2,6 +2,7 @@
 // the whole subtree of i rigidly: a translation of the joint frame, a rotation
 // about its origin, or (axis) a change of the joint motion X_J(q) itself.
 #include "modyn/algorithms/parameter_jacobian.hpp"
+#include "closure/constraint_rows.hpp"
 #include "closure/loop_closure.hpp"
 #include "closure/tree_coordinates.hpp"
 #include "compile/model_joints.hpp"
@@ -71,20 +72,22 @@ void addLoopTerms(const Model& model, Data& data, ConstVectorRef q, int frame) {
   detail::loopConstraintRows(model, data);  // the poses of forwardKinematics(q)
   data.lu_loops.compute(data.K_dep);
   data.Phi_param.setZero();
-  for (size_t k = 0; k < model.loops.size(); ++k) {
-    const LoopClosure& l = model.loops[k];
+  for (const LoopClosure& l : model.loops) {
     const Vector3 pa = data.oMi[l.body_a].act(l.point_a), pb = data.oMi[l.body_b].act(l.point_b);
-    const Vector3 n = (pa - pb) / l.length;
+    const detail::ElementRows r = detail::elementRows(l, pa, pb);
     for (int side = 0; side < 2; ++side) {
       const int end = side == 0 ? l.body_a : l.body_b;
       const Vector3& p = side == 0 ? pa : pb;
       const double sign = side == 0 ? 1.0 : -1.0;
       for (int i = end; i > 0; i = model.parent[i])
-        for (int kind = 0; kind < 3; ++kind)
-          data.Phi_param.block<1, 3>(static_cast<Eigen::Index>(k), 9 * (i - 1) + 3 * kind) +=
-              sign * n.transpose() *
+        for (int kind = 0; kind < 3; ++kind) {
+          const Eigen::Matrix3d dp =
               pointSensitivity(model, data, q, end, p, i, static_cast<KinematicParameter>(kind))
                   .topRows<3>();
+          for (int c = 0; c < r.n; ++c)
+            data.Phi_param.block<1, 3>(l.row + c, 9 * (i - 1) + 3 * kind) +=
+                sign * r.dir[c].transpose() * dp;
+        }
     }
   }
   data.dq_param = data.lu_loops.solve(data.Phi_param);

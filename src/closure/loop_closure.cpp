@@ -15,6 +15,7 @@
 #include <cmath>
 #include <string>
 
+#include "closure/constraint_rows.hpp"
 #include "closure/loop_geometry.hpp"
 #include "closure/numeric_closure.hpp"
 #include "joint/joint_configuration.hpp"
@@ -364,16 +365,17 @@ void solveLoopPositionsFor(const Model& m, Data& d, int body) {
 }
 
 void loopConstraintRows(const Model& m, Data& d) {
-  for (size_t k = 0; k < m.loops.size(); ++k) {
-    const LoopClosure& l = m.loops[k];
+  for (const LoopClosure& l : m.loops) {
     const Vector3 pa = d.oMi[l.body_a].act(l.point_a), pb = d.oMi[l.body_b].act(l.point_b);
-    const Vector3 n = (pa - pb) / l.length;
-    auto row = d.K_loops.row(static_cast<Eigen::Index>(k));
-    row.setZero();
-    for (size_t p = 0; p < l.path.size(); ++p) {
-      const int b = l.path[p];
-      for (int c = 0; c < m.nv_joint[b]; ++c)
-        row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, n);
+    const ElementRows r = elementRows(l, pa, pb);
+    for (int i = 0; i < r.n; ++i) {
+      auto row = d.K_loops.row(l.row + i);
+      row.setZero();
+      for (size_t p = 0; p < l.path.size(); ++p) {
+        const int b = l.path[p];
+        for (int c = 0; c < m.nv_joint[b]; ++c)
+          row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.dir[i]);
+      }
     }
   }
   forEachDependentColumn(m, [&](Eigen::Index j, int v) { d.K_dep.col(j) = d.K_loops.col(v); });

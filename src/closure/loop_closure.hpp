@@ -30,9 +30,9 @@ void solveLoopPositions(const Model& m, Data& d);
 // joints on its support, and the groups those need): the other dependent
 // entries of data.q_tree and rows of data.G_tree are left as they were.
 void solveLoopPositionsFor(const Model& m, Data& d, int body);
-// Every rod's constraint row over the tree rates, n . (J_a - J_b) with n the
-// unit vector from end b to end a, at the poses in data.oMi (all bodies),
-// into data.K_loops; its columns of the dependent coordinates, group by group
+// Every element's constraint rows over the tree rates (constraint_rows.hpp),
+// at the poses in data.oMi (all bodies), into data.K_loops (Model::closure_rows
+// rows, LoopClosure::row first); its columns of the dependent coordinates, group by group
 // (see dependentColumn), into data.K_dep.
 void loopConstraintRows(const Model& m, Data& d);
 // The tree velocity index of each column of data.K_dep, in order: calls

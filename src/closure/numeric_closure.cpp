@@ -1,13 +1,12 @@
 // Numeric closure of a block of loops. Unknowns: the velocity coordinates of
-// the block's dependent joints (n of them, as many as its rods). Residual of
-// rod k, scaled to metres: phi_k = (|e|^2 - L^2) / (2 L), e = p_a - p_b; its
-// row of the constraint Jacobian over the tree rates, K_k = e . (J_a - J_b) / L
-// (J: the end points' world velocities per rate). Newton's method on the
+// the block's dependent joints (n of them, as many as its constraints).
+// Residuals and constraint rows of each element (in metres) as in
+// constraint_rows.hpp. Newton's method on the
 // block's own columns K_d, stepping each joint along its own integrate (a
 // quaternion stays unit), with at most four halvings of a step that does not
 // reduce |phi|. Once |phi| <= 1e-10 scale, one more step takes it to rounding.
 // Then K_d G_dep = -K_rest G_rest gives the block's rows of G, and at the
-// accelerations K_d gamma = -(|de|^2 + e . (acc_a - acc_b)) / L - K_rest gamma_rest.
+// accelerations K_d gamma = -(dir . (acc_a - acc_b) + velocity term) - K_rest gamma_rest.
 // The start is a function of q and the reference (data.closure.q_ref): the
 // reference's dependent values moved by G_ref (q - q_ref).
 #include "closure/numeric_closure.hpp"
@@ -16,6 +15,7 @@
 #include <cstdio>
 #include <string>
 
+#include "closure/constraint_rows.hpp"
 #include "closure/loop_geometry.hpp"
 #include "joint/joint_configuration.hpp"
 #include "modyn/errors.hpp"
@@ -28,17 +28,16 @@ std::string threeDigits(double x) {
   return buf;
 }
 
-namespace {
-
 std::string describeGroup(const Model& m, const ClosureGroup& g) {
-  std::string rods, joints;
+  std::string elements, joints;
   for (int k = g.first_loop; k < g.first_loop + g.nloops; ++k)
-    rods += (rods.empty() ? "'" : ", '") + m.loops[k].rod + "'";
+    elements += (elements.empty() ? "" : ", ") + describeElement(m.loops[k]);
   for (int b : g.bodies) joints += (joints.empty() ? "'" : ", '") + m.joint_names[b] + "'";
-  return std::string(g.nloops > 1 ? "loops closed by connecting rods "
-                                  : "loop closed by connecting rod ") +
-         rods + " (dependent joint" + (g.bodies.size() > 1 ? "s " : " ") + joints + ")";
+  return std::string(g.nloops > 1 ? "loops closed by " : "loop closed by ") + elements +
+         " (dependent joint" + (g.bodies.size() > 1 ? "s " : " ") + joints + ")";
 }
+
+namespace {
 
 // Residuals into closure.phi and constraint rows into closure.K at the
 // group's coordinates in data.q_tree; returns max |phi|.
@@ -51,16 +50,18 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
     const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
     composeSupport(m, d, l.body_b);  // leaves end a's side below the lca as it was
     const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
-    const Vector3 e = pa - pb, n = e / l.length;
-    const double phi = (e.squaredNorm() - l.length * l.length) / (2.0 * l.length);
-    d.closure.phi(k) = phi;
-    worst = std::max(worst, std::abs(phi));
-    auto row = d.closure.K.row(k);
-    row.setZero();
-    for (size_t p = 0; p < l.path.size(); ++p) {
-      const int b = l.path[p];
-      for (int c = 0; c < m.nv_joint[b]; ++c)
-        row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, n);
+    const ElementRows r = elementRows(l, pa, pb);
+    for (int i = 0; i < r.n; ++i) {
+      const Eigen::Index k_row = l.row - g.row + i;
+      d.closure.phi(k_row) = r.phi[i];
+      worst = std::max(worst, std::abs(r.phi[i]));
+      auto row = d.closure.K.row(k_row);
+      row.setZero();
+      for (size_t p = 0; p < l.path.size(); ++p) {
+        const int b = l.path[p];
+        for (int c = 0; c < m.nv_joint[b]; ++c)
+          row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.dir[i]);
+      }
     }
   }
   return worst;
@@ -106,28 +107,31 @@ void closurePredictorStep(const Model& m, Data& d) {
 
 void throwClosureFailure(const Model& m, const ClosureOutcome& r) {
   const std::string what = describeGroup(m, m.closure_groups[r.group]);
-  const std::string& rod = m.loops[m.closure_groups[r.group].first_loop].rod;
+  const LoopClosure& first = m.loops[m.closure_groups[r.group].first_loop];
+  const std::string& rod = first.rod;
+  const ElementKind kind = elementKind(first);
   switch (r.status) {
     case ClosureStatus::NoConvergence:
       throw ClosureError(what + " did not close: residual " + threeDigits(r.residual) +
                              " m after " + std::to_string(r.iterations) + " Newton iterations",
-                         ElementKind::Rod, rod);
+                         kind, rod);
     case ClosureStatus::Singular:
       throw ClosureError(what +
                              " is singular at this configuration: its dependent joints cannot move "
-                             "the rods' ends along every rod, so their rates are not determined",
-                         ElementKind::Rod, rod);
+                             "the loop ends along every constraint, so their rates are not "
+                             "determined",
+                         kind, rod);
     case ClosureStatus::BranchChanged:
       throw ClosureError(
           what +
               " closes here only on another branch than the model's: the way from the "
               "reference configuration passes a singular configuration, where two "
               "branches meet",
-          ElementKind::Rod, rod);
+          kind, rod);
     case ClosureStatus::Ok:
       break;
   }
-  throw ClosureError(what + ": closure failed", ElementKind::Rod, rod);  // not reached
+  throw ClosureError(what + ": closure failed", kind, rod);  // not reached
 }
 
 ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_iterations) {
@@ -157,6 +161,12 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
     factor(m, d, group);
     d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi.head(n));
     d.closure.step.head(n) *= -1.0;
+    if (!d.closure.step.head(n).allFinite()) {  // K_d singular here: no step to take
+      out.status = ClosureStatus::NoConvergence;
+      out.residual = residual;
+      d.closure.iterations += out.iterations;
+      return out;
+    }
     saveGroup(m, d, g);
     applyStep(m, d, g, 1.0);
     double next = evaluate(m, d, g);
@@ -191,12 +201,13 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
   }
   auto rhs = d.closure.rhs.topRows(n);
   rhs.setZero();
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < g.nloops; ++k) {
     const LoopClosure& l = m.loops[g.first_loop + k];
-    for (const int b : l.path)
-      if (m.group_of[b] != group)
-        for (int c = 0; c < m.nv_joint[b]; ++c)
-          rhs.row(k) -= d.closure.K(k, m.idx_v[b] + c) * d.G_tree.row(m.idx_v[b] + c);
+    for (int i = l.row - g.row; i < l.row - g.row + l.rows; ++i)
+      for (const int b : l.path)
+        if (m.group_of[b] != group)
+          for (int c = 0; c < m.nv_joint[b]; ++c)
+            rhs.row(i) -= d.closure.K(i, m.idx_v[b] + c) * d.G_tree.row(m.idx_v[b] + c);
   }
   d.closure.G_dep.topRows(n) = lu.solve(rhs);
   for (size_t i = 0; i < g.bodies.size(); ++i) {
@@ -211,23 +222,25 @@ void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVec
                                     VectorX& a_tree) {
   const ClosureGroup& g = m.closure_groups[group];
   const int n = g.ndofs;
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < g.nloops; ++k) {
     const LoopClosure& l = m.loops[g.first_loop + k];
     Vector3 pa, va, aa, pb, vb, ab;
     supportMotions(m, d, l.body_b);
     endPointMotion(d, l.body_b, l.point_b, pb, vb, ab);
     supportMotions(m, d, l.body_a);  // end b's side below the lca is left as it was
     endPointMotion(d, l.body_a, l.point_a, pa, va, aa);
-    const Vector3 e = pa - pb, de = va - vb, n = e / l.length;
-    double rhs = (de.squaredNorm() + e.dot(aa - ab)) / l.length;
-    for (size_t p = 0; p < l.path.size(); ++p) {
-      const int b = l.path[p];
-      if (m.group_of[b] < 0 || m.group_of[b] == group) continue;  // gamma is 0 off dependents
-      for (int c = 0; c < m.nv_joint[b]; ++c)
-        rhs +=
-            rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, n) * d.gamma_tree(m.idx_v[b] + c);
+    const ElementRows r = elementRows(l, pa, pb);
+    for (int i = 0; i < r.n; ++i) {
+      double rhs = r.dir[i].dot(aa - ab) + elementVelocityTerm(l, va - vb);
+      for (size_t p = 0; p < l.path.size(); ++p) {
+        const int b = l.path[p];
+        if (m.group_of[b] < 0 || m.group_of[b] == group) continue;  // gamma is 0 off dependents
+        for (int c = 0; c < m.nv_joint[b]; ++c)
+          rhs += rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.dir[i]) *
+                 d.gamma_tree(m.idx_v[b] + c);
+      }
+      d.closure.phi(l.row - g.row + i) = -rhs;
     }
-    d.closure.phi(k) = -rhs;
   }
   d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi.head(n));
   for (size_t i = 0; i < g.bodies.size(); ++i) {

@@ -12,6 +12,8 @@ namespace modyn::detail {
 
 // x with three significant digits, for messages.
 std::string threeDigits(double x);
+// "loop closed by connecting rod 'r' (dependent joint 'j')", for messages.
+std::string describeGroup(const Model& m, const ClosureGroup& g);
 
 // data.closure.dq = q - q_ref over the independent joints (from data.q_tree):
 // the predictor's step. Once per configuration, before the groups are solved.

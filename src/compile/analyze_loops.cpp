@@ -1,11 +1,13 @@
-// Loops closed by connecting rods: for each rod, the bodies of its loop (the
-// tree paths from its two ends up to their lowest common ancestor); a matching
-// of the rods' constraints to the coordinates of the DEPENDENT joints on their
-// loops (augmenting paths); and an order of solution: the strongly connected
-// components of "this loop contains a coordinate that loop is matched to" are
-// the blocks solved together, each after the blocks it needs. A block of one
-// rod matched to a revolute or prismatic joint, with one-coordinate joints
-// only on its loop, is solved in closed form; the others numerically.
+// Loops closed by connecting rods and cut joints (elements): for each, the
+// bodies of its loop (the tree paths from its two ends up to their lowest
+// common ancestor); a matching of the elements' constraints (one per rod,
+// three per spherical cut) to the coordinates of the DEPENDENT joints on
+// their loops (augmenting paths); and an order of solution: the strongly
+// connected components of "this loop contains a coordinate matched to a
+// constraint of that loop" are the blocks solved together, each after the
+// blocks it needs. A block of one rod matched to a revolute or prismatic
+// joint, with one-coordinate joints only on its loop, is solved in closed
+// form; the others numerically.
 #include <algorithm>
 #include <functional>
 #include <string>
@@ -41,6 +43,14 @@ std::string names(const Model& m, const std::vector<int>& bodies) {
 
 }  // namespace
 
+int rowsOf(ConstraintKind kind) {
+  return kind == ConstraintKind::Distance ? 1 : 3;
+}
+
+ElementKind kindOf(const PendingRod& rod) {
+  return rod.kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;
+}
+
 void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
                   const std::vector<int>& dependent, ClosureMethod method,
                   std::vector<PendingLoop>& loops, std::vector<PendingGroup>& groups) {
@@ -60,10 +70,11 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
   for (int r = 0; r < nr; ++r) {
     const PendingRod& rod = rods[r];
     if (rod.body_a == rod.body_b)
-      throw ModelError(
-          rod.what + ": both ends are on the same rigid body '" + model.body_names[rod.body_a] +
-              "'; a connecting rod must tie two bodies that move relative to each other",
-          ElementKind::Rod, rod.name);
+      throw ModelError(rod.what + ": both ends are on the same rigid body '" +
+                           model.body_names[rod.body_a] + "'; a " +
+                           (rod.kind == ConstraintKind::Distance ? "connecting rod" : "cut joint") +
+                           " must tie two bodies that move relative to each other",
+                       kindOf(rod), rod.name);
     paths[r] = loopPath(model, rod.body_a, rod.body_b, lcas[r]);
     for (int b : paths[r])
       if (is_dep[b])
@@ -73,7 +84,7 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
       throw ModelError(rod.what + " closes a loop with no DEPENDENT joint (its joints: " +
                            names(model, paths[r]) +
                            "); make one of them DEPENDENT, it is solved from the loop",
-                       ElementKind::Rod, rod.name);
+                       kindOf(rod), rod.name);
   }
   for (int b : dependent) {
     bool on_loop = false;
@@ -82,37 +93,47 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     if (!on_loop)
       throw ModelError(
           "joint '" + model.joint_names[b] +
-              "' is DEPENDENT but lies on no loop closed by a connecting rod; dependent joints are "
-              "solved by loop closures",
+              "' is DEPENDENT but lies on no loop closed by a connecting rod or a cut joint; "
+              "dependent joints are solved by loop closures",
           ElementKind::Joint, model.joint_names[b]);
   }
-  if (nd != nr)
+  // The constraints: element of each, and each element's first.
+  std::vector<int> row_element, first_row(nr);
+  for (int r = 0; r < nr; ++r) {
+    first_row[r] = static_cast<int>(row_element.size());
+    for (int k = 0; k < rowsOf(rods[r].kind); ++k) row_element.push_back(r);
+  }
+  const int nrows = static_cast<int>(row_element.size());
+  if (nd != nrows)
     throw ModelError(
         "the model has " + std::to_string(nd) + " dependent coordinate(s) (DEPENDENT joints " +
-            names(model, dependent) + ") but " + std::to_string(nr) +
-            " loop constraint(s) (each connecting rod keeps one distance); the loops determine "
-            "the dependent coordinates only when there are as many of each",
-        dependent.empty() ? ElementKind::Rod : ElementKind::Joint,
+            names(model, dependent) + ") but " + std::to_string(nrows) +
+            " loop constraint(s) (each connecting rod keeps one distance, each spherical cut "
+            "joint three coordinates of a point); the loops determine the dependent "
+            "coordinates only when there are as many of each",
+        dependent.empty() ? kindOf(rods.front()) : ElementKind::Joint,
         dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
 
-  // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting paths).
-  std::vector<int> rod_of(nd, -1), dof_of(nr, -1);
+  // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting
+  // paths); a constraint's candidates are its element's.
+  std::vector<int> row_of(nd, -1), dof_of(nrows, -1);
   std::vector<char> seen;
-  std::function<bool(int)> augment = [&](int r) -> bool {
-    for (int c : candidates[r]) {
+  std::function<bool(int)> augment = [&](int row) -> bool {
+    for (int c : candidates[row_element[row]]) {
       if (seen[c]) continue;
       seen[c] = 1;
-      if (rod_of[c] < 0 || augment(rod_of[c])) {
-        rod_of[c] = r;
-        dof_of[r] = c;
+      if (row_of[c] < 0 || augment(row_of[c])) {
+        row_of[c] = row;
+        dof_of[row] = c;
         return true;
       }
     }
     return false;
   };
-  for (int r = 0; r < nr; ++r) {
+  for (int row = 0; row < nrows; ++row) {
     seen.assign(nd, 0);
-    if (!augment(r))
+    const int r = row_element[row];
+    if (!augment(row))
       throw ModelError(
           rods[r].what + ": no dependent coordinate is left for its loop (the coordinates of " +
               names(model,
@@ -124,14 +145,15 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
                     }()) +
               " are all determined by other loops); every constraint needs a coordinate of its "
               "own",
-          ElementKind::Rod, rods[r].name);
+          kindOf(rods[r]), rods[r].name);
   }
 
-  // Rod r needs rod s when r's loop contains a coordinate matched to s.
+  // Element r needs element s when r's loop contains a coordinate matched to
+  // a constraint of s.
   std::vector<std::vector<int>> needs(nr);
   for (int r = 0; r < nr; ++r)
     for (int c : candidates[r])
-      if (rod_of[c] != r) needs[r].push_back(rod_of[c]);
+      if (row_element[row_of[c]] != r) needs[r].push_back(row_element[row_of[c]]);
   // Tarjan's SCC; components come out in reverse topological order of `needs`
   // edges, i.e. a rod's prerequisites first.
   std::vector<int> index(nr, -1), low(nr, 0), stack;
@@ -174,11 +196,13 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     for (int r : component) {
       PendingLoop l;
       l.rod = r;
-      l.joint = dof_body[dof_of[r]];
+      l.joint = dof_body[dof_of[first_row[r]]];
       l.lca = lcas[r];
       l.path = paths[r];
-      if (std::find(g.bodies.begin(), g.bodies.end(), l.joint) == g.bodies.end())
-        g.bodies.push_back(l.joint);
+      for (int k = 0; k < rowsOf(rods[r].kind); ++k) {
+        const int b = dof_body[dof_of[first_row[r] + k]];
+        if (std::find(g.bodies.begin(), g.bodies.end(), b) == g.bodies.end()) g.bodies.push_back(b);
+      }
       loops.push_back(std::move(l));
     }
     std::sort(g.bodies.begin(), g.bodies.end());
@@ -186,7 +210,8 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     // joints on the loop (the closed form's rates assume them).
     const PendingLoop& l = loops[g.first];
     const JointType t = model.joint_type[l.joint];
-    g.analytic = method == ClosureMethod::Auto && g.n == 1 && (isRevolute(t) || isPrismatic(t));
+    g.analytic = method == ClosureMethod::Auto && g.n == 1 &&
+                 rods[l.rod].kind == ConstraintKind::Distance && (isRevolute(t) || isPrismatic(t));
     for (int b : l.path) g.analytic = g.analytic && nvOf(model.joint_type[b]) == 1;
     groups.push_back(std::move(g));
   }

@@ -246,22 +246,34 @@ class TreeBuilder {
                   ": length must be finite (<= 0: taken from the initial configuration) "
                   "and mass finite and >= 0",
               c);
-        auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
-        if (fresh)
-          rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(),
-                                     Vector3::Zero(), rod.length(), rod.mass()});
-        PendingRod& r = rods_[it->second];
-        (&in == &rod.frame_a1 ? r.body_a : r.body_b) = body;
-        (&in == &rod.frame_a1 ? r.point_a : r.point_b) = bodyTin.p;
-        if (!c.name().empty())
-          addNamedFrame(c.fullName() + (&in == &rod.frame_a1 ? ".frame_a1" : ".frame_a2"), body,
-                        bodyTin, FrameKind::Other);
+        addLoopEnd(c, ConstraintKind::Distance, rod.length(), rod.mass(), &in == &rod.frame_a1,
+                   body, bodyTin);
+        break;
+      }
+      case ComponentKind::CutJoint: {
+        auto& cut = static_cast<CutJoint&>(c);
+        addLoopEnd(c, ConstraintKind::Spherical, 0.0, 0.0, &in == &cut.frame_a1, body, bodyTin);
         break;
       }
       case ComponentKind::Base:
       case ComponentKind::Assembly:
         throw ModelError(c.describe() + " cannot be a child of another component", c);
     }
+  }
+
+  // One end of a loop-closing element (the first end seen creates its record).
+  void addLoopEnd(Component& c, ConstraintKind kind, double length, double mass, bool end_a,
+                  int body, const Transform& bodyTin) {
+    auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
+    if (fresh)
+      rods_.push_back(PendingRod{c.describe(), c.fullName(), kind, -1, -1, Vector3::Zero(),
+                                 Vector3::Zero(), length, mass});
+    PendingRod& r = rods_[it->second];
+    (end_a ? r.body_a : r.body_b) = body;
+    (end_a ? r.point_a : r.point_b) = bodyTin.p;
+    if (!c.name().empty())
+      addNamedFrame(c.fullName() + (end_a ? ".frame_a1" : ".frame_a2"), body, bodyTin,
+                    FrameKind::Other);
   }
 
   int addBody(Component& c, int parent, const Transform& placement, JointType type,
@@ -389,11 +401,11 @@ class TreeBuilder {
   for (size_t i = pos[c]; i < chain.size(); ++i)
     path.append("'").append(chain[i]->fullName()).append("' <- ");
   path.append("'").append(c->fullName()).append("'");
-  throw ModelError(
-      "kinematic cycle " + path +
-          " is not closed by a connecting rod; a component's frame_a must lead back to the "
-          "base",
-      *c);
+  throw ModelError("kinematic cycle " + path +
+                       " is not closed by a connecting rod or a cut joint; a component's frame_a "
+                       "must lead back to the "
+                       "base",
+                   *c);
 }
 
 }  // namespace

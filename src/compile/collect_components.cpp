@@ -51,11 +51,12 @@ std::vector<Component*> collectComponents(Base& base, const CompileOptions& opti
   for (Component* c : order)
     for (Connector* k : c->connectors())
       if (k->side() == ConnectorSide::A && k->peers().size() > 1)
-        throw ModelError(
-            c->describe() + ": " + k->name() + " is connected to " +
-                std::to_string(k->peers().size()) + " parents (" + joinNames(k->peers()) +
-                "); an A connector takes exactly one (close loops with a ConnectingRod)",
-            *c);
+        throw ModelError(c->describe() + ": " + k->name() + " is connected to " +
+                             std::to_string(k->peers().size()) + " parents (" +
+                             joinNames(k->peers()) +
+                             "); an A connector takes exactly one (close loops with a "
+                             "ConnectingRod or a CutJoint)",
+                         *c);
 
   for (const Component* e : options.expected) {
     if (e->kind() == ComponentKind::Assembly || seen.contains(e)) continue;

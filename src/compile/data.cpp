@@ -41,8 +41,9 @@ Data::Data(const Model& model)
   for (const JointCoupling& c : model.couplings) G_tree(c.v, c.v_master) = c.ratio;
   gamma_tree = VectorX::Zero(nt);
   group_mark.assign(model.closure_groups.size(), 0);
-  const auto nl = static_cast<Eigen::Index>(model.loops.size());
-  rod_force = VectorX::Zero(nl);
+  const auto nl = static_cast<Eigen::Index>(model.closure_rows);
+  rod_force = VectorX::Zero(static_cast<Eigen::Index>(model.loops.size()));
+  constraint_force = VectorX::Zero(nl);
   K_loops = MatrixX::Zero(nl, nt);
   K_dep = MatrixX::Identity(nl, nl);
   lu_loops = Eigen::PartialPivLU<MatrixX>(nl);

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "modyn/compile/compile.hpp"
+#include "modyn/errors.hpp"
 
 namespace modyn::detail {
 
@@ -20,9 +21,11 @@ struct PendingCoupling {
 };
 
 // A connecting rod met while building the tree (both ends recorded).
+// A loop-closing element: a connecting rod (distance) or a cut joint.
 struct PendingRod {
-  std::string what;  // "connecting rod 'name'"
+  std::string what;  // "connecting rod 'name'", "cut joint 'name'"
   std::string name;
+  ConstraintKind kind = ConstraintKind::Distance;
   int body_a = -1, body_b = -1;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();
   double length = 0.0, mass = 0.0;
@@ -57,6 +60,11 @@ struct TreeExtras {
 // joint axes and inertias. Reports cycles that no connecting rod closes.
 void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
                Model& model, TreeExtras& extras);
+
+// Constraints an element keeps (1 distance, 3 point coordinates), and its
+// kind in error reports.
+int rowsOf(ConstraintKind kind);
+ElementKind kindOf(const PendingRod& rod);
 
 // Phase 2b: loops of the connecting rods, a matching of their constraints to
 // the dependent joints' coordinates, the blocks that must be solved together

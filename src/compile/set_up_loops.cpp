@@ -75,6 +75,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
                 const std::vector<PendingAssembly>& assembly) {
   model.loops.clear();
   model.closure_groups.clear();
+  model.closure_rows = 0;
   model.loop_of.assign(model.nbodies, -1);
   model.group_of.assign(model.nbodies, -1);
   for (const PendingGroup& pg : groups) {
@@ -83,6 +84,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     g.analytic = pg.analytic;
     g.first_loop = static_cast<int>(model.loops.size());
     g.nloops = pg.n;
+    g.row = model.closure_rows;
     g.bodies = pg.bodies;
     for (int b : g.bodies) {
       g.offset.push_back(g.ndofs);
@@ -94,6 +96,10 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       const PendingRod& r = rods[p.rod];
       LoopClosure l;
       l.rod = r.name.empty() ? r.what : r.name;
+      l.kind = r.kind;
+      l.rows = rowsOf(r.kind);
+      l.row = model.closure_rows;
+      model.closure_rows += l.rows;
       l.body_a = r.body_a;
       l.body_b = r.body_b;
       l.point_a = r.point_a;
@@ -154,7 +160,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
   for (int i = 1; i < model.nbodies; ++i)
     jointPlacement(model, i, data.q_tree.data() + model.idx_q[i], data.liMi[i]);
   for (LoopClosure& l : model.loops) {
-    if (l.length > 0.0) continue;
+    if (l.kind != ConstraintKind::Distance || l.length > 0.0) continue;
     l.length = loopEndDistance(model, data, l);
     if (!(l.length > 0.0))
       throw ModelError("connecting rod '" + l.rod + "': its ends coincide" + where +
@@ -177,17 +183,13 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       try {
         throwClosureFailure(model, r);
       } catch (const ClosureError& e) {
-        throw ClosureError(std::string(e.what()) + where, ElementKind::Rod,
-                           model.loops[g.first_loop].rod);
+        throw ClosureError(std::string(e.what()) + where, e.kind(), e.component());
       }
     }
     const auto U = data.closure.lu[gi].matrixLU().diagonal().cwiseAbs();
     const double ratio = U.minCoeff() / U.maxCoeff();
     if (ratio < kNearSingular) {
-      std::string rods;
-      for (int k = g.first_loop; k < g.first_loop + g.nloops; ++k)
-        rods += (rods.empty() ? "'" : ", '") + model.loops[k].rod + "'";
-      model.warnings.push_back("the loops closed by connecting rods " + rods +
+      model.warnings.push_back("the " + describeGroup(model, g) +
                                " are at or near a singular configuration where they are closed" +
                                where + " (pivot ratio of their Jacobian " + threeDigits(ratio) +
                                "): branches meet there" + advice);

@@ -139,6 +139,8 @@ class YamlBuilder {
         return owner.make<Body>(c.mass, c.name);
       case Kind::Rod:
         return owner.make<ConnectingRod>(c.rod_length, c.rod_mass, c.name);
+      case Kind::Cut:
+        return owner.make<CutJoint>(c.cut_kind, c.name);
       case Kind::Spring:
         return owner.make<Spring>(c.stiffness, c.rest_length, c.damping, c.name);
       case Kind::Load:

@@ -50,6 +50,7 @@ const std::vector<TypeInfo>& builtinTypes() {
        {"frame_a", "frame_b"}},
       {"body", Kind::Body, {"mass", "com", "inertia"}, {"frame_a"}},
       {"connecting_rod", Kind::Rod, {"length", "mass"}, {"frame_a1", "frame_a2"}},
+      {"cut_joint", Kind::Cut, {"kind"}, {"frame_a1", "frame_a2"}},
       {"spring", Kind::Spring, {"stiffness", "rest_length", "damping"}, {"frame_a1", "frame_a2"}},
       {"external_load", Kind::Load, {"force", "torque", "axes"}, {"frame_a"}},
   };
@@ -293,6 +294,16 @@ class ModelReader {
       if (const YAML::Node* m = optional("mass"))
         c.rod_mass = r_.nonNegative(*m, what + " 'mass'", " kg");
     }
+    if (c.kind == Kind::Cut)
+      if (const YAML::Node* m = optional("kind")) {
+        const std::string kind = r_.text(*m, what + " 'kind'");
+        if (kind != "spherical") {
+          const std::string hint = suggestion(kind, {"spherical"});
+          r_.fail(*m, what + " 'kind' must be 'spherical' (the only cut joint so far), got '" +
+                          kind + "'" +
+                          (hint.empty() ? "" : "; " + hint.substr(0, hint.size() - 1)));
+        }
+      }
     if (c.kind == Kind::Spring) {  // signs are init()'s to check, as for the C++ Spring
       c.stiffness = r_.number(r_.require(f, "stiffness", what), what + " 'stiffness'");
       c.rest_length = r_.number(r_.require(f, "rest_length", what), what + " 'rest_length'");

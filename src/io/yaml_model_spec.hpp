@@ -24,6 +24,7 @@ enum class Kind {
   Link,
   Body,
   Rod,
+  Cut,
   Spring,
   Load,
   Instance
@@ -57,6 +58,7 @@ struct ComponentSpec {
   std::vector<PortSpec> ports;
   double rod_length = 0.0;
   double rod_mass = 0.0;
+  CutJoint::Kind cut_kind = CutJoint::Kind::Spherical;        // cut_joint
   double stiffness = 0.0, rest_length = 0.0, damping = 0.0;   // spring
   Vector3 force = Vector3::Zero(), torque = Vector3::Zero();  // external_load
   ExternalLoad::Axes load_axes = ExternalLoad::Axes::World;

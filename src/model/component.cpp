@@ -24,6 +24,8 @@ ElementKind elementKind(ComponentKind k) {
       return ElementKind::Body;
     case ComponentKind::ConnectingRod:
       return ElementKind::Rod;
+    case ComponentKind::CutJoint:
+      return ElementKind::CutJoint;
     case ComponentKind::Spring:
       return ElementKind::Spring;
     case ComponentKind::ExternalLoad:
@@ -57,6 +59,8 @@ const char* toString(ComponentKind kind) {
       return "body";
     case ComponentKind::ConnectingRod:
       return "connecting rod";
+    case ComponentKind::CutJoint:
+      return "cut joint";
     case ComponentKind::Spring:
       return "spring";
     case ComponentKind::ExternalLoad:

@@ -45,16 +45,19 @@ nlohmann::ordered_json computeState(const ComputeContext& ctx, Data& data, const
   put(out, "tau", ctx.order.vFromModel(tau).transpose());
   put(out, "mass_matrix", ctx.order.rowsAndColumnsFromModel(crba(ctx.model, data, state.q)));
   put(out, "qdd", ctx.order.vFromModel(aba(ctx.model, data, state.q, state.v, tau)).transpose());
-  // Closed loops: each connecting rod's axial force in this motion (tension
-  // positive), by rod name.
+  // Closed loops, by element name: each connecting rod's axial force in this
+  // motion (tension positive), each spherical cut joint's force on its
+  // frame_a2 end (world axes).
   if (!ctx.model.loops.empty()) {
-    const VectorX& F = rodForces(ctx.model, data, state.q, state.v, state.a);
+    const VectorX& F = constraintForces(ctx.model, data, state.q, state.v, state.a);
     nlohmann::ordered_json forces = nlohmann::ordered_json::object();
-    for (size_t k = 0; k < ctx.model.loops.size(); ++k) {
-      const double f = F(static_cast<Eigen::Index>(k));
-      if (!std::isfinite(f))
-        throw Error("the force of connecting rod '" + ctx.model.loops[k].rod + "' is not finite");
-      forces[ctx.model.loops[k].rod] = f;
+    for (const LoopClosure& l : ctx.model.loops) {
+      const auto f = F.segment(l.row, l.rows);
+      if (!f.allFinite()) throw Error("the force of '" + l.rod + "' is not finite");
+      if (l.kind == ConstraintKind::Distance)
+        forces[l.rod] = f(0);
+      else
+        forces[l.rod] = {f(0), f(1), f(2)};
     }
     out["constraint_forces"] = std::move(forces);
   }

@@ -122,15 +122,17 @@ ojson infoJson(const Model& m) {
     const ClosureGroup& g = m.closure_groups[l.group];
     // The branch: the dependent joint's value where init() closed the loop.
     const double assembled = m.assembly_q_tree(m.idx_q[l.joint]);
-    j["loops"].push_back({{"rod", l.rod},
-                          {"dependent_joint", m.joint_names[l.joint]},
-                          {"length", l.length},
-                          {"body_a", m.body_names[l.body_a]},
-                          {"body_b", m.body_names[l.body_b]},
-                          {"joints", std::move(path)},
-                          {"group", l.group},
-                          {"method", g.analytic ? "analytic" : "numeric"},
-                          {"assembly_value", assembled}});
+    j["loops"].push_back(
+        {{"rod", l.rod},
+         {"kind", l.kind == ConstraintKind::Distance ? "connecting_rod" : "spherical_cut_joint"},
+         {"dependent_joint", m.joint_names[l.joint]},
+         {"length", l.length},
+         {"body_a", m.body_names[l.body_a]},
+         {"body_b", m.body_names[l.body_b]},
+         {"joints", std::move(path)},
+         {"group", l.group},
+         {"method", g.analytic ? "analytic" : "numeric"},
+         {"assembly_value", assembled}});
   }
   j["warnings"] = m.warnings;
   return j;
@@ -221,8 +223,10 @@ void infoText(const Model& m, std::ostream& out) {
       std::string joints;
       for (int b : l.path) joints += (joints.empty() ? "" : ", ") + m.joint_names[b];
       const ClosureGroup& g = m.closure_groups[l.group];
-      out << "  " << k++ << ". rod " << l.rod << " (" << num(l.length) << " m) gives "
-          << m.joint_names[l.joint] << " ("
+      out << "  " << k++ << ". "
+          << (l.kind == ConstraintKind::Distance ? "rod " + l.rod + " (" + num(l.length) + " m)"
+                                                 : "spherical cut " + l.rod)
+          << " gives " << m.joint_names[l.joint] << " ("
           << (g.analytic      ? std::string("closed form")
               : g.nloops == 1 ? std::string("numeric")
                               : "numeric, with " + std::to_string(g.nloops - 1) + " other rod(s)")

@@ -18,14 +18,22 @@ const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVecto
                     ConstVectorRef a);
 const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                     ConstVectorRef a, const BodyForces& fext);
-// Axial force of each connecting rod (Model::loops order), N, tension
-// positive, in the motion (q, v, a) of the independent coordinates (after
-// forward dynamics: a = the accelerations aba() returned). Runs rnea: the
-// dependent joints are passive, so their rows of tau_tree are the rods'
-// forces through the constraints, K_dep^T F = tau_tree,dep, solved for F
-// (compression positive, reported with the opposite sign). For a rod with mass
-// it is the force of its length constraint: the two ends' forces then differ
-// by the rod's own inertia. Fills data.rod_force.
+// What each loop-closing element transmits in the motion (q, v, a) of the
+// independent coordinates (after forward dynamics: a = the accelerations
+// aba() returned), per constraint (Model::closure_rows entries, element l's
+// from LoopClosure::row): a connecting rod's axial force, N, tension
+// positive; a spherical cut joint's force on the body at its frame_a2 end,
+// world axes, N (3 entries). Runs rnea: the dependent joints are passive, so
+// their rows of tau_tree are the elements' forces through the constraints,
+// K_dep^T F = tau_tree,dep, solved for F. For a rod with mass it is the force
+// of its length constraint: the two ends' forces then differ by the rod's own
+// inertia. Fills data.constraint_force.
+const VectorX& constraintForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                ConstVectorRef a);
+const VectorX& constraintForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
+                                ConstVectorRef a, const BodyForces& fext);
+// The same per element (Model::loops order): a rod's tension, a cut joint's
+// force magnitude, N. Fills data.rod_force (and data.constraint_force).
 const VectorX& rodForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,
                          ConstVectorRef a);
 const VectorX& rodForces(const Model& model, Data& data, ConstVectorRef q, ConstVectorRef v,

@@ -83,18 +83,22 @@ struct Data {
   MatrixX G_tree;
   VectorX gamma_tree;
   MatrixX MG_tree;
-  // Constraint forces (rodForces; sized when the model has loops): each rod's
-  // axial force, its constraint rows over the tree rates at the last call,
-  // their columns of the dependent coordinates and its factors.
-  VectorX rod_force;  // (nloops) N, tension positive
-  MatrixX K_loops;    // (nloops x nv_tree)
-  MatrixX K_dep;      // (nloops x nloops)
+  // Constraint forces (constraintForces, rodForces; sized when the model has
+  // loops): per constraint (nc = Model::closure_rows), what it transmits (a
+  // rod's tension, a spherical cut's force on its end b in world axes); per
+  // element, a rod's tension or a cut's force magnitude; the constraint rows
+  // over the tree rates at the last call, their columns of the dependent
+  // coordinates and its factors.
+  VectorX constraint_force;  // (nc) N
+  VectorX rod_force;         // (nloops) N
+  MatrixX K_loops;           // (nc x nv_tree)
+  MatrixX K_dep;             // (nc x nc)
   Eigen::PartialPivLU<MatrixX> lu_loops;
-  VectorX tau_dep;  // (nloops) tau_tree over the dependent coordinates
+  VectorX tau_dep;  // (nc) tau_tree over the dependent coordinates
   // Kinematic parameter Jacobian through the loops (sized with the loops):
-  // the rods' residuals per parameter, and the dependent coordinates' change.
-  MatrixX Phi_param;  // (nloops x 9*(nbodies-1))
-  MatrixX dq_param;   // (nloops x 9*(nbodies-1))
+  // the constraints' residuals per parameter, and the dependent coordinates' change.
+  MatrixX Phi_param;  // (nc x 9*(nbodies-1))
+  MatrixX dq_param;   // (nc x 9*(nbodies-1))
   // Partial evaluations: the groups a body's pose needs (one mark per group),
   // and how many groups the last closure solved.
   std::vector<char> group_mark;

@@ -60,11 +60,19 @@ struct JointCoupling {
   double ratio = 1.0, offset = 0.0;
 };
 
-// A kinematic loop closed by a connecting rod: the rod keeps its end points
-// (point_a on body_a, point_b on body_b) `length` apart, one constraint on the
-// loop's dependent joints. Loops are solved by ClosureGroup, in Model::loops order.
+// What a loop-closing element keeps: a connecting rod its end points' distance
+// (one constraint), a spherical cut joint their coincidence (three).
+enum class ConstraintKind : std::uint8_t { Distance, Spherical };
+
+// A kinematic loop closed by a loop-closing element (a connecting rod or a cut
+// joint) between point_a on body_a and point_b on body_b: `rows` constraints
+// on the loop's dependent joints. Loops are solved by ClosureGroup, in
+// Model::loops order; their constraints are stacked in that order.
 struct LoopClosure {
-  std::string rod;  // name of the connecting rod
+  std::string rod;  // name of the element (connecting rod or cut joint)
+  ConstraintKind kind = ConstraintKind::Distance;
+  int rows = 1;  // constraints: 1 (distance) or 3 (spherical)
+  int row = 0;   // its first row among all the loops' constraints
   int body_a = 0, body_b = 0;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // rod ends in body axes
   double length = 0.0;                                           // m
@@ -93,6 +101,7 @@ struct ClosureGroup {
   std::vector<int> bodies;         // the dependent joints it solves
   std::vector<int> offset;         // per body: first of its entries in the group's unknowns
   int ndofs = 0;                   // unknowns (the bodies' velocity entries) = its constraints
+  int row = 0;                     // its first constraint (Model::loops[first_loop].row)
   std::vector<int> needs;          // groups solving dependent joints on its loops (earlier ones)
   double scale = 1.0;              // characteristic length (m): the longest rod
   // Numeric groups: sign of det K_d (the constraint Jacobian over its own
@@ -162,6 +171,7 @@ struct Model {
   std::vector<ClosureGroup> closure_groups;
   std::vector<int> loop_of;   // analytic loop solving the body's joint, -1 if none (nbodies)
   std::vector<int> group_of;  // group solving the body's joint, -1 if none (nbodies)
+  int closure_rows = 0;       // the loops' constraints (= the dependent coordinates)
   // The assembly configuration: the tree coordinates the loops were closed at
   // by compile() (every independent joint at its neutral value), and G_tree
   // there. The numeric closure starts from it (Data::closure.q_ref).

@@ -113,6 +113,25 @@ class ConnectingRod : public Component {
   double mass_;
 };
 
+// A joint that closes a loop: it ties two bodies of different branches of
+// the tree (both ends are A connectors, like a connecting rod's), and the
+// loop's DEPENDENT joints are solved so that it holds. Spherical: the origins
+// of its two frames coincide (three constraints; the bodies turn freely
+// about that point).
+class CutJoint : public Component {
+ public:
+  enum class Kind : std::uint8_t { Spherical };
+  explicit CutJoint(Kind kind = Kind::Spherical, std::string name = "")
+      : Component(ComponentKind::CutJoint, std::move(name)), cut_kind_(kind) {}
+  Connector frame_a1{this, "frame_a1", ConnectorSide::A};
+  Connector frame_a2{this, "frame_a2", ConnectorSide::A};
+  Kind cutKind() const { return cut_kind_; }
+  std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
+
+ private:
+  Kind cut_kind_;
+};
+
 // A linear spring-damper between the origins of two frames: the force along
 // the line between them is stiffness (L - rest_length) + damping dL/dt.
 // Both ends are A connectors, attached to B connectors of the tree.
@@ -139,8 +158,12 @@ class Spring : public Component {
 class ExternalLoad : public Component {
  public:
   enum class Axes { World, Local };
-  ExternalLoad(const Vector3& force, const Vector3& torque, Axes axes = Axes::World, std::string name = "")
-      : Component(ComponentKind::ExternalLoad, std::move(name)), force_(force), torque_(torque), axes_(axes) {}
+  ExternalLoad(const Vector3& force, const Vector3& torque, Axes axes = Axes::World,
+               std::string name = "")
+      : Component(ComponentKind::ExternalLoad, std::move(name)),
+        force_(force),
+        torque_(torque),
+        axes_(axes) {}
   Connector frame_a{this, "frame_a", ConnectorSide::A};
   const Vector3& force() const { return force_; }
   const Vector3& torque() const { return torque_; }

@@ -20,6 +20,7 @@ enum class ComponentKind {
   Link,           // a rigid body between its A and B frames, with ports
   Body,           // a payload: mass properties at its A frame
   ConnectingRod,  // rigid rod with a spherical joint at each end (closes loops)
+  CutJoint,       // a joint between two branches of the tree (closes loops)
   Spring,         // linear spring-damper between two frames (a force element)
   ExternalLoad,   // constant external force or torque at a frame
   Assembly        // a component made of components
