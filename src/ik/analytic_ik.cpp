@@ -105,17 +105,25 @@ AnalyticIk::AnalyticIk(const Model& model, int frame, const char* solver, std::v
     throw ArgumentError(who + std::to_string(bodies_.size()) +
                         " joints move the frame; a closed form takes 1 to 6");
   for (int b : bodies_) {
-    if (!isRevolute(model.joint_type[b]))
-      throw ArgumentError(who + "joint '" + model.joint_names[b] + "' is not revolute");
+    if (!isRevolute(model.joint_type[b]) && !isPrismatic(model.joint_type[b]))
+      throw ArgumentError(who + "joint '" + model.joint_names[b] +
+                          "' is neither revolute nor prismatic");
     if (model.isCoupled(b))
       throw ArgumentError(who + "joint '" + model.joint_names[b] +
                           "' is coupled (mimic) to another joint");
   }
-  const VectorX q0 = VectorX::Zero(model.nq);
+  // The axes at q = 0, or where the loops do not close there (a leg length
+  // of 0), at the assembly configuration.
+  VectorX q0 = VectorX::Zero(model.nq);
   try {
     M_ = framePlacement(model, data_, q0, frame);
   } catch (const ClosureError& e) {
-    throw ArgumentError(who + "the loops do not close at q = 0: " + e.what());
+    q0 = model.assembly_q_tree.head(model.nq);
+    try {
+      M_ = framePlacement(model, data_, q0, frame);
+    } catch (const ClosureError&) {
+      throw ArgumentError(who + "the loops do not close at q = 0: " + e.what());
+    }
   }
   for (size_t k = 0; k < bodies_.size(); ++k) {
     const Transform& oMi = data_.oMi[bodies_[k]];
@@ -136,12 +144,13 @@ int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solution
     bool ok = true;
     for (int k = 0; k < size() && ok; ++k) {
       const JointLimits& l = model_.limits[bodies_[k]];
-      double x = std::remainder(c[k], 2.0 * std::numbers::pi);  // (-pi, pi]
+      const bool angle = isRevolute(model_.joint_type[bodies_[k]]);
+      double x = angle ? std::remainder(c[k], 2.0 * std::numbers::pi) : c[k];  // (-pi, pi]
       if (!std::isfinite(x)) ok = false;
       // Into the limits by 2 pi shifts when the canonical angle is outside.
-      while (ok && x > l.upper && x - 2.0 * std::numbers::pi >= l.lower)
+      while (ok && angle && x > l.upper && x - 2.0 * std::numbers::pi >= l.lower)
         x -= 2.0 * std::numbers::pi;
-      while (ok && x < l.lower && x + 2.0 * std::numbers::pi <= l.upper)
+      while (ok && angle && x < l.lower && x + 2.0 * std::numbers::pi <= l.upper)
         x += 2.0 * std::numbers::pi;
       if (!(x >= l.lower && x <= l.upper)) ok = false;
       q(model_.idx_q[bodies_[k]]) = x;
@@ -177,11 +186,12 @@ bool AnalyticIk::solveNearest(const Transform& target, ConstVectorRef q_near, Ve
       // Among x + 2 pi m within the limits, the one nearest to q_near.
       double x = s(iq);
       const double m = std::round((q_near(iq) - x) / (2.0 * std::numbers::pi));
-      for (double shift : {m, m - 1.0, m + 1.0}) {
-        const double y = s(iq) + 2.0 * std::numbers::pi * shift;
-        if (y >= l.lower && y <= l.upper && std::abs(y - q_near(iq)) < std::abs(x - q_near(iq)))
-          x = y;
-      }
+      if (isRevolute(model_.joint_type[bodies_[k]]))
+        for (double shift : {m, m - 1.0, m + 1.0}) {
+          const double y = s(iq) + 2.0 * std::numbers::pi * shift;
+          if (y >= l.lower && y <= l.upper && std::abs(y - q_near(iq)) < std::abs(x - q_near(iq)))
+            x = y;
+        }
       cand(iq) = x;
       dist += (x - q_near(iq)) * (x - q_near(iq));
     }
@@ -238,6 +248,7 @@ std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame) {
   if (auto s = tryBuild(makeUrIk, model, frame)) return s;
   if (auto s = tryBuild(makePieperIk, model, frame)) return s;
   if (auto s = tryBuild(makePalletizerIk, model, frame)) return s;
+  if (auto s = tryBuild(makeStewartIk, model, frame)) return s;
   return nullptr;
 }
 

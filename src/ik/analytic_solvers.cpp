@@ -3,6 +3,7 @@
 // q = 0 (direction w_k through point p_k, world), M = world_T_frame at q = 0.
 // With G = T_target M^-1 = e1 ... e6, each solver peels joints off with
 // Paden-Kahan-type subproblems (ik::subproblem1..4).
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -352,6 +353,80 @@ class PalletizerIk final : public AnalyticIk {
   std::complex<double> A_, B_, C_;
 };
 
+// ---------------------------------------------------------------------------
+// Stewart type (six linear actuators between the base and the frame's body):
+// each independent joint moving the frame is a prismatic leg on the path of
+// a spherical cut joint to the frame's body (the platform). The leg's base
+// centre a_k is its joint frame's origin, which the joints below it (the
+// universal joint) must keep fixed in the world, and its tip (the cut's
+// other end) must be q_k + s_k from a_k for one constant s_k; both are
+// identified at the assembly configuration and checked at a second one.
+// Then q_k = |T_platform b_k - a_k| - s_k, b_k the cut's point on the
+// platform: one solution.
+class StewartIk final : public AnalyticIk {
+ public:
+  StewartIk(const Model& model, int frame, std::vector<int> bodies)
+      : AnalyticIk(model, frame, "stewart", std::move(bodies)) {
+    const std::string who = "analytic IK 'stewart': ";
+    const int platform = model.frames[frame].body;
+    const Transform to_frame = model.frames[frame].placement.inverse();
+    for (int k = 0; k < size(); ++k) {
+      const int j = bodies_[k];
+      if (!isPrismatic(model.joint_type[j]))
+        throw ArgumentError(who + "joint '" + model.joint_names[j] + "' is not prismatic");
+      const LoopClosure* leg = nullptr;
+      for (const LoopClosure& l : model.loops)
+        if (l.kind == ConstraintKind::Spherical &&
+            std::find(l.path.begin(), l.path.end(), j) != l.path.end())
+          leg = &l;
+      if (leg == nullptr || (leg->body_a != platform && leg->body_b != platform))
+        throw ArgumentError(who + "joint '" + model.joint_names[j] +
+                            "' is on no spherical cut joint's loop to the frame's body");
+      const bool platform_a = leg->body_a == platform;
+      b_[k] = to_frame.act(platform_a ? leg->point_a : leg->point_b);
+      tip_body_[k] = platform_a ? leg->body_b : leg->body_a;
+      tip_[k] = platform_a ? leg->point_b : leg->point_a;
+    }
+    // Identified at the assembly, checked at the legs moved by a few mm.
+    VectorX q = model.assembly_q_tree.head(model.nq);
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1)
+        for (int k = 0; k < size(); ++k) q(model.idx_q[bodies_[k]]) += 0.002 * (k % 3 - 1);
+      try {
+        forwardKinematics(model, data_, q);
+      } catch (const ClosureError&) {
+        throw ArgumentError(who + "the loops do not close at the assembly configuration");
+      }
+      for (int k = 0; k < size(); ++k) {
+        const int j = bodies_[k];
+        const Vector3 a = (data_.oMi[model.parent[j]] * model.placement[j]).p;
+        const double s = (data_.oMi[tip_body_[k]].act(tip_[k]) - a).norm() - q(model.idx_q[j]);
+        if (pass == 0) {
+          a_[k] = a;
+          s_[k] = s;
+        } else if ((a - a_[k]).norm() > kTol || std::abs(s - s_[k]) > kTol) {
+          throw ArgumentError(who + "leg '" + model.joint_names[j] +
+                              "' does not turn about a fixed base point with its tip on its "
+                              "axis");
+        }
+      }
+    }
+  }
+  const char* name() const override { return "stewart"; }
+
+ protected:
+  void candidates(const Transform& target, std::vector<std::array<double, 6>>& out) const override {
+    std::array<double, 6> q{};
+    for (int k = 0; k < size(); ++k) q[k] = (target.act(b_[k]) - a_[k]).norm() - s_[k];
+    out.push_back(q);
+  }
+
+ private:
+  std::array<Vector3, 6> a_, b_, tip_;
+  std::array<int, 6> tip_body_{};
+  std::array<double, 6> s_{};
+};
+
 }  // namespace
 
 std::unique_ptr<AnalyticIk> makeUrIk(const Model& model, int frame) {
@@ -369,6 +444,14 @@ std::unique_ptr<AnalyticIk> makePalletizerIk(const Model& model, int frame) {
                         " independent joints move frame '" + model.frames[frame].name +
                         "'; the closed form needs exactly 4");
   return std::make_unique<PalletizerIk>(model, frame, std::move(bodies));
+}
+std::unique_ptr<AnalyticIk> makeStewartIk(const Model& model, int frame) {
+  std::vector<int> bodies = detail::ikMovingJoints(model, frame);
+  if (bodies.size() != 6)
+    throw ArgumentError("analytic IK 'stewart': " + std::to_string(bodies.size()) +
+                        " independent joints move frame '" + model.frames[frame].name +
+                        "'; the closed form needs exactly 6 legs");
+  return std::make_unique<StewartIk>(model, frame, std::move(bodies));
 }
 
 }  // namespace modyn

@@ -21,8 +21,13 @@
 //              frame are R1 (vertical), R2, R3 (parallel, horizontal) and R5
 //              (vertical), and the frame's position is a 2R function of
 //              (R2, R3) turned by R1, identified from the model's forward
-//              kinematics and checked at random configurations (docs/ik.md).
-// The 6R solvers give up to 8 solutions, the palletizer up to 4. Each
+//              kinematics and checked at random configurations (docs/ik.md);
+//  - "stewart": six prismatic legs, each on the loop of a spherical cut joint
+//              to the frame's body, turning about a fixed base point with its
+//              tip on its axis (Gough-Stewart platforms): leg lengths from the
+//              pose, |T b_k - a_k|, with a_k, b_k read from the model.
+// The 6R solvers give up to 8 solutions, the palletizer up to 4, the Stewart
+// platform 1. Each
 // candidate is checked by forward kinematics on the model (1e-8 m / rad; loops
 // closed) before it is returned; angles are reported in (-pi, pi], moved by
 // 2 pi into the joint limits when needed, and solutions outside the limits are
@@ -77,9 +82,10 @@ class AnalyticIk {
   // ArgumentError naming `solver` otherwise. Fills the zero-configuration axes.
   AnalyticIk(const Model& model, int frame, const char* solver);
   // A solver whose unknowns are the given joints (1 to 6 one-coordinate
-  // revolute joints in q, root first; for closed-loop models the independent
-  // joints that move the frame through the loops). Throws ArgumentError naming
-  // `solver` otherwise. Fills the zero-configuration axes of those joints.
+  // revolute or prismatic joints in q, root first; for closed-loop models the
+  // independent joints that move the frame through the loops). Throws
+  // ArgumentError naming `solver` otherwise. Fills the axes of those joints at
+  // q = 0 (where the loops do not close there: at the assembly configuration).
   AnalyticIk(const Model& model, int frame, const char* solver, std::vector<int> bodies);
   // Candidate chain angles for the target, before checking: the first size()
   // entries of each array are used.
@@ -110,5 +116,6 @@ std::unique_ptr<AnalyticIk> findAnalyticIk(const Model& model, int frame);
 std::unique_ptr<AnalyticIk> makeUrIk(const Model& model, int frame);
 std::unique_ptr<AnalyticIk> makePieperIk(const Model& model, int frame);
 std::unique_ptr<AnalyticIk> makePalletizerIk(const Model& model, int frame);
+std::unique_ptr<AnalyticIk> makeStewartIk(const Model& model, int frame);
 
 }  // namespace modyn

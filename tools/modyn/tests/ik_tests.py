@@ -4,7 +4,8 @@
   ik_tests.py --modyn EXE --shared DIR --work DIR CASE
 
 CASE: ik_delta (position targets of the Delta, against a closed form
-written here), ik_palletizer (a closed-loop model: flange poses and positions of
+written here), ik_stewart (poses of the Stewart platform: forward and inverse
+kinematics against the leg-length closed form written here), ik_palletizer (a closed-loop model: flange poses and positions of
 random configurations from `modyn compute`, solved and re-checked through
 `modyn compute`), ik_ur5, ik_panda (targets are forward-kinematics poses of random
 configurations within the URDF limits, plus an unreachable one; every reported
@@ -324,6 +325,61 @@ def case_delta():
     print(f"delta: {len(targets)}/{len(targets)} platform positions solved, angles as the closed form's")
 
 
+def case_stewart():
+    """models/stewart.yaml: `modyn compute --frame platform` from leg lengths gives
+    the pose whose leg lengths |p + R b_k - a_k| (this script's own closed form
+    of the stated geometry) are those lengths; `modyn ik` on random poses within
+    0.08 m and 10 degrees of home gives them back, with the closed-form solver
+    and the numerical one."""
+    model = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "models", "stewart.yaml")
+    a = [(0.5 * math.cos(math.radians(t)), 0.5 * math.sin(math.radians(t)), 0.0)
+         for t in (-12, 12, 108, 132, 228, 252)]
+    b = [(0.3 * math.cos(math.radians(t)), 0.3 * math.sin(math.radians(t)), 0.0)
+         for t in (-48, 48, 72, 168, 192, 288)]
+
+    def legs(T):  # T: 16 entries, row-major
+        out = []
+        for k in range(6):
+            w = [sum(T[4 * i + j] * b[k][j] for j in range(3)) + T[4 * i + 3] for i in range(3)]
+            out.append(math.dist(w, a[k]))
+        return out
+
+    def rotation(axis, angle):
+        n = math.sqrt(sum(x * x for x in axis))
+        x, y, z = (c / n for c in axis)
+        c, s, C = math.cos(angle), math.sin(angle), 1 - math.cos(angle)
+        return [[c + x * x * C, x * y * C - z * s, x * z * C + y * s],
+                [y * x * C + z * s, c + y * y * C, y * z * C - x * s],
+                [z * x * C - y * s, z * y * C + x * s, c + z * z * C]]
+
+    rng = random.Random(11)
+    poses = []
+    for _ in range(40):
+        R = rotation([rng.uniform(-1, 1) for _ in range(3)], math.radians(rng.uniform(-10, 10)))
+        p = [rng.uniform(-0.08, 0.08), rng.uniform(-0.08, 0.08), 0.8 + rng.uniform(-0.08, 0.08)]
+        poses.append([R[0][0], R[0][1], R[0][2], p[0], R[1][0], R[1][1], R[1][2], p[1],
+                      R[2][0], R[2][1], R[2][2], p[2], 0, 0, 0, 1])
+    # Forward: the pose modyn computes from the closed form's leg lengths has those lengths.
+    states = write("stewart_states.json", {"states": [{"q": legs(T)} for T in poses]})
+    out = json.loads(run(["compute", model, "--frame", "platform", "--states", states]).stdout)
+    for k, (s, T) in enumerate(zip(out["states"], poses)):
+        dl = max(abs(x - y) for x, y in zip(legs(s["pose"]), legs(T)))
+        dp = max(abs(x - y) for x, y in zip(s["pose"], T))
+        check(dl <= 1e-9 and dp <= 1e-9, f"pose {k}: legs off by {dl:.2e} m, pose by {dp:.2e}")
+    targets = write("stewart_targets.json", {"targets": [{"pose": T} for T in poses]})
+    for solver, name in (("auto", "analytic:stewart"), ("numerical", "numerical")):
+        res = json.loads(run(["ik", model, "--frame", "platform", "--targets", targets, "--solver", solver,
+                              "--timeout-ms", "2000"]).stdout)
+        check(res["solver"] == name, f"solver {res['solver']}, expected {name}")
+        check(res["joint_names"] == [f"leg{k}" for k in range(1, 7)], f"joint_names {res['joint_names']}")
+        for k, (r, T) in enumerate(zip(res["results"], poses)):
+            check(r["success"], f"{solver}: pose {k}: {r}")
+            dq = max(abs(x - y) for x, y in zip(r["q"], legs(T)))
+            check(dq <= 1e-6, f"{solver}: pose {k}: q {r['q']} vs closed form {legs(T)}")
+    print(f"stewart: {len(poses)}/{len(poses)} poses: forward kinematics as the closed form's, "
+          "leg lengths solved by both solvers")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -337,6 +393,7 @@ def main():
     os.makedirs(ARGS.work, exist_ok=True)
     cases = {"ik_palletizer": case_palletizer,
              "ik_delta": case_delta,
+             "ik_stewart": case_stewart,
              "ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
              "ik_panda": lambda: ik_case("panda", "panda_hand_tcp", "numerical"),
              "ik_errors": case_errors}
