@@ -42,7 +42,7 @@ if(MODYN_BUILD_TESTS)
     add_test(NAME cli_compute_${robot} COMMAND ${MODYN_CLI_TEST} compute_reference ${robot})
   endforeach()
   # modyn ik (tools/modyn/tests/ik_tests.py).
-  foreach(case ik_delta ik_palletizer ik_ur5 ik_panda ik_errors)
+  foreach(case ik_delta ik_three_rrr ik_palletizer ik_ur5 ik_panda ik_errors)
     add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/ik_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_ik ${case})

@@ -4,7 +4,8 @@
   ik_tests.py --modyn EXE --shared DIR --work DIR CASE
 
 CASE: ik_delta (position targets of the Delta, against a closed form
-written here), ik_palletizer (a closed-loop model: flange poses and positions of
+written here), ik_three_rrr (planar pose targets of the 3-RRR, against a
+closed form written here; `modyn compute` of its platform the same way), ik_palletizer (a closed-loop model: flange poses and positions of
 random configurations from `modyn compute`, solved and re-checked through
 `modyn compute`), ik_ur5, ik_panda (targets are forward-kinematics poses of random
 configurations within the URDF limits, plus an unreachable one; every reported
@@ -324,6 +325,69 @@ def case_delta():
     print(f"delta: {len(targets)}/{len(targets)} platform positions solved, angles as the closed form's")
 
 
+def case_three_rrr():
+    """models/three_rrr.yaml: planar platform poses (x, y within 0.05 m of home,
+    the angle within 0.2 rad) as full pose targets, solved through the loops;
+    the cranks against this script's own closed-form inverse kinematics of the
+    stated geometry (per leg, the elbow where the crank's circle meets the
+    distal link's, on the left of pivot -> platform joint). `modyn compute`
+    of crank angles gives the pose the closed form maps back to them."""
+    model = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "models",
+                         "three_rrr.yaml")
+    Rb, L1, L2, rp = 0.30, 0.20, 0.20, 0.15
+    d0 = Rb - rp  # home: the platform centred, not turned
+    a0 = (L1 * L1 - L2 * L2 + d0 * d0) / (2 * d0)
+    beta = math.atan2(math.sqrt(L1 * L1 - a0 * a0), a0)  # the crank at 0, from pivot -> centre
+
+    def inverse(x, y, phi):
+        out = []
+        for k in range(3):
+            a = math.pi / 2 + 2 * math.pi * k / 3
+            A = (Rb * math.cos(a), Rb * math.sin(a))
+            C = (x + rp * math.cos(a + phi), y + rp * math.sin(a + phi))
+            d = math.dist(A, C)
+            e = ((C[0] - A[0]) / d, (C[1] - A[1]) / d)
+            m = (L1 * L1 - L2 * L2 + d * d) / (2 * d)
+            h = math.sqrt(L1 * L1 - m * m)
+            B = (A[0] + m * e[0] - h * e[1], A[1] + m * e[1] + h * e[0])
+            zero = a + math.pi + beta  # the crank at 0
+            out.append(math.remainder(math.atan2(B[1] - A[1], B[0] - A[0]) - zero, 2 * math.pi))
+        return out
+
+    def pose_matrix(x, y, phi):
+        c, s = math.cos(phi), math.sin(phi)
+        return [c, -s, 0, x, s, c, 0, y, 0, 0, 1, 0, 0, 0, 0, 1]
+
+    # Forward: modyn compute of crank angles near home, back through the closed form.
+    rng = random.Random(6)
+    cranks = [[rng.uniform(-0.25, 0.25) for _ in range(3)] for _ in range(10)]
+    out = json.loads(run(["compute", model, "--frame", "platform", "--states",
+                          write("rrr_states.json", {"states": [{"q": q} for q in cranks]})]).stdout)
+    for q, st in zip(cranks, out["states"]):
+        T = st["pose"]
+        check(abs(T[11]) < 1e-12 and abs(T[10] - 1) < 1e-12, f"platform out of its plane: {T}")
+        back = inverse(T[3], T[7], math.atan2(T[4], T[0]))
+        check(max(abs(a - b) for a, b in zip(back, q)) < 1e-9, f"cranks {q}: closed form {back}")
+        f = st.get("constraint_forces", {})
+        check(sorted(f) == ["distal1", "distal2", "distal3"] and finite(list(f.values())),
+              f"constraint_forces {f}")
+    # Inverse: platform poses near home.
+    poses = []
+    while len(poses) < 40:
+        x, y = rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)
+        if math.hypot(x, y) <= 0.05:
+            poses.append((x, y, rng.uniform(-0.2, 0.2)))
+    out = json.loads(run(["ik", model, "--frame", "platform", "--targets",
+                          write("rrr_targets.json", {"targets": [{"pose": pose_matrix(*p)} for p in poses]}),
+                          "--timeout-ms", "2000"]).stdout)
+    check(out["joint_names"] == ["crank1", "crank2", "crank3"], f"joint_names {out['joint_names']}")
+    for k, (res, p) in enumerate(zip(out["results"], poses)):
+        check(res["success"], f"target {k} {p}: {res}")
+        dq = max(abs(a - b) for a, b in zip(res["q"], inverse(*p)))
+        check(dq <= 1e-6, f"target {k}: q {res['q']} vs closed form {inverse(*p)}")
+    print(f"three_rrr: {len(poses)}/{len(poses)} platform poses solved, cranks as the closed form's")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -337,6 +401,7 @@ def main():
     os.makedirs(ARGS.work, exist_ok=True)
     cases = {"ik_palletizer": case_palletizer,
              "ik_delta": case_delta,
+             "ik_three_rrr": case_three_rrr,
              "ik_ur5": lambda: ik_case("ur5", "tool0", "analytic:ur"),
              "ik_panda": lambda: ik_case("panda", "panda_hand_tcp", "numerical"),
              "ik_errors": case_errors}
