@@ -721,11 +721,11 @@ connect:
   EXPECT_NEAR(m.inertia[m.jointId("k")].mass, 1.0 + 0.5 / 6.0, 1e-15);
   expectError(replaced(text, "mass: 0.5}", "mass: -1}"), 9,
               "connecting_rod 'rod' 'mass' must be >= 0 kg");
-  // Two dependent joints for one rod: about the first dependent joint, at its line
-  // (the message lists both; no component of its own before ModelError::component()).
+  // Two dependent joints for one rod: the rod takes the first on its path (j),
+  // the error is about the other (k), at its line; the message lists both.
   expectError(replaced(text, "{name: j, type: revolute, axis: z}",
                        "{name: j, type: revolute, axis: z, mode: dependent}"),
-              4,
+              7,
               "the model has 2 dependent coordinate(s) (DEPENDENT joints 'j', 'k') but 1 loop "
               "constraint(s)");
 }

@@ -87,7 +87,8 @@ double solveLoopJoint(const Model& m, Data& d, const LoopClosure& l, int branch,
       if (disc < -1e-12 * (L2 + w.squaredNorm()))
         throw ClosureError(
             describeLoop(m, l) + " cannot close at this configuration: the rod of length " +
-                std::to_string(l.length) + " m cannot reach along the joint axis (closest miss " +
+                std::to_string(l.length) + " m is too short to reach the joint's axis (closest " +
+                "miss " +
                 std::to_string(std::sqrt(std::max(0.0, w.squaredNorm() - b * b)) - l.length) +
                 " m)",
             ElementKind::Rod, l.rod);

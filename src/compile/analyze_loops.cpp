@@ -86,16 +86,16 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
               "solved by loop closures",
           ElementKind::Joint, model.joint_names[b]);
   }
-  if (nd != nr)
-    throw ModelError(
-        "the model has " + std::to_string(nd) + " dependent coordinate(s) (DEPENDENT joints " +
-            names(model, dependent) + ") but " + std::to_string(nr) +
-            " loop constraint(s) (each connecting rod keeps one distance); the loops determine "
-            "the dependent coordinates only when there are as many of each",
-        dependent.empty() ? ElementKind::Rod : ElementKind::Joint,
-        dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
-
-  // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting paths).
+  // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting
+  // paths): a rod left without a coordinate is one too many for its loops, a
+  // coordinate left without a rod one too few.
+  const std::string counts =
+      nd == nr ? std::string()
+               : "; the model has " + std::to_string(nd) +
+                     " dependent coordinate(s) (DEPENDENT joints " + names(model, dependent) +
+                     ") but " + std::to_string(nr) +
+                     " loop constraint(s) (each connecting rod keeps one distance); the loops "
+                     "determine the dependent coordinates only when there are as many of each";
   std::vector<int> rod_of(nd, -1), dof_of(nr, -1);
   std::vector<char> seen;
   std::function<bool(int)> augment = [&](int r) -> bool {
@@ -123,8 +123,30 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
                       return b;
                     }()) +
               " are all determined by other loops); every constraint needs a coordinate of its "
-              "own",
+              "own" +
+              counts,
           ElementKind::Rod, rods[r].name);
+  }
+  // Every constraint has its coordinate: a coordinate left over is determined
+  // by no loop. About its joint, with the rods whose loops it is on.
+  for (int c = 0; c < nd; ++c) {
+    if (rod_of[c] >= 0) continue;
+    const int b = dof_body[c];
+    std::string through;
+    int nthrough = 0;
+    for (int r = 0; r < nr; ++r)
+      if (std::find(paths[r].begin(), paths[r].end(), b) != paths[r].end()) {
+        through += (through.empty() ? "" : ", ") + rods[r].what;
+        ++nthrough;
+      }
+    throw ModelError(
+        "joint '" + model.joint_names[b] + "' is DEPENDENT, but no loop is left to determine " +
+            (nvOf(model.joint_type[b]) > 1 ? "all its coordinates" : "its coordinate") +
+            ": the constraint" + (nthrough > 1 ? "s" : "") + " of the loop" +
+            (nthrough > 1 ? "s" : "") + " through it (" + through +
+            ") already determine other dependent coordinates" + counts +
+            "; make a joint driven, or add a connecting rod",
+        ElementKind::Joint, model.joint_names[b]);
   }
 
   // Rod r needs rod s when r's loop contains a coordinate matched to s.

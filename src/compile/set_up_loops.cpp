@@ -174,11 +174,28 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     const ClosureOutcome r =
         solveNumericGroup(model, data, static_cast<int>(gi), kAssemblyIterations);
     if (r.status != ClosureStatus::Ok) {
+      // Newton stopped short: about the rod farthest from its length there.
+      std::string rod = model.loops[g.first_loop].rod, stopped;
+      int worst = -1;
+      for (int k = 0; r.status == ClosureStatus::NoConvergence && k < g.nloops; ++k)
+        if (std::isfinite(data.closure.phi(k)) &&
+            (worst < 0 || std::abs(data.closure.phi(k)) > std::abs(data.closure.phi(worst))))
+          worst = k;
+      if (worst >= 0) {
+        const LoopClosure& l = model.loops[g.first_loop + worst];
+        const double apart = std::sqrt(
+            std::max(0.0, l.length * l.length + 2.0 * l.length * data.closure.phi(worst)));
+        rod = l.rod;
+        stopped = "; where it stopped, " +
+                  (g.nloops > 1 ? "connecting rod '" + l.rod +
+                                      "' is the farthest from closing: " + "its ends are "
+                                : std::string("the rod's ends are ")) +
+                  threeDigits(apart) + " m apart, its length " + threeDigits(l.length) + " m";
+      }
       try {
         throwClosureFailure(model, r);
       } catch (const ClosureError& e) {
-        throw ClosureError(std::string(e.what()) + where, ElementKind::Rod,
-                           model.loops[g.first_loop].rod);
+        throw ClosureError(std::string(e.what()) + stopped + where, ElementKind::Rod, rod);
       }
     }
     const auto U = data.closure.lu[gi].matrixLU().diagonal().cwiseAbs();
