@@ -32,6 +32,25 @@ ojson limit(double x) {
   return std::isfinite(x) ? ojson(x) : ojson(nullptr);
 }
 
+// The assembled value of a dependent joint: a number for a one-coordinate
+// joint, all its entries of q (a free-flyer's [x y z qx qy qz qw]) otherwise.
+ojson assembledJson(const Model& m, int joint) {
+  if (m.nq_joint[joint] == 1) return m.assembly_q_tree(m.idx_q[joint]);
+  ojson a = ojson::array();
+  for (int k = 0; k < m.nq_joint[joint]; ++k) a.push_back(m.assembly_q_tree(m.idx_q[joint] + k));
+  return a;
+}
+
+std::string assembledText(const Model& m, int joint) {
+  if (m.nq_joint[joint] == 1) return num(m.assembly_q_tree(m.idx_q[joint]));
+  std::ostringstream s;
+  s << "[";
+  for (int k = 0; k < m.nq_joint[joint]; ++k)
+    s << (k > 0 ? ", " : "") << num(m.assembly_q_tree(m.idx_q[joint] + k));
+  s << "]";
+  return s.str();
+}
+
 std::vector<std::vector<int>> childrenOf(const Model& m) {
   std::vector<std::vector<int>> children(static_cast<size_t>(m.nbodies));
   for (int b = 1; b < m.nbodies; ++b) children[static_cast<size_t>(m.parent[b])].push_back(b);
@@ -120,8 +139,6 @@ ojson infoJson(const Model& m) {
     ojson path = ojson::array();
     for (int b : l.path) path.push_back(m.joint_names[b]);
     const ClosureGroup& g = m.closure_groups[l.group];
-    // The branch: the dependent joint's value where init() closed the loop.
-    const double assembled = m.assembly_q_tree(m.idx_q[l.joint]);
     j["loops"].push_back({{"rod", l.rod},
                           {"dependent_joint", m.joint_names[l.joint]},
                           {"length", l.length},
@@ -130,7 +147,8 @@ ojson infoJson(const Model& m) {
                           {"joints", std::move(path)},
                           {"group", l.group},
                           {"method", g.analytic ? "analytic" : "numeric"},
-                          {"assembly_value", assembled}});
+                          // The branch: the joint's value where init() closed the loop.
+                          {"assembly_value", assembledJson(m, l.joint)}});
   }
   j["warnings"] = m.warnings;
   return j;
@@ -226,8 +244,7 @@ void infoText(const Model& m, std::ostream& out) {
           << (g.analytic      ? std::string("closed form")
               : g.nloops == 1 ? std::string("numeric")
                               : "numeric, with " + std::to_string(g.nloops - 1) + " other rod(s)")
-          << "; assembled at " << num(m.assembly_q_tree(m.idx_q[l.joint]))
-          << "); loop joints: " << joints << "\n";
+          << "; assembled at " << assembledText(m, l.joint) << "); loop joints: " << joints << "\n";
     }
   }
   out << "\nwarnings:" << (m.warnings.empty() ? " none" : "") << "\n";

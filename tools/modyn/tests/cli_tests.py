@@ -208,6 +208,29 @@ def case_closed_loop():
     check(len(out["states"][0]["jacobian"]) == 6, "jacobian over the one independent joint")
     check(len(out["states"][0]["mass_matrix"]) == 1, "1 x 1 mass matrix")
     print(f"slider_crank: slider at {pose[3]:.6f} m for crank {t} rad, loop {loops[0]}")
+    # A multi-coordinate dependent joint (the Delta's free-flyer platform): its
+    # whole assembled value, [x y z qx qy qz qw], the neutral pose (the home of
+    # models/delta.yaml), in the JSON and in the text.
+    delta = os.path.join(ARGS.source, "models", "delta.yaml")
+    loops = json.loads(run(["info", delta, "--json"]).stdout)["loops"]
+    check(len(loops) == 6, f"delta loops {loops}")
+    for l in loops:
+        a = l["assembly_value"]
+        check(l["dependent_joint"] == "platform_joint" and isinstance(a, list) and len(a) == 7 and
+              max(abs(x - y) for x, y in zip(a, [0, 0, 0, 0, 0, 0, 1])) < 1e-12, f"delta loop {l}")
+    text = run(["info", delta]).stdout
+    lines = [ln for ln in text.splitlines() if "gives platform_joint" in ln]
+    check(len(lines) == 6, text)
+    for ln in lines:
+        value = ln.split("assembled at [", 1)[1].split("]", 1)[0].split(", ")
+        check(len(value) == 7 and abs(float(value[6]) - 1) < 1e-12 and
+              max(abs(float(x)) for x in value[:6]) < 1e-12, ln)
+    # One-coordinate dependent joints stay numbers.
+    rrr = json.loads(run(["info", os.path.join(ARGS.source, "models", "three_rrr.yaml"), "--json"]).stdout)
+    check(sorted(l["dependent_joint"] for l in rrr["loops"]) == ["platform_rz", "platform_x", "platform_y"] and
+          all(isinstance(l["assembly_value"], float) and abs(l["assembly_value"]) < 1e-12 for l in rrr["loops"]),
+          f"three_rrr loops {rrr['loops']}")
+    print(f"delta: assembled at {lines[0].split('assembled at ', 1)[1].split(')', 1)[0]}")
 
 
 def expect_error(args, *needles, code=1):
