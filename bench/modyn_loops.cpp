@@ -6,7 +6,8 @@
 // the palletizer also with its loops closed numerically (ClosureMethod::
 // Numeric) and the pose of a frame before any loop (the turret: partial
 // kinematics solves no loop); the Delta (models/delta.yaml: six rods, the
-// platform's six coordinates solved together by Newton's method).
+// platform's six coordinates solved together by Newton's method); the planar
+// 3-RRR (models/three_rrr.yaml: three rods, a 3x3 Newton block).
 // Inverse kinematics of the palletizer's flange: the closed form ("palletizer",
 // solveNearest) and NumericalIk, each seeded at q = 0, on the flange poses of
 // the 64 configurations (time per target).
@@ -111,6 +112,12 @@ LoopCase& delta() {
   return c;
 }
 
+LoopCase& threeRrr() {
+  static LoopCase c = makeCase(loadYaml(std::string(MODYN_SOURCE_DIR) + "/models/three_rrr.yaml"),
+                               "platform", -0.25, 0.25);
+  return c;
+}
+
 void flangePose(benchmark::State& st, LoopCase& (*get)()) {
   LoopCase& c = get();
   size_t k = 0;
@@ -188,12 +195,15 @@ BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_PalletizerNumeric, &palletizerNum
 BENCHMARK_CAPTURE(flangePose, Loops_TurretPose_Palletizer, &palletizerTurret);
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_OpenChain4, &chain);
 BENCHMARK_CAPTURE(flangePose, Loops_PlatformPose_Delta, &delta);
+BENCHMARK_CAPTURE(flangePose, Loops_PlatformPose_ThreeRrr, &threeRrr);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_FlangeJacobian_Palletizer, &palletizer);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_FlangeJacobian_OpenChain4, &chain);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_PlatformJacobian_Delta, &delta);
+BENCHMARK_CAPTURE(flangeJacobian, Loops_PlatformJacobian_ThreeRrr, &threeRrr);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Palletizer, &palletizer);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_PalletizerNumeric, &palletizerNumeric);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_OpenChain4, &chain);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Delta, &delta);
+BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_ThreeRrr, &threeRrr);
 
 }  // namespace modyn::bench

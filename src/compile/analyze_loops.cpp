@@ -144,8 +144,9 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
             (nvOf(model.joint_type[b]) > 1 ? "all its coordinates" : "its coordinate") +
             ": the constraint" + (nthrough > 1 ? "s" : "") + " of the loop" +
             (nthrough > 1 ? "s" : "") + " through it (" + through +
-            ") already determine other dependent coordinates" + counts +
-            "; make a joint driven, or add a connecting rod",
+            (nthrough > 1 ? ") already determine other dependent coordinates"
+                          : ") already determines another dependent coordinate") +
+            counts + "; make a joint driven, or add a connecting rod",
         ElementKind::Joint, model.joint_names[b]);
   }
 
