@@ -17,12 +17,14 @@
 # three rods determine (three rods, three coordinates: one block, solved
 # numerically): the platform centre's x and y (m) and its angle about z (rad).
 # The branch: the dependent joints' `assembly:` values are the home pose, so
-# the closure keeps that assembly mode (for the same crank angles a 3-RRR has
-# other platform poses, not this one) and each leg keeps its elbow on the
-# left. At home every distal link makes 44 degrees with its crank and the
-# three distal lines pass 0.139 m from the platform centre (not through one
-# point), far from both kinds of singular configuration; the loops close for
-# every crank angle within 0.3 rad of home.
+# the closure keeps that assembly mode and each leg keeps its elbow on the
+# left. For the same crank angles a 3-RRR has other platform poses: with every
+# crank at 0 the platform also fits centred and turned by -1.378 rad, where
+# `assembly: -1.3` on platform_rz would put it.
+# At home every distal link makes 44 degrees with its crank and the three
+# distal lines pass 0.139 m from the platform centre (not through one point),
+# far from both kinds of singular configuration; the loops close for every
+# crank angle within 0.3 rad of home.
 # Masses (kg): cranks 0.30 (uniform slender bars), distal rods 0.15 each
 # (uniform slender rods), platform 0.40 (a disc of radius 0.17 m, 0.01 m
 # thick, centre of mass at its centre); inertias about the centres of mass

@@ -4,6 +4,7 @@
 //  - kinematics against this file's closed-form inverse kinematics of the
 //    stated geometry (per leg: the elbow where the crank's circle meets the
 //    distal link's circle about the platform joint, on the model's side);
+//    another assembly mode, closed form too, picked by `assembly:`;
 //  - the frame Jacobian against central differences of the pose;
 //  - RNEA against the Lagrangian built from the energies alone (central
 //    differences), the power balance, ABA inverting RNEA;
@@ -152,6 +153,44 @@ TEST(ThreeRrr, ForwardKinematicsAgreesWithTheClosedFormInverse) {
   EXPECT_LT(worst_plane, 1e-15);  // the platform stays in the plane: nothing moves it out
   EXPECT_LT(worst_pose, 1e-9);
   EXPECT_LT(worst_theta, 1e-9);
+}
+
+// The `assembly:` values pick the assembly mode. With every crank at 0 the
+// platform also fits centred and turned by phi2 = 2 (arg(elbow) - arg(pivot)):
+// each platform joint's distance to its elbow is symmetric about the elbow's
+// direction. A guess near phi2 closes there, and the loops keep that mode as
+// the cranks move.
+TEST(ThreeRrr, AssemblyValuesPickTheAssemblyMode) {
+  const ThreeRrrGeometry g;
+  const Eigen::Vector2d B = g.elbow(0, 0.0);
+  const double phi2 =
+      std::remainder(2.0 * (std::atan2(B.y(), B.x()) - ThreeRrrGeometry::legAngle(0)), 2.0 * M_PI);
+  ASSERT_LT(phi2, -1.0);  // -1.378: far from home's 0
+  const std::string from =
+      "{name: platform_rz, type: revolute, axis: z, mode: dependent, assembly: 0.0}";
+  std::string text = rrrModelText();
+  text.replace(text.find(from), from.size(),
+               "{name: platform_rz, type: revolute, axis: z, mode: dependent, assembly: -1.3}");
+  const auto robot = loadYamlString(text, {}, "three_rrr_turned.yaml");
+  const Model& m = robot->model();
+  EXPECT_TRUE(m.warnings.empty());
+  EXPECT_NEAR(m.assembly_q_tree(m.idx_q[m.jointId("platform_rz")]), phi2, 1e-12);
+  Data d(m);
+  const int platform = m.frameId("platform");
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> angle(-0.1, 0.1);
+  double worst_rod = 0.0, worst_turn = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const Vector3 t(angle(rng), angle(rng), angle(rng));
+    double off = 0.0;
+    const Vector3 pose = rrrPlanarPose(framePlacement(m, d, t, platform), off);
+    for (int i = 0; i < 3; ++i)
+      worst_rod = std::max(worst_rod,
+                           std::abs((g.elbow(i, t(i)) - g.platformJoint(i, pose)).norm() - g.L2));
+    worst_turn = std::max(worst_turn, std::abs(pose.z() - phi2));
+  }
+  EXPECT_LT(worst_rod, 1e-12);  // every rod closes ...
+  EXPECT_LT(worst_turn, 0.5);   // ... in the turned mode, not at home (1.38 rad away)
 }
 
 TEST(ThreeRrr, FrameJacobianIsTheDerivativeOfThePose) {
