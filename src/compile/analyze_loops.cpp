@@ -104,18 +104,19 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     for (int k = 0; k < rowsOf(rods[r].kind); ++k) row_element.push_back(r);
   }
   const int nrows = static_cast<int>(row_element.size());
-  if (nd != nrows)
-    throw ModelError(
-        "the model has " + std::to_string(nd) + " dependent coordinate(s) (DEPENDENT joints " +
-            names(model, dependent) + ") but " + std::to_string(nrows) +
-            " loop constraint(s) (each connecting rod keeps one distance, each spherical cut "
-            "joint three coordinates of a point); the loops determine the dependent "
-            "coordinates only when there are as many of each",
-        dependent.empty() ? kindOf(rods.front()) : ElementKind::Joint,
-        dependent.empty() ? rods.front().name : model.joint_names[dependent.front()]);
-
   // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting
-  // paths); a constraint's candidates are its element's.
+  // paths; a constraint's candidates are its element's): a constraint left
+  // without a coordinate is one too many for its loops, a coordinate left
+  // without a constraint one too few.
+  const std::string counts =
+      nd == nrows
+          ? std::string()
+          : "; the model has " + std::to_string(nd) +
+                " dependent coordinate(s) (DEPENDENT joints " + names(model, dependent) + ") but " +
+                std::to_string(nrows) +
+                " loop constraint(s) (each connecting rod keeps one distance, each spherical cut "
+                "joint three coordinates of a point); the loops determine the dependent "
+                "coordinates only when there are as many of each";
   std::vector<int> row_of(nd, -1), dof_of(nrows, -1);
   std::vector<char> seen;
   std::function<bool(int)> augment = [&](int row) -> bool {
@@ -144,8 +145,31 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
                       return b;
                     }()) +
               " are all determined by other loops); every constraint needs a coordinate of its "
-              "own",
+              "own" +
+              counts,
           kindOf(rods[r]), rods[r].name);
+  }
+  // Every constraint has its coordinate: a coordinate left over is determined
+  // by no loop. About its joint, with the rods whose loops it is on.
+  for (int c = 0; c < nd; ++c) {
+    if (row_of[c] >= 0) continue;
+    const int b = dof_body[c];
+    std::string through;
+    int nthrough = 0;
+    for (int r = 0; r < nr; ++r)
+      if (std::find(paths[r].begin(), paths[r].end(), b) != paths[r].end()) {
+        through += (through.empty() ? "" : ", ") + rods[r].what;
+        ++nthrough;
+      }
+    throw ModelError(
+        "joint '" + model.joint_names[b] + "' is DEPENDENT, but no loop is left to determine " +
+            (nvOf(model.joint_type[b]) > 1 ? "all its coordinates" : "its coordinate") +
+            ": the constraint" + (nthrough > 1 ? "s" : "") + " of the loop" +
+            (nthrough > 1 ? "s" : "") + " through it (" + through +
+            (nthrough > 1 ? ") already determine other dependent coordinates"
+                          : ") already determines another dependent coordinate") +
+            counts + "; make a joint driven, or add a connecting rod or a cut joint",
+        ElementKind::Joint, model.joint_names[b]);
   }
 
   // Element r needs element s when r's loop contains a coordinate matched to

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 
+#include "closure/constraint_rows.hpp"
 #include "closure/loop_closure.hpp"
 #include "closure/numeric_closure.hpp"
 #include "compile/model_joints.hpp"
@@ -180,10 +181,39 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     const ClosureOutcome r =
         solveNumericGroup(model, data, static_cast<int>(gi), kAssemblyIterations);
     if (r.status != ClosureStatus::Ok) {
+      // Newton stopped short: about the element farthest from closing there.
+      const LoopClosure* worst = nullptr;
+      double worst_miss = -1.0;
+      for (int k = 0; r.status == ClosureStatus::NoConvergence && k < g.nloops; ++k) {
+        const LoopClosure& l = model.loops[g.first_loop + k];
+        const double miss = data.closure.phi.segment(l.row - g.row, l.rows).norm();
+        if (std::isfinite(miss) && miss > worst_miss) {
+          worst = &l;
+          worst_miss = miss;
+        }
+      }
+      std::string stopped;
+      if (worst != nullptr) {
+        const std::string which =
+            g.nloops > 1 ? describeElement(*worst) + " is the farthest from closing: its "
+                         : std::string("its ");
+        if (worst->kind == ConstraintKind::Distance) {
+          const double apart = std::sqrt(
+              std::max(0.0, worst->length * worst->length +
+                                2.0 * worst->length * data.closure.phi(worst->row - g.row)));
+          stopped = "; where it stopped, " + which + "ends are " + threeDigits(apart) +
+                    " m apart, its length " + threeDigits(worst->length) + " m";
+        } else {
+          stopped = "; where it stopped, " + which + "two frames are " + threeDigits(worst_miss) +
+                    " m apart";
+        }
+      }
       try {
         throwClosureFailure(model, r);
       } catch (const ClosureError& e) {
-        throw ClosureError(std::string(e.what()) + where, e.kind(), e.component());
+        throw ClosureError(std::string(e.what()) + stopped + where,
+                           worst != nullptr ? elementKind(*worst) : e.kind(),
+                           worst != nullptr ? worst->rod : e.component());
       }
     }
     const auto U = data.closure.lu[gi].matrixLU().diagonal().cwiseAbs();
