@@ -112,6 +112,13 @@ LoopCase& delta() {
   return c;
 }
 
+// Leg lengths within 0.06 m of home (0.8587 m): poses around home.
+LoopCase& stewart() {
+  static LoopCase c = makeCase(loadYaml(std::string(MODYN_SOURCE_DIR) + "/models/stewart.yaml"),
+                               "platform", 0.80, 0.92);
+  return c;
+}
+
 LoopCase& threeRrr() {
   static LoopCase c = makeCase(loadYaml(std::string(MODYN_SOURCE_DIR) + "/models/three_rrr.yaml"),
                                "platform", -0.25, 0.25);
@@ -196,14 +203,17 @@ BENCHMARK_CAPTURE(flangePose, Loops_TurretPose_Palletizer, &palletizerTurret);
 BENCHMARK_CAPTURE(flangePose, Loops_FlangePose_OpenChain4, &chain);
 BENCHMARK_CAPTURE(flangePose, Loops_PlatformPose_Delta, &delta);
 BENCHMARK_CAPTURE(flangePose, Loops_PlatformPose_ThreeRrr, &threeRrr);
+BENCHMARK_CAPTURE(flangePose, Loops_PlatformPose_Stewart, &stewart);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_FlangeJacobian_Palletizer, &palletizer);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_FlangeJacobian_OpenChain4, &chain);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_PlatformJacobian_Delta, &delta);
 BENCHMARK_CAPTURE(flangeJacobian, Loops_PlatformJacobian_ThreeRrr, &threeRrr);
+BENCHMARK_CAPTURE(flangeJacobian, Loops_PlatformJacobian_Stewart, &stewart);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Palletizer, &palletizer);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_PalletizerNumeric, &palletizerNumeric);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_OpenChain4, &chain);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Delta, &delta);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_ThreeRrr, &threeRrr);
+BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Stewart, &stewart);
 
 }  // namespace modyn::bench
