@@ -1,9 +1,13 @@
-// Spherical cut joints (CutJoint, YAML cut_joint): a crank whose tip drags a
-// passive leg (universal joint and prismatic joint, all dependent) through a
-// spherical cut, against its closed forms: the leg length |C - O| and its
-// rate, the cut's force on a point-mass tip m (C'' - g) and the crank torque
-// from the free-body balance; the power balance; and the errors of bad cuts
-// with their file lines.
+// Cut joints (CutJoint, YAML cut_joint).
+// Spherical: a crank whose tip drags a passive leg (universal joint and
+// prismatic joint, all dependent) through a spherical cut, against its closed
+// forms: the leg length |C - O| and its rate, the cut's force on a point-mass
+// tip m (C'' - g) and the crank torque from the free-body balance; energy; the
+// errors of bad cuts with their file lines.
+// Rigid: a serial arm whose last link is welded by a rigid cut to a dependent
+// free-flyer instead of riding on its last joint gives the serial arm's pose,
+// Jacobian, torques and mass matrix, and the weld transmits the serial arm's
+// last joint wrench.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -119,6 +123,76 @@ TEST(CutJoint, BadCutsAreErrorsAtTheirLines) {
   EXPECT_NE(msg.find("2 dependent coordinate(s)"), std::string::npos) << msg;
   EXPECT_NE(msg.find("3 loop constraint(s)"), std::string::npos) << msg;
   EXPECT_NE(msg.find("three coordinates of a point"), std::string::npos) << msg;
+}
+
+const char* kSerialArm = R"(name: arm3
+components:
+  - {name: base, type: base}
+  - {name: j1, type: revolute, axis: z}
+  - {name: l1, type: link, placement: {xyz: [0, 0, 0.4]}, mass: 2.0, com: [0, 0, 0.2], inertia: {ixx: 0.03, iyy: 0.03, izz: 0.004}}
+  - {name: j2, type: revolute, axis: y}
+  - {name: l2, type: link, placement: {xyz: [0.5, 0, 0]}, mass: 1.5, com: [0.25, 0, 0], inertia: {ixx: 0.002, iyy: 0.03, izz: 0.03}}
+  - {name: j3, type: revolute, axis: y}
+  - {name: l3, type: link, placement: {xyz: [0.3, 0, 0.05]}, mass: 0.8, com: [0.15, 0.02, 0.01], inertia: {ixx: 0.001, iyy: 0.006, izz: 0.006, ixy: 0.0002}}
+connect:
+  - [base, j1, l1, j2, l2, j3, l3]
+)";
+
+// The same arm, l3 on a dependent free-flyer (mounted where j3 is at q = 0)
+// and welded to j3 by a rigid cut.
+const char* kWeldedArm = R"(name: arm3_welded
+components:
+  - {name: base, type: base}
+  - {name: j1, type: revolute, axis: z}
+  - {name: l1, type: link, placement: {xyz: [0, 0, 0.4]}, mass: 2.0, com: [0, 0, 0.2], inertia: {ixx: 0.03, iyy: 0.03, izz: 0.004}}
+  - {name: j2, type: revolute, axis: y}
+  - {name: l2, type: link, placement: {xyz: [0.5, 0, 0]}, mass: 1.5, com: [0.25, 0, 0], inertia: {ixx: 0.002, iyy: 0.03, izz: 0.03}}
+  - {name: j3, type: revolute, axis: y}
+  - {name: mount, type: fixed, placement: {xyz: [0.5, 0, 0.4]}}
+  - {name: float, type: free_flyer, mode: dependent}
+  - {name: l3, type: link, placement: {xyz: [0.3, 0, 0.05]}, mass: 0.8, com: [0.15, 0.02, 0.01], inertia: {ixx: 0.001, iyy: 0.006, izz: 0.006, ixy: 0.0002}}
+  - {name: weld, type: cut_joint, kind: rigid}
+connect:
+  - [base, j1, l1, j2, l2, j3, weld.frame_a1]
+  - [base, mount, float, l3]
+  - [float, weld.frame_a2]
+)";
+
+TEST(CutJoint, RigidCutIsTheSerialJoint) {
+  const auto serial = loadYamlString(kSerialArm, {}, "arm3.yaml");
+  const auto welded = loadYamlString(kWeldedArm, {}, "arm3_welded.yaml");
+  const Model& ms = serial->model();
+  const Model& mw = welded->model();
+  ASSERT_EQ(mw.nq, 3);
+  EXPECT_EQ(mw.closure_rows, 6);
+  EXPECT_TRUE(mw.warnings.empty());
+  Data ds(ms), dw(mw);
+  const int fs = ms.frameId("l3"), fw = mw.frameId("l3");
+  const int l3 = ms.jointId("j3");
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5), rate(-2.0, 2.0);
+  for (int k = 0; k < 30; ++k) {
+    VectorX q(3), v(3), a(3);
+    for (int i = 0; i < 3; ++i) q(i) = angle(rng), v(i) = rate(rng), a(i) = rate(rng);
+    const Transform Ts = framePlacement(ms, ds, q, fs), Tw = framePlacement(mw, dw, q, fw);
+    EXPECT_LT((Ts.p - Tw.p).norm(), 1e-12);
+    EXPECT_LT((Ts.R - Tw.R).norm(), 1e-12);
+    EXPECT_LT((computeFrameJacobian(ms, ds, q, fs) - computeFrameJacobian(mw, dw, q, fw)).norm(),
+              1e-11);
+    const VectorX tau_s = rnea(ms, ds, q, v, a);
+    EXPECT_LT((tau_s - rnea(mw, dw, q, v, a)).norm(), 1e-10 * (1 + tau_s.norm()));
+    EXPECT_LT((crba(ms, ds, q) - crba(mw, dw, q)).norm(), 1e-11);
+    EXPECT_LT((aba(mw, dw, q, v, tau_s) - a).norm(), 1e-9);
+    // The weld carries what j3 carries into l3: its wrench on l3 (world
+    // axes, about the joint) is the serial arm's joint wrench there.
+    rnea(ms, ds, q, v, a);
+    const Matrix3& R = ds.oMi[l3].R;
+    const Vector3 force = R * ds.f[l3].f, moment = R * ds.f[l3].n;
+    const VectorX F = constraintForces(mw, dw, q, v, a);
+    ASSERT_EQ(F.size(), 6);
+    EXPECT_LT((F.head<3>() - force).norm(), 1e-9 * (1 + force.norm()));
+    EXPECT_LT((F.tail<3>() - moment).norm(), 1e-9 * (1 + moment.norm()));
+  }
 }
 
 }  // namespace

@@ -6,7 +6,8 @@
 // to it), and the dependent joints are passive (tau_joint = 0 there), so the
 // dependent columns give K_dep^T F = tau_tree,dep: one square solve. -F is
 // what each constraint transmits to end b: a rod's tension (dir = (p_a -
-// p_b) / L), a spherical cut's force components (dir = the world axes).
+// p_b) / L), a cut's force components (lin = the world axes) and a rigid
+// cut's moment components (ang = the world axes).
 #include <string>
 #include "closure/loop_closure.hpp"
 #include "modyn/algorithms/dynamics.hpp"

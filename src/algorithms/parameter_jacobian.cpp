@@ -73,20 +73,20 @@ void addLoopTerms(const Model& model, Data& data, ConstVectorRef q, int frame) {
   data.lu_loops.compute(data.K_dep);
   data.Phi_param.setZero();
   for (const LoopClosure& l : model.loops) {
-    const Vector3 pa = data.oMi[l.body_a].act(l.point_a), pb = data.oMi[l.body_b].act(l.point_b);
-    const detail::ElementRows r = detail::elementRows(l, pa, pb);
+    Vector3 pa, pb;
+    const detail::ElementRows r = detail::elementRows(l, data, pa, pb);
     for (int side = 0; side < 2; ++side) {
       const int end = side == 0 ? l.body_a : l.body_b;
       const Vector3& p = side == 0 ? pa : pb;
       const double sign = side == 0 ? 1.0 : -1.0;
       for (int i = end; i > 0; i = model.parent[i])
         for (int kind = 0; kind < 3; ++kind) {
-          const Eigen::Matrix3d dp =
-              pointSensitivity(model, data, q, end, p, i, static_cast<KinematicParameter>(kind))
-                  .topRows<3>();
+          const Eigen::Matrix<double, 6, 3> dp =
+              pointSensitivity(model, data, q, end, p, i, static_cast<KinematicParameter>(kind));
           for (int c = 0; c < r.n; ++c)
             data.Phi_param.block<1, 3>(l.row + c, 9 * (i - 1) + 3 * kind) +=
-                sign * r.dir[c].transpose() * dp;
+                sign * (r.lin[c].transpose() * dp.topRows<3>() +
+                        r.ang[c].transpose() * dp.bottomRows<3>());
         }
     }
   }

@@ -1,42 +1,83 @@
 #pragma once
 // The constraints of a loop-closing element, written once for every closure
 // path (numeric solve, accelerations, constraint forces, parameter Jacobian).
-// Each constraint i keeps a component of the ends' separation e = p_a - p_b:
-// its row over the tree rates is dir_i . (J_a - J_b) (J: the end points'
-// world velocities per rate, see rateCoefficient), and its second derivative
-// is that row times the accelerations plus dir_i . (acc_a - acc_b) + the
-// velocity term below.
-//   connecting rod (Distance):  |e| = L, dir = e / L, residual (|e|^2 - L^2) / (2 L),
-//                               velocity term |de|^2 / L;
-//   spherical cut (Spherical):  e = 0, dir = the world axes, residual e_i, no velocity term.
+// Each constraint i is a row over the tree rates,
+//   lin_i . (v_a - v_b) + ang_i . (w_a - w_b)
+// (v: the element's end points' world velocities, w: its end bodies' world
+// angular velocities; see rowCoefficient), and its second derivative is that
+// row times the accelerations plus lin_i . (acc_a - acc_b) + ang_i . (alpha_a
+// - alpha_b) (the bias accelerations) + the velocity term below.
+//   connecting rod (Distance):  |e| = L, e = p_a - p_b, lin = e / L, residual
+//                               (|e|^2 - L^2) / (2 L), velocity term |de|^2 / L;
+//   spherical cut (Spherical):  e = 0: lin = the world axes, residual e_i;
+//   rigid cut (Rigid):          e = 0 and R_a = R_b (the element's frames): the
+//                               spherical rows, then ang = the world axes with
+//                               residual vee(skew(R_a R_b^T)) (its rate at
+//                               closure is w_a - w_b, which stays zero: no
+//                               velocity term).
 #include <string>
 
-#include "modyn/compile/model.hpp"
+#include "compile/model_joints.hpp"
+#include "modyn/compile/data.hpp"
 #include "modyn/errors.hpp"
 
 namespace modyn::detail {
 
 struct ElementRows {
   int n = 1;
-  Vector3 dir[3];
-  double phi[3] = {0.0, 0.0, 0.0};  // residuals, m
+  Vector3 lin[6], ang[6];
+  double phi[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  // residuals, m or rad
 };
 
-inline ElementRows elementRows(const LoopClosure& l, const Vector3& pa, const Vector3& pb) {
+// The rows at the ends' world points pa, pb and the element frames' world
+// orientations Ra, Rb.
+inline ElementRows elementRows(const LoopClosure& l, const Vector3& pa, const Vector3& pb,
+                               const Matrix3& Ra, const Matrix3& Rb) {
   ElementRows r;
   const Vector3 e = pa - pb;
   if (l.kind == ConstraintKind::Distance) {
     r.n = 1;
-    r.dir[0] = e / l.length;
+    r.lin[0] = e / l.length;
+    r.ang[0].setZero();
     r.phi[0] = (e.squaredNorm() - l.length * l.length) / (2.0 * l.length);
-  } else {
-    r.n = 3;
+    return r;
+  }
+  r.n = l.kind == ConstraintKind::Rigid ? 6 : 3;
+  for (int i = 0; i < 3; ++i) {
+    r.lin[i] = Vector3::Unit(i);
+    r.ang[i].setZero();
+    r.phi[i] = e(i);
+  }
+  if (l.kind == ConstraintKind::Rigid) {
+    const Matrix3 X = Ra * Rb.transpose();
+    const Vector3 w(X(2, 1) - X(1, 2), X(0, 2) - X(2, 0), X(1, 0) - X(0, 1));
     for (int i = 0; i < 3; ++i) {
-      r.dir[i] = Vector3::Unit(i);
-      r.phi[i] = e(i);
+      r.lin[3 + i].setZero();
+      r.ang[3 + i] = Vector3::Unit(i);
+      r.phi[3 + i] = 0.5 * w(i);
     }
   }
   return r;
+}
+
+// The rows from the poses in data.oMi.
+inline ElementRows elementRows(const LoopClosure& l, const Data& d, Vector3& pa, Vector3& pb) {
+  pa = d.oMi[l.body_a].act(l.point_a);
+  pb = d.oMi[l.body_b].act(l.point_b);
+  return elementRows(l, pa, pb, d.oMi[l.body_a].R * l.rot_a, d.oMi[l.body_b].R * l.rot_b);
+}
+
+// Coefficient of coordinate k of path joint j (on end a's side when side > 0,
+// else on end b's) in the row (lin, ang), from data.oMi[j].
+inline double rowCoefficient(const Model& m, const Data& d, int j, int side, int k,
+                             const Vector3& pa, const Vector3& pb, const Vector3& lin,
+                             const Vector3& ang) {
+  const Motion S = jointAxisMotion(m, j, k);
+  const Transform& T = d.oMi[j];
+  const Vector3 w = T.R * S.w;
+  const Vector3& p = side > 0 ? pa : pb;
+  const double c = lin.dot(T.R * S.v + w.cross(p - T.p)) + ang.dot(w);
+  return side > 0 ? c : -c;
 }
 
 inline double elementVelocityTerm(const LoopClosure& l, const Vector3& de) {
@@ -47,10 +88,17 @@ inline ElementKind elementKind(const LoopClosure& l) {
   return l.kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;
 }
 
-// "connecting rod 'name'", "spherical cut joint 'name'".
+// "connecting rod 'name'", "spherical cut joint 'name'", "rigid cut joint 'name'".
 inline std::string describeElement(const LoopClosure& l) {
-  return (l.kind == ConstraintKind::Distance ? "connecting rod '" : "spherical cut joint '") +
-         l.rod + "'";
+  switch (l.kind) {
+    case ConstraintKind::Distance:
+      return "connecting rod '" + l.rod + "'";
+    case ConstraintKind::Spherical:
+      return "spherical cut joint '" + l.rod + "'";
+    case ConstraintKind::Rigid:
+      return "rigid cut joint '" + l.rod + "'";
+  }
+  return "'" + l.rod + "'";
 }
 
 }  // namespace modyn::detail

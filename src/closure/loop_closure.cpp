@@ -367,15 +367,16 @@ void solveLoopPositionsFor(const Model& m, Data& d, int body) {
 
 void loopConstraintRows(const Model& m, Data& d) {
   for (const LoopClosure& l : m.loops) {
-    const Vector3 pa = d.oMi[l.body_a].act(l.point_a), pb = d.oMi[l.body_b].act(l.point_b);
-    const ElementRows r = elementRows(l, pa, pb);
+    Vector3 pa, pb;
+    const ElementRows r = elementRows(l, d, pa, pb);
     for (int i = 0; i < r.n; ++i) {
       auto row = d.K_loops.row(l.row + i);
       row.setZero();
       for (size_t p = 0; p < l.path.size(); ++p) {
         const int b = l.path[p];
         for (int c = 0; c < m.nv_joint[b]; ++c)
-          row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.dir[i]);
+          row(m.idx_v[b] + c) =
+              rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]);
       }
     }
   }

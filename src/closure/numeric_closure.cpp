@@ -47,10 +47,9 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
   for (int k = 0; k < g.nloops; ++k) {
     const LoopClosure& l = m.loops[g.first_loop + k];
     composeSupport(m, d, l.body_a);
-    const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
     composeSupport(m, d, l.body_b);  // leaves end a's side below the lca as it was
-    const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
-    const ElementRows r = elementRows(l, pa, pb);
+    Vector3 pa, pb;
+    const ElementRows r = elementRows(l, d, pa, pb);
     for (int i = 0; i < r.n; ++i) {
       const Eigen::Index k_row = l.row - g.row + i;
       d.closure.phi(k_row) = r.phi[i];
@@ -60,7 +59,8 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
       for (size_t p = 0; p < l.path.size(); ++p) {
         const int b = l.path[p];
         for (int c = 0; c < m.nv_joint[b]; ++c)
-          row(m.idx_v[b] + c) = rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.dir[i]);
+          row(m.idx_v[b] + c) =
+              rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]);
       }
     }
   }
@@ -229,14 +229,17 @@ void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVec
     endPointMotion(d, l.body_b, l.point_b, pb, vb, ab);
     supportMotions(m, d, l.body_a);  // end b's side below the lca is left as it was
     endPointMotion(d, l.body_a, l.point_a, pa, va, aa);
-    const ElementRows r = elementRows(l, pa, pb);
+    const ElementRows r =
+        elementRows(l, pa, pb, d.oMi[l.body_a].R * l.rot_a, d.oMi[l.body_b].R * l.rot_b);
+    // The end bodies' angular bias accelerations, world axes.
+    const Vector3 alpha = d.oMi[l.body_a].R * d.a[l.body_a].w - d.oMi[l.body_b].R * d.a[l.body_b].w;
     for (int i = 0; i < r.n; ++i) {
-      double rhs = r.dir[i].dot(aa - ab) + elementVelocityTerm(l, va - vb);
+      double rhs = r.lin[i].dot(aa - ab) + r.ang[i].dot(alpha) + elementVelocityTerm(l, va - vb);
       for (size_t p = 0; p < l.path.size(); ++p) {
         const int b = l.path[p];
         if (m.group_of[b] < 0 || m.group_of[b] == group) continue;  // gamma is 0 off dependents
         for (int c = 0; c < m.nv_joint[b]; ++c)
-          rhs += rateCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.dir[i]) *
+          rhs += rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]) *
                  d.gamma_tree(m.idx_v[b] + c);
       }
       d.closure.phi(l.row - g.row + i) = -rhs;

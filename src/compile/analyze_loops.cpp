@@ -44,7 +44,15 @@ std::string names(const Model& m, const std::vector<int>& bodies) {
 }  // namespace
 
 int rowsOf(ConstraintKind kind) {
-  return kind == ConstraintKind::Distance ? 1 : 3;
+  switch (kind) {
+    case ConstraintKind::Distance:
+      return 1;
+    case ConstraintKind::Spherical:
+      return 3;
+    case ConstraintKind::Rigid:
+      return 6;
+  }
+  return 1;
 }
 
 ElementKind kindOf(const PendingRod& rod) {
@@ -115,7 +123,8 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
                 " dependent coordinate(s) (DEPENDENT joints " + names(model, dependent) + ") but " +
                 std::to_string(nrows) +
                 " loop constraint(s) (each connecting rod keeps one distance, each spherical cut "
-                "joint three coordinates of a point); the loops determine the dependent "
+                "joint three coordinates of a point, each rigid cut joint six); the loops "
+                "determine the dependent "
                 "coordinates only when there are as many of each";
   std::vector<int> row_of(nd, -1), dof_of(nrows, -1);
   std::vector<char> seen;

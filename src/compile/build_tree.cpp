@@ -252,7 +252,10 @@ class TreeBuilder {
       }
       case ComponentKind::CutJoint: {
         auto& cut = static_cast<CutJoint&>(c);
-        addLoopEnd(c, ConstraintKind::Spherical, 0.0, 0.0, &in == &cut.frame_a1, body, bodyTin);
+        addLoopEnd(c,
+                   cut.cutKind() == CutJoint::Kind::Rigid ? ConstraintKind::Rigid
+                                                          : ConstraintKind::Spherical,
+                   0.0, 0.0, &in == &cut.frame_a1, body, bodyTin);
         break;
       }
       case ComponentKind::Base:
@@ -271,6 +274,7 @@ class TreeBuilder {
     PendingRod& r = rods_[it->second];
     (end_a ? r.body_a : r.body_b) = body;
     (end_a ? r.point_a : r.point_b) = bodyTin.p;
+    (end_a ? r.rot_a : r.rot_b) = bodyTin.R;
     if (!c.name().empty())
       addNamedFrame(c.fullName() + (end_a ? ".frame_a1" : ".frame_a2"), body, bodyTin,
                     FrameKind::Other);

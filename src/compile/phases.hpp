@@ -29,6 +29,7 @@ struct PendingRod {
   int body_a = -1, body_b = -1;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();
   double length = 0.0, mass = 0.0;
+  Matrix3 rot_a = Matrix3::Identity(), rot_b = Matrix3::Identity();  // the ends' frames' axes
 };
 // A loop: rod index, the dependent joint assigned to it, its bodies.
 struct PendingLoop {

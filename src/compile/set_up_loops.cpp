@@ -105,6 +105,8 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       l.body_b = r.body_b;
       l.point_a = r.point_a;
       l.point_b = r.point_b;
+      l.rot_a = r.rot_a;
+      l.rot_b = r.rot_b;
       l.length = r.length;
       l.mass = r.mass;
       if (r.mass > 0.0) {  // the ends' thirds, as point masses on the end bodies

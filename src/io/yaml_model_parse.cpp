@@ -297,10 +297,13 @@ class ModelReader {
     if (c.kind == Kind::Cut)
       if (const YAML::Node* m = optional("kind")) {
         const std::string kind = r_.text(*m, what + " 'kind'");
-        if (kind != "spherical") {
-          const std::string hint = suggestion(kind, {"spherical"});
-          r_.fail(*m, what + " 'kind' must be 'spherical' (the only cut joint so far), got '" +
-                          kind + "'" +
+        if (kind == "spherical") {
+          c.cut_kind = CutJoint::Kind::Spherical;
+        } else if (kind == "rigid") {
+          c.cut_kind = CutJoint::Kind::Rigid;
+        } else {
+          const std::string hint = suggestion(kind, {"spherical", "rigid"});
+          r_.fail(*m, what + " 'kind' must be 'spherical' or 'rigid', got '" + kind + "'" +
                           (hint.empty() ? "" : "; " + hint.substr(0, hint.size() - 1)));
         }
       }

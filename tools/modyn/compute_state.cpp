@@ -54,10 +54,13 @@ nlohmann::ordered_json computeState(const ComputeContext& ctx, Data& data, const
     for (const LoopClosure& l : ctx.model.loops) {
       const auto f = F.segment(l.row, l.rows);
       if (!f.allFinite()) throw Error("the force of '" + l.rod + "' is not finite");
-      if (l.kind == ConstraintKind::Distance)
+      if (l.rows == 1) {
         forces[l.rod] = f(0);
-      else
-        forces[l.rod] = {f(0), f(1), f(2)};
+      } else {
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (Eigen::Index i = 0; i < f.size(); ++i) list.push_back(f(i));
+        forces[l.rod] = std::move(list);
+      }
     }
     out["constraint_forces"] = std::move(forces);
   }

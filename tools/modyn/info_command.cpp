@@ -139,18 +139,19 @@ ojson infoJson(const Model& m) {
     ojson path = ojson::array();
     for (int b : l.path) path.push_back(m.joint_names[b]);
     const ClosureGroup& g = m.closure_groups[l.group];
-    j["loops"].push_back(
-        {{"rod", l.rod},
-         {"kind", l.kind == ConstraintKind::Distance ? "connecting_rod" : "spherical_cut_joint"},
-         {"dependent_joint", m.joint_names[l.joint]},
-         {"length", l.length},
-         {"body_a", m.body_names[l.body_a]},
-         {"body_b", m.body_names[l.body_b]},
-         {"joints", std::move(path)},
-         {"group", l.group},
-         {"method", g.analytic ? "analytic" : "numeric"},
-         // The branch: the joint's value where init() closed the loop.
-         {"assembly_value", assembledJson(m, l.joint)}});
+    j["loops"].push_back({{"rod", l.rod},
+                          {"kind", l.kind == ConstraintKind::Distance    ? "connecting_rod"
+                                   : l.kind == ConstraintKind::Spherical ? "spherical_cut_joint"
+                                                                         : "rigid_cut_joint"},
+                          {"dependent_joint", m.joint_names[l.joint]},
+                          {"length", l.length},
+                          {"body_a", m.body_names[l.body_a]},
+                          {"body_b", m.body_names[l.body_b]},
+                          {"joints", std::move(path)},
+                          {"group", l.group},
+                          {"method", g.analytic ? "analytic" : "numeric"},
+                          // The branch: the joint's value where init() closed the loop.
+                          {"assembly_value", assembledJson(m, l.joint)}});
   }
   j["warnings"] = m.warnings;
   return j;
@@ -242,8 +243,9 @@ void infoText(const Model& m, std::ostream& out) {
       for (int b : l.path) joints += (joints.empty() ? "" : ", ") + m.joint_names[b];
       const ClosureGroup& g = m.closure_groups[l.group];
       out << "  " << k++ << ". "
-          << (l.kind == ConstraintKind::Distance ? "rod " + l.rod + " (" + num(l.length) + " m)"
-                                                 : "spherical cut " + l.rod)
+          << (l.kind == ConstraintKind::Distance
+                  ? "rod " + l.rod + " (" + num(l.length) + " m)"
+                  : (l.kind == ConstraintKind::Spherical ? "spherical cut " : "rigid cut ") + l.rod)
           << " gives " << m.joint_names[l.joint] << " ("
           << (g.analytic      ? std::string("closed form")
               : g.nloops == 1 ? std::string("numeric")

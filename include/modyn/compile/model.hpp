@@ -61,8 +61,9 @@ struct JointCoupling {
 };
 
 // What a loop-closing element keeps: a connecting rod its end points' distance
-// (one constraint), a spherical cut joint their coincidence (three).
-enum class ConstraintKind : std::uint8_t { Distance, Spherical };
+// (one constraint), a spherical cut joint their coincidence (three), a rigid
+// cut joint its two frames' coincidence (six).
+enum class ConstraintKind : std::uint8_t { Distance, Spherical, Rigid };
 
 // A kinematic loop closed by a loop-closing element (a connecting rod or a cut
 // joint) between point_a on body_a and point_b on body_b: `rows` constraints
@@ -71,10 +72,11 @@ enum class ConstraintKind : std::uint8_t { Distance, Spherical };
 struct LoopClosure {
   std::string rod;  // name of the element (connecting rod or cut joint)
   ConstraintKind kind = ConstraintKind::Distance;
-  int rows = 1;  // constraints: 1 (distance) or 3 (spherical)
+  int rows = 1;  // constraints: 1 (distance), 3 (spherical) or 6 (rigid)
   int row = 0;   // its first row among all the loops' constraints
   int body_a = 0, body_b = 0;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // rod ends in body axes
+  Matrix3 rot_a = Matrix3::Identity(), rot_b = Matrix3::Identity();  // element frames' axes
   double length = 0.0;                                           // m
   int group = 0;                                                 // ClosureGroup that solves it
   int joint = 0;               // body of the dependent joint matched to it (the one it solves

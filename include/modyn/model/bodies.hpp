@@ -117,10 +117,10 @@ class ConnectingRod : public Component {
 // the tree (both ends are A connectors, like a connecting rod's), and the
 // loop's DEPENDENT joints are solved so that it holds. Spherical: the origins
 // of its two frames coincide (three constraints; the bodies turn freely
-// about that point).
+// about that point). Rigid: the two frames coincide (six; a weld).
 class CutJoint : public Component {
  public:
-  enum class Kind : std::uint8_t { Spherical };
+  enum class Kind : std::uint8_t { Spherical, Rigid };
   explicit CutJoint(Kind kind = Kind::Spherical, std::string name = "")
       : Component(ComponentKind::CutJoint, std::move(name)), cut_kind_(kind) {}
   Connector frame_a1{this, "frame_a1", ConnectorSide::A};
