@@ -121,6 +121,17 @@ PYBIND11_MODULE(modyn, m) {
       .def_property_readonly("warnings", [](const Model& x) { return x.warnings; })
       .def_property_readonly("loop_count",
                              [](const Model& x) { return static_cast<int>(x.loops.size()); })
+      .def_property_readonly(
+          "component_parameter_names", [](const Model& x) { return x.component_parameter_names; },
+          "columns of frame_component_parameter_jacobian ('l1.x', 'r1.axis1', 'rod.length', ...)")
+      .def_property_readonly(
+          "mass_components",
+          [](const Model& x) {
+            std::vector<std::string> n;
+            for (const MassComponent& c : x.mass_components) n.push_back(c.component);
+            return n;
+          },
+          "named links and bodies (joint_torque_component_derivative)")
       .def("frame_id", &Model::frameId, py::arg("name"))
       .def("__repr__", [](const Model& x) {
         return "<modyn.Model '" + x.name + "': nq " + std::to_string(x.nq) + ", nv " +
@@ -255,6 +266,33 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
       "Y with tau = Y pi");
   m.def("inertial_parameters", &inertialParameters, py::arg("model"), "pi: 10 per body");
+  m.def(
+      "joint_torque_component_derivative",
+      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a,
+         const std::string& component, const std::string& parameter) {
+        static const char* names[] = {"mass", "com_x", "com_y", "com_z", "ixx",
+                                      "ixy",  "ixz",   "iyy",   "iyz",   "izz"};
+        for (int k = 0; k < 10; ++k)
+          if (parameter == names[k])
+            return VectorX(jointTorqueComponentDerivative(model, dataFor(model, d), q, v, a,
+                                                          model.massComponentId(component),
+                                                          static_cast<MassParameter>(k)));
+        throw ArgumentError("joint_torque_component_derivative: parameter '" + parameter +
+                            "' is not one of mass, com_x, com_y, com_z, ixx, ixy, ixz, iyy, "
+                            "iyz, izz");
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
+      py::arg("component"), py::arg("parameter") = "mass",
+      "d tau / d (a named link's or body's own mass, centre of mass or inertia about it)");
+  m.def(
+      "frame_component_parameter_jacobian",
+      [](const Model& model, PyData& d, const VectorX& q, const std::string& frame) {
+        return Matrix6X(
+            frameComponentParameterJacobian(model, dataFor(model, d), q, model.frameId(frame)));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
+      "6 x P pose sensitivity [v; w] (world-aligned) to the components' parameters, columns "
+      "named by Model.component_parameter_names");
 
   // Numerical inverse kinematics (docs/ik.md).
   py::class_<IkResult>(m, "IkResult")

@@ -146,6 +146,13 @@ def modular_and_loops():
     acc = np.array([0.5, -0.2, 0.1, 1.0])
     tau = modyn.rnea(p, dp, q, v[:4], acc)
     check(rel(modyn.aba(p, dp, q, v[:4], tau), acc) < 1e-9, "palletizer: aba(rnea(a)) = a")
+    # Parameters per component: one column per name; the rod lengths act through the loops.
+    names = p.component_parameter_names
+    Jc = modyn.frame_component_parameter_jacobian(p, dp, q, "flange")
+    check(Jc.shape == (6, len(names)) and "upper_rod.length" in names, "palletizer: component columns")
+    check(np.linalg.norm(Jc[:, names.index("upper_rod.length")]) > 0.1, "palletizer: rod length column")
+    dtau = modyn.joint_torque_component_derivative(p, dp, q, np.zeros(4), np.zeros(4), "flange", "mass")
+    check(dtau.shape == (4,) and "flange" in p.mass_components, "palletizer: d tau / d m_flange")
 
 
 def errors():

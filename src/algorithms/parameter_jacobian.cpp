@@ -1,6 +1,9 @@
 // Kinematic parameter Jacobian. Every parameter of the joint into body i moves
 // the whole subtree of i rigidly: a translation of the joint frame, a rotation
-// about its origin, or (axis) a change of the joint motion X_J(q) itself.
+// about its origin, or (axis) a change of the joint motion X_J(q) itself. Per
+// component, a placement moves rigidly what hangs below the component's
+// frame_b in the description (Model::node_parent), which may be only part of
+// a merged body.
 #include "modyn/algorithms/parameter_jacobian.hpp"
 #include "closure/loop_closure.hpp"
 #include "closure/tree_coordinates.hpp"
@@ -64,12 +67,50 @@ Eigen::Matrix<double, 6, 3> pointSensitivity(const Model& model, const Data& dat
   return J;
 }
 
-// Through the loops: a parameter also moves the rods' ends, and the
-// dependent coordinates re-solve, K_dep dq_dep = -dPhi/dp (the independent
-// ones held), which moves the frame by J_tree,dep dq_dep.
+// Sensitivity (6 x ncols, world-aligned twist at pw) of the world point pw,
+// fixed to body `point_body` below node `point_node`, to the parameters of
+// component p (Model::component_parameters), into the left columns of J.
+void componentPointSensitivity(const Model& model, const Data& data, ConstVectorRef q,
+                               const ComponentParameter& p, int point_body, int point_node,
+                               const Vector3& pw, Matrix6& J) {
+  J.setZero();
+  switch (p.kind) {
+    case ComponentParameterKind::Placement: {
+      if (!model.nodeBelow(point_node, p.node)) return;
+      const Transform a = data.oMi[p.body] * p.frame_a;  // world_T_frame_a
+      const Transform b = a * p.placement;               // world_T_frame_b
+      J.block<3, 3>(0, 0) = a.R;
+      J.block<3, 3>(0, 3) = -skew(pw - b.p) * b.R;
+      J.block<3, 3>(3, 3) = b.R;
+      return;
+    }
+    case ComponentParameterKind::Axis: {
+      Eigen::Matrix<double, 3, 2> U;
+      U << p.u1, p.u2;
+      J.leftCols<2>() =
+          pointSensitivity(model, data, q, point_body, pw, p.body, KinematicParameter::Axis) * U;
+      return;
+    }
+    case ComponentParameterKind::Length:
+      return;  // moves nothing by itself: through the loop only
+  }
+}
+
+// Through the loops: a parameter also moves the rods' ends (Phi: the rods'
+// residual |p_a - p_b| - L per parameter, filled by the caller), and the
+// dependent coordinates re-solve, K_dep dq_dep = -Phi (the independent ones
+// held), which moves the frame by J_tree,dep dq_dep.
+void addLoopResolve(const Model& model, Data& data, int frame, const MatrixX& Phi, MatrixX& dq,
+                    Matrix6X& Jp) {
+  data.lu_loops.compute(data.K_dep);
+  dq = data.lu_loops.solve(Phi);
+  frameJacobian(model, data, frame, ReferenceFrame::WorldAligned);  // data.J_tree: tree columns
+  detail::forEachDependentColumn(
+      model, [&](Eigen::Index j, int v) { Jp.noalias() -= data.J_tree.col(v) * dq.row(j); });
+}
+
 void addLoopTerms(const Model& model, Data& data, ConstVectorRef q, int frame) {
   detail::loopConstraintRows(model, data);  // the poses of forwardKinematics(q)
-  data.lu_loops.compute(data.K_dep);
   data.Phi_param.setZero();
   for (size_t k = 0; k < model.loops.size(); ++k) {
     const LoopClosure& l = model.loops[k];
@@ -87,11 +128,33 @@ void addLoopTerms(const Model& model, Data& data, ConstVectorRef q, int frame) {
                   .topRows<3>();
     }
   }
-  data.dq_param = data.lu_loops.solve(data.Phi_param);
-  frameJacobian(model, data, frame, ReferenceFrame::WorldAligned);  // data.J_tree: tree columns
-  detail::forEachDependentColumn(model, [&](Eigen::Index j, int v) {
-    data.Jparam.noalias() -= data.J_tree.col(v) * data.dq_param.row(j);
-  });
+  addLoopResolve(model, data, frame, data.Phi_param, data.dq_param, data.Jparam);
+}
+
+void addComponentLoopTerms(const Model& model, Data& data, ConstVectorRef q, int frame) {
+  detail::loopConstraintRows(model, data);
+  data.Phi_comp.setZero();
+  Matrix6 S;
+  for (size_t k = 0; k < model.loops.size(); ++k) {
+    const LoopClosure& l = model.loops[k];
+    const auto row = static_cast<Eigen::Index>(k);
+    const Vector3 pa = data.oMi[l.body_a].act(l.point_a), pb = data.oMi[l.body_b].act(l.point_b);
+    const Vector3 n = (pa - pb) / l.length;
+    for (const ComponentParameter& p : model.component_parameters) {
+      if (p.kind == ComponentParameterKind::Length) {
+        if (p.loop == static_cast<int>(k)) data.Phi_comp(row, p.col) = -1.0;
+        continue;
+      }
+      for (int side = 0; side < 2; ++side) {
+        const bool a = side == 0;
+        componentPointSensitivity(model, data, q, p, a ? l.body_a : l.body_b,
+                                  a ? l.node_a : l.node_b, a ? pa : pb, S);
+        for (int c = 0; c < p.ncols(); ++c)
+          data.Phi_comp(row, p.col + c) += (a ? 1.0 : -1.0) * n.dot(S.col(c).head<3>());
+      }
+    }
+  }
+  addLoopResolve(model, data, frame, data.Phi_comp, data.dq_comp, data.Jcomp);
 }
 
 }  // namespace
@@ -127,6 +190,22 @@ const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, 
   }
   if (!model.loops.empty()) addLoopTerms(model, data, q, frame);
   return data.Jparam;
+}
+
+const Matrix6X& frameComponentParameterJacobian(const Model& model, Data& data, ConstVectorRef q,
+                                                int frame) {
+  checkData(model, data);
+  checkFrame(model, frame, "frameComponentParameterJacobian");
+  forwardKinematics(model, data, q);
+  const Frame& f = model.frames.at(static_cast<size_t>(frame));
+  const Vector3 pw = data.oMi[f.body].act(f.placement.p);
+  Matrix6 S;
+  for (const ComponentParameter& p : model.component_parameters) {
+    componentPointSensitivity(model, data, q, p, f.body, f.node, pw, S);
+    data.Jcomp.middleCols(p.col, p.ncols()) = S.leftCols(p.ncols());
+  }
+  if (!model.loops.empty()) addComponentLoopTerms(model, data, q, frame);
+  return data.Jcomp;
 }
 
 }  // namespace modyn

@@ -131,6 +131,63 @@ const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, Co
   return data.dtau_dparam;
 }
 
+InertialParameters massComponentParameterDerivative(const MassComponent& c, MassParameter k) {
+  // pi = [m; m p; R I_c R^T + m (|p|^2 1 - p p^T)], p = frame_a.act(com) the
+  // centre of mass in the body frame.
+  const Matrix3& R = c.frame_a.R;
+  const Vector3 p = c.frame_a.act(c.com);
+  const auto ki = static_cast<int>(k);
+  Vector3 first = Vector3::Zero();
+  Matrix3 I = Matrix3::Zero();  // d(inertia about the body origin)
+  double dm = 0.0;
+  if (k == MassParameter::Mass) {
+    dm = 1.0;
+    first = p;
+    I = p.squaredNorm() * Matrix3::Identity() - p * p.transpose();
+  } else if (ki <= static_cast<int>(MassParameter::ComZ)) {
+    const Vector3 u = R.col(ki - 1);  // dp
+    first = c.mass * u;
+    I = c.mass * (2.0 * p.dot(u) * Matrix3::Identity() - u * p.transpose() - p * u.transpose());
+  } else {
+    constexpr int row[6] = {0, 0, 0, 1, 1, 2}, col[6] = {0, 1, 2, 1, 2, 2};
+    const int e = ki - static_cast<int>(MassParameter::Ixx);
+    Matrix3 E = Matrix3::Zero();
+    E(row[e], col[e]) = 1.0;
+    E(col[e], row[e]) = 1.0;
+    I = R * E * R.transpose();
+  }
+  InertialParameters d;
+  d << dm, first, I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2);
+  return d;
+}
+
+const VectorX& jointTorqueComponentDerivative(const Model& model, Data& data, ConstVectorRef q,
+                                              ConstVectorRef v, ConstVectorRef a, int component,
+                                              MassParameter k) {
+  checkData(model, data);
+  if (component < 0 || component >= static_cast<int>(model.mass_components.size()))
+    throw ArgumentError("jointTorqueComponentDerivative: component must be in 0.." +
+                        std::to_string(static_cast<int>(model.mass_components.size()) - 1) +
+                        " (model.massComponentId(name))");
+  if (static_cast<int>(k) < 0 || static_cast<int>(k) > 9)
+    throw ArgumentError("jointTorqueComponentDerivative: unknown MassParameter " +
+                        std::to_string(static_cast<int>(k)));
+  const MassComponent& c = model.mass_components[static_cast<size_t>(component)];
+  forwardPass(model, data, q, v, a);
+  if (c.body == 0) {  // fixed to the world: moves nothing
+    data.dtau_dparam.setZero();
+    return data.dtau_dparam;
+  }
+  const bool coupled = model.hasCouplings();
+  VectorX& dtau = coupled ? data.tau_tree : data.dtau_dparam;  // over the tree coordinates
+  dtau.setZero();
+  Vector6 F =
+      bodyRegressor(data.v[c.body], data.a[c.body]) * massComponentParameterDerivative(c, k);
+  propagateUp(model, data, c.body, F, [&](int row, int) -> double& { return dtau(row); });
+  if (coupled) detail::foldForces(model, data, data.tau_tree, data.dtau_dparam);
+  return data.dtau_dparam;
+}
+
 BaseParameters computeBaseParameters(const Model& model, std::mt19937_64& rng, int samples,
                                      double tolerance) {
   const int np = 10 * (model.nbodies - 1);

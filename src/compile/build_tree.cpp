@@ -98,8 +98,11 @@ class TreeBuilder {
     pushDriveDefaults();
     visited_.insert(&base);
     checkPlacement(base, base.placement(), "placement");
-    addFrame(base, 0, base.placement(), FrameKind::Base);
-    walk(base.frame_b, 0, base.placement());
+    const int node = newNode(-1);
+    addFrame(base, 0, base.placement(), FrameKind::Base, node);
+    addPlacementParameter(base.fullName(), base.name(), 0, Transform::Identity(), base.placement(),
+                          node);
+    walk(base.frame_b, 0, base.placement(), node);
     // Depth-first with an explicit stack (deep chains would overflow the call
     // stack, under ASan already at a few hundred joints). A visit records its
     // children in order; they go on the stack reversed, so the first child's
@@ -109,7 +112,7 @@ class TreeBuilder {
     while (!stack_.empty()) {
       const Pending p = stack_.back();
       stack_.pop_back();
-      visit(*p.in, p.body, p.bodyTin);
+      visit(*p.in, p.body, p.bodyTin, p.node);
       flushChildren();
     }
   }
@@ -121,18 +124,25 @@ class TreeBuilder {
     Connector* in;
     int body;
     Transform bodyTin;
+    int node;  // the node `in` hangs below
   };
 
-  // Children of the component being visited: everything attached to `out`.
-  void walk(Connector& out, int body, const Transform& bodyTout) {
-    for (Connector* child : out.resolve().peers()) children_.push_back({child, body, bodyTout});
+  // Children of the component being visited: everything attached to `out`,
+  // whose node is `node`.
+  void walk(Connector& out, int body, const Transform& bodyTout, int node) {
+    for (Connector* child : out.resolve().peers())
+      children_.push_back({child, body, bodyTout, node});
+  }
+  int newNode(int parent) {
+    model_.node_parent.push_back(parent);
+    return static_cast<int>(model_.node_parent.size()) - 1;
   }
   void flushChildren() {
     stack_.insert(stack_.end(), children_.rbegin(), children_.rend());
     children_.clear();
   }
 
-  void visit(Connector& in, int body, const Transform& bodyTin) {
+  void visit(Connector& in, int body, const Transform& bodyTin, int in_node) {
     Component& c = in.owner();
     visited_.insert(&c);
     switch (c.kind()) {
@@ -153,7 +163,10 @@ class TreeBuilder {
                                " is above upper limit " + std::to_string(j.limits().upper),
                            j);
         const Vector3 axis = j.axis() / n;
-        const int b = addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch());
+        const int node = newNode(in_node);
+        const int b =
+            addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), node);
+        addAxisParameter(c, b, axis);
         joint_body_[&j] = b;
         if (j.mode() == JointMode::Dependent) dependent_.push_back(b);
         if (j.assembly()) {
@@ -164,29 +177,33 @@ class TreeBuilder {
         if (j.coupling().master != nullptr) coupled_.emplace_back(b, &j);
         model_.limits.back() = j.limits();
         setDrive(j);
-        walk(j.frame_b, b, Transform::Identity());
+        walk(j.frame_b, b, Transform::Identity(), node);
         break;
       }
       case ComponentKind::FreeFlyer: {
         auto& f = static_cast<FreeFlyerJoint&>(c);
-        const int b = addBody(c, body, bodyTin, JointType::FreeFlyer, Vector3::Zero(), 0.0);
+        const int node = newNode(in_node);
+        const int b = addBody(c, body, bodyTin, JointType::FreeFlyer, Vector3::Zero(), 0.0, node);
         if (f.mode() == JointMode::Dependent) dependent_.push_back(b);
-        walk(f.frame_b, b, Transform::Identity());
+        walk(f.frame_b, b, Transform::Identity(), node);
         break;
       }
       case ComponentKind::Spherical: {
         auto& s = static_cast<SphericalJoint&>(c);
-        const int b = addBody(c, body, bodyTin, JointType::Spherical, Vector3::Zero(), 0.0);
+        const int node = newNode(in_node);
+        const int b = addBody(c, body, bodyTin, JointType::Spherical, Vector3::Zero(), 0.0, node);
         if (s.mode() == JointMode::Dependent) dependent_.push_back(b);
-        walk(s.frame_b, b, Transform::Identity());
+        walk(s.frame_b, b, Transform::Identity(), node);
         break;
       }
       case ComponentKind::FixedJoint: {
         auto& f = static_cast<FixedJoint&>(c);
         checkPlacement(c, f.placement(), "placement");
         const Transform T = bodyTin * f.placement();
-        addFrame(c, body, T, FrameKind::Other);
-        walk(f.frame_b, body, T);
+        const int node = newNode(in_node);
+        addFrame(c, body, T, FrameKind::Other, node);
+        addPlacementParameter(c.fullName(), c.name(), body, bodyTin, f.placement(), node);
+        walk(f.frame_b, body, T, node);
         break;
       }
       case ComponentKind::Link: {
@@ -197,13 +214,19 @@ class TreeBuilder {
         addMass(c, l.massProperties(), body, bodyTin);
         nameBody(c, body);
         const Transform T = bodyTin * l.placement();
-        addFrame(c, body, T, FrameKind::Link);
-        walk(l.frame_b, body, T);
+        const int node = newNode(in_node);
+        addFrame(c, body, T, FrameKind::Link, node);
+        addPlacementParameter(c.fullName(), c.name(), body, bodyTin, l.placement(), node);
+        walk(l.frame_b, body, T, node);
         for (const auto& p : l.ports()) {
           const Transform Tp = bodyTin * p.placement;
-          if (!c.name().empty())
-            addNamedFrame(c.fullName() + "." + p.connector->name(), body, Tp, FrameKind::Port);
-          walk(*p.connector, body, Tp);
+          const int port_node = newNode(in_node);
+          const std::string port = c.fullName() + "." + p.connector->name();
+          if (!c.name().empty()) {
+            addNamedFrame(port, body, Tp, FrameKind::Port, port_node);
+            addPlacementParameter(port, c.name(), body, bodyTin, p.placement, port_node);
+          }
+          walk(*p.connector, body, Tp, port_node);
         }
         break;
       }
@@ -211,7 +234,7 @@ class TreeBuilder {
         auto& bd = static_cast<Body&>(c);
         addMass(c, bd.massProperties(), body, bodyTin);
         nameBody(c, body);
-        addFrame(c, body, bodyTin, FrameKind::Body);
+        addFrame(c, body, bodyTin, FrameKind::Body, in_node);
         break;
       }
       case ComponentKind::Spring: {
@@ -235,7 +258,7 @@ class TreeBuilder {
           throw ModelError(c.describe() + ": force and torque must be finite", c);
         model_.loads.push_back(LoadElement{c.fullName(), body, bodyTin, l.force(), l.torque(),
                                            l.axes() == ExternalLoad::Axes::World});
-        addFrame(c, body, bodyTin, FrameKind::Other);
+        addFrame(c, body, bodyTin, FrameKind::Other, in_node);
         break;
       }
       case ComponentKind::ConnectingRod: {
@@ -247,15 +270,24 @@ class TreeBuilder {
                   "and mass finite and >= 0",
               c);
         auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
-        if (fresh)
+        if (fresh) {
           rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(),
                                      Vector3::Zero(), rod.length(), rod.mass()});
+          if (!c.name().empty()) {  // its loop is known after the loop analysis (setUpLoops)
+            ComponentParameter p;
+            p.component = c.fullName();
+            p.kind = ComponentParameterKind::Length;
+            p.loop = static_cast<int>(it->second);
+            addParameter(std::move(p), {".length"});
+          }
+        }
         PendingRod& r = rods_[it->second];
         (&in == &rod.frame_a1 ? r.body_a : r.body_b) = body;
         (&in == &rod.frame_a1 ? r.point_a : r.point_b) = bodyTin.p;
+        (&in == &rod.frame_a1 ? r.node_a : r.node_b) = in_node;
         if (!c.name().empty())
           addNamedFrame(c.fullName() + (&in == &rod.frame_a1 ? ".frame_a1" : ".frame_a2"), body,
-                        bodyTin, FrameKind::Other);
+                        bodyTin, FrameKind::Other, in_node);
         break;
       }
       case ComponentKind::Base:
@@ -265,7 +297,7 @@ class TreeBuilder {
   }
 
   int addBody(Component& c, int parent, const Transform& placement, JointType type,
-              const Vector3& axis, double pitch) {
+              const Vector3& axis, double pitch, int node) {
     const int b = static_cast<int>(model_.parent.size());
     model_.parent.push_back(parent);
     model_.joint_type.push_back(type);
@@ -280,7 +312,7 @@ class TreeBuilder {
     model_.limits.push_back({});
     pushDriveDefaults();
     body_named_.push_back(false);
-    addFrame(c, b, Transform::Identity(), FrameKind::Joint);
+    addFrame(c, b, Transform::Identity(), FrameKind::Joint, node);
     return b;
   }
 
@@ -334,21 +366,59 @@ class TreeBuilder {
       if (options_.inertia == InertiaCheck::Reject) throw ModelError(msg, c);
       model_.warnings.push_back(msg);
     }
+    if (!c.name().empty())
+      model_.mass_components.push_back(
+          MassComponent{c.fullName(), body, bodyTin, mp.mass, mp.com, mp.inertia});
     if (mp.mass == 0.0 && mp.inertia.isZero(0.0)) return;
     model_.inertia[body] =
         model_.inertia[body] + Inertia(mp.mass, mp.com, mp.inertia).transformed(bodyTin);
   }
 
-  void addFrame(const Component& c, int body, const Transform& T, FrameKind kind) {
+  void addFrame(const Component& c, int body, const Transform& T, FrameKind kind, int node) {
     if (c.name().empty()) return;
-    addNamedFrame(c.fullName(), body, T, kind);
+    addNamedFrame(c.fullName(), body, T, kind, node);
   }
-  void addNamedFrame(const std::string& name, int body, const Transform& T, FrameKind kind) {
+  void addNamedFrame(const std::string& name, int body, const Transform& T, FrameKind kind,
+                     int node) {
     if (!frame_names_.insert(name).second)
       throw ModelError(
           "two components are named '" + name + "'; names of components must be unique",
           ElementKind::Frame, name);
-    model_.frames.push_back(Frame{name, body, T, kind});
+    model_.frames.push_back(Frame{name, body, T, kind, node});
+  }
+
+  // Parameters per named component (Model::component_parameters), with one
+  // column name per suffix.
+  void addParameter(ComponentParameter p, std::initializer_list<const char*> suffixes) {
+    p.col = static_cast<int>(model_.component_parameter_names.size());
+    for (const char* s : suffixes) model_.component_parameter_names.push_back(p.component + s);
+    model_.component_parameters.push_back(std::move(p));
+  }
+  void addPlacementParameter(const std::string& name, const std::string& own_name, int body,
+                             const Transform& frame_a, const Transform& placement, int node) {
+    if (own_name.empty()) return;
+    ComponentParameter p;
+    p.component = name;
+    p.body = body;
+    p.frame_a = frame_a;
+    p.placement = placement;
+    p.node = node;
+    addParameter(std::move(p), {".x", ".y", ".z", ".rx", ".ry", ".rz"});
+  }
+  // The two directions an axis can turn to: the coordinate axis least aligned
+  // with it, made orthogonal to it, and their cross product.
+  void addAxisParameter(const Component& c, int body, const Vector3& axis) {
+    if (c.name().empty()) return;
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(axis(i)) < std::abs(axis(k))) k = i;
+    ComponentParameter p;
+    p.component = c.fullName();
+    p.kind = ComponentParameterKind::Axis;
+    p.body = body;
+    p.u1 = (Vector3::Unit(k) - axis(k) * axis).normalized();
+    p.u2 = axis.cross(p.u1);
+    addParameter(std::move(p), {".axis1", ".axis2"});
   }
 
   static std::string vec(const Vector3& v) {

@@ -27,7 +27,8 @@ Data::Data(const Model& model)
       u(VectorX::Zero(model.nv)),
       ddq(VectorX::Zero(model.nv)),
       dtau_dparam(VectorX::Zero(model.nv)),
-      Jparam(Matrix6X::Zero(6, 9 * Eigen::Index{model.nbodies - 1})) {
+      Jparam(Matrix6X::Zero(6, 9 * Eigen::Index{model.nbodies - 1})),
+      Jcomp(Matrix6X::Zero(6, static_cast<Eigen::Index>(model.component_parameter_names.size()))) {
   if (!model.hasCouplings()) return;
   const int nt = model.nv_tree;
   q_tree = VectorX::Zero(model.nq_tree);
@@ -50,6 +51,8 @@ Data::Data(const Model& model)
   tau_dep = VectorX::Zero(nl);
   Phi_param = MatrixX::Zero(nl, 9 * Eigen::Index{model.nbodies - 1});
   dq_param = MatrixX::Zero(nl, 9 * Eigen::Index{model.nbodies - 1});
+  Phi_comp = MatrixX::Zero(nl, Jcomp.cols());
+  dq_comp = MatrixX::Zero(nl, Jcomp.cols());
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
   int most = 0;
   for (const ClosureGroup& g : model.closure_groups)

@@ -65,6 +65,31 @@ std::vector<std::string> Model::jointNamesInOrder() const {
   return names;
 }
 
+int Model::componentParameterId(const std::string& name) const {
+  for (size_t i = 0; i < component_parameter_names.size(); ++i)
+    if (component_parameter_names[i] == name) return static_cast<int>(i);
+  throw ArgumentError("model '" + this->name + "' has no kinematic parameter '" + name +
+                      "' (parameters: " + listSome(component_parameter_names, 40) + ")");
+}
+
+int Model::componentId(const std::string& component) const {
+  for (size_t i = 0; i < component_parameters.size(); ++i)
+    if (component_parameters[i].component == component) return static_cast<int>(i);
+  std::vector<std::string> names;
+  for (const ComponentParameter& p : component_parameters) names.push_back(p.component);
+  throw ArgumentError("model '" + this->name + "' has no named component '" + component +
+                      "' with kinematic parameters (components: " + listSome(names, 40) + ")");
+}
+
+int Model::massComponentId(const std::string& component) const {
+  for (size_t i = 0; i < mass_components.size(); ++i)
+    if (mass_components[i].component == component) return static_cast<int>(i);
+  std::vector<std::string> names;
+  for (const MassComponent& c : mass_components) names.push_back(c.component);
+  throw ArgumentError("model '" + this->name + "' has no named link or body '" + component +
+                      "' (links and bodies: " + listSome(names, 40) + ")");
+}
+
 double Model::totalMass() const {
   double m = 0.0;
   for (const Inertia& I : inertia) m += I.mass;

@@ -26,6 +26,7 @@ struct PendingRod {
   int body_a = -1, body_b = -1;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();
   double length = 0.0, mass = 0.0;
+  int node_a = -1, node_b = -1;  // Model::node_parent of each end
 };
 // A loop: rod index, the dependent joint assigned to it, its bodies.
 struct PendingLoop {

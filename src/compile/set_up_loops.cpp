@@ -77,6 +77,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
   model.closure_groups.clear();
   model.loop_of.assign(model.nbodies, -1);
   model.group_of.assign(model.nbodies, -1);
+  std::vector<int> loop_of_rod(rods.size(), -1);
   for (const PendingGroup& pg : groups) {
     const int gi = static_cast<int>(model.closure_groups.size());
     ClosureGroup g;
@@ -100,6 +101,9 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       l.point_b = r.point_b;
       l.length = r.length;
       l.mass = r.mass;
+      l.node_a = r.node_a;
+      l.node_b = r.node_b;
+      loop_of_rod[static_cast<size_t>(p.rod)] = static_cast<int>(model.loops.size());
       if (r.mass > 0.0) {  // the ends' thirds, as point masses on the end bodies
         model.inertia[r.body_a] =
             model.inertia[r.body_a] + Inertia(r.mass / 6.0, r.point_a, Matrix3::Zero());
@@ -124,6 +128,10 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     }
     model.closure_groups.push_back(std::move(g));
   }
+  // A rod's length parameter was recorded with the rod's index.
+  for (ComponentParameter& cp : model.component_parameters)
+    if (cp.kind == ComponentParameterKind::Length)
+      cp.loop = loop_of_rod[static_cast<size_t>(cp.loop)];
   if (model.loops.empty()) return;
   for (size_t gi = 0; gi < model.closure_groups.size(); ++gi) {
     ClosureGroup& g = model.closure_groups[gi];

@@ -116,6 +116,15 @@ Connector& Link::addPort(const std::string& name, const Transform& placement) {
   return *ports_.back().connector;
 }
 
+void Link::setPortPlacement(const std::string& name, const Transform& placement) {
+  for (auto& p : ports_)
+    if (p.connector->name() == name) {
+      p.placement = placement;
+      return;
+    }
+  throw ModelError(describe() + " has no port '" + name + "'");
+}
+
 Connector& Link::port(const std::string& name) {
   if (name == "frame_a") return frame_a;
   if (name == "frame_b") return frame_b;

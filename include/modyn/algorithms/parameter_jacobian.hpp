@@ -25,4 +25,14 @@ Eigen::Matrix<double, 6, 3> frameParameterJacobian(const Model& model, const Dat
 const Matrix6X& frameKinematicParameterJacobian(const Model& model, Data& data, ConstVectorRef q,
                                                 int frame);
 
+// Per component as written in the description (see ComponentParameter in
+// model.hpp): 6 x Model::component_parameter_names.size(), a link's, port's,
+// fixed joint's or the base's placement (x y z rx ry rz), a joint's axis
+// (axis1 axis2), a connecting rod's length; model.componentParameterId("l1.rz")
+// gives a column, model.component_parameters[model.componentId("l1")].col the
+// first of a component's. Through loops as above. Fills data.Jcomp; runs
+// forwardKinematics(q).
+const Matrix6X& frameComponentParameterJacobian(const Model& model, Data& data, ConstVectorRef q,
+                                                int frame);
+
 }  // namespace modyn

@@ -21,11 +21,32 @@ void setInertialParameters(Model& model, const VectorX& pi);
 const MatrixX& jointTorqueRegressor(const Model& model, Data& data, ConstVectorRef q,
                                     ConstVectorRef v, ConstVectorRef a);
 
-// d tau / d pi_k of body `body` (k in 0..9) without forming Y: one column of Y,
-// e.g. the sensitivity of the joint torques to the payload's mass (k = 0).
+// d tau / d pi_k of body `body` (k in 0..9) without forming Y: one column of Y.
+// This is per merged body: k = 0 changes the body's mass with its first
+// moment m*c held, i.e. moves its centre of mass; for the derivative with
+// respect to one payload's own mass use jointTorqueComponentDerivative.
 // Fills the RNEA kinematics and data.dtau_dparam, which it returns.
 const VectorX& jointTorqueParameterDerivative(const Model& model, Data& data, ConstVectorRef q,
                                               ConstVectorRef v, ConstVectorRef a, int body, int k);
+
+// The mass properties of a named Link or Body as written (MassComponent): its
+// mass, its centre of mass (in its frame_a) and its inertia about the centre
+// of mass (frame_a axes; Ixy moves both off-diagonal entries).
+enum class MassParameter { Mass, ComX, ComY, ComZ, Ixx, Ixy, Ixz, Iyy, Iyz, Izz };
+
+// d pi / d (parameter k of component c), pi the 10 parameters of the body c is
+// merged into: the merged inertia is the sum of its components' inertias
+// transported to the body frame, so this is the derivative of c's own term.
+InertialParameters massComponentParameterDerivative(const MassComponent& c, MassParameter k);
+
+// d tau / d (parameter k of model.mass_components[component]), everything
+// else held: the sensitivity of the joint torques to a payload's own mass
+// at its own centre of mass (model.massComponentId("payload"), MassParameter::Mass),
+// whatever else is merged into its link. Fills the RNEA kinematics and
+// data.dtau_dparam, which it returns (zero for a component fixed to the world).
+const VectorX& jointTorqueComponentDerivative(const Model& model, Data& data, ConstVectorRef q,
+                                              ConstVectorRef v, ConstVectorRef a, int component,
+                                              MassParameter k);
 
 // Base (identifiable) parameters: the columns of Y that are independent over
 // random motions, found by QR with column pivoting, and the combination

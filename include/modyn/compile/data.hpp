@@ -64,6 +64,7 @@ struct Data {
   MatrixX Y;            // joint-torque regressor (nv x 10*(nbodies-1); reserveRegressor)
   VectorX dtau_dparam;  // one column of Y (nv)
   Matrix6X Jparam;      // kinematic parameter Jacobian (6 x 9*(nbodies-1))
+  Matrix6X Jcomp;       // per component (6 x Model::component_parameter_names)
 
   // Coupled joints (Model::couplings; all empty when the model has none): the
   // inputs expanded to tree coordinates, and the algorithms' results over the
@@ -95,6 +96,8 @@ struct Data {
   // the rods' residuals per parameter, and the dependent coordinates' change.
   MatrixX Phi_param;  // (nloops x 9*(nbodies-1))
   MatrixX dq_param;   // (nloops x 9*(nbodies-1))
+  MatrixX Phi_comp;   // the same per component (nloops x component parameters)
+  MatrixX dq_comp;    // (nloops x component parameters)
   // Partial evaluations: the groups a body's pose needs (one mark per group),
   // and how many groups the last closure solved.
   std::vector<char> group_mark;

@@ -20,6 +20,7 @@ struct Frame {
   int body = 0;         // body the frame is fixed to
   Transform placement;  // body_T_frame
   FrameKind kind = FrameKind::Other;
+  int node = -1;  // Model::node_parent: where it hangs in the description
 };
 
 // A linear spring-damper between two points fixed to bodies.
@@ -79,7 +80,8 @@ struct LoopClosure {
   // A uniform slender rod of `mass` is three point masses: mass/6 at each end
   // (added to body_a's and body_b's inertia) and 2 mass/3 at its middle, which
   // moves with the mean of the ends (this term, in the algorithms).
-  double mass = 0.0;  // kg
+  double mass = 0.0;             // kg
+  int node_a = -1, node_b = -1;  // Model::node_parent: where the two ends hang
 };
 
 // Loops that are solved together: a block of the loop analysis (its loops
@@ -99,6 +101,45 @@ struct ClosureGroup {
   // unknowns) at the assembly. It cannot change without passing a singular
   // configuration, so a solution of the other sign is on another branch.
   int det_sign = 0;
+};
+
+// A named component's kinematic parameters as written, for calibration
+// (frameComponentParameterJacobian): columns `col .. col + ncols() - 1`.
+//   Placement (6: x y z rx ry rz) of a Base, Link, Link port or FixedJoint:
+//     placement.p += d (frame_a axes), placement.R = placement.R exp([r]) (frame_b axes);
+//     everything below its node moves.
+//   Axis (2) of a revolute, prismatic or screw joint: the unit axis a (frame_a
+//     axes) becomes normalize(a + e1 u1 + e2 u2), u1 the coordinate axis least
+//     aligned with a made orthogonal to it (x before y before z on ties), u2 = a x u1.
+//   Length (1) of a connecting rod.
+enum class ComponentParameterKind : std::uint8_t { Placement, Axis, Length };
+struct ComponentParameter {
+  std::string component;  // full name
+  ComponentParameterKind kind = ComponentParameterKind::Placement;
+  int body = 0;         // body it is merged into (Axis: the joint's body)
+  Transform frame_a;    // Placement: body_T_frame_a
+  Transform placement;  // Placement: frame_a_T_frame_b (or the port)
+  int node = -1;        // Placement: the node of its frame_b (or port)
+  Vector3 u1 = Vector3::Zero(), u2 = Vector3::Zero();  // Axis: the two directions
+  int loop = -1;                                       // Length: index in Model::loops
+  int col = 0;                                         // first column
+  int ncols() const {
+    return kind == ComponentParameterKind::Placement ? 6
+           : kind == ComponentParameterKind::Axis    ? 2
+                                                     : 1;
+  }
+};
+
+// The mass properties of a named Link or Body as written (in its frame_a),
+// merged into `body` at `frame_a` (body_T_frame_a). For the torque
+// sensitivities per component (jointTorqueComponentDerivative).
+struct MassComponent {
+  std::string component;  // full name
+  int body = 0;
+  Transform frame_a;
+  double mass = 0.0;
+  Vector3 com = Vector3::Zero();      // in frame_a
+  Matrix3 inertia = Matrix3::Zero();  // about the centre of mass, frame_a axes
 };
 
 // How compile() closes loops.
@@ -178,6 +219,27 @@ struct Model {
   bool hasMassiveRods() const {
     for (const LoopClosure& l : loops)
       if (l.mass > 0.0) return true;
+    return false;
+  }
+
+  // --- components as written (parameters per component) ---
+  // The description is a tree of nodes, one per output connector walked (a
+  // component's frame_b or a Link port; the base's frame_b is node 0): what
+  // hangs below a node moves with the placement of the component owning it.
+  std::vector<int> node_parent;                          // -1 for node 0
+  std::vector<ComponentParameter> component_parameters;  // named components, in tree order
+  std::vector<std::string> component_parameter_names;    // one per column: "l1.x", "r1.axis1", ...
+  std::vector<MassComponent> mass_components;            // named Links and Bodies, in tree order
+  // Column of a kinematic parameter ("l1.rz"); index of a component's entry in
+  // component_parameters ("l1") or in mass_components ("payload"). Each throws
+  // ArgumentError listing the names.
+  int componentParameterId(const std::string& name) const;
+  int componentId(const std::string& component) const;
+  int massComponentId(const std::string& component) const;
+  // Whether `node` is `ancestor` or hangs below it.
+  bool nodeBelow(int node, int ancestor) const {
+    for (; node >= 0; node = node_parent[static_cast<size_t>(node)])
+      if (node == ancestor) return true;
     return false;
   }
 

@@ -66,6 +66,7 @@ class Link : public Component {
   // Add a B connector named `name`, placed at frame_a * placement.
   Connector& addPort(const std::string& name, const Transform& placement);
   Connector& port(const std::string& name);
+  void setPortPlacement(const std::string& name, const Transform& placement);
   struct Port {
     std::unique_ptr<Connector> connector;
     Transform placement;
@@ -105,6 +106,7 @@ class ConnectingRod : public Component {
   Connector frame_a1{this, "frame_a1", ConnectorSide::A};
   Connector frame_a2{this, "frame_a2", ConnectorSide::A};
   double length() const { return length_; }
+  void setLength(double l) { length_ = l; }
   double mass() const { return mass_; }
   std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
 
@@ -139,8 +141,12 @@ class Spring : public Component {
 class ExternalLoad : public Component {
  public:
   enum class Axes { World, Local };
-  ExternalLoad(const Vector3& force, const Vector3& torque, Axes axes = Axes::World, std::string name = "")
-      : Component(ComponentKind::ExternalLoad, std::move(name)), force_(force), torque_(torque), axes_(axes) {}
+  ExternalLoad(const Vector3& force, const Vector3& torque, Axes axes = Axes::World,
+               std::string name = "")
+      : Component(ComponentKind::ExternalLoad, std::move(name)),
+        force_(force),
+        torque_(torque),
+        axes_(axes) {}
   Connector frame_a{this, "frame_a", ConnectorSide::A};
   const Vector3& force() const { return force_; }
   const Vector3& torque() const { return torque_; }

@@ -54,7 +54,8 @@ class Joint : public Component {
 
   JointKind jointKind() const { return joint_kind_; }
   const Vector3& axis() const { return axis_; }
-  double pitch() const { return pitch_; }  // m per rad (screw joints)
+  void setAxis(const Vector3& a) { axis_ = a; }  // in frame_a; init() normalises it
+  double pitch() const { return pitch_; }        // m per rad (screw joints)
   JointMode mode() const { return mode_; }
   const JointLimits& limits() const { return limits_; }
   Joint& setLimits(const JointLimits& l) {
