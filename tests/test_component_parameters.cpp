@@ -137,6 +137,11 @@ double checkKinematicColumns(Manipulator& robot, const std::string& frame_name,
 // plus s (an off-diagonal moment moves both entries).
 std::function<void(double)> massEdit(Manipulator& robot, const std::string& name, MassParameter k) {
   Component* c = robot.find(name);
+  if (c->kind() == ComponentKind::ConnectingRod) {
+    auto* rod = static_cast<ConnectingRod*>(c);
+    const double m0 = rod->mass();
+    return [=](double s) { rod->setMass(m0 + s); };
+  }
   const bool link = c->kind() == ComponentKind::Link;
   const MassProperties mp0 =
       link ? static_cast<Link*>(c)->massProperties() : static_cast<Body*>(c)->massProperties();
@@ -160,8 +165,10 @@ std::function<void(double)> massEdit(Manipulator& robot, const std::string& name
   };
 }
 
-// Every MassParameter of every named link and body against finite differences
-// of rnea of rebuilt models; returns the worst relative error.
+// Every MassParameter of every named link and body, and the mass of every
+// named rod, against finite differences of rnea of rebuilt models (one-sided
+// for a massless rod, which cannot lose mass: tau is linear in it); returns the
+// worst relative error.
 double checkMassColumns(Manipulator& robot, const std::vector<VectorX>& qs,
                         const std::vector<VectorX>& vs, const std::vector<VectorX>& as,
                         const std::string& what) {
@@ -173,11 +180,12 @@ double checkMassColumns(Manipulator& robot, const std::vector<VectorX>& qs,
   double worst = 0.0;
   for (size_t ci = 0; ci < m0.mass_components.size(); ++ci) {
     const MassComponent& mc = m0.mass_components[ci];
-    for (int k = 0; k < 10; ++k) {
+    for (int k = 0; k < (mc.loop >= 0 ? 1 : 10); ++k) {
       const auto param = static_cast<MassParameter>(k);
       const auto edit = massEdit(robot, mc.component, param);
+      const double low = mc.loop >= 0 && mc.mass < h ? 0.0 : -h;
       std::vector<VectorX> plus, minus;
-      for (double s : {h, -h}) {
+      for (double s : {h, low}) {
         edit(s);
         robot.init();
         const Model& m = robot.model();
@@ -187,7 +195,7 @@ double checkMassColumns(Manipulator& robot, const std::vector<VectorX>& qs,
       }
       edit(0.0);
       for (size_t n = 0; n < qs.size(); ++n) {
-        const VectorX fd = (plus[n] - minus[n]) / (2 * h);
+        const VectorX fd = (plus[n] - minus[n]) / (h - low);
         const VectorX dtau =
             jointTorqueComponentDerivative(m0, d, qs[n], vs[n], as[n], static_cast<int>(ci), param);
         const double err = (dtau - fd).norm() / (1.0 + fd.norm());
@@ -331,7 +339,7 @@ TEST(ComponentParameters, TorqueSensitivitiesThroughLoops) {
     const auto qs = uniformConfigurations(m, rng, c.lo, c.hi, 2);
     const double worst = checkMassColumns(*c.robot, qs, randomVectors(rng, m.nv, 2),
                                           randomVectors(rng, m.nv, 2), c.what);
-    std::printf("%s: %zu mass components, worst relative error %.2e\n", c.what,
+    std::printf("%s: %zu mass components (rods included), worst relative error %.2e\n", c.what,
                 c.robot->model().mass_components.size(), worst);
   }
 }
@@ -403,6 +411,9 @@ TEST(ComponentParameters, NamesAndErrors) {
   const VectorX q = VectorX::Zero(m.nq);
   EXPECT_THROW(jointTorqueComponentDerivative(m, d, q, q, q, 99, MassParameter::Mass),
                ArgumentError);
+  EXPECT_THROW(jointTorqueComponentDerivative(m, d, q, q, q, m.massComponentId("coupler"),
+                                              MassParameter::ComX),
+               ArgumentError);
 }
 
 TEST(ComponentParameters, AllocateNothing) {
@@ -410,11 +421,14 @@ TEST(ComponentParameters, AllocateNothing) {
   const Model& m = robot->model();
   Data d(m);
   const VectorX q = VectorX::Constant(m.nq, 0.1), v = VectorX::Constant(m.nv, 0.2);
-  const int flange = m.frameId("flange"), wrist = m.massComponentId("wrist");
+  const int flange = m.frameId("flange"), wrist = m.massComponentId("wrist"),
+            rod = m.massComponentId("upper_rod");
   frameComponentParameterJacobian(m, d, q, flange);
   EXPECT_EQ(test::allocationsDuring([&] { frameComponentParameterJacobian(m, d, q, flange); }), 0u);
-  EXPECT_EQ(test::allocationsDuring(
-                [&] { jointTorqueComponentDerivative(m, d, q, v, v, wrist, MassParameter::ComY); }),
+  EXPECT_EQ(test::allocationsDuring([&] {
+              jointTorqueComponentDerivative(m, d, q, v, v, wrist, MassParameter::ComY);
+              jointTorqueComponentDerivative(m, d, q, v, v, rod, MassParameter::Mass);
+            }),
             0u);
 }
 

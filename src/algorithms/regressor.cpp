@@ -76,6 +76,45 @@ void propagateUp(const Model& model, const Data& data, int body, ForceColumns F,
   }
 }
 
+// Adds S_j^T X_j<-body F to dtau for every joint j supporting `body`.
+void addUp(const Model& model, const Data& data, int body, Force F, VectorX& dtau) {
+  for (int j = body; j > 0; j = model.parent[j]) {
+    double tau[6];
+    detail::jointForce(model, j, F, tau);
+    for (int k = 0; k < model.nv_joint[j]; ++k) dtau(model.idx_v[j] + k) += tau[k];
+    F = act(data.liMi[j], F);
+  }
+}
+
+// d tau / d (rod mass), from the forward pass: tau is linear in the rod's mass,
+// which is 1/6 at each end (point masses on the end bodies) and 2/3 at its
+// middle, whose d'Alembert force is shared by the ends (as in rnea).
+const VectorX& rodMassDerivative(const Model& model, Data& data, const LoopClosure& l) {
+  data.oMi[0] = Transform::Identity();
+  for (int i = 1; i < model.nbodies; ++i) data.oMi[i] = data.oMi[model.parent[i]] * data.liMi[i];
+  const auto acc = [&](int body, const Vector3& r) -> Vector3 {  // world axes, minus gravity
+    const Motion& v = data.v[body];
+    const Motion& a = data.a[body];
+    return data.oMi[body].R * (a.v + a.w.cross(r) + v.w.cross(v.v + v.w.cross(r)));
+  };
+  const Vector3 half = (2.0 / 3.0) * 0.25 * (acc(l.body_a, l.point_a) + acc(l.body_b, l.point_b));
+  const bool coupled = model.hasCouplings();
+  VectorX& dtau = coupled ? data.tau_tree : data.dtau_dparam;
+  dtau.setZero();
+  for (int side = 0; side < 2; ++side) {
+    const int body = side == 0 ? l.body_a : l.body_b;
+    const Vector3& r = side == 0 ? l.point_a : l.point_b;
+    InertialParameters end;  // a point mass of 1/6 at r
+    const Matrix3 I = (r.squaredNorm() * Matrix3::Identity() - r * r.transpose()) / 6.0;
+    end << 1.0 / 6.0, r / 6.0, I(0, 0), I(0, 1), I(0, 2), I(1, 1), I(1, 2), I(2, 2);
+    const Vector3 f = data.oMi[body].R.transpose() * half;
+    const Vector6 F = bodyRegressor(data.v[body], data.a[body]) * end;
+    addUp(model, data, body, Force::FromVector(F) + Force(f, r.cross(f)), dtau);
+  }
+  if (coupled) detail::foldForces(model, data, data.tau_tree, data.dtau_dparam);
+  return data.dtau_dparam;
+}
+
 }  // namespace
 
 VectorX inertialParameters(const Model& model) {
@@ -173,7 +212,11 @@ const VectorX& jointTorqueComponentDerivative(const Model& model, Data& data, Co
     throw ArgumentError("jointTorqueComponentDerivative: unknown MassParameter " +
                         std::to_string(static_cast<int>(k)));
   const MassComponent& c = model.mass_components[static_cast<size_t>(component)];
+  if (c.loop >= 0 && k != MassParameter::Mass)
+    throw ArgumentError("jointTorqueComponentDerivative: '" + c.component +
+                        "' is a connecting rod; its mass is its only parameter");
   forwardPass(model, data, q, v, a);
+  if (c.loop >= 0) return rodMassDerivative(model, data, model.loops[static_cast<size_t>(c.loop)]);
   if (c.body == 0) {  // fixed to the world: moves nothing
     data.dtau_dparam.setZero();
     return data.dtau_dparam;

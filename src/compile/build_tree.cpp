@@ -274,6 +274,9 @@ class TreeBuilder {
           rods_.push_back(PendingRod{c.describe(), c.fullName(), -1, -1, Vector3::Zero(),
                                      Vector3::Zero(), rod.length(), rod.mass()});
           if (!c.name().empty()) {  // its loop is known after the loop analysis (setUpLoops)
+            model_.mass_components.push_back(
+                MassComponent{c.fullName(), -1, Transform::Identity(), rod.mass(), Vector3::Zero(),
+                              Matrix3::Zero(), static_cast<int>(it->second)});
             ComponentParameter p;
             p.component = c.fullName();
             p.kind = ComponentParameterKind::Length;

@@ -132,6 +132,8 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
   for (ComponentParameter& cp : model.component_parameters)
     if (cp.kind == ComponentParameterKind::Length)
       cp.loop = loop_of_rod[static_cast<size_t>(cp.loop)];
+  for (MassComponent& mc : model.mass_components)
+    if (mc.loop >= 0) mc.loop = loop_of_rod[static_cast<size_t>(mc.loop)];
   if (model.loops.empty()) return;
   for (size_t gi = 0; gi < model.closure_groups.size(); ++gi) {
     ClosureGroup& g = model.closure_groups[gi];

@@ -42,8 +42,9 @@ InertialParameters massComponentParameterDerivative(const MassComponent& c, Mass
 // d tau / d (parameter k of model.mass_components[component]), everything
 // else held: the sensitivity of the joint torques to a payload's own mass
 // at its own centre of mass (model.massComponentId("payload"), MassParameter::Mass),
-// whatever else is merged into its link. Fills the RNEA kinematics and
-// data.dtau_dparam, which it returns (zero for a component fixed to the world).
+// whatever else is merged into its link; for a connecting rod, to its mass
+// (its only parameter). Fills the RNEA kinematics and data.dtau_dparam, which
+// it returns (zero for a component fixed to the world).
 const VectorX& jointTorqueComponentDerivative(const Model& model, Data& data, ConstVectorRef q,
                                               ConstVectorRef v, ConstVectorRef a, int component,
                                               MassParameter k);

@@ -131,8 +131,9 @@ struct ComponentParameter {
 };
 
 // The mass properties of a named Link or Body as written (in its frame_a),
-// merged into `body` at `frame_a` (body_T_frame_a). For the torque
-// sensitivities per component (jointTorqueComponentDerivative).
+// merged into `body` at `frame_a` (body_T_frame_a), or the mass of a named
+// connecting rod (loop >= 0, body -1: its mass is its only parameter). For the
+// torque sensitivities per component (jointTorqueComponentDerivative).
 struct MassComponent {
   std::string component;  // full name
   int body = 0;
@@ -140,6 +141,7 @@ struct MassComponent {
   double mass = 0.0;
   Vector3 com = Vector3::Zero();      // in frame_a
   Matrix3 inertia = Matrix3::Zero();  // about the centre of mass, frame_a axes
+  int loop = -1;                      // a connecting rod: index in Model::loops
 };
 
 // How compile() closes loops.

@@ -108,6 +108,7 @@ class ConnectingRod : public Component {
   double length() const { return length_; }
   void setLength(double l) { length_ = l; }
   double mass() const { return mass_; }
+  void setMass(double m) { mass_ = m; }
   std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
 
  private:
