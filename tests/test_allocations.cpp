@@ -29,6 +29,7 @@ TEST(Allocations, KinematicsAndJacobiansAllocateNothing) {
       frameVelocity(m, d, f);
       frameClassicalAcceleration(m, d, f);
       frameAccelerationBias(m, d, q, v, f);
+      frameComponentParameterJacobian(m, d, q, f);
     });
     EXPECT_EQ(n, 0u);
   }
@@ -70,6 +71,8 @@ TEST(Allocations, DynamicsAllocateNothing) {
       forwardDynamicsCholesky(m, d, q, v, tau);
       kineticEnergy(m, d, q, v);
       potentialEnergy(m, d, q);
+      for (int c = 0; c < static_cast<int>(m.mass_components.size()); ++c)
+        jointTorqueComponentDerivative(m, d, q, v, a, c, MassParameter::Izz);
     };
     // The first call of crba sizes the mass matrix (Data::reserveMassMatrix);
     // that is set-up, and it allocates. Every later call allocates nothing.
