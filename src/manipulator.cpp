@@ -86,6 +86,11 @@ void Manipulator::do_acceleration(const VectorX& q, const VectorX& v, const Vect
 const Matrix6X& Manipulator::do_Jacobian(const VectorX& q, const std::string& frame) {
   return computeFrameJacobian(model(), data(), q, model().frameId(frame));
 }
+const VectorX& Manipulator::do_forcePrime(const VectorX& q, const VectorX& v, const VectorX& a,
+                                          const std::string& component, MassParameter k) {
+  return jointTorqueComponentDerivative(model(), data(), q, v, a,
+                                        model().massComponentId(component), k);
+}
 const Transform& Manipulator::framePose(const std::string& frame) const {
   const int id = model().frameId(frame);  // throws before init()
   return data_->oMf[static_cast<size_t>(id)];

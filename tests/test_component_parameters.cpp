@@ -297,6 +297,7 @@ TEST(ComponentParameters, PayloadMassSensitivityOfTheTwoJointArm) {
       jointTorqueComponentDerivative(m, d, q, zero, zero, payload, MassParameter::Mass);
   EXPECT_NEAR(dtau(0), -kG * 0.75, 1e-12);
   EXPECT_NEAR(dtau(1), -kG * 0.35, 1e-12);
+  EXPECT_EQ(robot->do_forcePrime(q, zero, zero, "payload"), dtau);  // the classic name
   const VectorX merged = jointTorqueParameterDerivative(m, d, q, zero, zero, 2, 0);
   EXPECT_NEAR(merged(0), -kG * 0.4, 1e-12);
   EXPECT_NEAR(merged(1), 0.0, 1e-12);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "modyn/algorithms/regressor.hpp"
 #include "modyn/compile/compile.hpp"
 #include "modyn/compile/data.hpp"
 #include "modyn/model/assembly.hpp"
@@ -50,6 +51,10 @@ class Manipulator {
   void do_velocity(const VectorX& q, const VectorX& v);
   void do_acceleration(const VectorX& q, const VectorX& v, const VectorX& a);
   const Matrix6X& do_Jacobian(const VectorX& q, const std::string& frame);
+  // d tau / d (parameter k of the named link, payload or rod as written):
+  // jointTorqueComponentDerivative.
+  const VectorX& do_forcePrime(const VectorX& q, const VectorX& v, const VectorX& a,
+                               const std::string& component, MassParameter k = MassParameter::Mass);
   const Transform& framePose(const std::string& frame) const;
 
  private:
