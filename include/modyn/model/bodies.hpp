@@ -66,6 +66,7 @@ class Link : public Component {
   // Add a B connector named `name`, placed at frame_a * placement.
   Connector& addPort(const std::string& name, const Transform& placement);
   Connector& port(const std::string& name);
+  void setPortPlacement(const std::string& name, const Transform& placement);
   struct Port {
     std::unique_ptr<Connector> connector;
     Transform placement;
@@ -105,7 +106,9 @@ class ConnectingRod : public Component {
   Connector frame_a1{this, "frame_a1", ConnectorSide::A};
   Connector frame_a2{this, "frame_a2", ConnectorSide::A};
   double length() const { return length_; }
+  void setLength(double l) { length_ = l; }
   double mass() const { return mass_; }
+  void setMass(double m) { mass_ = m; }
   std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
 
  private:
