@@ -76,10 +76,10 @@ struct LoopClosure {
   int rows = 1;  // constraints: 1 (distance), 3 (spherical) or 6 (rigid)
   int row = 0;   // its first row among all the loops' constraints
   int body_a = 0, body_b = 0;
-  Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();  // rod ends in body axes
+  Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();      // rod ends in body axes
   Matrix3 rot_a = Matrix3::Identity(), rot_b = Matrix3::Identity();  // element frames' axes
-  double length = 0.0;                                           // m
-  int group = 0;                                                 // ClosureGroup that solves it
+  double length = 0.0;                                               // m
+  int group = 0;                                                     // ClosureGroup that solves it
   int joint = 0;               // body of the dependent joint matched to it (the one it solves
                                // when its group is analytic)
   int joint_side = 1;          // +1: the joint moves end a (it supports body_a), -1: end b
