@@ -24,8 +24,8 @@ const VectorX& rnea(const Model& model, Data& data, ConstVectorRef q, ConstVecto
 // from LoopClosure::row): a connecting rod's axial force, N, tension
 // positive; a spherical cut joint's force on the body at its frame_a2 end,
 // world axes, N (3 entries); a rigid cut joint's force and then moment on
-// that body, about the cut's origin, world axes, N and N m (6 entries). Runs rnea: the dependent joints are passive, so
-// their rows of tau_tree are the elements' forces through the constraints,
+// that body, about the cut's origin, world axes, N and N m (6 entries). Runs rnea: the dependent
+// joints are passive, so their rows of tau_tree are the elements' forces through the constraints,
 // K_dep^T F = tau_tree,dep, solved for F. For a rod with mass it is the force
 // of its length constraint: the two ends' forces then differ by the rod's own
 // inertia. Fills data.constraint_force.
