@@ -265,15 +265,18 @@ TEST(Palletizer, PartialKinematicsSolvesOnlyTheLoopsItNeeds) {
   }
 }
 
-// Released from rest the palletizer falls until its upper parallelogram
-// folds flat (a singular configuration, where the crossed branch meets it):
-// the energy is held until then, and the simulation stops there with an
-// error naming the rod instead of going on on either branch.
+// Released from rest without its joint limits the palletizer falls until its
+// upper parallelogram folds flat (a singular configuration, where the crossed
+// branch meets it): the energy is held until then, and the simulation stops
+// there with an error naming the rod instead of going on on either branch.
+// (With the limits acting it bounces on them: test_simulation_limits.cpp.)
 TEST(Palletizer, PassiveSimulationHoldsItsEnergyAndStopsAtTheSingularity) {
   const auto robot = loadPalletizer();
   const Model& m = robot->model();
   Data d(m);
-  Simulator sim(m, Integrator::RK4, 1e-4);
+  SimulatorOptions no_limits;
+  no_limits.limits.mode = JointLimitMode::Off;
+  Simulator sim(m, Integrator::RK4, 1e-4, no_limits);
   sim.setState(VectorX::Zero(4), VectorX::Zero(4));
   const double e0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
   double worst = 0.0;

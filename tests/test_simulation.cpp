@@ -17,6 +17,12 @@ using namespace modyn;
 
 namespace {
 
+SimulatorOptions noLimits() {
+  SimulatorOptions o;
+  o.limits.mode = JointLimitMode::Off;
+  return o;
+}
+
 double totalEnergy(const Model& m, Data& d, const VectorX& q, const VectorX& v) {
   return kineticEnergy(m, d, q, v) + potentialEnergy(m, d, q);
 }
@@ -25,7 +31,9 @@ TEST(Simulation, PassiveUr5ConservesEnergyWithRk4) {
   auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
   const Model& m = robot->model();
   Data d(m);
-  Simulator sim(m, Integrator::RK4, 1e-3);
+  // Without its limits: the passive arm flails, and its joints pass +-2 pi
+  // (the first after 0.99 s); this checks the integration of ABA alone.
+  Simulator sim(m, Integrator::RK4, 1e-3, noLimits());
   VectorX q0(6);
   q0 << 0.3, -1.0, 1.2, -0.5, 0.8, 0.1;
   sim.setState(q0, VectorX::Zero(6));
@@ -98,7 +106,7 @@ TEST(Simulation, SemiImplicitEulerKeepsEnergyBounded) {
   auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
   const Model& m = robot->model();
   Data d(m);
-  Simulator sim(m, Integrator::SemiImplicitEuler, 1e-4);
+  Simulator sim(m, Integrator::SemiImplicitEuler, 1e-4, noLimits());  // as above
   VectorX q0(6);
   q0 << 0.3, -1.0, 1.2, -0.5, 0.8, 0.1;
   sim.setState(q0, VectorX::Zero(6));

@@ -41,7 +41,10 @@ struct SimulateOptions {
   double dt = 1e-3;
   std::string out_path;
   std::string integrator = "rk4";
-  std::string q0, v0;  // comma-separated, model order; default neutral / zero
+  std::string q0, v0;              // comma-separated, model order; default neutral / zero
+  std::string limits = "springs";  // springs or off (JointLimitMode)
+  double limit_frequency = 50.0;   // Hz (JointLimitSprings::frequency)
+  double limit_damping_ratio = 0.2;
 };
 void runSimulate(const SimulateOptions& options, std::ostream& out);
 

@@ -109,6 +109,12 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("--q0", simulate.q0,
                            "Initial configuration, comma-separated, model order");
   simulate_cmd->add_option("--v0", simulate.v0, "Initial velocity, comma-separated, model order");
+  simulate_cmd->add_option("--limits", simulate.limits,
+                           "springs (default: joint limits act as stiff spring-dampers) or off");
+  simulate_cmd->add_option("--limit-frequency", simulate.limit_frequency,
+                           "Natural frequency of a joint on its limit spring, Hz (default 50)");
+  simulate_cmd->add_option("--limit-damping-ratio", simulate.limit_damping_ratio,
+                           "Damping ratio of the limit springs (default 0.2)");
 
   AssembleOptions assemble;
   CLI::App* assemble_cmd = app.add_subcommand(

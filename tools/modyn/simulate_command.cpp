@@ -69,9 +69,11 @@ long stepCount(double time, double dt) {
   return static_cast<long>(divides ? whole : std::ceil(ratio));
 }
 
-// Without dissipation or non-conservative loads the total energy must stay
-// constant; otherwise it can only fall.
-bool conservative(const Model& m) {
+// Without dissipation (damped limit springs included) or non-conservative
+// loads the total energy must stay constant; otherwise it can only fall.
+bool conservative(const Model& m, const Simulator& sim) {
+  for (const LimitSpring& s : sim.limitSprings())
+    if (s.damping != 0.0) return false;
   for (int b = 1; b < m.nbodies; ++b)
     if (m.damping[b] != 0.0 || m.coulomb[b] != 0.0) return false;
   for (const SpringElement& s : m.springs)
@@ -131,18 +133,43 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
   else
     throw InputError("--integrator must be rk4 or euler, not '" + o.integrator + "'");
 
+  SimulatorOptions options;
+  if (o.limits == "springs")
+    options.limits.mode = JointLimitMode::Springs;
+  else if (o.limits == "off")
+    options.limits.mode = JointLimitMode::Off;
+  else
+    throw InputError("--limits must be springs or off, not '" + o.limits + "'");
+  if (!(o.limit_frequency > 0.0) || !std::isfinite(o.limit_frequency))
+    throw InputError("--limit-frequency must be a positive, finite number of Hz");
+  if (!(o.limit_damping_ratio >= 0.0) || !std::isfinite(o.limit_damping_ratio))
+    throw InputError("--limit-damping-ratio must be a finite number >= 0");
+  options.limits.frequency = o.limit_frequency;
+  options.limits.damping_ratio = o.limit_damping_ratio;
+
   auto robot = loadForCli(o.model);
   const Model& m = robot->model();
   const VectorX q0 = o.q0.empty() ? neutralConfiguration(m) : parseVector(o.q0, m.nq, "--q0");
   const VectorX v0 = o.v0.empty() ? VectorX::Zero(m.nv) : parseVector(o.v0, m.nv, "--v0");
 
+  Simulator sim(m, integrator, o.dt, options);
+  try {
+    sim.setState(q0, v0);
+  } catch (const ArgumentError& e) {
+    std::string what = e.what();
+    // The library's advice names its option; the command's is --limits off.
+    const std::string advice = "set SimulatorOptions::limits.mode = JointLimitMode::Off";
+    if (const size_t at = what.find(advice); at != std::string::npos)
+      what.replace(at, advice.size(), "use --limits off");
+    throw InputError(o.model.path + ": " + (o.q0.empty() ? "the neutral configuration" : "--q0") +
+                     ": " + what);
+  }
   PendingFile csv_file(o.out_path);
-  Simulator sim(m, integrator, o.dt);
-  sim.setState(q0, v0);
   TrajectoryCsv csv(m, csv_file.stream());
   Data d(m);
   const double K0 = kineticEnergy(m, d, q0, v0), V0 = potentialEnergy(m, d, q0);
-  const double E0 = K0 + V0;
+  // The limit springs' potential: zero at a start within the limits.
+  const double E0 = sim.energy();
   const double scale = std::max(K0 + std::abs(V0), 1e-300);  // independent of the potential's zero
   const bool check_blow_up = energyBounded(m);
   double E1 = E0;
@@ -156,7 +183,7 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
       throw InputError(fail + num(t_start) + " s: the state is not finite (" + e.what() +
                        "); no CSV written. Try a smaller --dt");
     }
-    E1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+    E1 = sim.energy();
     if (!std::isfinite(E1) || (check_blow_up && E1 - E0 > kBlowUp * scale))
       throw InputError(fail + num(sim.time()) + " s: the integration diverged (energy " + num(E0) +
                        " J -> " + num(E1) + " J); no CSV written. Try a smaller --dt");
@@ -169,12 +196,12 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
   csv_file.commit();
 
   const double drift = worst / scale;
-  if (std::abs(drift) > kDriftWarning && (drift > 0.0 || conservative(m)))
+  if (std::abs(drift) > kDriftWarning && (drift > 0.0 || conservative(m, sim)))
     std::cerr << "modyn: warning: " << o.model.path << ": the total energy "
               << (drift > 0.0 ? "grew" : "fell") << " by up to " << num(std::abs(worst))
               << " J (at t = " << num(worst_t) << " s), a relative drift of " << num(drift)
               << " (of K0 + |V0| = " << num(scale) << " J), in a passive simulation that should "
-              << (conservative(m) ? "keep it" : "only lose energy")
+              << (conservative(m, sim) ? "keep it" : "only lose energy")
               << "; the integration error is large: use a "
               << "smaller --dt"
               << (integrator == Integrator::SemiImplicitEuler ? " or --integrator rk4" : "")

@@ -392,8 +392,10 @@ def case_simulate_limits():
     times = [float(r[0]) for r in csv_rows(out)]
     check(len(times) == 10 and times[-1] == 1.0, f"step times {times}")
     # Energy drift: a warning stating the relative drift, success otherwise.
+    # (Without the limits: the flailing arm passes +-2 pi after 1 s, and the
+    # damped limit springs would take energy out.)
     out = os.path.join(ARGS.work, "drift.csv")
-    p = run(["simulate", ur5, "--time", "2", "--dt", "0.05", "--q0", q0, "--out", out])
+    p = run(["simulate", ur5, "--time", "2", "--dt", "0.05", "--q0", q0, "--out", out, "--limits", "off"])
     check("modyn: warning:" in p.stderr and "relative drift of 0.02" in p.stderr and "smaller --dt" in p.stderr,
           f"no drift warning: {p.stderr!r}")
     check(os.path.exists(out), "the drifting (but finite) run wrote no CSV")
@@ -432,7 +434,8 @@ def main():
     os.makedirs(ARGS.work, exist_ok=True)
     cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
              "errors": case_errors, "simulate": case_simulate, "closed_loop": case_closed_loop,
-             "simulate_limits": case_simulate_limits, "compute_messages": case_compute_messages,
+             "simulate_limits": case_simulate_limits,
+             "simulate_palletizer": case_simulate_palletizer, "compute_messages": case_compute_messages,
              "compute_stream": case_compute_stream,
              "compute_reference": lambda: case_compute_reference(ARGS.robot)}
     try:
