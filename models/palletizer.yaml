@@ -51,7 +51,10 @@ components:
     inertia: {ixx: 0.15, iyy: 0.20, izz: 0.10}
     ports:
       upper_pivot: {xyz: [0, 0, 0.25]}         # upper_rod's pivot, 0.25 above the elbow
-  - {name: R4, type: revolute, axis: y, mode: dependent}
+  # R4 = -(R2 + R3): its limits are the arm's R2 + R3 stop, which keeps the
+  # upper parallelogram from folding flat (at R2 + R3 = +-pi/2, inside the R2
+  # and R3 limits); a simulation stops the arm there.
+  - {name: R4, type: revolute, axis: y, mode: dependent, limits: {lower: -1.3, upper: 1.3}}
   - name: wrist
     type: link
     placement: {xyz: [0, 0, -0.25]}            # frame_b: the flange axis

@@ -2,7 +2,7 @@
 // hitting its limit against the closed-form linear contact (exit speed with and
 // without damping), the automatic stiffness against its formula, the energy
 // including the limit potential, a dependent (loop-solved) joint's limit acting
-// through G^T, and starts outside limits.
+// through G^T, the palletizer released from rest, and starts outside limits.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -233,6 +233,50 @@ double treeValue(const Model& m, Data& d, const VectorX& q, const std::string& n
   return m.isDependent(b) ? d.q_tree(m.idx_q[b]) : q(m.idx_q[b]);
 }
 
+// Released from rest the palletizer keeps its energy until the first joint
+// meets a limit; then the limits hold it (R4's, the R2 + R3 stop, keeps the
+// upper parallelogram from folding): it never reaches a singular
+// configuration (no ClosureError), stays on the parallelogram branch
+// (R6 = -R2, R4 = -R2 - R3), and, damped, never gains energy beyond the
+// integration error at the contacts.
+TEST(SimulationLimits, PalletizerFromRestBouncesOnItsLimits) {
+  const auto robot = loadYaml(test::sourcePath("models/palletizer.yaml"));
+  const Model& m = robot->model();
+  Data d(m);
+  Simulator sim(m, Integrator::RK4, 1e-3);
+  sim.setState(VectorX::Zero(4), VectorX::Zero(4));
+  ASSERT_EQ(sim.limitSprings().size(), 5u);  // R1, R2, R3, R4, R5
+  const double E0 = sim.energy();
+  double before = 0.0, gain = 0.0, first = -1.0, least_margin = 1.0, branch = 0.0;
+  SwitchBound switches;
+  for (int k = 0; k < 3000; ++k) {
+    sim.step();
+    switches.update(m, d, sim);
+    if (switches.switches > 0 && first < 0.0) first = sim.time();
+    const double E = sim.energy();
+    if (first < 0.0)
+      before = std::max(before, std::abs(E - E0));
+    else
+      gain = std::max(gain, E - E0);
+    least_margin = std::min(least_margin, sim.data().closure_margin);
+    const double r2 = treeValue(m, d, sim.q(), "R2"), r3 = treeValue(m, d, sim.q(), "R3");
+    branch = std::max({branch, std::abs(treeValue(m, d, sim.q(), "R6") + r2),
+                       std::abs(treeValue(m, d, sim.q(), "R4") + r2 + r3)});
+  }
+  std::printf(
+      "palletizer from rest, limits on, RK4 1 ms, 3 s: first contact at t = %.3f s (%s); max "
+      "|E - E0| before it %.2e J (|E0| = %.1f J); E %.1f -> %.1f J, largest gain %.2e J; "
+      "%d switches; least closure margin %.3f; |R6 + R2|, |R4 + R2 + R3| <= %.1e\n",
+      first, switches.first.c_str(), before, std::abs(E0), E0, sim.energy(), gain,
+      switches.switches, least_margin, branch);
+  ASSERT_GT(first, 0.0);
+  EXPECT_LT(before, 1e-6 * std::abs(E0));
+  EXPECT_LT(gain, switches.bound);
+  EXPECT_LT(branch, 1e-9);
+  EXPECT_GT(least_margin, 0.1);
+  EXPECT_LT(sim.energy(), E0 - 100.0);  // the damped contacts took energy out
+}
+
 // A limit on a joint the loops solve (R6 = -R2 on the palletizer) acts
 // through the closure: with no damping the energy including the limit
 // potential is held, and R6 stays near its limit.
@@ -254,7 +298,7 @@ TEST(SimulationLimits, DependentJointLimitActsThroughTheClosure) {
   q0 << 0.0, 0.3, 0.2, 0.0;  // R6 = -0.3
   for (double dt : {5e-4, 2.5e-4}) {
     Simulator sim(m, Integrator::RK4, dt, o);
-    ASSERT_EQ(sim.limitSprings().size(), 5u);
+    ASSERT_EQ(sim.limitSprings().size(), 6u);
     sim.setState(q0, VectorX::Zero(4));
     const double E0 = sim.energy();
     double r6_least = 0.0, stored = 0.0, drift = 0.0;

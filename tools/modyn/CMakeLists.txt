@@ -33,7 +33,7 @@ if(MODYN_BUILD_TESTS)
   set(MODYN_CLI_TEST ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
       --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test_work)
-  foreach(case info_json info_text info_yaml errors simulate simulate_limits closed_loop compute_messages compute_stream)
+  foreach(case info_json info_text info_yaml errors simulate simulate_limits simulate_palletizer closed_loop compute_messages compute_stream)
     add_test(NAME cli_${case} COMMAND ${MODYN_CLI_TEST} ${case})
   endforeach()
   file(GLOB MODYN_CLI_ROBOTS ${PROJECT_SOURCE_DIR}/../shared/robots/*.urdf)

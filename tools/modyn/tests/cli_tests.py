@@ -418,6 +418,45 @@ def case_simulate_limits():
     check(open(out).read() == "previous\n", "a failed run changed the existing CSV")
 
 
+def case_simulate_palletizer():
+    """Joint limits act as springs: the palletizer released from rest bounces on them."""
+    pal = os.path.join(ARGS.source, "models", "palletizer.yaml")
+    out = os.path.join(ARGS.work, "palletizer.csv")
+    if os.path.exists(out):
+        os.remove(out)
+    # Without limits it folds its upper parallelogram at 0.58 s and stops there.
+    expect_error(["simulate", pal, "--time", "3", "--out", out, "--limits", "off"],
+                 "connecting rod 'upper_rod' is at a singular configuration")
+    check(not os.path.exists(out), "a failed run wrote its CSV")
+    # With them (the default) it runs the 3 s, the damped contacts taking energy out.
+    p = run(["simulate", pal, "--time", "3", "--out", out])
+    check(len(csv_rows(out)) == 3000, "palletizer run not complete")
+    words = p.stdout.split()
+    e0, e1 = float(words[words.index("energy") + 1]), float(words[words.index("->") + 1])
+    check(e1 < e0 - 100.0, f"energy {e0} -> {e1}: the damped limits took nothing out")
+    check(p.stderr == "", f"warning: {p.stderr!r}")
+    # Undamped limit springs keep the energy (to the integration error at the contacts).
+    p = run(["simulate", pal, "--time", "1", "--out", out, "--limit-damping-ratio", "0"])
+    words = p.stdout.split()
+    e0, e1 = float(words[words.index("energy") + 1]), float(words[words.index("->") + 1])
+    check(abs(e1 - e0) < 1e-3 * abs(e0), f"undamped limits: energy {e0} -> {e1}")
+    # A start outside the limits is an error naming the joint, its value and its limits.
+    os.remove(out)
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--q0", "0,1.2,0,0"],
+                 "palletizer.yaml: --q0:", "joint 'R2' at 1.2 rad, outside its limits [-0.9, 0.9]",
+                 "--limits off")
+    check(not os.path.exists(out), "a refused start wrote a CSV")
+    # R4 (dependent, = -(R2 + R3)) has limits too: R2 + R3 = 1.4 is outside them.
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--q0", "0,0.7,0.7,0"],
+                 "joint 'R4' at -1.4 rad, outside its limits [-1.3, 1.3]")
+    run(["simulate", pal, "--time", "0.01", "--out", out, "--q0", "0,1.2,0,0", "--limits", "off"])
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--limits", "of"], "--limits must be springs or off")
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--limit-frequency", "0"],
+                 "--limit-frequency must be a positive")
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--limit-damping-ratio", "-1"],
+                 "--limit-damping-ratio must be a finite number >= 0")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
