@@ -1,8 +1,9 @@
 // Joint limits in simulation: stiff spring-dampers past the limits. A rotor
 // hitting its limit against the closed-form linear contact (exit speed with and
 // without damping), the automatic stiffness against its formula, the energy
-// including the limit potential, a dependent (loop-solved) joint's limit acting
-// through G^T, the palletizer released from rest, and starts outside limits.
+// including the limit potential, limits on a dependent (loop-solved, closed
+// form and numeric) and on a mimic-coupled joint acting through G^T, the
+// palletizer released from rest, and starts outside limits.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -289,6 +290,9 @@ TEST(SimulationLimits, DependentJointLimitActsThroughTheClosure) {
                "{name: R6, type: revolute, axis: y, mode: dependent, limits: {lower: -0.5, upper: "
                "0.5}}");
   const auto robot = loadYamlString(text);
+  auto numeric = loadYamlString(text);  // the same through the numeric closure
+  numeric->options().closure_method = ClosureMethod::Numeric;
+  numeric->init();
   const Model& m = robot->model();
   Data d(m);
   ASSERT_TRUE(m.isDependent(m.jointId("R6")));
@@ -296,8 +300,9 @@ TEST(SimulationLimits, DependentJointLimitActsThroughTheClosure) {
   o.limits.damping_ratio = 0.0;
   VectorX q0(4);
   q0 << 0.0, 0.3, 0.2, 0.0;  // R6 = -0.3
-  for (double dt : {5e-4, 2.5e-4}) {
-    Simulator sim(m, Integrator::RK4, dt, o);
+  for (const auto& [model, dt] :
+       {std::pair<const Model*, double>{&m, 5e-4}, {&m, 2.5e-4}, {&numeric->model(), 5e-4}}) {
+    Simulator sim(*model, Integrator::RK4, dt, o);
     ASSERT_EQ(sim.limitSprings().size(), 6u);
     sim.setState(q0, VectorX::Zero(4));
     const double E0 = sim.energy();
@@ -311,10 +316,12 @@ TEST(SimulationLimits, DependentJointLimitActsThroughTheClosure) {
       r6_least = std::min(r6_least, treeValue(m, d, sim.q(), "R6"));
     }
     std::printf(
-        "palletizer with R6 in [-0.5, 0.5], undamped limits, RK4 %.2g ms, 2 s: least R6 "
+        "palletizer with R6 in [-0.5, 0.5], %s closure, undamped limits, RK4 %.2g ms, 2 s: least "
+        "R6 "
         "%.4f rad, largest limit energy %.1f J, max |E - E0| %.2e J (|E0| %.1f J; %d "
         "switches, bound %.2e J)\n",
-        dt * 1e3, r6_least, stored, drift, std::abs(E0), switches.switches, switches.bound);
+        model == &m ? "closed-form" : "numeric", dt * 1e3, r6_least, stored, drift, std::abs(E0),
+        switches.switches, switches.bound);
     EXPECT_GT(stored, 1.0);     // the limit acted
     EXPECT_LT(r6_least, -0.5);  // R6 went past it
     EXPECT_GT(r6_least, -0.6);  // and was pushed back
@@ -335,6 +342,60 @@ TEST(SimulationLimits, DependentJointLimitActsThroughTheClosure) {
               std::string::npos)
         << what;
   }
+}
+
+// A limit on a mimic-coupled joint (elbow = -1.5 shoulder + 0.3) acts through
+// the coupling: the shoulder stops where the elbow meets its limit, and with
+// no damping the energy including the limit potential is held.
+TEST(SimulationLimits, CoupledJointLimitActsThroughTheCoupling) {
+  auto robot = std::make_unique<Manipulator>();
+  auto& base = robot->add<Base>("base");
+  auto& j1 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "shoulder");
+  auto& a1 = robot->add<Link>(Transform::Translation({0.7, 0, 0}),
+                              MassProperties{2.0, Vector3(0.7, 0, 0), Matrix3::Identity() * 0.04},
+                              "upper");
+  auto& j2 = robot->add<RevoluteJoint>(Axis::Z, DRIVEN, "elbow");
+  auto& a2 =
+      robot->add<Link>(Transform::Translation({0.5, 0, 0}),
+                       MassProperties{1.3, Vector3(0.5, 0, 0), Matrix3::Identity() * 0.02}, "fore");
+  j2.couple(j1, -1.5, 0.3);
+  j2.setLimits({.lower = -0.6, .upper = 0.9});  // shoulder in [-0.4, 0.6]
+  connect(base.frame_b, j1.frame_a);
+  connect(j1.frame_b, a1.frame_a);
+  connect(a1.frame_b, j2.frame_a);
+  connect(j2.frame_b, a2.frame_a);
+  connect(*robot, base);
+  robot->options().gravity = Vector3(0, -9.81, 0);
+  robot->init();
+  const Model& m = robot->model();
+  Data d(m);
+  ASSERT_TRUE(m.isCoupled(m.jointId("elbow")));
+  SimulatorOptions o;
+  o.limits.damping_ratio = 0.0;
+  Simulator sim(m, Integrator::RK4, 1e-4, o);
+  ASSERT_EQ(sim.limitSprings().size(), 1u);
+  sim.setState(VectorX::Constant(1, 0.1), VectorX::Constant(1, 2.0));
+  const double E0 = sim.energy();
+  double drift = 0.0, lo = 0.1, hi = 0.1;
+  SwitchBound switches;
+  while (sim.time() < 1.0) {
+    sim.step();
+    switches.update(m, d, sim);
+    drift = std::max(drift, std::abs(sim.energy() - E0));
+    lo = std::min(lo, sim.q()(0));
+    hi = std::max(hi, sim.q()(0));
+  }
+  std::printf(
+      "mimic elbow limit: shoulder in [%.4f, %.4f], %d switches, max |E - E0| %.2e J "
+      "(bound %.2e J)\n",
+      lo, hi, switches.switches, drift, switches.bound);
+  EXPECT_GE(switches.switches, 2);
+  EXPECT_LT(lo, -0.4 + 1e-3);  // it reaches the elbow's limits and is held near them
+  EXPECT_GT(lo, -0.45);
+  EXPECT_LT(hi, 0.65);
+  EXPECT_LT(drift, switches.bound);
+  // A start with the elbow outside its limits names it.
+  EXPECT_THROW(sim.setState(VectorX::Constant(1, 0.7), VectorX::Zero(1)), ArgumentError);
 }
 
 TEST(SimulationLimits, StartOutsideLimitsIsAnErrorNamingTheJoint) {
