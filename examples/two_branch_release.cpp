@@ -46,8 +46,7 @@ int main(int argc, char** argv) {
     const auto names = m.jointNamesInOrder();
     std::vector<PlotSeries> Q(m.nv), V(m.nv), A(m.nv);
     for (int k = 0; k < m.nv; ++k) Q[k].name = V[k].name = A[k].name = names[k];
-    Data d(m);
-    const double E0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+    const double E0 = sim.energy();  // kinetic + potential, the joint-limit springs' included
     const int steps = static_cast<int>(seconds / sim.dt());
     for (int s = 0; s <= steps; ++s) {
       if (s > 0) sim.step();
@@ -65,7 +64,7 @@ int main(int argc, char** argv) {
                  "Two-branch tree released from rest: joint displacement", "q [rad or m]", t, Q);
     writeSvgPlot((out_dir / "v.svg").string(), "Joint velocity", "v [rad/s or m/s]", t, V);
     writeSvgPlot((out_dir / "a.svg").string(), "Joint acceleration", "a [rad/s^2 or m/s^2]", t, A);
-    const double E1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+    const double E1 = sim.energy();
     std::printf("simulated %.2f s of %s (%d dof) with RK4, dt = 1 ms\n", seconds, m.name.c_str(),
                 m.nv);
     std::printf("final q:");
