@@ -72,13 +72,16 @@ void Simulator::setUpLimitSprings(const JointLimitSprings& o) {
       limits_.push_back({b, l.lower, l.upper, o.stiffness, o.damping});
   }
   if (limits_.empty() || !automatic) return;
-  // The inertia each limited coordinate meets, at the neutral configuration:
-  // a force f on tree coordinate j accelerates it by (g^T M^-1 g) f, g = G^T e_j.
-  const VectorX q0 = neutralConfiguration(model_);
+  // The inertia each limited coordinate meets, at the assembly configuration
+  // (where the loops were closed; neutral without loops): a force f on tree
+  // coordinate j accelerates it by (g^T M^-1 g) f, g = G^T e_j.
+  const VectorX q0 = model_.assembly_q_tree.size() == model_.nq_tree
+                         ? VectorX(model_.assembly_q_tree.head(model_.nq))
+                         : neutralConfiguration(model_);
   const Eigen::LLT<MatrixX> llt(crba(model_, data_, q0));
   if (llt.info() != Eigen::Success)
     throw ArgumentError("Simulator: the inertia matrix of model '" + model_.name +
-                        "' is not positive definite at the neutral configuration, so the "
+                        "' is not positive definite at the assembly configuration, so the "
                         "joint-limit springs cannot be scaled to it; give "
                         "SimulatorOptions::limits.stiffness");
   const double omega = 2.0 * M_PI * std::min(o.frequency, 1.0 / (kStepsPerContactPeriod * dt_));

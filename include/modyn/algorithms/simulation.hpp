@@ -25,19 +25,21 @@ enum class JointLimitMode : std::uint8_t {
   Off       // limits are ignored (and a start outside them is allowed)
 };
 
-// A joint d past its limit (d > 0) meets the generalized force k d + c d' back
+// A joint past its limit by d > 0 meets the generalized force k d + c d' back
 // towards the limit, never pulling it further out (clamped at zero, so the
 // damper cannot hold a joint that leaves the limit), and stores 0.5 k d^2. On
-// a joint solved by a loop the force acts through the closure (G^T).
+// a coupled joint or one solved by a loop the force acts through G^T.
 struct JointLimitSprings {
   JointLimitMode mode = JointLimitMode::Springs;
-  // Automatic k and c (stiffness <= 0): per joint, a contact of natural
+  // Automatic k and c (stiffness 0): per joint, a contact of natural
   // frequency f = min(frequency, 1 / (20 dt)) and damping ratio zeta against
-  // the inertia L the joint's coordinate meets at the neutral configuration
-  // (L = 1 / (g^T M^-1 g), g its row of G): k = L (2 pi f)^2, c = 2 zeta (2 pi f) L.
-  // 50 Hz keeps a contact a few degrees deep at a few rad/s; the cap keeps 20
-  // steps in one period, so that the integrator resolves every contact; 0.2
-  // returns about half the impact speed (restitution exp(-pi zeta / sqrt(1 - zeta^2))).
+  // the inertia L the joint's coordinate meets at the assembly configuration
+  // (Model::assembly_q_tree; the neutral one without loops) (L = 1 / (g^T M^-1 g),
+  // g its row of G): k = L (2 pi f)^2, c = 2 zeta (2 pi f) L.
+  // At 50 Hz a joint goes about 3 mrad past its limit per rad/s of impact
+  // speed; the cap keeps 20 steps in one period, so that the integrator
+  // resolves every contact; 0.2 returns about half the impact speed
+  // (restitution exp(-pi zeta / sqrt(1 - zeta^2))).
   double frequency = 50.0;  // Hz
   double damping_ratio = 0.2;
   // Given stiffness (> 0): these k and c for every limited joint, whatever its
@@ -83,7 +85,8 @@ class Simulator {
   double time() const { return t_; }
   const VectorX& q() const { return q_; }
   const VectorX& v() const { return v_; }
-  // Acceleration and torque at the start of the last step.
+  // Acceleration and torque at the start of the last step (the controller's
+  // torque: the limit springs' force is not in it).
   const VectorX& a() const { return a_; }
   const VectorX& tau() const { return tau_start_; }
   double dt() const { return dt_; }
