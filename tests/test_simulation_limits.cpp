@@ -428,28 +428,30 @@ TEST(SimulationLimits, StartOutsideLimitsIsAnErrorNamingTheJoint) {
 TEST(SimulationLimits, StepsInContactAllocateNothing) {
   const Rotor rotor;
   const auto tree = rotor.build();
-  Simulator a(tree->model(), Integrator::RK4, 1e-4);
-  a.setState(VectorX::Constant(1, 0.3), VectorX::Constant(1, 2.0));
-  a.step();
   const auto palletizer = loadYaml(test::sourcePath("models/palletizer.yaml"));
-  Simulator b(palletizer->model(), Integrator::RK4, 1e-3);
   VectorX q0(4);
   q0 << 0.0, 0.9, 0.0, 0.0;
-  b.setState(q0, VectorX::Constant(4, 1.0));
-  b.step();
-  ASSERT_GT(a.limitEnergy(), 0.0);
-  ASSERT_GT(b.limitEnergy(), 0.0);
-  EXPECT_EQ(test::allocationsDuring([&] {
-              for (int k = 0; k < 5; ++k) {
-                a.step();
-                b.step();
-              }
-              a.energy();
-              b.energy();
-            }),
-            0u);
-  EXPECT_GT(a.limitEnergy(), 0.0);
-  EXPECT_GT(b.limitEnergy(), 0.0);
+  for (Integrator integrator : {Integrator::RK4, Integrator::SemiImplicitEuler}) {
+    Simulator a(tree->model(), integrator, 1e-4);
+    a.setState(VectorX::Constant(1, 0.3), VectorX::Constant(1, 2.0));
+    a.step();
+    Simulator b(palletizer->model(), integrator, 1e-3);
+    b.setState(q0, VectorX::Constant(4, 1.0));
+    b.step();
+    ASSERT_GT(a.limitEnergy(), 0.0);
+    ASSERT_GT(b.limitEnergy(), 0.0);
+    EXPECT_EQ(test::allocationsDuring([&] {
+                for (int k = 0; k < 5; ++k) {
+                  a.step();
+                  b.step();
+                }
+                a.energy();
+                b.energy();
+              }),
+              0u);
+    EXPECT_GT(a.limitEnergy(), 0.0);  // still in contact
+    EXPECT_GT(b.limitEnergy(), 0.0);
+  }
 }
 
 }  // namespace
