@@ -421,6 +421,27 @@ TEST(SimulationLimits, StartOutsideLimitsIsAnErrorNamingTheJoint) {
   Simulator free(m, Integrator::RK4, 1e-3, off);
   q0(1) = 1.2;
   EXPECT_NO_THROW(free.setState(q0, VectorX::Zero(4)));
+  // Without setState the start is the neutral configuration, checked at the
+  // first step: a prismatic joint limited to [0.1, 0.5] is outside at 0.
+  Manipulator slider;
+  Base base;
+  PrismaticJoint p(Axis::Z, "lift");
+  p.setLimits({.lower = 0.1, .upper = 0.5});
+  Body body(MassProperties{1.0, Vector3::Zero(), Matrix3::Identity() * 0.01}, "carriage");
+  connect(base.frame_b, p.frame_a);
+  connect(p.frame_b, body.frame_a);
+  connect(slider, base);
+  slider.init();
+  Simulator fresh(slider.model(), Integrator::RK4, 1e-3);
+  try {
+    fresh.step();
+    ADD_FAILURE() << "a neutral start outside the limits was stepped";
+  } catch (const ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("joint 'lift' at 0 m, outside its limits [0.1, 0.5] m"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(fresh.time(), 0.0);
 }
 
 // Steps in contact allocate nothing: the tree path (forces added to tau) and

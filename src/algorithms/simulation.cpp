@@ -138,26 +138,29 @@ double Simulator::energy() {
   return kineticEnergy(model_, data_, q_, v_) + potentialEnergy(model_, data_, q_) + limitEnergy();
 }
 
+void Simulator::checkStart(const VectorX& q) {
+  if (limits_.empty()) return;
+  detail::treeConfiguration(model_, data_, q);  // dependent joints' values
+  for (const LimitSpring& s : limits_) {
+    const double x = treeValue(q, s.body);
+    if (x >= s.lower && x <= s.upper) continue;
+    const char* unit = isPrismatic(model_.joint_type[s.body]) ? " m" : " rad";
+    throw ArgumentError("Simulator: the start configuration puts joint '" +
+                        model_.joint_names[s.body] + "' at " + num(x) + unit +
+                        ", outside its limits [" + num(s.lower) + ", " + num(s.upper) + "]" + unit +
+                        " (limits act as springs in a simulation; start within them, or "
+                        "set SimulatorOptions::limits.mode = JointLimitMode::Off)");
+  }
+}
+
 void Simulator::setState(const VectorX& q, const VectorX& v, double t) {
   checkConfiguration(model_, q);
   checkVelocity(model_, v);
-  if (!limits_.empty()) {
-    detail::treeConfiguration(model_, data_, q);  // dependent joints' values
-    for (const LimitSpring& s : limits_) {
-      const double x = treeValue(q, s.body);
-      if (x >= s.lower && x <= s.upper) continue;
-      const char* unit = isPrismatic(model_.joint_type[s.body]) ? " m" : " rad";
-      throw ArgumentError("Simulator: the start configuration puts joint '" +
-                          model_.joint_names[s.body] + "' at " + num(x) + unit +
-                          ", outside its limits [" + num(s.lower) + ", " + num(s.upper) + "]" +
-                          unit +
-                          " (limits act as springs in a simulation; start within them, or "
-                          "set SimulatorOptions::limits.mode = JointLimitMode::Off)");
-    }
-  }
+  checkStart(q);
   q_ = q;
   v_ = v;
   t_ = t;
+  started_ = true;
 }
 
 void Simulator::acceleration(double t, const VectorX& q, const VectorX& v, VectorX& out) {
@@ -208,6 +211,10 @@ void Simulator::stepTo(double t) {
 }
 
 void Simulator::integrate(double h) {
+  if (!started_) {  // from the neutral state of the constructor: it too must be within the limits
+    checkStart(q_);
+    started_ = true;
+  }
   switch (integrator_) {
     case Integrator::SemiImplicitEuler:
       acceleration(t_, q_, v_, a_);

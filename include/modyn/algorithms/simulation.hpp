@@ -72,6 +72,8 @@ class Simulator {
 
   // Throws ArgumentError, naming the joint, its value and its limits, when
   // limits act (JointLimitMode::Springs) and q puts a joint outside them.
+  // Without it a simulation starts at rest in the neutral configuration (the
+  // first step checks that against the limits the same way).
   void setState(const VectorX& q, const VectorX& v, double t = 0.0);
   void setController(TorqueController controller) { controller_ = std::move(controller); }
   // Advance one step of dt.
@@ -111,12 +113,15 @@ class Simulator {
   // Tree coordinate of the joint of `body` at q (after q's closure was solved).
   double treeValue(ConstVectorRef q, int body) const;
   void setUpLimitSprings(const JointLimitSprings& options);
+  // Throws ArgumentError when q puts a limited joint outside its limits.
+  void checkStart(const VectorX& q);
 
   const Model& model_;
   Data data_;
   Integrator integrator_;
   double dt_;
   double t_ = 0.0;
+  bool started_ = false;  // the start state was checked against the limits
   TorqueController controller_;
   VectorX q_, v_, a_, tau_, tau_start_;
   VectorX qk_, vk_, ak_, dq_, dv_;  // RK4 stages
