@@ -415,8 +415,10 @@ def case_simulate_limits():
     times = [float(r[0]) for r in csv_rows(out)]
     check(len(times) == 10 and times[-1] == 1.0, f"step times {times}")
     # Energy drift: a warning stating the relative drift, success otherwise.
+    # (Without the limits: the flailing arm passes +-2 pi after 1 s, and the
+    # damped limit springs would take energy out.)
     out = os.path.join(ARGS.work, "drift.csv")
-    p = run(["simulate", ur5, "--time", "2", "--dt", "0.05", "--q0", q0, "--out", out])
+    p = run(["simulate", ur5, "--time", "2", "--dt", "0.05", "--q0", q0, "--out", out, "--limits", "off"])
     check("modyn: warning:" in p.stderr and "relative drift of 0.02" in p.stderr and "smaller --dt" in p.stderr,
           f"no drift warning: {p.stderr!r}")
     check(os.path.exists(out), "the drifting (but finite) run wrote no CSV")
@@ -439,6 +441,45 @@ def case_simulate_limits():
     check(open(out).read() == "previous\n", "a failed run changed the existing CSV")
 
 
+def case_simulate_palletizer():
+    """Joint limits act as springs: the palletizer released from rest bounces on them."""
+    pal = os.path.join(ARGS.source, "models", "palletizer.yaml")
+    out = os.path.join(ARGS.work, "palletizer.csv")
+    if os.path.exists(out):
+        os.remove(out)
+    # Without limits it folds its upper parallelogram at 0.58 s and stops there.
+    expect_error(["simulate", pal, "--time", "3", "--out", out, "--limits", "off"],
+                 "connecting rod 'upper_rod' is at a singular configuration")
+    check(not os.path.exists(out), "a failed run wrote its CSV")
+    # With them (the default) it runs the 3 s, the damped contacts taking energy out.
+    p = run(["simulate", pal, "--time", "3", "--out", out])
+    check(len(csv_rows(out)) == 3000, "palletizer run not complete")
+    words = p.stdout.split()
+    e0, e1 = float(words[words.index("energy") + 1]), float(words[words.index("->") + 1])
+    check(e1 < e0 - 100.0, f"energy {e0} -> {e1}: the damped limits took nothing out")
+    check(p.stderr == "", f"warning: {p.stderr!r}")
+    # Undamped limit springs keep the energy (to the integration error at the contacts).
+    p = run(["simulate", pal, "--time", "1", "--out", out, "--limit-damping-ratio", "0"])
+    words = p.stdout.split()
+    e0, e1 = float(words[words.index("energy") + 1]), float(words[words.index("->") + 1])
+    check(abs(e1 - e0) < 1e-3 * abs(e0), f"undamped limits: energy {e0} -> {e1}")
+    # A start outside the limits is an error naming the joint, its value and its limits.
+    os.remove(out)
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--q0", "0,1.2,0,0"],
+                 "palletizer.yaml: --q0:", "joint 'R2' at 1.2 rad, outside its limits [-0.9, 0.9]",
+                 "--limits off")
+    check(not os.path.exists(out), "a refused start wrote a CSV")
+    # R4 (dependent, = -(R2 + R3)) has limits too: R2 + R3 = 1.4 is outside them.
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--q0", "0,0.7,0.7,0"],
+                 "joint 'R4' at -1.4 rad, outside its limits [-1.3, 1.3]")
+    run(["simulate", pal, "--time", "0.01", "--out", out, "--q0", "0,1.2,0,0", "--limits", "off"])
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--limits", "of"], "--limits must be springs or off")
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--limit-frequency", "0"],
+                 "--limit-frequency must be a positive")
+    expect_error(["simulate", pal, "--time", "1", "--out", out, "--limit-damping-ratio", "-1"],
+                 "--limit-damping-ratio must be a finite number >= 0")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
@@ -455,7 +496,8 @@ def main():
     os.makedirs(ARGS.work, exist_ok=True)
     cases = {"info_json": case_info_json, "info_text": case_info_text, "info_yaml": case_info_yaml,
              "errors": case_errors, "simulate": case_simulate, "closed_loop": case_closed_loop,
-             "simulate_limits": case_simulate_limits, "compute_messages": case_compute_messages,
+             "simulate_limits": case_simulate_limits,
+             "simulate_palletizer": case_simulate_palletizer, "compute_messages": case_compute_messages,
              "compute_stream": case_compute_stream,
              "compute_reference": lambda: case_compute_reference(ARGS.robot)}
     try:
