@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "modyn/ik/analytic_ik.hpp"
@@ -273,6 +274,18 @@ TEST(Stewart, ForwardKinematicsReproducesTheLegLengthsOfThePose) {
   EXPECT_LT(worst_l, 1e-9);
   EXPECT_LT(worst_p, 1e-9);
   EXPECT_LT(worst_R, 1e-9);
+  // The closure is a function of the configuration and the reference alone:
+  // a reused Data gives the bits of a fresh one.
+  Data reused(m);
+  int differing = 0;
+  for (int k = 0; k < 50; ++k) {
+    const VectorX q = g.legs(g.random(rng, 0.08, 0.17)), v = VectorX::Constant(6, 0.1 * k);
+    Data fresh(m);
+    const VectorX& r = rnea(m, reused, q, v, v);
+    const VectorX& f = rnea(m, fresh, q, v, v);
+    differing += std::memcmp(r.data(), f.data(), sizeof(double) * 6) != 0;
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 TEST(Stewart, DynamicsPassTheChecksOfTheClosedForms) {
