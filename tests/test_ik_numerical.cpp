@@ -78,8 +78,6 @@ std::unique_ptr<Manipulator> planar2R(double lower, double upper) {
   return robot;
 }
 
-}  // namespace
-
 class NumericalIkRobots : public ::testing::TestWithParam<RobotCase> {};
 
 TEST_P(NumericalIkRobots, ReachesForwardKinematicsTargetsFromTheMiddleOfTheLimits) {
@@ -440,3 +438,5 @@ TEST(NumericalIk, RandomTreesOfRevolutePrismaticAndScrewJoints) {
   EXPECT_GT(total, 100);
   EXPECT_EQ(solved, total);
 }
+
+}  // namespace
