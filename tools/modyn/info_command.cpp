@@ -249,7 +249,7 @@ void infoText(const Model& m, std::ostream& out) {
           << " gives " << m.joint_names[l.joint] << " ("
           << (g.analytic      ? std::string("closed form")
               : g.nloops == 1 ? std::string("numeric")
-                              : "numeric, with " + std::to_string(g.nloops - 1) + " other rod(s)")
+                              : "numeric, with " + std::to_string(g.nloops - 1) + " other loop(s)")
           << "; assembled at " << assembledText(m, l.joint) << "); loop joints: " << joints << "\n";
     }
   }
