@@ -1,12 +1,13 @@
 // Numeric closure of a block of loops. Unknowns: the velocity coordinates of
 // the block's dependent joints (n of them, as many as its constraints).
-// Residuals and constraint rows of each element (in metres) as in
-// constraint_rows.hpp. Newton's method on the
+// Residuals (metres; radians for a rigid cut's orientation) and constraint
+// rows of each element as in constraint_rows.hpp. Newton's method on the
 // block's own columns K_d, stepping each joint along its own integrate (a
 // quaternion stays unit), with at most four halvings of a step that does not
 // reduce |phi|. Once |phi| <= 1e-10 scale, one more step takes it to rounding.
 // Then K_d G_dep = -K_rest G_rest gives the block's rows of G, and at the
-// accelerations K_d gamma = -(dir . (acc_a - acc_b) + velocity term) - K_rest gamma_rest.
+// accelerations K_d gamma = -(lin . (acc_a - acc_b) + ang . (alpha_a - alpha_b) +
+// velocity term) - K_rest gamma_rest.
 // The start is a function of q and the reference (data.closure.q_ref): the
 // reference's dependent values moved by G_ref (q - q_ref).
 #include "closure/numeric_closure.hpp"
