@@ -13,6 +13,7 @@
 // the 64 configurations (time per target).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 
 #include "../examples/palletizer.hpp"
@@ -153,6 +154,30 @@ void inverseDynamics(benchmark::State& st, LoopCase& (*get)()) {
   }
 }
 
+// A control loop's pattern: rnea along a smooth trajectory (1 kHz samples of
+// a 0.5 Hz motion), each closure starting from the last one
+// (data.closure.follow), so Newton needs one or two iterations.
+void followingDynamics(benchmark::State& st, LoopCase& (*get)(), double centre, double amplitude) {
+  LoopCase& c = get();
+  const Model& m = c.robot->model();
+  Data d(m);
+  d.closure.follow = true;
+  std::vector<VectorX> q;
+  for (int k = 0; k < 2000; ++k) {
+    VectorX x(m.nq);
+    for (int j = 0; j < m.nq; ++j)
+      x(j) = centre + amplitude * std::sin(2.0 * M_PI * 0.5 * k * 1e-3 + 1.3 * j);
+    q.push_back(x);
+  }
+  rnea(m, d, q[0], c.v[0], c.a[0]);
+  size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(rnea(m, d, q[k % q.size()], c.v[0], c.a[0]).data());
+    ++k;
+  }
+  st.counters["iterations/solve"] = static_cast<double>(d.closure.iterations);
+}
+
 std::vector<Transform> flangeTargets(LoopCase& c) {
   std::vector<Transform> t;
   for (const VectorX& q : c.q) t.push_back(framePlacement(c.robot->model(), *c.data, q, c.flange));
@@ -215,5 +240,7 @@ BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_OpenChain4, &chain);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Delta, &delta);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_ThreeRrr, &threeRrr);
 BENCHMARK_CAPTURE(inverseDynamics, Loops_Rnea_Stewart, &stewart);
+BENCHMARK_CAPTURE(followingDynamics, Loops_RneaFollowing_Delta, &delta, 0.2, 0.4);
+BENCHMARK_CAPTURE(followingDynamics, Loops_RneaFollowing_Stewart, &stewart, 0.86, 0.05);
 
 }  // namespace modyn::bench
