@@ -80,6 +80,19 @@ inline double rowCoefficient(const Model& m, const Data& d, int j, int side, int
   return side > 0 ? c : -c;
 }
 
+// Constraint i of element l over the tree rates into `row` (nv_tree entries;
+// zero off the loop's joints), from data.oMi.
+template <class Row>
+void writeElementRow(const Model& m, const Data& d, const LoopClosure& l, const ElementRows& r,
+                     int i, const Vector3& pa, const Vector3& pb, Row&& row) {
+  row.setZero();
+  for (size_t p = 0; p < l.path.size(); ++p) {
+    const int b = l.path[p];
+    for (int c = 0; c < m.nv_joint[b]; ++c)
+      row(m.idx_v[b] + c) = rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]);
+  }
+}
+
 inline double elementVelocityTerm(const LoopClosure& l, const Vector3& de) {
   return l.kind == ConstraintKind::Distance ? de.squaredNorm() / l.length : 0.0;
 }

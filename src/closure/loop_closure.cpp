@@ -369,16 +369,7 @@ void loopConstraintRows(const Model& m, Data& d) {
   for (const LoopClosure& l : m.loops) {
     Vector3 pa, pb;
     const ElementRows r = elementRows(l, d, pa, pb);
-    for (int i = 0; i < r.n; ++i) {
-      auto row = d.K_loops.row(l.row + i);
-      row.setZero();
-      for (size_t p = 0; p < l.path.size(); ++p) {
-        const int b = l.path[p];
-        for (int c = 0; c < m.nv_joint[b]; ++c)
-          row(m.idx_v[b] + c) =
-              rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]);
-      }
-    }
+    for (int i = 0; i < r.n; ++i) writeElementRow(m, d, l, r, i, pa, pb, d.K_loops.row(l.row + i));
   }
   forEachDependentColumn(m, [&](Eigen::Index j, int v) { d.K_dep.col(j) = d.K_loops.col(v); });
 }

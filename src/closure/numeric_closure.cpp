@@ -55,14 +55,7 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
       const Eigen::Index k_row = l.row - g.row + i;
       d.closure.phi(k_row) = r.phi[i];
       worst = std::max(worst, std::abs(r.phi[i]));
-      auto row = d.closure.K.row(k_row);
-      row.setZero();
-      for (size_t p = 0; p < l.path.size(); ++p) {
-        const int b = l.path[p];
-        for (int c = 0; c < m.nv_joint[b]; ++c)
-          row(m.idx_v[b] + c) =
-              rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]);
-      }
+      writeElementRow(m, d, l, r, i, pa, pb, d.closure.K.row(k_row));
     }
   }
   return worst;
