@@ -145,20 +145,15 @@ TEST(Delta, DynamicsPassTheChecksOfTheClosedForms) {
     (void)qt;
     const VectorX tau = rnea(m, d, q, v, a);
     EXPECT_LT((aba(m, d, q, v, tau) - a).norm(), 1e-8 * (1 + a.norm()));
-    const auto energy = [&](double s) {
-      const VectorX qs = q + v * s + 0.5 * a * s * s, vs = v + a * s;
-      return kineticEnergy(m, d, qs, vs) + potentialEnergy(m, d, qs);
-    };
-    const double h = 1e-5, dE = (energy(h) - energy(-h)) / (2 * h);
-    EXPECT_NEAR(tau.dot(v), dE, 1e-6 * (1 + std::abs(dE)));
+    EXPECT_LT(test::powerBalanceError(m, d, q, v, a, tau), 1e-6);
     EXPECT_LT((crba(m, d, q) - crba(m, d, q).transpose()).norm(), 1e-14);
   }
   // Released at rest from an asymmetric pose it falls and swings, keeping its energy.
   Simulator sim(m, Integrator::RK4, 2e-4);
   sim.setState(Vector3(0.2, -0.1, 0.4), Vector3::Zero());
-  const double e0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  const double e0 = test::totalEnergy(m, d, sim.q(), sim.v());
   for (int k = 0; k < 1000; ++k) sim.step();
-  const double e1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  const double e1 = test::totalEnergy(m, d, sim.q(), sim.v());
   EXPECT_GT(sim.v().norm(), 0.1);
   EXPECT_NEAR(e1, e0, 1e-8 * std::abs(e0));
   // Nothing allocates after the first calls.
@@ -319,12 +314,7 @@ TEST(Stewart, DynamicsPassTheChecksOfTheClosedForms) {
     }
     const VectorX tau = rnea(m, d, q, v, a);
     EXPECT_LT((aba(m, d, q, v, tau) - a).norm(), 1e-8 * (1 + a.norm()));
-    const auto energy = [&](double s) {
-      const VectorX qs = q + v * s + 0.5 * a * s * s, vs = v + a * s;
-      return kineticEnergy(m, d, qs, vs) + potentialEnergy(m, d, qs);
-    };
-    const double h = 1e-5, dE = (energy(h) - energy(-h)) / (2 * h);
-    EXPECT_NEAR(tau.dot(v), dE, 1e-6 * (1 + std::abs(dE)));
+    EXPECT_LT(test::powerBalanceError(m, d, q, v, a, tau), 1e-6);
     const MatrixX M = crba(m, d, q);
     EXPECT_LT((M - M.transpose()).norm(), 1e-12 * M.norm());
     // Static: the leg forces hold the platform's and legs' weight; their
@@ -340,9 +330,9 @@ TEST(Stewart, DynamicsPassTheChecksOfTheClosedForms) {
   // Released (legs passive) from a tilted pose it moves, keeping its energy.
   Simulator sim(m, Integrator::RK4, 2e-4);
   sim.setState(g.legs(g.random(rng, 0.03, 0.05)), VectorX::Zero(6));
-  const double e0 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  const double e0 = test::totalEnergy(m, d, sim.q(), sim.v());
   for (int k = 0; k < 500; ++k) sim.step();
-  const double e1 = kineticEnergy(m, d, sim.q(), sim.v()) + potentialEnergy(m, d, sim.q());
+  const double e1 = test::totalEnergy(m, d, sim.q(), sim.v());
   EXPECT_GT(sim.v().norm(), 0.05);
   EXPECT_NEAR(e1, e0, 1e-8 * std::abs(e0));
   const VectorX q = g.legs(StewartGeometry::home()), v = VectorX::Constant(6, 0.1),

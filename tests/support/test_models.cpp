@@ -120,4 +120,18 @@ void randomPalletizerFlangeTarget(const Model& m, Data& d, int flange, std::mt19
   }
 }
 
+double totalEnergy(const Model& m, Data& d, ConstVectorRef q, ConstVectorRef v) {
+  return kineticEnergy(m, d, q, v) + potentialEnergy(m, d, q);
+}
+
+double powerBalanceError(const Model& m, Data& d, const VectorX& q, const VectorX& v,
+                         const VectorX& a, const VectorX& tau, double h) {
+  const auto energy = [&](double s) {
+    const VectorX qs = q + v * s + 0.5 * a * s * s, vs = v + a * s;
+    return totalEnergy(m, d, qs, vs);
+  };
+  const double dE = (energy(h) - energy(-h)) / (2 * h);
+  return std::abs(tau.dot(v) - dE) / (1 + std::abs(dE));
+}
+
 }  // namespace modyn::test

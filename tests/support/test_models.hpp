@@ -48,4 +48,13 @@ double maxAbsDiff(const MatrixX& a, const MatrixX& b);
 void randomPalletizerFlangeTarget(const Model& m, Data& d, int flange, std::mt19937_64& rng,
                                   VectorX& q, Transform& target);
 
+// Kinetic plus potential energy.
+double totalEnergy(const Model& m, Data& d, ConstVectorRef q, ConstVectorRef v);
+// Power balance of inverse dynamics, an oracle that shares none of RNEA's
+// code: tau . v minus the central difference (step h) of the total energy
+// along the motion q + v s + a s^2 / 2, relative to 1 + |dE/dt|. q must be a
+// vector-space configuration (no quaternion in q).
+double powerBalanceError(const Model& m, Data& d, const VectorX& q, const VectorX& v,
+                         const VectorX& a, const VectorX& tau, double h = 1e-5);
+
 }  // namespace modyn::test
