@@ -30,6 +30,9 @@ std::string describeLoop(const Model& m, const LoopClosure& l) {
          m.joint_names[l.joint] + "')";
 }
 
+// The closed form's rows are the rod's distance (along e, no angular part).
+const Vector3 kNoTurn = Vector3::Zero();
+
 double wrapAngle(double x) {
   return std::remainder(x, 2.0 * M_PI);
 }
@@ -166,13 +169,9 @@ void addRodMiddleInertia(const Model& m, Data& d, MatrixX& M_tree) {
     for (int side = 0; side < 2; ++side) {
       const int body = side == 0 ? l.body_a : l.body_b;
       const Vector3 p = d.oMi[body].act(side == 0 ? l.point_a : l.point_b);
-      for (int j = body; j > 0; j = m.parent[j]) {
-        for (int c = 0; c < m.nv_joint[j]; ++c) {
-          const Motion S = jointAxisMotion(m, j, c);
-          const Transform& T = d.oMi[j];
-          d.Jrod.col(m.idx_v[j] + c) += 0.5 * (T.R * S.v + (T.R * S.w).cross(p - T.p));
-        }
-      }
+      for (int j = body; j > 0; j = m.parent[j])
+        for (int c = 0; c < m.nv_joint[j]; ++c)
+          d.Jrod.col(m.idx_v[j] + c) += 0.5 * pointJacobianColumn(m, d, j, c, p);
     }
     M_tree.noalias() += (2.0 * l.mass / 3.0) * d.Jrod.transpose().lazyProduct(d.Jrod);
   }
@@ -214,7 +213,7 @@ void solveAnalyticLoop(const Model& m, Data& d, const LoopClosure& l) {
   const Vector3 pa = d.oMi[l.body_a].act(l.point_a);
   const Vector3 pb = d.oMi[l.body_b].act(l.point_b);
   const Vector3 e = pa - pb;
-  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, 0, pa, pb, e);
+  const double cj = rowCoefficient(m, d, l.joint, l.joint_side, 0, pa, pb, e, kNoTurn);
   if (!(std::abs(cj) > 1e-12 * (1.0 + e.squaredNorm())))
     throw ClosureError(describeLoop(m, l) +
                            " is singular at this configuration: the dependent joint cannot move "
@@ -225,7 +224,8 @@ void solveAnalyticLoop(const Model& m, Data& d, const LoopClosure& l) {
   for (size_t p = 0; p < l.path.size(); ++p) {
     const int b = l.path[p];
     if (b != l.joint)
-      addJointRow(m, d, b, -rateCoefficient(m, d, b, l.path_side[p], 0, pa, pb, e) / cj, row);
+      addJointRow(m, d, b, -rowCoefficient(m, d, b, l.path_side[p], 0, pa, pb, e, kNoTurn) / cj,
+                  row);
   }
 }
 
@@ -244,9 +244,10 @@ void analyticLoopAcceleration(const Model& m, Data& d, const LoopClosure& l, Con
   for (size_t p = 0; p < l.path.size(); ++p) {
     const int b = l.path[p];
     if (b != l.joint && m.isDependent(b))
-      rhs += rateCoefficient(m, d, b, l.path_side[p], 0, pa, pb, e) * d.gamma_tree(m.idx_v[b]);
+      rhs +=
+          rowCoefficient(m, d, b, l.path_side[p], 0, pa, pb, e, kNoTurn) * d.gamma_tree(m.idx_v[b]);
   }
-  const double cj = rateCoefficient(m, d, l.joint, l.joint_side, 0, pa, pb, e);
+  const double cj = rowCoefficient(m, d, l.joint, l.joint_side, 0, pa, pb, e, kNoTurn);
   const Eigen::Index row = m.idx_v[l.joint];
   d.gamma_tree(row) = -rhs / cj;
   a_tree(row) = d.G_tree.row(row).dot(a) + d.gamma_tree(row);

@@ -45,16 +45,6 @@ inline Vector3 pointJacobianColumn(const Model& m, const Data& d, int j, int k, 
   return T.R * S.v + (T.R * S.w).cross(p - T.p);
 }
 
-// Coefficient of coordinate k of path joint j (on end a's side when side > 0,
-// else on end b's) in e . (v_a - v_b): the rate at which it moves the rod's
-// ends along e. With e the unit vector from end b to end a, the entry of the
-// rod's constraint row.
-inline double rateCoefficient(const Model& m, const Data& d, int j, int side, int k,
-                              const Vector3& pa, const Vector3& pb, const Vector3& e) {
-  return side > 0 ? e.dot(pointJacobianColumn(m, d, j, k, pa))
-                  : -e.dot(pointJacobianColumn(m, d, j, k, pb));
-}
-
 // World position, velocity and acceleration (bias: zero joint accelerations)
 // of the point r (body axes) of `body`, from data.oMi, data.v and data.a.
 inline void endPointMotion(const Data& d, int body, const Vector3& r, Vector3& p, Vector3& vel,
