@@ -97,8 +97,23 @@ inline double elementVelocityTerm(const LoopClosure& l, const Vector3& de) {
   return l.kind == ConstraintKind::Distance ? de.squaredNorm() / l.length : 0.0;
 }
 
+// Constraints an element keeps, and its kind in error reports.
+inline int rowsOf(ConstraintKind kind) {
+  switch (kind) {
+    case ConstraintKind::Distance:
+      return 1;
+    case ConstraintKind::Spherical:
+      return 3;
+    case ConstraintKind::Rigid:
+      return 6;
+  }
+  return 1;
+}
+inline ElementKind elementKind(ConstraintKind kind) {
+  return kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;
+}
 inline ElementKind elementKind(const LoopClosure& l) {
-  return l.kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;
+  return elementKind(l.kind);
 }
 
 // "connecting rod 'name'", "spherical cut joint 'name'", "rigid cut joint 'name'".

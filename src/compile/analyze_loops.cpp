@@ -12,6 +12,7 @@
 #include <functional>
 #include <string>
 
+#include "closure/constraint_rows.hpp"
 #include "modyn/errors.hpp"
 #include "phases.hpp"
 
@@ -43,22 +44,6 @@ std::string names(const Model& m, const std::vector<int>& bodies) {
 
 }  // namespace
 
-int rowsOf(ConstraintKind kind) {
-  switch (kind) {
-    case ConstraintKind::Distance:
-      return 1;
-    case ConstraintKind::Spherical:
-      return 3;
-    case ConstraintKind::Rigid:
-      return 6;
-  }
-  return 1;
-}
-
-ElementKind kindOf(const PendingRod& rod) {
-  return rod.kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;
-}
-
 void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
                   const std::vector<int>& dependent, ClosureMethod method,
                   std::vector<PendingLoop>& loops, std::vector<PendingGroup>& groups) {
@@ -80,9 +65,9 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     if (rod.body_a == rod.body_b)
       throw ModelError(rod.what + ": both ends are on the same rigid body '" +
                            model.body_names[rod.body_a] + "'; a " +
-                           (rod.kind == ConstraintKind::Distance ? "connecting rod" : "cut joint") +
+                           toString(elementKind(rod.kind)) +
                            " must tie two bodies that move relative to each other",
-                       kindOf(rod), rod.name);
+                       elementKind(rod.kind), rod.name);
     paths[r] = loopPath(model, rod.body_a, rod.body_b, lcas[r]);
     for (int b : paths[r])
       if (is_dep[b])
@@ -92,7 +77,7 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
       throw ModelError(rod.what + " closes a loop with no DEPENDENT joint (its joints: " +
                            names(model, paths[r]) +
                            "); make one of them DEPENDENT, it is solved from the loop",
-                       kindOf(rod), rod.name);
+                       elementKind(rod.kind), rod.name);
   }
   for (int b : dependent) {
     bool on_loop = false;
@@ -156,7 +141,7 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
               " are all determined by other loops); every constraint needs a coordinate of its "
               "own" +
               counts,
-          kindOf(rods[r]), rods[r].name);
+          elementKind(rods[r].kind), rods[r].name);
   }
   // Every constraint has its coordinate: a coordinate left over is determined
   // by no loop. About its joint, with the rods whose loops it is on.

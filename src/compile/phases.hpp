@@ -63,11 +63,6 @@ struct TreeExtras {
 void buildTree(Base& base, const std::vector<Component*>& components, const CompileOptions& options,
                Model& model, TreeExtras& extras);
 
-// Constraints an element keeps (1 distance, 3 point coordinates), and its
-// kind in error reports.
-int rowsOf(ConstraintKind kind);
-ElementKind kindOf(const PendingRod& rod);
-
 // Phase 2b: loops of the connecting rods, a matching of their constraints to
 // the dependent joints' coordinates, the blocks that must be solved together
 // and their order of solution (loops in `loops` are in that order, grouped).
