@@ -144,14 +144,14 @@ int AnalyticIk::solveAll(const Transform& target, std::vector<VectorX>& solution
     bool ok = true;
     for (int k = 0; k < size() && ok; ++k) {
       const JointLimits& l = model_.limits[bodies_[k]];
-      const bool angle = isRevolute(model_.joint_type[bodies_[k]]);
-      double x = angle ? std::remainder(c[k], 2.0 * std::numbers::pi) : c[k];  // (-pi, pi]
+      double x = c[k];
       if (!std::isfinite(x)) ok = false;
-      // Into the limits by 2 pi shifts when the canonical angle is outside.
-      while (ok && angle && x > l.upper && x - 2.0 * std::numbers::pi >= l.lower)
-        x -= 2.0 * std::numbers::pi;
-      while (ok && angle && x < l.lower && x + 2.0 * std::numbers::pi <= l.upper)
-        x += 2.0 * std::numbers::pi;
+      if (ok && isRevolute(model_.joint_type[bodies_[k]])) {
+        x = std::remainder(x, 2.0 * std::numbers::pi);  // (-pi, pi]
+        // Into the limits by 2 pi shifts when the canonical angle is outside.
+        while (x > l.upper && x - 2.0 * std::numbers::pi >= l.lower) x -= 2.0 * std::numbers::pi;
+        while (x < l.lower && x + 2.0 * std::numbers::pi <= l.upper) x += 2.0 * std::numbers::pi;
+      }
       if (!(x >= l.lower && x <= l.upper)) ok = false;
       q(model_.idx_q[bodies_[k]]) = x;
     }

@@ -395,7 +395,7 @@ class StewartIk final : public AnalyticIk {
       try {
         forwardKinematics(model, data_, q);
       } catch (const ClosureError&) {
-        throw ArgumentError(who + "the loops do not close at the assembly configuration");
+        throw ArgumentError(who + "the loops do not close at or near the assembly configuration");
       }
       for (int k = 0; k < size(); ++k) {
         const int j = bodies_[k];
