@@ -115,7 +115,7 @@ TEST(CutJoint, BadCutsAreErrorsAtTheirLines) {
   EXPECT_EQ(msg.rfind("t.yaml:11: ", 0), 0u) << msg;
   EXPECT_NE(msg.find("both ends are on the same rigid body"), std::string::npos) << msg;
   // An unknown kind.
-  msg = error(replaced(kCrankLeg, "kind: spherical", "kind: revolute"));
+  msg = error(replaced(kCrankLeg, "kind: spherical", "kind: ball"));
   EXPECT_EQ(msg.rfind("t.yaml:11: ", 0), 0u) << msg;
   EXPECT_NE(msg.find("'kind' must be 'spherical'"), std::string::npos) << msg;
   // Two dependent coordinates for three constraints.

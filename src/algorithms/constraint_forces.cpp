@@ -4,7 +4,8 @@
 // the constraint rows dir . (J_a - J_b) over the tree rates. RNEA over the
 // tree gives the left side (with the joints' own springs and friction moved
 // to it), and the dependent joints are passive (tau_joint = 0 there), so the
-// dependent columns give K_dep^T F = tau_tree,dep: one square solve. -F is
+// dependent columns give K_dep^T F = tau_tree,dep: one square solve (over
+// the kept constraints; a redundant one transmits 0). -F is
 // what each constraint transmits to end b: a rod's tension (dir = (p_a -
 // p_b) / L), a cut's force components (lin = the world axes) and a rigid
 // cut's moment components (ang = the world axes).
@@ -26,8 +27,13 @@ const VectorX& rodForcesFromTree(const Model& model, Data& data) {
   detail::forEachDependentColumn(
       model, [&](Eigen::Index j, int v) { data.tau_dep(j) = data.tau_tree(v); });
   data.lu_loops.compute(data.K_dep.transpose());
-  data.constraint_force = data.lu_loops.solve(data.tau_dep);
-  data.constraint_force *= -1.0;
+  data.force_dep = data.lu_loops.solve(data.tau_dep);
+  // A redundant constraint carries nothing: the split between it and the
+  // kept ones is statically indeterminate, this is the choice.
+  data.constraint_force.setZero();
+  detail::forEachKeptRow(model, [&](Eigen::Index i, Eigen::Index row) {
+    data.constraint_force(row) = -data.force_dep(i);
+  });
   for (size_t k = 0; k < model.loops.size(); ++k) {
     const LoopClosure& l = model.loops[k];
     data.rod_force(static_cast<Eigen::Index>(k)) =

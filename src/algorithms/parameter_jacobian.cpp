@@ -101,10 +101,15 @@ void componentPointSensitivity(const Model& model, const Data& data, ConstVector
 // residual |p_a - p_b| - L per parameter, filled by the caller), and the
 // dependent coordinates re-solve, K_dep dq_dep = -Phi (the independent ones
 // held), which moves the frame by J_tree,dep dq_dep.
-void addLoopResolve(const Model& model, Data& data, int frame, const MatrixX& Phi, MatrixX& dq,
+void addLoopResolve(const Model& model, Data& data, int frame, MatrixX& Phi, MatrixX& dq,
                     Matrix6X& Jp) {
   data.lu_loops.compute(data.K_dep);
-  dq = data.lu_loops.solve(Phi);
+  // The kept constraints' rows first (ascending, so in place): a redundant
+  // constraint moves with them.
+  detail::forEachKeptRow(model, [&](Eigen::Index i, Eigen::Index row) {
+    if (i != row) Phi.row(i) = Phi.row(row);
+  });
+  dq = data.lu_loops.solve(Phi.topRows(model.closure_dofs));
   frameJacobian(model, data, frame, ReferenceFrame::WorldAligned);  // data.J_tree: tree columns
   detail::forEachDependentColumn(
       model, [&](Eigen::Index j, int v) { Jp.noalias() -= data.J_tree.col(v) * dq.row(j); });

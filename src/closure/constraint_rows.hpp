@@ -14,7 +14,21 @@
 //                               spherical rows, then ang = the world axes with
 //                               residual vee(skew(R_a R_b^T)) (its rate at
 //                               closure is w_a - w_b, which stays zero: no
-//                               velocity term).
+//                               velocity term);
+//   revolute cut (Revolute):    e = 0 and z_b = z_a (x_a, y_a, z_a: frame a's
+//                               world axes): the spherical rows, then
+//                               residuals y_a . z_b and -x_a . z_b, whose
+//                               rates at closure are x_a . (w_a - w_b) and
+//                               y_a . (w_a - w_b) (ang = x_a, y_a; velocity
+//                               terms (w_a x x_a) . (w_a - w_b), (w_a x y_a) .
+//                               (w_a - w_b));
+//   universal cut (Universal):  e = 0 and x_a . y_b = 0 (the cross's two
+//                               axes, one on each body): the spherical rows,
+//                               then residual x_a . y_b, rate n . (w_a - w_b)
+//                               with n = x_a x y_b, velocity term dn/dt .
+//                               (w_a - w_b).
+// Rows are written at the element's configuration; their rates equal the
+// residuals' on the closed configurations, which is where they are used.
 #include <string>
 
 #include "compile/model_joints.hpp"
@@ -23,10 +37,28 @@
 
 namespace modyn::detail {
 
+// Constraints an element keeps.
+inline int rowsOf(ConstraintKind kind) {
+  switch (kind) {
+    case ConstraintKind::Distance:
+      return 1;
+    case ConstraintKind::Spherical:
+      return 3;
+    case ConstraintKind::Universal:
+      return 4;
+    case ConstraintKind::Revolute:
+      return 5;
+    case ConstraintKind::Rigid:
+      return 6;
+  }
+  return 1;
+}
+
 struct ElementRows {
   int n = 1;
   Vector3 lin[6], ang[6];
   double phi[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  // residuals, m or rad
+  Vector3 xa, ya, yb;  // the frames' world axes the orientation rows are made of
 };
 
 // The rows at the ends' world points pa, pb and the element frames' world
@@ -42,13 +74,26 @@ inline ElementRows elementRows(const LoopClosure& l, const Vector3& pa, const Ve
     r.phi[0] = (e.squaredNorm() - l.length * l.length) / (2.0 * l.length);
     return r;
   }
-  r.n = l.kind == ConstraintKind::Rigid ? 6 : 3;
+  r.n = rowsOf(l.kind);
   for (int i = 0; i < 3; ++i) {
     r.lin[i] = Vector3::Unit(i);
     r.ang[i].setZero();
     r.phi[i] = e(i);
   }
-  if (l.kind == ConstraintKind::Rigid) {
+  for (int i = 3; i < r.n; ++i) r.lin[i].setZero();
+  r.xa = Ra.col(0);
+  r.ya = Ra.col(1);
+  r.yb = Rb.col(1);
+  if (l.kind == ConstraintKind::Revolute) {
+    const Vector3 zb = Rb.col(2);
+    r.ang[3] = r.xa;
+    r.phi[3] = r.ya.dot(zb);
+    r.ang[4] = r.ya;
+    r.phi[4] = -r.xa.dot(zb);
+  } else if (l.kind == ConstraintKind::Universal) {
+    r.ang[3] = r.xa.cross(r.yb);
+    r.phi[3] = r.xa.dot(r.yb);
+  } else if (l.kind == ConstraintKind::Rigid) {
     const Matrix3 X = Ra * Rb.transpose();
     const Vector3 w(X(2, 1) - X(1, 2), X(0, 2) - X(2, 0), X(1, 0) - X(0, 1));
     for (int i = 0; i < 3; ++i) {
@@ -93,22 +138,36 @@ void writeElementRow(const Model& m, const Data& d, const LoopClosure& l, const 
   }
 }
 
-inline double elementVelocityTerm(const LoopClosure& l, const Vector3& de) {
-  return l.kind == ConstraintKind::Distance ? de.squaredNorm() / l.length : 0.0;
+// The velocity term of constraint i: the rows' own rate times the relative
+// motion, given the ends' relative point velocity de and the end bodies'
+// world angular velocities wa, wb.
+inline double elementVelocityTerm(const LoopClosure& l, const ElementRows& r, int i,
+                                  const Vector3& de, const Vector3& wa, const Vector3& wb) {
+  const Vector3 dw = wa - wb;
+  switch (l.kind) {
+    case ConstraintKind::Distance:
+      return de.squaredNorm() / l.length;
+    case ConstraintKind::Spherical:
+    case ConstraintKind::Rigid:
+      return 0.0;
+    case ConstraintKind::Revolute:
+      if (i < 3) return 0.0;
+      return wa.cross(i == 3 ? r.xa : r.ya).dot(dw);
+    case ConstraintKind::Universal:
+      if (i < 3) return 0.0;
+      return (wa.cross(r.xa).cross(r.yb) + r.xa.cross(wb.cross(r.yb))).dot(dw);
+  }
+  return 0.0;
 }
 
-// Constraints an element keeps, and its kind in error reports.
-inline int rowsOf(ConstraintKind kind) {
-  switch (kind) {
-    case ConstraintKind::Distance:
-      return 1;
-    case ConstraintKind::Spherical:
-      return 3;
-    case ConstraintKind::Rigid:
-      return 6;
-  }
-  return 1;
+// What each element keeps, for messages about counts.
+inline const char* constraintCountsNote() {
+  return "(each connecting rod keeps one distance, each spherical cut joint three coordinates "
+         "of a point, each universal cut joint four, each revolute cut joint five, each rigid "
+         "cut joint six)";
 }
+
+// Its kind in error reports.
 inline ElementKind elementKind(ConstraintKind kind) {
   return kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;
 }
@@ -116,17 +175,9 @@ inline ElementKind elementKind(const LoopClosure& l) {
   return elementKind(l.kind);
 }
 
-// "connecting rod 'name'", "spherical cut joint 'name'", "rigid cut joint 'name'".
+// "connecting rod 'name'", "spherical cut joint 'name'", "rigid cut joint 'name'", ...
 inline std::string describeElement(const LoopClosure& l) {
-  switch (l.kind) {
-    case ConstraintKind::Distance:
-      return "connecting rod '" + l.rod + "'";
-    case ConstraintKind::Spherical:
-      return "spherical cut joint '" + l.rod + "'";
-    case ConstraintKind::Rigid:
-      return "rigid cut joint '" + l.rod + "'";
-  }
-  return "'" + l.rod + "'";
+  return std::string(toString(l.kind)) + " '" + l.rod + "'";
 }
 
 }  // namespace modyn::detail

@@ -372,7 +372,9 @@ void loopConstraintRows(const Model& m, Data& d) {
     const ElementRows r = elementRows(l, d, pa, pb);
     for (int i = 0; i < r.n; ++i) writeElementRow(m, d, l, r, i, pa, pb, d.K_loops.row(l.row + i));
   }
-  forEachDependentColumn(m, [&](Eigen::Index j, int v) { d.K_dep.col(j) = d.K_loops.col(v); });
+  forEachDependentColumn(m, [&](Eigen::Index j, int v) {
+    forEachKeptRow(m, [&](Eigen::Index i, Eigen::Index row) { d.K_dep(i, j) = d.K_loops(row, v); });
+  });
 }
 
 void acceptClosureReference(Data& d) {

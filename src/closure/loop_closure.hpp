@@ -32,9 +32,18 @@ void solveLoopPositions(const Model& m, Data& d);
 void solveLoopPositionsFor(const Model& m, Data& d, int body);
 // Every element's constraint rows over the tree rates (constraint_rows.hpp),
 // at the poses in data.oMi (all bodies), into data.K_loops (Model::closure_rows
-// rows, LoopClosure::row first); its columns of the dependent coordinates, group by group
-// (see dependentColumn), into data.K_dep.
+// rows, LoopClosure::row first); the kept rows' columns of the dependent
+// coordinates, group by group (see forEachKeptRow, forEachDependentColumn),
+// into data.K_dep.
 void loopConstraintRows(const Model& m, Data& d);
+// The constraint of each row of data.K_dep, in order: calls f(row of K_dep,
+// row of K_loops) for the kept constraints (ClosureGroup::keep), group by group.
+template <class F>
+void forEachKeptRow(const Model& m, F&& f) {
+  for (const ClosureGroup& g : m.closure_groups)
+    for (size_t r = 0; r < g.keep.size(); ++r)
+      f(Eigen::Index{g.dep_row} + static_cast<Eigen::Index>(r), Eigen::Index{g.row + g.keep[r]});
+}
 // The tree velocity index of each column of data.K_dep, in order: calls
 // f(column, tree index).
 template <class F>

@@ -12,6 +12,9 @@
 // reference's dependent values moved by G_ref (q - q_ref).
 #include "closure/numeric_closure.hpp"
 
+#include <Eigen/QR>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -41,10 +44,12 @@ std::string describeGroup(const Model& m, const ClosureGroup& g) {
 namespace {
 
 // Residuals into closure.phi and constraint rows into closure.K at the
-// group's coordinates in data.q_tree; returns max |phi|.
-double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
+// group's coordinates in data.q_tree (all the group's rows); returns max
+// |phi| over its kept rows, and over the redundant ones in `redundant`.
+double evaluate(const Model& m, Data& d, const ClosureGroup& g, double& redundant) {
   for (int b : g.bodies) jointPlacement(m, b, d.q_tree.data() + m.idx_q[b], d.liMi[b]);
   double worst = 0.0;
+  redundant = 0.0;
   for (int k = 0; k < g.nloops; ++k) {
     const LoopClosure& l = m.loops[g.first_loop + k];
     composeSupport(m, d, l.body_a);
@@ -54,23 +59,35 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
     for (int i = 0; i < r.n; ++i) {
       const Eigen::Index k_row = l.row - g.row + i;
       d.closure.phi(k_row) = r.phi[i];
-      worst = std::max(worst, std::abs(r.phi[i]));
+      double& w = g.keep_pos[static_cast<size_t>(k_row)] >= 0 ? worst : redundant;
+      // NaN propagates: max() would drop it.
+      w = std::isnan(r.phi[i]) ? r.phi[i] : std::max(w, std::abs(r.phi[i]));
       writeElementRow(m, d, l, r, i, pa, pb, d.closure.K.row(k_row));
     }
   }
   return worst;
 }
 
-// Factor the group's own columns of closure.K.
+double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
+  double redundant = 0.0;
+  return evaluate(m, d, g, redundant);
+}
+
+// Factor the group's own columns of its kept rows of closure.K.
 void factor(const Model& m, Data& d, int group) {
   const ClosureGroup& g = m.closure_groups[group];
   MatrixX& Kd = d.closure.Kd[group];
-  for (size_t i = 0; i < g.bodies.size(); ++i) {
-    const int b = g.bodies[i];
-    for (int c = 0; c < m.nv_joint[b]; ++c)
-      Kd.col(g.offset[i] + c) = d.closure.K.col(m.idx_v[b] + c).head(g.ndofs);
-  }
+  for (int r = 0; r < g.ndofs; ++r)
+    for (size_t i = 0; i < g.bodies.size(); ++i) {
+      const int b = g.bodies[i];
+      for (int c = 0; c < m.nv_joint[b]; ++c)
+        Kd(r, g.offset[i] + c) = d.closure.K(g.keep[r], m.idx_v[b] + c);
+    }
   d.closure.lu[group].compute(Kd);
+}
+
+void gatherKept(const ClosureGroup& g, Data& d) {
+  for (int r = 0; r < g.ndofs; ++r) d.closure.phi_kept(r) = d.closure.phi(g.keep[r]);
 }
 
 // q_tree of the group's joints = saved (+) scale * step.
@@ -91,6 +108,50 @@ void saveGroup(const Model& m, Data& d, const ClosureGroup& g) {
 }
 
 }  // namespace
+
+int chooseKeptRows(Model& m, Data& d, int group) {
+  ClosureGroup& g = m.closure_groups[static_cast<size_t>(group)];
+  g.keep.resize(static_cast<size_t>(g.ndofs));
+  for (int r = 0; r < g.ndofs; ++r) g.keep[static_cast<size_t>(r)] = r;
+  g.keep_pos.assign(static_cast<size_t>(g.rows), 0);  // evaluate every row
+  evaluate(m, d, g);
+  // The rows over the group's own columns, then over the independent rates
+  // (the other path joints' columns times their rows of G), as columns; each
+  // normalised, so that rows of metres and of radians compare as directions.
+  MatrixX rows_t = MatrixX::Zero(g.ndofs + m.nv, g.rows);
+  for (int k = 0; k < g.nloops; ++k) {
+    const LoopClosure& l = m.loops[g.first_loop + k];
+    for (int r = l.row - g.row; r < l.row - g.row + l.rows; ++r)
+      for (const int b : l.path)
+        for (int c = 0; c < m.nv_joint[b]; ++c) {
+          const double coefficient = d.closure.K(r, m.idx_v[b] + c);
+          if (m.group_of[b] == group) {
+            const auto at = std::find(g.bodies.begin(), g.bodies.end(), b) - g.bodies.begin();
+            rows_t(g.offset[static_cast<size_t>(at)] + c, r) = coefficient;
+          } else {
+            rows_t.bottomRows(m.nv).col(r) +=
+                coefficient * d.G_tree.row(m.idx_v[b] + c).transpose();
+          }
+        }
+  }
+  for (int r = 0; r < g.rows; ++r) {
+    const double norm = rows_t.col(r).norm();
+    if (norm > 0.0) rows_t.col(r) /= norm;
+  }
+  Eigen::ColPivHouseholderQR<MatrixX> all(rows_t);
+  all.setThreshold(1e-9);
+  const MatrixX own = rows_t.topRows(g.ndofs);
+  const Eigen::ColPivHouseholderQR<MatrixX> qr(own);
+  if (g.rows > g.ndofs) {
+    for (int r = 0; r < g.ndofs; ++r)
+      g.keep[static_cast<size_t>(r)] = qr.colsPermutation().indices()(r);
+    std::sort(g.keep.begin(), g.keep.end());
+  }
+  g.keep_pos.assign(static_cast<size_t>(g.rows), -1);
+  for (int r = 0; r < g.ndofs; ++r)
+    g.keep_pos[static_cast<size_t>(g.keep[static_cast<size_t>(r)])] = r;
+  return static_cast<int>(all.rank());
+}
 
 void closurePredictorStep(const Model& m, Data& d) {
   for (int i = 1; i < m.nbodies; ++i)
@@ -122,6 +183,14 @@ void throwClosureFailure(const Model& m, const ClosureOutcome& r) {
               "reference configuration passes a singular configuration, where two "
               "branches meet",
           kind, rod);
+    case ClosureStatus::Inconsistent:
+      throw ClosureError(what +
+                             " cannot close: its dependent joints meet the constraints kept "
+                             "for them, but not the others, which miss by " +
+                             threeDigits(r.residual) +
+                             " (m or rad); the loop has fewer dependent coordinates than "
+                             "independent constraints",
+                         kind, rod);
     case ClosureStatus::Ok:
       break;
   }
@@ -153,7 +222,8 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
     }
     polished = residual <= tolerance;  // this step is the last
     factor(m, d, group);
-    d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi.head(n));
+    gatherKept(g, d);
+    d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi_kept.head(n));
     d.closure.step.head(n) *= -1.0;
     if (!d.closure.step.head(n).allFinite()) {  // K_d singular here: no step to take
       out.status = ClosureStatus::NoConvergence;
@@ -177,6 +247,14 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
     out.status = ClosureStatus::NoConvergence;
     return out;
   }
+  // The redundant rows close with the kept ones, or the loop cannot close.
+  double redundant = 0.0;
+  evaluate(m, d, g, redundant);
+  if (!(redundant <= tolerance)) {
+    out.status = ClosureStatus::Inconsistent;
+    out.residual = redundant;
+    return out;
+  }
   // G rows at the solution (closure.K is current).
   factor(m, d, group);
   const auto& lu = d.closure.lu[group];
@@ -197,11 +275,14 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
   rhs.setZero();
   for (int k = 0; k < g.nloops; ++k) {
     const LoopClosure& l = m.loops[g.first_loop + k];
-    for (int i = l.row - g.row; i < l.row - g.row + l.rows; ++i)
+    for (int i = l.row - g.row; i < l.row - g.row + l.rows; ++i) {
+      const int kept = g.keep_pos[static_cast<size_t>(i)];
+      if (kept < 0) continue;
       for (const int b : l.path)
         if (m.group_of[b] != group)
           for (int c = 0; c < m.nv_joint[b]; ++c)
-            rhs.row(i) -= d.closure.K(i, m.idx_v[b] + c) * d.G_tree.row(m.idx_v[b] + c);
+            rhs.row(kept) -= d.closure.K(i, m.idx_v[b] + c) * d.G_tree.row(m.idx_v[b] + c);
+    }
   }
   d.closure.G_dep.topRows(n) = lu.solve(rhs);
   for (size_t i = 0; i < g.bodies.size(); ++i) {
@@ -225,10 +306,15 @@ void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVec
     endPointMotion(d, l.body_a, l.point_a, pa, va, aa);
     const ElementRows r =
         elementRows(l, pa, pb, d.oMi[l.body_a].R * l.rot_a, d.oMi[l.body_b].R * l.rot_b);
-    // The end bodies' angular bias accelerations, world axes.
+    // The end bodies' angular velocities and bias accelerations, world axes.
+    const Vector3 wa = d.oMi[l.body_a].R * d.v[l.body_a].w;
+    const Vector3 wb = d.oMi[l.body_b].R * d.v[l.body_b].w;
     const Vector3 alpha = d.oMi[l.body_a].R * d.a[l.body_a].w - d.oMi[l.body_b].R * d.a[l.body_b].w;
     for (int i = 0; i < r.n; ++i) {
-      double rhs = r.lin[i].dot(aa - ab) + r.ang[i].dot(alpha) + elementVelocityTerm(l, va - vb);
+      const int kept = g.keep_pos[static_cast<size_t>(l.row - g.row + i)];
+      if (kept < 0) continue;
+      double rhs = r.lin[i].dot(aa - ab) + r.ang[i].dot(alpha) +
+                   elementVelocityTerm(l, r, i, va - vb, wa, wb);
       for (size_t p = 0; p < l.path.size(); ++p) {
         const int b = l.path[p];
         if (m.group_of[b] < 0 || m.group_of[b] == group) continue;  // gamma is 0 off dependents
@@ -236,10 +322,10 @@ void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVec
           rhs += rowCoefficient(m, d, b, l.path_side[p], c, pa, pb, r.lin[i], r.ang[i]) *
                  d.gamma_tree(m.idx_v[b] + c);
       }
-      d.closure.phi(l.row - g.row + i) = -rhs;
+      d.closure.phi_kept(kept) = -rhs;
     }
   }
-  d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi.head(n));
+  d.closure.step.head(n) = d.closure.lu[group].solve(d.closure.phi_kept.head(n));
   for (size_t i = 0; i < g.bodies.size(); ++i) {
     const int b = g.bodies[i];
     for (int c = 0; c < m.nv_joint[b]; ++c) {

@@ -1,8 +1,8 @@
 #pragma once
 // Loops solved together by Newton's method (ClosureGroup::analytic false): the
-// group's connecting rods keep their lengths, |p_a - p_b| = L, which fixes its
-// dependent joints' coordinates (any joint kind) given every joint solved
-// before (see numeric_closure.cpp).
+// group's loop-closing elements keep their constraints (constraint_rows.hpp),
+// which fix its dependent joints' coordinates (any joint kind) given every
+// joint solved before (see numeric_closure.cpp).
 #include <cstdint>
 #include <string>
 
@@ -20,7 +20,14 @@ std::string describeGroup(const Model& m, const ClosureGroup& g);
 void closurePredictorStep(const Model& m, Data& d);
 
 // How a numeric group's solve ended (no exception: the caller may retry).
-enum class ClosureStatus : std::uint8_t { Ok, NoConvergence, Singular, BranchChanged };
+// Inconsistent: the kept constraints closed but the redundant ones did not (residual).
+enum class ClosureStatus : std::uint8_t {
+  Ok,
+  NoConvergence,
+  Singular,
+  BranchChanged,
+  Inconsistent
+};
 struct ClosureOutcome {
   ClosureStatus status = ClosureStatus::Ok;
   int group = -1;
@@ -33,6 +40,14 @@ struct ClosureOutcome {
 // start. A solution on the other side of a singularity from the assembly
 // (ClosureGroup::det_sign) is BranchChanged.
 ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_iterations);
+// At the assembly: the group's kept constraints (ClosureGroup::keep), the
+// ndofs most independent of its rows at the group's coordinates in
+// data.q_tree (column-pivoted QR of the rows over its own columns; all of
+// them when there are no more rows than unknowns). Returns the rank of its
+// rows over its own and the independent rates (through data.G_tree): more
+// than ndofs when its loops constrain the independent joints, i.e. they
+// have too few dependent coordinates. Allocates (compile time).
+int chooseKeptRows(Model& m, Data& d, int group);
 // The ClosureError for an outcome that is not Ok, naming the group's rods.
 [[noreturn]] void throwClosureFailure(const Model& m, const ClosureOutcome& r);
 // The group's dependent entries of data.gamma_tree and of a_tree = G_tree a +

@@ -1,8 +1,9 @@
 // Loops closed by connecting rods and cut joints (elements): for each, the
 // bodies of its loop (the tree paths from its two ends up to their lowest
 // common ancestor); a matching of the elements' constraints (one per rod,
-// three per spherical cut) to the coordinates of the DEPENDENT joints on
-// their loops (augmenting paths); and an order of solution: the strongly
+// three to six per cut joint) to the coordinates of the DEPENDENT joints on
+// their loops (augmenting paths; constraints left over must prove redundant
+// at the assembly); and an order of solution: the strongly
 // connected components of "this loop contains a coordinate matched to a
 // constraint of that loop" are the blocks solved together, each after the
 // blocks it needs. A block of one rod matched to a revolute or prismatic
@@ -97,20 +98,21 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     for (int k = 0; k < rowsOf(rods[r].kind); ++k) row_element.push_back(r);
   }
   const int nrows = static_cast<int>(row_element.size());
-  // Bipartite matching constraints -> dependent coordinates (Kuhn's augmenting
-  // paths; a constraint's candidates are its element's): a constraint left
-  // without a coordinate is one too many for its loops, a coordinate left
-  // without a constraint one too few.
+  // Bipartite matching constraints -> dependent coordinates (Kuhn's
+  // augmenting paths; a constraint's candidates are its element's): first
+  // one constraint of each element, then the others. An element left with no
+  // coordinate is one too many for its loops' coordinates, a coordinate left
+  // without a constraint one too few. An element's unmatched constraints
+  // must be redundant (a planar loop closed by a rigid cut keeps three of its
+  // six): the assembly shows it, numerically (set_up_loops.cpp).
   const std::string counts =
       nd == nrows
           ? std::string()
           : "; the model has " + std::to_string(nd) +
                 " dependent coordinate(s) (DEPENDENT joints " + names(model, dependent) + ") but " +
-                std::to_string(nrows) +
-                " loop constraint(s) (each connecting rod keeps one distance, each spherical cut "
-                "joint three coordinates of a point, each rigid cut joint six); the loops "
-                "determine the dependent "
-                "coordinates only when there are as many of each";
+                std::to_string(nrows) + " loop constraint(s) " + constraintCountsNote() +
+                "; the loops determine the dependent coordinates when each has a constraint of "
+                "its own and the other constraints are redundant";
   std::vector<int> row_of(nd, -1), dof_of(nrows, -1);
   std::vector<char> seen;
   std::function<bool(int)> augment = [&](int row) -> bool {
@@ -125,10 +127,21 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     }
     return false;
   };
-  for (int row = 0; row < nrows; ++row) {
-    seen.assign(nd, 0);
-    const int r = row_element[row];
-    if (!augment(row))
+  for (int r = 0; r < nr; ++r)
+    for (int k = 0; k < rowsOf(rods[r].kind); ++k) {
+      seen.assign(nd, 0);
+      if (augment(first_row[r] + k)) break;
+    }
+  for (int row = 0; row < nrows; ++row)
+    if (dof_of[row] < 0) {
+      seen.assign(nd, 0);
+      augment(row);
+    }
+  // An element none of whose constraints has a coordinate determines nothing.
+  for (int r = 0; r < nr; ++r) {
+    bool any = false;
+    for (int k = 0; k < rowsOf(rods[r].kind); ++k) any = any || dof_of[first_row[r] + k] >= 0;
+    if (!any)
       throw ModelError(
           rods[r].what + ": no dependent coordinate is left for its loop (the coordinates of " +
               names(model,
@@ -143,8 +156,8 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
               counts,
           elementKind(rods[r].kind), rods[r].name);
   }
-  // Every constraint has its coordinate: a coordinate left over is determined
-  // by no loop. About its joint, with the rods whose loops it is on.
+  // A coordinate left over is determined by no loop. About its joint, with
+  // the elements whose loops it is on.
   for (int c = 0; c < nd; ++c) {
     if (row_of[c] >= 0) continue;
     const int b = dof_body[c];
@@ -214,11 +227,13 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
     for (int r : component) {
       PendingLoop l;
       l.rod = r;
-      l.joint = dof_body[dof_of[first_row[r]]];
+      l.joint = -1;
       l.lca = lcas[r];
       l.path = paths[r];
       for (int k = 0; k < rowsOf(rods[r].kind); ++k) {
+        if (dof_of[first_row[r] + k] < 0) continue;  // redundant, or so it must prove
         const int b = dof_body[dof_of[first_row[r] + k]];
+        if (l.joint < 0) l.joint = b;
         if (std::find(g.bodies.begin(), g.bodies.end(), b) == g.bodies.end()) g.bodies.push_back(b);
       }
       loops.push_back(std::move(l));

@@ -11,6 +11,20 @@ namespace modyn::detail {
 
 namespace {
 
+ConstraintKind constraintKindOf(CutJoint::Kind k) {
+  switch (k) {
+    case CutJoint::Kind::Spherical:
+      return ConstraintKind::Spherical;
+    case CutJoint::Kind::Rigid:
+      return ConstraintKind::Rigid;
+    case CutJoint::Kind::Revolute:
+      return ConstraintKind::Revolute;
+    case CutJoint::Kind::Universal:
+      return ConstraintKind::Universal;
+  }
+  return ConstraintKind::Spherical;
+}
+
 // The compiled kind of a one-coordinate joint component: an axis-aligned kind
 // when the axis is +-x, +-y or +-z exactly (the fast kernels), else the general one.
 JointType classify(JointKind kind, const Vector3& axis) {
@@ -275,10 +289,8 @@ class TreeBuilder {
       }
       case ComponentKind::CutJoint: {
         auto& cut = static_cast<CutJoint&>(c);
-        addLoopEnd(c,
-                   cut.cutKind() == CutJoint::Kind::Rigid ? ConstraintKind::Rigid
-                                                          : ConstraintKind::Spherical,
-                   0.0, 0.0, &in == &cut.frame_a1, body, bodyTin, in_node);
+        addLoopEnd(c, constraintKindOf(cut.cutKind()), 0.0, 0.0, &in == &cut.frame_a1, body,
+                   bodyTin, in_node);
         break;
       }
       case ComponentKind::Base:

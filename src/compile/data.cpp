@@ -46,30 +46,36 @@ Data::Data(const Model& model)
   rod_force = VectorX::Zero(static_cast<Eigen::Index>(model.loops.size()));
   constraint_force = VectorX::Zero(nl);
   K_loops = MatrixX::Zero(nl, nt);
-  K_dep = MatrixX::Identity(nl, nl);
-  lu_loops = Eigen::PartialPivLU<MatrixX>(nl);
+  const auto nd = static_cast<Eigen::Index>(model.closure_dofs);
+  K_dep = MatrixX::Identity(nd, nd);
+  lu_loops = Eigen::PartialPivLU<MatrixX>(nd);
   lu_loops.compute(K_dep);  // sizes its workspace
-  tau_dep = VectorX::Zero(nl);
+  tau_dep = VectorX::Zero(nd);
+  force_dep = VectorX::Zero(nd);
   Phi_param = MatrixX::Zero(nl, 9 * Eigen::Index{model.nbodies - 1});
-  dq_param = MatrixX::Zero(nl, 9 * Eigen::Index{model.nbodies - 1});
+  dq_param = MatrixX::Zero(nd, 9 * Eigen::Index{model.nbodies - 1});
   Phi_comp = MatrixX::Zero(nl, Jcomp.cols());
-  dq_comp = MatrixX::Zero(nl, Jcomp.cols());
+  dq_comp = MatrixX::Zero(nd, Jcomp.cols());
   if (model.hasMassiveRods()) Jrod = Eigen::Matrix3Xd::Zero(3, nt);
-  int most = 0;
+  int most = 0, most_rows = 0;
   for (const ClosureGroup& g : model.closure_groups)
-    if (!g.analytic) most = std::max(most, g.ndofs);
+    if (!g.analytic) {
+      most = std::max(most, g.ndofs);
+      most_rows = std::max(most_rows, g.rows);
+    }
   if (most == 0) return;
   closure.q_ref = model.assembly_q_tree;
   closure.G_ref = model.assembly_G;
   closure.dq = VectorX::Zero(model.nv);
   closure.dq_way = VectorX::Zero(model.nv);
-  closure.phi = VectorX::Zero(most);
+  closure.phi = VectorX::Zero(most_rows);
+  closure.phi_kept = VectorX::Zero(most);
   closure.step = VectorX::Zero(most);
   closure.q_save = VectorX::Zero(model.nq_tree);
   closure.q_target = VectorX::Zero(model.nq_tree);
   closure.q_ref_kept = VectorX::Zero(model.nq_tree);
   closure.G_ref_kept = MatrixX::Zero(nt, model.nv);
-  closure.K = MatrixX::Zero(most, nt);
+  closure.K = MatrixX::Zero(most_rows, nt);
   closure.rhs = MatrixX::Zero(most, model.nv);
   closure.G_dep = MatrixX::Zero(most, model.nv);
   for (const ClosureGroup& g : model.closure_groups) {

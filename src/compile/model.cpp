@@ -4,6 +4,22 @@
 
 namespace modyn {
 
+const char* toString(ConstraintKind k) {
+  switch (k) {
+    case ConstraintKind::Distance:
+      return "connecting rod";
+    case ConstraintKind::Spherical:
+      return "spherical cut joint";
+    case ConstraintKind::Rigid:
+      return "rigid cut joint";
+    case ConstraintKind::Revolute:
+      return "revolute cut joint";
+    case ConstraintKind::Universal:
+      return "universal cut joint";
+  }
+  return "loop element";
+}
+
 const char* toString(FrameKind k) {
   switch (k) {
     case FrameKind::Base:

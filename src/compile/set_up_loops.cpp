@@ -39,6 +39,18 @@ std::string whereAssembled(const Model& model, const std::vector<PendingAssembly
   return " (at the assembly configuration: " + s + ", the other joints at 0)";
 }
 
+// "; the model has N dependent coordinate(s) (...) but M loop constraint(s) (...)".
+std::string countsNote(const Model& model) {
+  std::string joints;
+  for (const ClosureGroup& h : model.closure_groups)
+    for (int b : h.bodies) joints += (joints.empty() ? "'" : ", '") + model.joint_names[b] + "'";
+  return "; the model has " + std::to_string(model.closure_dofs) +
+         " dependent coordinate(s) (DEPENDENT joints " + joints + ") but " +
+         std::to_string(model.closure_rows) + " loop constraint(s) " + constraintCountsNote() +
+         "; a constraint left without a dependent coordinate must be redundant (the loop's "
+         "motion cannot violate it, as out of a planar loop's plane)";
+}
+
 const char* advice =
     "; give an assembly configuration (Joint::setAssembly, `assembly:` on a joint in YAML) "
     "away from it, with the dependent joints near the branch meant";
@@ -77,6 +89,7 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
   model.loops.clear();
   model.closure_groups.clear();
   model.closure_rows = 0;
+  model.closure_dofs = 0;
   model.loop_of.assign(model.nbodies, -1);
   model.group_of.assign(model.nbodies, -1);
   std::vector<int> loop_of_rod(rods.size(), -1);
@@ -87,12 +100,14 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
     g.first_loop = static_cast<int>(model.loops.size());
     g.nloops = pg.n;
     g.row = model.closure_rows;
+    g.dep_row = model.closure_dofs;
     g.bodies = pg.bodies;
     for (int b : g.bodies) {
       g.offset.push_back(g.ndofs);
       g.ndofs += model.nv_joint[b];
       model.group_of[b] = gi;
     }
+    model.closure_dofs += g.ndofs;
     for (int k = pg.first; k < pg.first + pg.n; ++k) {
       const PendingLoop& p = loops[k];
       const PendingRod& r = rods[p.rod];
@@ -135,6 +150,11 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       if (g.analytic) model.loop_of[p.joint] = static_cast<int>(model.loops.size());
       model.loops.push_back(std::move(l));
     }
+    g.rows = model.closure_rows - g.row;
+    // Every row kept until the assembly shows which are redundant.
+    for (int r = 0; r < g.ndofs; ++r) g.keep.push_back(r);
+    g.keep_pos.assign(static_cast<size_t>(g.rows), -1);
+    for (int r = 0; r < g.ndofs; ++r) g.keep_pos[static_cast<size_t>(r)] = r;
     model.closure_groups.push_back(std::move(g));
   }
   // A rod's length parameter was recorded with the rod's index.
@@ -190,18 +210,44 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
       chooseBranch(model, data, model.loops[g.first_loop], where);
       continue;
     }
-    const ClosureOutcome r =
-        solveNumericGroup(model, data, static_cast<int>(gi), kAssemblyIterations);
+    // More constraints than unknowns: the independent ones at the start,
+    // then again at the solution (where the algorithms will use them).
+    const bool redundant = g.rows > g.ndofs;
+    if (redundant) chooseKeptRows(model, data, static_cast<int>(gi));
+    ClosureOutcome r = solveNumericGroup(model, data, static_cast<int>(gi), kAssemblyIterations);
+    if (redundant && r.status == ClosureStatus::Ok) {
+      const int rank = chooseKeptRows(model, data, static_cast<int>(gi));
+      if (rank > g.ndofs) {
+        const LoopClosure& first = model.loops[g.first_loop];
+        const bool several = g.nloops > 1;
+        throw ModelError(describeElement(first) + ": the " + describeGroup(model, g) +
+                             (several ? " constrain" : " constrains") + " the driven joints: " +
+                             std::to_string(rank) + " of " + (several ? "their" : "its") +
+                             " constraints are independent, for " + std::to_string(g.ndofs) +
+                             " dependent coordinate(s)" + countsNote(model) + where,
+                         elementKind(first), first.rod);
+      }
+      data.closure.q_ref = data.q_tree;  // the closed start
+      r = solveNumericGroup(model, data, static_cast<int>(gi), kAssemblyIterations);
+    }
     if (r.status != ClosureStatus::Ok) {
       // Newton stopped short: about the element farthest from closing there.
       const LoopClosure* worst = nullptr;
-      double worst_miss = -1.0;
-      for (int k = 0; r.status == ClosureStatus::NoConvergence && k < g.nloops; ++k) {
+      double worst_miss = -1.0, worst_point = 0.0, worst_turn = 0.0;
+      const bool missed =
+          r.status == ClosureStatus::NoConvergence || r.status == ClosureStatus::Inconsistent;
+      for (int k = 0; missed && k < g.nloops; ++k) {
         const LoopClosure& l = model.loops[g.first_loop + k];
-        const double miss = data.closure.phi.segment(l.row - g.row, l.rows).norm();
-        if (std::isfinite(miss) && miss > worst_miss) {
+        // Point rows in m, orientation rows in rad: ranked by their sum.
+        const int npoint = std::min(l.rows, 3);
+        const double point = data.closure.phi.segment(l.row - g.row, npoint).norm();
+        const double turn =
+            data.closure.phi.segment(l.row - g.row + npoint, l.rows - npoint).norm();
+        if (std::isfinite(point + turn) && point + turn > worst_miss) {
           worst = &l;
-          worst_miss = miss;
+          worst_miss = point + turn;
+          worst_point = point;
+          worst_turn = turn;
         }
       }
       std::string stopped;
@@ -216,10 +262,13 @@ void setUpLoops(Model& model, const std::vector<PendingRod>& rods,
           stopped = "; where it stopped, " + which + "ends are " + threeDigits(apart) +
                     " m apart, its length " + threeDigits(worst->length) + " m";
         } else {
-          stopped = "; where it stopped, " + which + "two frames are " + threeDigits(worst_miss) +
-                    " m apart";
+          stopped = "; where it stopped, " + which + "two frames' origins are " +
+                    threeDigits(worst_point) + " m apart" +
+                    (worst->rows > 3 ? " and their axes " + threeDigits(worst_turn) + " rad off"
+                                     : std::string());
         }
       }
+      if (missed && g.rows > g.ndofs) stopped += countsNote(model);
       try {
         throwClosureFailure(model, r);
       } catch (const ClosureError& e) {

@@ -301,10 +301,16 @@ class ModelReader {
           c.cut_kind = CutJoint::Kind::Spherical;
         } else if (kind == "rigid") {
           c.cut_kind = CutJoint::Kind::Rigid;
+        } else if (kind == "revolute") {
+          c.cut_kind = CutJoint::Kind::Revolute;
+        } else if (kind == "universal") {
+          c.cut_kind = CutJoint::Kind::Universal;
         } else {
-          const std::string hint = suggestion(kind, {"spherical", "rigid"});
-          r_.fail(*m, what + " 'kind' must be 'spherical' or 'rigid', got '" + kind + "'" +
-                          (hint.empty() ? "" : "; " + hint.substr(0, hint.size() - 1)));
+          const std::string hint =
+              suggestion(kind, {"spherical", "rigid", "revolute", "universal"});
+          r_.fail(*m,
+                  what + " 'kind' must be 'spherical', 'universal', 'revolute' or 'rigid', got '" +
+                      kind + "'" + (hint.empty() ? "" : "; " + hint.substr(0, hint.size() - 1)));
         }
       }
     if (c.kind == Kind::Spring) {  // signs are init()'s to check, as for the C++ Spring

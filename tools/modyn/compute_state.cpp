@@ -46,8 +46,8 @@ nlohmann::ordered_json computeState(const ComputeContext& ctx, Data& data, const
   put(out, "mass_matrix", ctx.order.rowsAndColumnsFromModel(crba(ctx.model, data, state.q)));
   put(out, "qdd", ctx.order.vFromModel(aba(ctx.model, data, state.q, state.v, tau)).transpose());
   // Closed loops, by element name: each connecting rod's axial force in this
-  // motion (tension positive), each spherical cut joint's force on its
-  // frame_a2 end (world axes).
+  // motion (tension positive), each cut joint's force on its frame_a2 end
+  // (world axes), then its moments along its turn rows (0 for redundant rows).
   if (!ctx.model.loops.empty()) {
     const VectorX& F = constraintForces(ctx.model, data, state.q, state.v, state.a);
     nlohmann::ordered_json forces = nlohmann::ordered_json::object();

@@ -14,6 +14,24 @@ namespace modyn::cli {
 
 namespace {
 
+// Constraints of the element that its group solves (the others are redundant).
+int keptConstraints(const Model& m, const LoopClosure& l) {
+  const ClosureGroup& g = m.closure_groups[l.group];
+  int n = 0;
+  for (int r = l.row - g.row; r < l.row - g.row + l.rows; ++r)
+    n += g.keep_pos[static_cast<size_t>(r)] >= 0 ? 1 : 0;
+  return n;
+}
+
+// "spherical cut", "rigid cut", ... (the element's kind without "joint").
+std::string elementLabel(const LoopClosure& l) {
+  std::string s = toString(l.kind);
+  const std::string tail = " joint";
+  if (s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0)
+    s.resize(s.size() - tail.size());
+  return s;
+}
+
 using ojson = nlohmann::ordered_json;
 
 std::string bodyName(const Model& m, int b) {
@@ -139,10 +157,12 @@ ojson infoJson(const Model& m) {
     ojson path = ojson::array();
     for (int b : l.path) path.push_back(m.joint_names[b]);
     const ClosureGroup& g = m.closure_groups[l.group];
+    std::string kind = toString(l.kind);
+    std::replace(kind.begin(), kind.end(), ' ', '_');
     j["loops"].push_back({{"rod", l.rod},
-                          {"kind", l.kind == ConstraintKind::Distance    ? "connecting_rod"
-                                   : l.kind == ConstraintKind::Spherical ? "spherical_cut_joint"
-                                                                         : "rigid_cut_joint"},
+                          {"kind", kind},
+                          {"constraints", l.rows},
+                          {"kept_constraints", keptConstraints(m, l)},
                           {"dependent_joint", m.joint_names[l.joint]},
                           {"length", l.length},
                           {"body_a", m.body_names[l.body_a]},
@@ -245,7 +265,12 @@ void infoText(const Model& m, std::ostream& out) {
       out << "  " << k++ << ". "
           << (l.kind == ConstraintKind::Distance
                   ? "rod " + l.rod + " (" + num(l.length) + " m)"
-                  : (l.kind == ConstraintKind::Spherical ? "spherical cut " : "rigid cut ") + l.rod)
+                  : elementLabel(l) + " " + l.rod +
+                        (keptConstraints(m, l) < l.rows
+                             ? " (keeps " + std::to_string(keptConstraints(m, l)) + " of its " +
+                                   std::to_string(l.rows) +
+                                   " constraints, the others are redundant)"
+                             : std::string()))
           << " gives " << m.joint_names[l.joint] << " ("
           << (g.analytic      ? std::string("closed form")
               : g.nloops == 1 ? std::string("numeric")

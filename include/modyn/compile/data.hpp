@@ -86,22 +86,25 @@ struct Data {
   MatrixX MG_tree;
   // Constraint forces (constraintForces, rodForces; sized when the model has
   // loops): per constraint (nc = Model::closure_rows), what it transmits (a
-  // rod's tension, a spherical cut's force on its end b in world axes); per
-  // element, a rod's tension or a cut's force magnitude; the constraint rows
-  // over the tree rates at the last call, their columns of the dependent
-  // coordinates and its factors.
+  // rod's tension, a spherical cut's force on its end b in world axes; 0 for
+  // a redundant constraint, see ClosureGroup::keep); per element, a rod's
+  // tension or a cut's force magnitude; the constraint rows over the tree
+  // rates at the last call, the kept rows' columns of the dependent
+  // coordinates (nd = Model::closure_dofs) and its factors.
   VectorX constraint_force;  // (nc) N
   VectorX rod_force;         // (nloops) N
   MatrixX K_loops;           // (nc x nv_tree)
-  MatrixX K_dep;             // (nc x nc)
+  MatrixX K_dep;             // (nd x nd)
   Eigen::PartialPivLU<MatrixX> lu_loops;
-  VectorX tau_dep;  // (nc) tau_tree over the dependent coordinates
+  VectorX tau_dep;    // (nd) tau_tree over the dependent coordinates
+  VectorX force_dep;  // (nd) the kept constraints' forces
   // Kinematic parameter Jacobian through the loops (sized with the loops):
-  // the constraints' residuals per parameter, and the dependent coordinates' change.
+  // the constraints' residuals per parameter (the kept ones first after the
+  // re-solve), and the dependent coordinates' change.
   MatrixX Phi_param;  // (nc x 9*(nbodies-1))
-  MatrixX dq_param;   // (nc x 9*(nbodies-1))
+  MatrixX dq_param;   // (nd x 9*(nbodies-1))
   MatrixX Phi_comp;   // the same per component (nc x component parameters)
-  MatrixX dq_comp;    // (nc x component parameters)
+  MatrixX dq_comp;    // (nd x component parameters)
   // Partial evaluations: the groups a body's pose needs (one mark per group),
   // and how many groups the last closure solved.
   std::vector<char> group_mark;
@@ -131,13 +134,14 @@ struct Data {
     MatrixX G_ref;            // (nv_tree x nv) G_tree at q_ref
     VectorX dq;               // (nv) q - q_ref of the independent joints
     VectorX dq_way;           // (nv) q - q_ref during a continuation
-    VectorX phi;              // (max block size) constraint residuals of a block, m
+    VectorX phi;              // (max block rows) constraint residuals of a block, m or rad
+    VectorX phi_kept;         // (max block size) the kept constraints' residuals
     VectorX step;             // (max block size) Newton step
     VectorX q_save;           // (nq_tree) configuration before a step
     VectorX q_target;         // (nq_tree) the configuration asked for
     VectorX q_ref_kept;       // (nq_tree) q_ref during a continuation
     MatrixX G_ref_kept;       // (nv_tree x nv) G_ref during a continuation
-    MatrixX K;                // (max block size x nv_tree) constraint rows
+    MatrixX K;                // (max block rows x nv_tree) constraint rows
     MatrixX rhs;              // (max block size x nv) right-hand sides of G
     MatrixX G_dep;            // (max block size x nv) the block's rows of G
     std::vector<MatrixX> Kd;  // per group: the block's own columns

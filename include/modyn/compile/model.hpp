@@ -63,8 +63,13 @@ struct JointCoupling {
 
 // What a loop-closing element keeps: a connecting rod its end points' distance
 // (one constraint), a spherical cut joint their coincidence (three), a rigid
-// cut joint its two frames' coincidence (six).
-enum class ConstraintKind : std::uint8_t { Distance, Spherical, Rigid };
+// cut joint its two frames' coincidence (six), a revolute cut joint the
+// points' coincidence and its frames' z axes together (five), a universal cut
+// joint the points' coincidence and frame a's x axis perpendicular to frame
+// b's y axis (four).
+enum class ConstraintKind : std::uint8_t { Distance, Spherical, Rigid, Revolute, Universal };
+// "connecting rod", "spherical cut joint", "rigid cut joint", ...
+const char* toString(ConstraintKind k);
 
 // A kinematic loop closed by a loop-closing element (a connecting rod or a cut
 // joint) between point_a on body_a and point_b on body_b: `rows` constraints
@@ -73,7 +78,7 @@ enum class ConstraintKind : std::uint8_t { Distance, Spherical, Rigid };
 struct LoopClosure {
   std::string rod;  // name of the element (connecting rod or cut joint)
   ConstraintKind kind = ConstraintKind::Distance;
-  int rows = 1;  // constraints: 1 (distance), 3 (spherical) or 6 (rigid)
+  int rows = 1;  // constraints: 1 (distance), 3 (spherical), 4 (universal), 5 (revolute), 6 (rigid)
   int row = 0;   // its first row among all the loops' constraints
   int body_a = 0, body_b = 0;
   Vector3 point_a = Vector3::Zero(), point_b = Vector3::Zero();      // rod ends in body axes
@@ -104,10 +109,17 @@ struct ClosureGroup {
   int first_loop = 0, nloops = 0;  // Model::loops[first_loop, first_loop + nloops)
   std::vector<int> bodies;         // the dependent joints it solves
   std::vector<int> offset;         // per body: first of its entries in the group's unknowns
-  int ndofs = 0;                   // unknowns (the bodies' velocity entries) = its constraints
+  int ndofs = 0;                   // unknowns (the bodies' velocity entries)
   int row = 0;                     // its first constraint (Model::loops[first_loop].row)
-  std::vector<int> needs;          // groups solving dependent joints on its loops (earlier ones)
-  double scale = 1.0;              // characteristic length (m): the longest rod
+  int rows = 0;                    // its loops' constraints, >= ndofs
+  // The ndofs constraints it solves for its unknowns (group rows, ascending),
+  // chosen at the assembly; the others are redundant there (a planar loop
+  // closed by a rigid cut keeps 3 of its 6) and are checked, not solved.
+  std::vector<int> keep;
+  std::vector<int> keep_pos;  // per group row: its index in keep, -1 if redundant
+  int dep_row = 0;            // its first entry among the kept constraints of all groups
+  std::vector<int> needs;     // groups solving dependent joints on its loops (earlier ones)
+  double scale = 1.0;         // characteristic length (m): the longest rod
   // Numeric groups: sign of det K_d (the constraint Jacobian over its own
   // unknowns) at the assembly. It cannot change without passing a singular
   // configuration, so a solution of the other sign is on another branch.
@@ -216,7 +228,8 @@ struct Model {
   std::vector<ClosureGroup> closure_groups;
   std::vector<int> loop_of;   // analytic loop solving the body's joint, -1 if none (nbodies)
   std::vector<int> group_of;  // group solving the body's joint, -1 if none (nbodies)
-  int closure_rows = 0;       // the loops' constraints (= the dependent coordinates)
+  int closure_rows = 0;       // the loops' constraints
+  int closure_dofs = 0;       // the dependent coordinates (= the kept constraints)
   // The assembly configuration: the tree coordinates the loops were closed at
   // by compile() (every independent joint at its neutral value), and G_tree
   // there. The numeric closure starts from it (Data::closure.q_ref).

@@ -121,9 +121,16 @@ class ConnectingRod : public Component {
 // loop's DEPENDENT joints are solved so that it holds. Spherical: the origins
 // of its two frames coincide (three constraints; the bodies turn freely
 // about that point). Rigid: the two frames coincide (six; a weld).
+// Revolute: the origins coincide and the z axes are one (five; a hinge about
+// z). Universal: the origins coincide and frame_a1's x axis stays
+// perpendicular to frame_a2's y axis (four; a cross whose arms are those two
+// axes). The frames are written so that they coincide on the assembled
+// robot. Constraints that the loop's motion cannot violate (a planar loop
+// closed by a rigid cut keeps 3 of its 6) are found at init() and checked,
+// not solved.
 class CutJoint : public Component {
  public:
-  enum class Kind : std::uint8_t { Spherical, Rigid };
+  enum class Kind : std::uint8_t { Spherical, Rigid, Revolute, Universal };
   explicit CutJoint(Kind kind = Kind::Spherical, std::string name = "")
       : Component(ComponentKind::CutJoint, std::move(name)), cut_kind_(kind) {}
   Connector frame_a1{this, "frame_a1", ConnectorSide::A};
