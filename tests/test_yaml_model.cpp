@@ -433,8 +433,8 @@ TEST(YamlErrors, UnknownComponentType) {
   expectError(
       replaced(kPendulum, "type: revolute", "type: revolut"), 4,
       "component 'r1' has unknown type 'revolut'; did you mean 'revolute'? valid types: base, "
-      "revolute, prismatic, screw, spherical, free_flyer, fixed, link, body, connecting_rod, "
-      "cut_joint, spring, external_load");
+      "revolute, prismatic, screw, spherical, universal, free_flyer, fixed, link, body, "
+      "connecting_rod, cut_joint, actuated_rod, spring, external_load");
 }
 
 TEST(YamlErrors, UnknownParameter) {
@@ -1253,8 +1253,8 @@ TEST(YamlForceElementErrors, UnknownKeys) {
       4, "unknown key 'gear' in free_flyer 'r1'");
   expectError(replaced(kElements, "type: revolute", "type: sprng"), 4,
               "component 'r1' has unknown type 'sprng'; did you mean 'spring'? valid types: base, "
-              "revolute, prismatic, screw, spherical, free_flyer, fixed, link, body, "
-              "connecting_rod, cut_joint, spring, external_load");
+              "revolute, prismatic, screw, spherical, universal, free_flyer, fixed, link, body, "
+              "connecting_rod, cut_joint, actuated_rod, spring, external_load");
   expectError(replaced(kElements, "rest_length: 0.5}", "rest_length: 0.5, length: 1}"), 6,
               "unknown key 'length' in spring 'tie'");
 }

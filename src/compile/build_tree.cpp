@@ -3,6 +3,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "model_joints.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/model/assembly.hpp"
 #include "phases.hpp"
@@ -10,6 +11,9 @@
 namespace modyn::detail {
 
 namespace {
+
+// |axis1 x axis2| below which a universal joint's unit axes count as parallel.
+constexpr double kParallelAxes = 1e-6;
 
 // The compiled kind of a one-coordinate joint component: an axis-aligned kind
 // when the axis is +-x, +-y or +-z exactly (the fast kernels), else the general one.
@@ -59,7 +63,8 @@ class TreeBuilder {
   TreeBuilder(const CompileOptions& o, Model& m) : options_(o), model_(m) {}
 
   // Rods and dependent joints found in the walk.
-  void collectLoops(TreeExtras& out) const {
+  void collectLoops(TreeExtras& out) {
+    finishActuatedRods();
     out.rods = rods_;
     out.dependent = dependent_;
     out.assembly = assembly_;
@@ -196,6 +201,13 @@ class TreeBuilder {
         walk(s.frame_b, b, Transform::Identity(), node);
         break;
       }
+      case ComponentKind::Universal:
+        visitUniversal(static_cast<UniversalJoint&>(c), body, bodyTin, in_node);
+        break;
+      case ComponentKind::ActuatedRod:
+        visitActuatedRod(static_cast<ActuatedRod&>(c),
+                         &in == &static_cast<ActuatedRod&>(c).frame_a1, body, bodyTin, in_node);
+        break;
       case ComponentKind::FixedJoint: {
         auto& f = static_cast<FixedJoint&>(c);
         checkPlacement(c, f.placement(), "placement");
@@ -291,11 +303,21 @@ class TreeBuilder {
   // a named rod's, its mass and length as parameters).
   void addLoopEnd(Component& c, ConstraintKind kind, double length, double mass, bool end_a,
                   int body, const Transform& bodyTin, int in_node) {
+    const std::string end_frame =
+        c.name().empty() ? "" : c.fullName() + (end_a ? ".frame_a1" : ".frame_a2");
+    addLoopEnd(c, c.describe(), c.fullName(), kind, length, mass, end_a, body, bodyTin, in_node,
+               end_frame);
+  }
+  // The same for element `name` of component `c` (`c`'s only one), with a frame
+  // `end_frame` at this end unless it is "".
+  void addLoopEnd(Component& c, const std::string& what, const std::string& name,
+                  ConstraintKind kind, double length, double mass, bool end_a, int body,
+                  const Transform& bodyTin, int in_node, const std::string& end_frame) {
     auto [it, fresh] = rod_index_.try_emplace(&c, rods_.size());
     if (fresh) {
       PendingRod r;
-      r.what = c.describe();
-      r.name = c.fullName();
+      r.what = what;
+      r.name = name;
       r.kind = kind;
       r.length = length;
       r.mass = mass;
@@ -317,13 +339,173 @@ class TreeBuilder {
     (end_a ? r.point_a : r.point_b) = bodyTin.p;
     (end_a ? r.rot_a : r.rot_b) = bodyTin.R;
     (end_a ? r.node_a : r.node_b) = in_node;
-    if (!c.name().empty())
-      addNamedFrame(c.fullName() + (end_a ? ".frame_a1" : ".frame_a2"), body, bodyTin,
-                    FrameKind::Other, in_node);
+    if (!end_frame.empty()) addNamedFrame(end_frame, body, bodyTin, FrameKind::Other, in_node);
+  }
+
+  // A universal joint: two revolute joints "<name>.1" and "<name>.2", the
+  // massless cross "<name>.cross" between them.
+  void visitUniversal(UniversalJoint& u, int body, const Transform& bodyTin, int in_node) {
+    Vector3 axes[2];
+    for (int k = 1; k <= 2; ++k) {
+      const Vector3& a = u.axis(k);
+      const double n = a.norm();
+      if (!(n > 1e-9) || !a.allFinite())
+        throw ModelError(u.describe() + ": axis" + std::to_string(k) + " (" + vec(a) +
+                             ") has zero length; give a non-zero direction",
+                         u);
+      axes[k - 1] = a / n;
+      const JointLimits& l = u.limits(k);
+      if (l.lower > l.upper)
+        throw ModelError(u.describe() + ": axis " + std::to_string(k) + " lower limit " +
+                             std::to_string(l.lower) + " is above its upper limit " +
+                             std::to_string(l.upper),
+                         u);
+      if (u.assembly(k) && !std::isfinite(*u.assembly(k)))
+        throw ModelError(
+            u.describe() + ": assembly value of axis " + std::to_string(k) + " is not finite", u);
+    }
+    // Parallel axes would leave one direction of turning out and make the
+    // two angles one (a singular joint everywhere).
+    if (axes[0].cross(axes[1]).norm() < kParallelAxes)
+      throw ModelError(u.describe() + ": axis1 (" + vec(u.axis(1)) + ") and axis2 (" +
+                           vec(u.axis(2)) +
+                           ") are parallel; a universal joint turns about two axes that are not "
+                           "(typically perpendicular ones)",
+                       u);
+    const bool named = !u.name().empty();
+    if (named) reserveName(u.fullName(), "");
+    int b = body, node = in_node;
+    Transform T = bodyTin;
+    for (int k = 1; k <= 2; ++k) {
+      const std::string name = u.coordinateName(k);
+      node = newNode(node);
+      b = addBody(name, named, u.describe() + " (its coordinate " + std::to_string(k) + ")", b, T,
+                  classify(JointKind::Revolute, axes[k - 1]), axes[k - 1], 0.0, node);
+      if (named) addAxisParameter(name, b, axes[k - 1]);
+      if (u.mode() == JointMode::Dependent) dependent_.push_back(b);
+      if (u.assembly(k)) assembly_.push_back({b, *u.assembly(k)});
+      model_.limits.back() = u.limits(k);
+      body_named_[b - 1] = k == 1;  // the cross keeps its name; frame_b's body takes a link's
+      T = Transform::Identity();
+      if (k == 1) {
+        model_.body_names[b] = u.crossName();
+        // A link frame names the cross where it is written out (URDF's intermediate link).
+        if (named)
+          addNamedFrame(u.crossName(), b, T, FrameKind::Link, node, u.describe() + " (its cross)");
+      }
+    }
+    walk(u.frame_b, b, Transform::Identity(), node);
+  }
+
+  // An actuated rod, entered through frame_a1 (the universal joint
+  // "<name>.u1", "<name>.u2", the length "<name>" and the cut's end on the
+  // piston) or frame_a2 (the cut's other end).
+  void visitActuatedRod(ActuatedRod& r, bool end_a1, int body, const Transform& bodyTin,
+                        int in_node) {
+    const std::string name = r.fullName();
+    const bool named = !r.name().empty();
+    const std::string what = "the spherical cut '" + name + ".cut' of " + r.describe();
+    auto [slot, fresh] = rod_ends_index_.try_emplace(&r, rod_ends_.size());
+    if (fresh) rod_ends_.push_back(ActuatedRodEnds{&r});
+    ActuatedRodEnds& ends = rod_ends_[slot->second];
+    if (!end_a1) {
+      ends.body_b = body;
+      ends.b = bodyTin.p;
+      addLoopEnd(r, what, name + ".cut", ConstraintKind::Spherical, 0.0, 0.0, false, body, bodyTin,
+                 in_node, named ? name + ".frame_a2" : "");
+      return;
+    }
+    const JointLimits& l = r.limits();
+    if (l.lower > l.upper)
+      throw ModelError(r.describe() + ": lower length limit " + std::to_string(l.lower) +
+                           " is above the upper limit " + std::to_string(l.upper),
+                       r);
+    if (r.assembly() && !std::isfinite(*r.assembly()))
+      throw ModelError(r.describe() + ": assembly length is not finite", r);
+    ends.body_a = body;
+    ends.a = bodyTin.p;
+    if (named) addNamedFrame(name + ".frame_a1", body, bodyTin, FrameKind::Other, in_node);
+    const std::string who = r.describe();
+    const int n1 = newNode(in_node);
+    const int cross = addBody(name + ".u1", named, who + " (its universal angle 1)", body, bodyTin,
+                              JointType::RevoluteX, Vector3::UnitX(), 0.0, n1);
+    const int n2 = newNode(n1);
+    const int cylinder =
+        addBody(name + ".u2", named, who + " (its universal angle 2)", cross, Transform::Identity(),
+                JointType::RevoluteY, Vector3::UnitY(), 0.0, n2);
+    const int n3 = newNode(n2);
+    const int piston = addBody(name, named, "", cylinder, Transform::Identity(),
+                               JointType::PrismaticZ, Vector3::UnitZ(), 0.0, n3);
+    dependent_.push_back(cross);
+    dependent_.push_back(cylinder);
+    if (r.mode() == JointMode::Dependent) dependent_.push_back(piston);
+    if (r.assembly()) assembly_.push_back({piston, *r.assembly()});
+    ends.piston = piston;
+    ends.has_assembly = r.assembly().has_value();
+    model_.limits.back() = l;
+    const char* parts[3] = {".cross", ".cylinder", ".piston"};
+    const int bodies[3] = {cross, cylinder, piston};
+    for (int k = 0; k < 3; ++k) {
+      model_.body_names[bodies[k]] = name + parts[k];
+      body_named_[bodies[k] - 1] = true;
+    }
+    addMass(r, name + ".cylinder", r.cylinder(), cylinder, Transform::Identity());
+    addMass(r, name + ".piston", r.piston(), piston, Transform::Identity());
+    addLoopEnd(r, what, name + ".cut", ConstraintKind::Spherical, 0.0, 0.0, true, piston,
+               Transform::Identity(), n3, "");
+  }
+
+  // After the walk: an actuated rod needs two bodies, and its length not
+  // given is the distance between its ends at the assembly configuration
+  // (every other joint at its assembly value: the ends' bodies do not move
+  // with the rod's own joints).
+  void finishActuatedRods() {
+    std::vector<Transform> pose;
+    for (const ActuatedRodEnds& e : rod_ends_) {
+      if (e.body_a == e.body_b)
+        throw ModelError(e.rod->describe() +
+                             ": frame_a1 and frame_a2 are on the same rigid body '" +
+                             model_.body_names[e.body_a] +
+                             "'; an actuated rod joins two bodies that move relative to each "
+                             "other",
+                         *e.rod);
+      if (e.has_assembly) continue;
+      if (pose.empty()) pose = assemblyPoses();
+      const double length = (pose[e.body_b].act(e.b) - pose[e.body_a].act(e.a)).norm();
+      assembly_.push_back({e.piston, length});
+    }
+  }
+  std::vector<Transform> assemblyPoses() const {
+    const int n = static_cast<int>(model_.parent.size());
+    std::vector<double> value(n, 0.0);
+    for (const PendingAssembly& a : assembly_) value[a.body] = a.value;
+    for (const auto& [b, joint] : coupled_)  // a mimic joint follows its master there
+      if (auto it = joint_body_.find(joint->coupling().master); it != joint_body_.end())
+        value[b] = joint->coupling().ratio * value[it->second] + joint->coupling().offset;
+    std::vector<Transform> pose(n, Transform::Identity());
+    for (int i = 1; i < n; ++i) {
+      double q[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0};  // free-flyer: origin, identity
+      const double* qi = q;
+      if (model_.joint_type[i] == JointType::Spherical)
+        qi = q + 3;  // identity quaternion
+      else if (model_.nq_joint[i] == 1)
+        q[0] = value[i];
+      Transform X;
+      jointPlacement(model_, i, qi, X);
+      pose[i] = pose[model_.parent[i]] * X;
+    }
+    return pose;
   }
 
   int addBody(Component& c, int parent, const Transform& placement, JointType type,
               const Vector3& axis, double pitch, int node) {
+    return addBody(c.fullName(), !c.name().empty(), "", parent, placement, type, axis, pitch, node);
+  }
+  // A body named `name` (and its joint), with a joint frame of that name when
+  // `frame`; `generated_by` as for addNamedFrame.
+  int addBody(const std::string& name, bool frame, const std::string& generated_by, int parent,
+              const Transform& placement, JointType type, const Vector3& axis, double pitch,
+              int node) {
     const int b = static_cast<int>(model_.parent.size());
     model_.parent.push_back(parent);
     model_.joint_type.push_back(type);
@@ -333,12 +515,12 @@ class TreeBuilder {
     model_.inertia.push_back(Inertia::Zero());
     model_.nq_joint.push_back(nqOf(type));
     model_.nv_joint.push_back(nvOf(type));
-    model_.joint_names.push_back(c.fullName());
-    model_.body_names.push_back(c.fullName());
+    model_.joint_names.push_back(name);
+    model_.body_names.push_back(name);
     model_.limits.push_back({});
     pushDriveDefaults();
     body_named_.push_back(false);
-    addFrame(c, b, Transform::Identity(), FrameKind::Joint, node);
+    if (frame) addNamedFrame(name, b, Transform::Identity(), FrameKind::Joint, node, generated_by);
     return b;
   }
 
@@ -382,19 +564,25 @@ class TreeBuilder {
   }
 
   void addMass(const Component& c, const MassProperties& mp, int body, const Transform& bodyTin) {
+    addMass(c, c.fullName(), mp, body, bodyTin);
+  }
+  // Mass `name` of component `c` (named: a mass component).
+  void addMass(const Component& c, const std::string& name, const MassProperties& mp, int body,
+               const Transform& bodyTin) {
+    const std::string what = name == c.fullName() ? c.describe() : c.describe() + " '" + name + "'";
     if (!std::isfinite(mp.mass) || mp.mass < 0.0 || !mp.com.allFinite())
-      throw ModelError(c.describe() + ": mass " + std::to_string(mp.mass) +
+      throw ModelError(what + ": mass " + std::to_string(mp.mass) +
                            " kg is invalid; a mass must be finite and >= 0",
                        c);
     const std::string problem = checkInertia(mp.mass, mp.inertia);
     if (!problem.empty()) {
-      const std::string msg = c.describe() + ": " + problem;
+      const std::string msg = what + ": " + problem;
       if (options_.inertia == InertiaCheck::Reject) throw ModelError(msg, c);
       model_.warnings.push_back(msg);
     }
     if (!c.name().empty())
       model_.mass_components.push_back(
-          MassComponent{c.fullName(), body, bodyTin, mp.mass, mp.com, mp.inertia});
+          MassComponent{name, body, bodyTin, mp.mass, mp.com, mp.inertia});
     if (mp.mass == 0.0 && mp.inertia.isZero(0.0)) return;
     model_.inertia[body] =
         model_.inertia[body] + Inertia(mp.mass, mp.com, mp.inertia).transformed(bodyTin);
@@ -404,13 +592,28 @@ class TreeBuilder {
     if (c.name().empty()) return;
     addNamedFrame(c.fullName(), body, T, kind, node);
   }
+  // `generated_by` describes the component whose name `name` is derived from
+  // ("" when `name` is a component's own or a port's), for a clear message when
+  // another component has it too.
   void addNamedFrame(const std::string& name, int body, const Transform& T, FrameKind kind,
-                     int node) {
-    if (!frame_names_.insert(name).second)
+                     int node, const std::string& generated_by = "") {
+    reserveName(name, generated_by);
+    model_.frames.push_back(Frame{name, body, T, kind, node});
+  }
+  void reserveName(const std::string& name, const std::string& generated_by) {
+    if (!frame_names_.insert(name).second) {
+      auto g = generated_.find(name);
+      const std::string& by = g != generated_.end() ? g->second : generated_by;
+      if (!by.empty())
+        throw ModelError("the name '" + name + "' is taken twice: " + by +
+                             " gives it to a part of the model, and another component or frame "
+                             "has it too; rename one of them",
+                         ElementKind::Frame, name);
       throw ModelError(
           "two components are named '" + name + "'; names of components must be unique",
           ElementKind::Frame, name);
-    model_.frames.push_back(Frame{name, body, T, kind, node});
+    }
+    if (!generated_by.empty()) generated_.emplace(name, generated_by);
   }
 
   // Parameters per named component (Model::component_parameters), with one
@@ -434,12 +637,14 @@ class TreeBuilder {
   // The two directions an axis can turn to: the coordinate axis least aligned
   // with it, made orthogonal to it, and their cross product.
   void addAxisParameter(const Component& c, int body, const Vector3& axis) {
-    if (c.name().empty()) return;
+    if (!c.name().empty()) addAxisParameter(c.fullName(), body, axis);
+  }
+  void addAxisParameter(const std::string& component, int body, const Vector3& axis) {
     int k = 0;
     for (int i = 1; i < 3; ++i)
       if (std::abs(axis(i)) < std::abs(axis(k))) k = i;
     ComponentParameter p;
-    p.component = c.fullName();
+    p.component = component;
     p.kind = ComponentParameterKind::Axis;
     p.body = body;
     p.u1 = (Vector3::Unit(k) - axis(k) * axis).normalized();
@@ -463,7 +668,16 @@ class TreeBuilder {
   std::vector<PendingRod> rods_;
   std::unordered_map<const Component*, size_t> rod_index_;
   std::unordered_set<std::string> frame_names_;
+  std::unordered_map<std::string, std::string> generated_;  // derived names: who made them
   std::vector<bool> body_named_;
+  struct ActuatedRodEnds {
+    const ActuatedRod* rod = nullptr;
+    int body_a = -1, body_b = -1, piston = -1;
+    Vector3 a = Vector3::Zero(), b = Vector3::Zero();  // the centres in their bodies
+    bool has_assembly = false;
+  };
+  std::vector<ActuatedRodEnds> rod_ends_;  // in the order met
+  std::unordered_map<const Component*, size_t> rod_ends_index_;
   std::unordered_map<const Component*, size_t> spring_index_;
 };
 

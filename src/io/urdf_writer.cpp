@@ -66,10 +66,17 @@ class Writer {
     }
     // URDF describes trees of rigid bodies; what it cannot hold is refused
     // rather than dropped, so that the file always re-imports to the same model.
-    if (!m_.loops.empty())
+    // (A universal joint is two revolute joints with a massless cross body in
+    // the model, and is written so; an actuated rod closes a loop.)
+    if (!m_.loops.empty()) {
+      const LoopClosure& l = m_.loops.front();
+      const char* element = l.kind == ConstraintKind::Distance    ? "connecting rod"
+                            : l.kind == ConstraintKind::Spherical ? "spherical cut"
+                                                                  : "rigid cut";
       throw Error(model + " has " + std::to_string(m_.loops.size()) + " closed loop" +
-                  (m_.loops.size() == 1 ? "" : "s") + " (connecting rod '" + m_.loops.front().rod +
+                  (m_.loops.size() == 1 ? "" : "s") + " (" + element + " '" + l.rod +
                   "'), which URDF cannot express");
+    }
     if (!m_.springs.empty())
       throw Error(model + " has spring '" + m_.springs.front().name +
                   "' between two bodies, which URDF cannot express");

@@ -126,6 +126,13 @@ class YamlBuilder {
         return joint(owner.make<ScrewJoint>(c.axis, c.pitch, c.mode, c.name), c);
       case Kind::Spherical:
         return owner.make<SphericalJoint>(c.mode, c.name);
+      case Kind::Universal: {
+        auto& u = owner.make<UniversalJoint>(c.axis, c.axis2, c.mode, c.name);
+        u.setLimits(1, c.limits).setLimits(2, c.limits2);
+        if (c.assembly) u.setAssembly(1, *c.assembly);
+        if (c.assembly2) u.setAssembly(2, *c.assembly2);
+        return u;
+      }
       case Kind::FreeFlyer:
         return owner.make<FreeFlyerJoint>(c.mode, c.name);
       case Kind::Fixed:
@@ -141,6 +148,12 @@ class YamlBuilder {
         return owner.make<ConnectingRod>(c.rod_length, c.rod_mass, c.name);
       case Kind::Cut:
         return owner.make<CutJoint>(c.cut_kind, c.name);
+      case Kind::ActuatedRod: {
+        auto& r = owner.make<ActuatedRod>(c.mode, c.name);
+        r.setLimits(c.limits).setCylinder(c.cylinder).setPiston(c.piston);
+        if (c.assembly) r.setAssembly(*c.assembly);
+        return r;
+      }
       case Kind::Spring:
         return owner.make<Spring>(c.stiffness, c.rest_length, c.damping, c.name);
       case Kind::Load:
@@ -159,9 +172,18 @@ class YamlBuilder {
   }
 
   // The line of the component an init() error is about (0 if it is about none).
+  // Names a component gives parts of the model ("U.1", "leg.cut") are its name
+  // and a suffix after a '.', which file names do not contain.
   int lineOf(const Error& e) const {
-    auto it = lines_.find(e.component());
-    return it != lines_.end() ? it->second : 0;
+    std::string name = e.component();
+    for (;;) {
+      auto it = lines_.find(name);
+      if (it != lines_.end()) return it->second;
+      const size_t dot = name.rfind('.');
+      const size_t slash = name.rfind('/');
+      if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return 0;
+      name.resize(dot);
+    }
   }
 
   const Reader& r_;

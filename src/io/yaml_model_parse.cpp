@@ -42,6 +42,10 @@ const std::vector<TypeInfo>& builtinTypes() {
        {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic", "assembly"},
        {"frame_a", "frame_b"}},
       {"spherical", Kind::Spherical, {"mode"}, {"frame_a", "frame_b"}},
+      {"universal",
+       Kind::Universal,
+       {"axis1", "axis2", "mode", "limits1", "limits2", "assembly1", "assembly2"},
+       {"frame_a", "frame_b"}},
       {"free_flyer", Kind::FreeFlyer, {"mode"}, {"frame_a", "frame_b"}},
       {"fixed", Kind::Fixed, {"placement"}, {"frame_a", "frame_b"}},
       {"link",
@@ -51,6 +55,10 @@ const std::vector<TypeInfo>& builtinTypes() {
       {"body", Kind::Body, {"mass", "com", "inertia"}, {"frame_a"}},
       {"connecting_rod", Kind::Rod, {"length", "mass"}, {"frame_a1", "frame_a2"}},
       {"cut_joint", Kind::Cut, {"kind"}, {"frame_a1", "frame_a2"}},
+      {"actuated_rod",
+       Kind::ActuatedRod,
+       {"mode", "limits", "assembly", "cylinder", "piston"},
+       {"frame_a1", "frame_a2"}},
       {"spring", Kind::Spring, {"stiffness", "rest_length", "damping"}, {"frame_a1", "frame_a2"}},
       {"external_load", Kind::Load, {"force", "torque", "axes"}, {"frame_a"}},
   };
@@ -269,6 +277,31 @@ class ModelReader {
         if (const Field* e = sf.find("damping"))
           c.joint_spring.damping = r_.number(e->value, sw + " 'damping'");
       }
+    }
+    if (c.kind == Kind::Universal) {
+      c.axis = r_.axis(r_.require(f, "axis1", what), what + " 'axis1'");
+      c.axis2 = r_.axis(r_.require(f, "axis2", what), what + " 'axis2'");
+      if (const YAML::Node* l = optional("limits1")) c.limits = r_.limits(*l, what + " 'limits1'");
+      if (const YAML::Node* l = optional("limits2")) c.limits2 = r_.limits(*l, what + " 'limits2'");
+      if (const YAML::Node* a = optional("assembly1"))
+        c.assembly = r_.number(*a, what + " 'assembly1'");
+      if (const YAML::Node* a = optional("assembly2"))
+        c.assembly2 = r_.number(*a, what + " 'assembly2'");
+    }
+    if (c.kind == Kind::ActuatedRod) {
+      if (const YAML::Node* l = optional("limits")) c.limits = r_.limits(*l, what + " 'limits'");
+      if (const YAML::Node* a = optional("assembly")) {
+        c.assembly = r_.number(*a, what + " 'assembly'");
+        if (!(*c.assembly > 0.0))
+          r_.fail(*a, what + " 'assembly' is the rod's length and must be > 0 m");
+      }
+      for (const char* part : {"cylinder", "piston"})
+        if (const YAML::Node* m = optional(part)) {
+          const std::string pw = what + " '" + part + "'";
+          const Fields pf = r_.fields(*m, pw, {"mass", "com", "inertia"});
+          (std::string(part) == "cylinder" ? c.cylinder : c.piston) =
+              r_.massProperties(pf, pw, false);
+        }
     }
     // Whether the inertia is physical is init()'s to check (strict_inertia).
     if (c.kind == Kind::Link || c.kind == Kind::Body) c.mass = r_.massProperties(f, what, false);

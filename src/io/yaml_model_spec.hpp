@@ -19,12 +19,14 @@ enum class Kind {
   Prismatic,
   Screw,
   Spherical,
+  Universal,
   FreeFlyer,
   Fixed,
   Link,
   Body,
   Rod,
   Cut,
+  ActuatedRod,
   Spring,
   Load,
   Instance
@@ -44,14 +46,18 @@ struct ComponentSpec {
   Kind kind = Kind::Fixed;
   int line = 0;
   Transform placement;
-  Vector3 axis = Vector3::UnitZ();
+  Vector3 axis = Vector3::UnitZ();   // universal: axis1
+  Vector3 axis2 = Vector3::UnitY();  // universal
   double pitch = 0.0;
   JointMode mode = JointMode::Driven;  // revolute, prismatic, screw, spherical, free_flyer
-  JointLimits limits;
-  Gear gear;                       // joints
-  JointSpring joint_spring;        // joints
-  std::optional<double> assembly;  // joints: `assembly:` value
-  std::string mimic_joint;         // joints: `mimic:` master in the same scope ("" none)
+  JointLimits limits;                  // universal: axis 1's; actuated_rod: the length's
+  JointLimits limits2;                 // universal: axis 2's
+  std::optional<double> assembly2;     // universal: axis 2's
+  MassProperties cylinder, piston;     // actuated_rod
+  Gear gear;                           // joints
+  JointSpring joint_spring;            // joints
+  std::optional<double> assembly;      // joints: `assembly:` value
+  std::string mimic_joint;             // joints: `mimic:` master in the same scope ("" none)
   double mimic_multiplier = 1.0, mimic_offset = 0.0;
   int mimic_line = 0;
   MassProperties mass;

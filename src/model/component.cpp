@@ -16,6 +16,7 @@ ElementKind elementKind(ComponentKind k) {
     case ComponentKind::Joint:
     case ComponentKind::FreeFlyer:
     case ComponentKind::Spherical:
+    case ComponentKind::Universal:
     case ComponentKind::FixedJoint:
       return ElementKind::Joint;
     case ComponentKind::Link:
@@ -26,6 +27,8 @@ ElementKind elementKind(ComponentKind k) {
       return ElementKind::Rod;
     case ComponentKind::CutJoint:
       return ElementKind::CutJoint;
+    case ComponentKind::ActuatedRod:
+      return ElementKind::Rod;
     case ComponentKind::Spring:
       return ElementKind::Spring;
     case ComponentKind::ExternalLoad:
@@ -51,6 +54,8 @@ const char* toString(ComponentKind kind) {
       return "free-flyer joint";
     case ComponentKind::Spherical:
       return "spherical joint";
+    case ComponentKind::Universal:
+      return "universal joint";
     case ComponentKind::FixedJoint:
       return "fixed joint";
     case ComponentKind::Link:
@@ -61,6 +66,8 @@ const char* toString(ComponentKind kind) {
       return "connecting rod";
     case ComponentKind::CutJoint:
       return "cut joint";
+    case ComponentKind::ActuatedRod:
+      return "actuated rod";
     case ComponentKind::Spring:
       return "spring";
     case ComponentKind::ExternalLoad:

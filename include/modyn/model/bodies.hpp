@@ -4,6 +4,7 @@
 
 #include "modyn/math/inertia.hpp"
 #include "modyn/model/component.hpp"
+#include "modyn/model/joints.hpp"
 
 namespace modyn {
 
@@ -133,6 +134,63 @@ class CutJoint : public Component {
 
  private:
   Kind cut_kind_;
+};
+
+// A linear actuator with a spherical joint at each end (a Stewart platform's
+// leg). Both ends are A connectors, as a connecting rod's; its coordinate,
+// named after it, is the distance between the two joint centres (the origins
+// of frame_a1 and frame_a2), DRIVEN by default (DEPENDENT: a passive leg solved
+// by its loop). init() expands it into a DEPENDENT universal joint at frame_a1's
+// origin about frame_a1's x and then y axis, so that at zero angles the rod
+// points along frame_a1's z axis; a prismatic joint along the rod; and a
+// spherical cut joint at frame_a2's origin. Place frame_a1 with z roughly along
+// the rod: the universal joint is singular when the rod lies in frame_a1's x-y
+// plane. The cylinder (turning with the universal joint) and the piston
+// (sliding with the length) may carry mass (massless by default), in rod axes
+// (frame_a1's turned by the universal joint, z from frame_a1 towards frame_a2):
+// the cylinder's centre of mass measured from the frame_a1 centre, the
+// piston's from the frame_a2 centre. Names in the compiled model: the
+// universal angles "<name>.u1" and "<name>.u2", the bodies "<name>.cross",
+// "<name>.cylinder" and "<name>.piston" (the piston's origin, frame "<name>",
+// is the frame_a2 centre), the loop "<name>.cut" (docs/model-format.md).
+class ActuatedRod : public Component {
+ public:
+  explicit ActuatedRod(JointMode mode = DRIVEN, std::string name = "")
+      : Component(ComponentKind::ActuatedRod, std::move(name)), mode_(mode) {}
+  explicit ActuatedRod(std::string name) : ActuatedRod(DRIVEN, std::move(name)) {}
+  Connector frame_a1{this, "frame_a1", ConnectorSide::A};
+  Connector frame_a2{this, "frame_a2", ConnectorSide::A};
+
+  JointMode mode() const { return mode_; }
+  // Limits of the length (the stroke), as a prismatic joint's.
+  const JointLimits& limits() const { return limits_; }
+  ActuatedRod& setLimits(const JointLimits& l) {
+    limits_ = l;
+    return *this;
+  }
+  // As Joint::setAssembly, for the length.
+  const std::optional<double>& assembly() const { return assembly_; }
+  ActuatedRod& setAssembly(double length) {
+    assembly_ = length;
+    return *this;
+  }
+  const MassProperties& cylinder() const { return cylinder_; }
+  ActuatedRod& setCylinder(const MassProperties& mp) {
+    cylinder_ = mp;
+    return *this;
+  }
+  const MassProperties& piston() const { return piston_; }
+  ActuatedRod& setPiston(const MassProperties& mp) {
+    piston_ = mp;
+    return *this;
+  }
+  std::vector<Connector*> connectors() override { return {&frame_a1, &frame_a2}; }
+
+ private:
+  JointMode mode_;
+  JointLimits limits_;
+  std::optional<double> assembly_;
+  MassProperties cylinder_, piston_;
 };
 
 // A linear spring-damper between the origins of two frames: the force along

@@ -16,11 +16,13 @@ enum class ComponentKind {
   Joint,          // revolute, prismatic or screw joint (one coordinate)
   FreeFlyer,      // six-coordinate joint of a floating base
   Spherical,      // three-coordinate ball joint (unit quaternion)
+  Universal,      // two-coordinate universal (Cardan) joint: two revolute axes
   FixedJoint,     // a massless rigid offset
   Link,           // a rigid body between its A and B frames, with ports
   Body,           // a payload: mass properties at its A frame
   ConnectingRod,  // rigid rod with a spherical joint at each end (closes loops)
   CutJoint,       // a joint between two branches of the tree (closes loops)
+  ActuatedRod,    // linear actuator with a spherical joint at each end (closes loops)
   Spring,         // linear spring-damper between two frames (a force element)
   ExternalLoad,   // constant external force or torque at a frame
   Assembly        // a component made of components

@@ -1,8 +1,8 @@
 #pragma once
 // Joints: one-coordinate revolute, prismatic and screw joints, the
-// three-coordinate spherical (ball) joint and the six-coordinate free-flyer of a
-// floating base. At q = 0 (identity quaternion) frame_b coincides with frame_a;
-// the axis is given in frame_a.
+// two-coordinate universal joint, the three-coordinate spherical (ball) joint
+// and the six-coordinate free-flyer of a floating base. At q = 0 (identity quaternion) frame_b
+// coincides with frame_a; the axis is given in frame_a.
 #include <limits>
 #include <optional>
 
@@ -183,6 +183,51 @@ class SphericalJoint : public Component {
 
  private:
   JointMode mode_;
+};
+
+// Universal (Cardan) joint: a revolute joint about axis1 (in frame_a) turns a
+// massless cross, and a revolute joint about axis2 (in the cross's frame, which
+// is frame_a's at zero angles) turns frame_b about the cross; both axes pass
+// through frame_a's origin and must not be parallel (typically they are
+// perpendicular). init() compiles it into two revolute joints with the cross as
+// a massless body between them: exact kinematics and dynamics, the joint layer's
+// constant motion subspaces. Its coordinates are named coordinateName(1) =
+// "<name>.1" and coordinateName(2) = "<name>.2" (also their joint frames), the
+// cross body crossName() = "<name>.cross"; another component with one of these
+// names is an error. Axis k (1 or 2) has its own limits and assembly value; it
+// takes no gear, spring or coupling (write two RevoluteJoints for those).
+class UniversalJoint : public Component {
+ public:
+  UniversalJoint(const Vector3& axis1, const Vector3& axis2, JointMode mode = DRIVEN,
+                 std::string name = "")
+      : Component(ComponentKind::Universal, std::move(name)), axes_{axis1, axis2}, mode_(mode) {}
+  UniversalJoint(Axis axis1, Axis axis2, JointMode mode = DRIVEN, std::string name = "")
+      : UniversalJoint(unitAxis(axis1), unitAxis(axis2), mode, std::move(name)) {}
+  UniversalJoint(Axis axis1, Axis axis2, std::string name)
+      : UniversalJoint(unitAxis(axis1), unitAxis(axis2), DRIVEN, std::move(name)) {}
+  Connector frame_a{this, "frame_a", ConnectorSide::A};
+  Connector frame_b{this, "frame_b", ConnectorSide::B};
+
+  JointMode mode() const { return mode_; }
+  // Axis k = 1 (in frame_a) or 2 (in the cross); any other k throws ModelError.
+  const Vector3& axis(int k) const { return axes_[index(k)]; }
+  UniversalJoint& setAxis(int k, const Vector3& a);  // init() normalises it
+  const JointLimits& limits(int k) const { return limits_[index(k)]; }
+  UniversalJoint& setLimits(int k, const JointLimits& l);
+  // As Joint::setAssembly, for the angle about axis k.
+  const std::optional<double>& assembly(int k) const { return assembly_[index(k)]; }
+  UniversalJoint& setAssembly(int k, double q);
+  // Names in the compiled model (they follow the full name).
+  std::string coordinateName(int k) const;
+  std::string crossName() const { return fullName() + ".cross"; }
+  std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
+
+ private:
+  size_t index(int k) const;
+  Vector3 axes_[2];
+  JointMode mode_;
+  JointLimits limits_[2];
+  std::optional<double> assembly_[2];
 };
 
 }  // namespace modyn
