@@ -267,6 +267,34 @@ TEST(UniversalJoint, YamlTypeUniversal) {
                    "unknown key 'limits'");
 }
 
+TEST(UniversalJoint, InAnAssemblyAndErrorsAboutItsCoordinates) {
+  // In an assembly its names are qualified like any part's.
+  const char* const text = R"(name: wrists
+assemblies:
+  wrist:
+    components:
+      - {name: U, type: universal, axis1: z, axis2: x}
+      - {name: hand, type: link, mass: 0.5, com: [0, 0, 0.05], inertia: {ixx: 0.001, iyy: 0.001, izz: 0.0005}}
+    connect:
+      - [U, hand]
+    expose: {frame_a: U.frame_a, frame_b: hand.frame_b}
+components:
+  - {name: base, type: base}
+  - {name: left, type: wrist}
+connect:
+  - [base, left]
+)";
+  const auto robot = loadYamlString(text, {}, "u.yaml");
+  const Model& m = robot->model();
+  EXPECT_EQ(m.jointNamesInOrder(), (std::vector<std::string>{"left/U.1", "left/U.2"}));
+  EXPECT_EQ(m.body_names[1], "left/U.cross");
+  EXPECT_EQ(m.joint_type[1], JointType::RevoluteZ);
+  // An error about one of its coordinates is reported at the joint's line:
+  // dependent, on no loop.
+  expectUYamlError(uReplaced(kUYaml, "type: universal,", "type: universal, mode: dependent,"), 4,
+                   "joint 'U.1' is DEPENDENT but lies on no loop");
+}
+
 TEST(UniversalJoint, UrdfWritesTwoRevoluteJointsAndAMasslessLink) {
   const auto robot = universalArm(false);
   const Model& m = robot->model();
