@@ -199,6 +199,26 @@ TEST(ActuatedRod, BoomAngleFollowsTheTriangleOfTheRod) {
   EXPECT_NEAR(test::totalEnergy(m, d, sim.q(), sim.v()), e0, 1e-8 * (1 + std::abs(e0)));
 }
 
+TEST(ActuatedRod, TorqueDerivativeByItsPistonMassIsTheFiniteDifference) {
+  // The cylinder and piston are mass components of their own: d tau / d m of
+  // the piston against models that differ in that mass only.
+  const auto robot = loadYamlString(kBoomYaml, {}, "boom.yaml");
+  const std::string text = kBoomYaml;
+  const double h = 1e-6;
+  const auto plus =
+      loadYamlString(rodReplaced(text, "mass: 0.5,", "mass: 0.500001,"), {}, "p.yaml");
+  const auto minus =
+      loadYamlString(rodReplaced(text, "mass: 0.5,", "mass: 0.499999,"), {}, "m.yaml");
+  const Model &m = robot->model(), &mp = plus->model(), &mm = minus->model();
+  Data d(m), dp(mp), dm(mm);
+  const VectorX q = test::vec1(0.47), v = test::vec1(0.3), a = test::vec1(-0.2);
+  const VectorX fd = (rnea(mp, dp, q, v, a) - rnea(mm, dm, q, v, a)) / (2 * h);
+  const VectorX& dtau = jointTorqueComponentDerivative(
+      m, d, q, v, a, m.massComponentId("ram.piston"), MassParameter::Mass);
+  EXPECT_GT(std::abs(fd(0)), 0.1);
+  EXPECT_NEAR(dtau(0), fd(0), 1e-7 * (1 + std::abs(fd(0))));
+}
+
 TEST(ActuatedRod, BadInputIsRefusedAtItsLine) {
   const std::string text = kBoomYaml;
   const int ram = rodLineOf(text, "  - name: ram");
