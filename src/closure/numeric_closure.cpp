@@ -311,7 +311,8 @@ void solveNumericGroupAccelerations(const Model& m, Data& d, int group, ConstVec
     const Vector3 wb = d.oMi[l.body_b].R * d.v[l.body_b].w;
     const Vector3 alpha = d.oMi[l.body_a].R * d.a[l.body_a].w - d.oMi[l.body_b].R * d.a[l.body_b].w;
     for (int i = 0; i < r.n; ++i) {
-      const int kept = g.keep_pos[static_cast<size_t>(l.row - g.row + i)];
+      const int local = l.row - g.row + i;
+      const int kept = g.keep_pos[static_cast<size_t>(local)];
       if (kept < 0) continue;
       double rhs = r.lin[i].dot(aa - ab) + r.ang[i].dot(alpha) +
                    elementVelocityTerm(l, r, i, va - vb, wa, wb);
