@@ -150,8 +150,9 @@ TEST(ModularErrors, DisconnectedAssembly) {
   EXPECT_EQ(f.line, 5);
 }
 
-TEST(ModularErrors, Cycle) {
-  // b -j1- l1, and l1 -j2- l2 -j3- l1: two joints between the same links.
+TEST(ModularErrors, CycleWithoutDependentJoints) {
+  // b -j1- l1, and l1 -j2- l2 -j3- l1: two joints between the same links
+  // (tests/test_modular_cycles.cpp has the loops that close).
   const std::string text =
       "base: b\nlinks:\n  - {name: b, module: B}\n  - {name: l1, module: Y3}\n  - {name: l2, "
       "module: L2}\n"
@@ -159,9 +160,12 @@ TEST(ModularErrors, Cycle) {
       "aim:\n  - [1, 0, 0]\n  - [1, 2, 3]\n  - [0, 1, 2]\n";
   const Failure f = failure(text);
   EXPECT_EQ(f.message,
-            "t.yaml:9: the assembly has a cycle: l1 -j2- l2 -j3- l1; modular assemblies must be "
-            "trees (closed loops "
-            "are not supported), remove one of these joint modules");
+            "t.yaml:9: the assembly has a cycle: l1 -j2- l2 -j3- l1, and none of its joint "
+            "modules is dependent; a closed loop is solved for its dependent joints: give the "
+            "joint modules of the loop that are not actuated 'mode: dependent' in 'joints' (the "
+            "loop is cut rigidly at joint module 'j3' (column 3); it needs as many dependent "
+            "coordinates as the cut has independent constraints: 6 for a spatial loop, 3 for a "
+            "planar one)");
   // A longer cycle through the base's subtree: b -j1- l1 -j2- l2 -j3- l3 -j4- l1.
   const std::string longer =
       "base: b\nlinks:\n  - {name: b, module: B}\n  - {name: l1, module: Y3}\n  - {name: l2, "
@@ -170,9 +174,12 @@ TEST(ModularErrors, Cycle) {
       "  - {name: j3, module: R}\n  - {name: j4, module: R}\n"
       "aim:\n  - [1, 0, 0, 0]\n  - [1, 2, 0, 3]\n  - [0, 1, 2, 0]\n  - [0, 0, 1, 2]\n";
   EXPECT_EQ(failure(longer).message,
-            "t.yaml:11: the assembly has a cycle: l1 -j2- l2 -j3- l3 -j4- l1; modular assemblies "
-            "must be trees "
-            "(closed loops are not supported), remove one of these joint modules");
+            "t.yaml:11: the assembly has a cycle: l1 -j2- l2 -j3- l3 -j4- l1, and none of its "
+            "joint modules is dependent; a closed loop is solved for its dependent joints: give "
+            "the joint modules of the loop that are not actuated 'mode: dependent' in 'joints' "
+            "(the loop is cut rigidly at joint module 'j4' (column 4); it needs as many "
+            "dependent coordinates as the cut has independent constraints: 6 for a spatial "
+            "loop, 3 for a planar one)");
 }
 
 TEST(ModularErrors, UnknownModuleNames) {

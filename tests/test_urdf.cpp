@@ -953,7 +953,8 @@ TEST(UrdfRoundTrip, RefusesLoopsSpringsAndLoads) {
     return "exported";
   };
   auto palletizer = loadModel(test::sourcePath("models/palletizer.yaml"));
-  EXPECT_NE(refusal(palletizer->model()).find("closed loops (connecting rod '"), std::string::npos)
+  EXPECT_NE(refusal(palletizer->model()).find("closed loops (closed by connecting rod '"),
+            std::string::npos)
       << refusal(palletizer->model());
 
   for (int variant = 0; variant < 2; ++variant) {

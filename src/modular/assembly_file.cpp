@@ -63,13 +63,28 @@ class AssemblyReader {
       r_.fail(n,
               what + " must be a non-empty list of {name: .., module: ..}, got " + describeNode(n));
     std::vector<ModuleInstance> out;
+    const bool joints = key == "joints";
     for (auto it = n.begin(); it != n.end(); ++it) {
-      const Fields f = r_.fields(*it, what + " entry", {"name", "module"});
+      const Fields f = joints
+                           ? r_.fields(*it, what + " entry", {"name", "module", "mode", "assembly"})
+                           : r_.fields(*it, what + " entry", {"name", "module"});
       ModuleInstance m;
       m.line = f.line();
       m.name = r_.identifier(r_.require(f, "name", what + " entry"), what + " entry 'name'");
       m.module = r_.identifier(r_.require(f, "module", what + " entry '" + m.name + "'"),
                                "module of '" + m.name + "'");
+      // Closed loops (docs/modular.md#closed-loops): the keys of the model format.
+      if (const Field* mode = f.find("mode")) {
+        const std::string v = r_.text(mode->value, "joint module '" + m.name + "' 'mode'");
+        if (v == "dependent")
+          m.mode = JointMode::Dependent;
+        else if (v != "driven")
+          r_.fail(mode->value, "joint module '" + m.name +
+                                   "' 'mode' must be 'driven' or 'dependent', got '" + v + "'");
+        m.mode_line = lineOf(mode->value);
+      }
+      if (const Field* q = f.find("assembly"))
+        m.assembly = r_.number(q->value, "joint module '" + m.name + "' 'assembly'");
       out.push_back(m);
     }
     return out;

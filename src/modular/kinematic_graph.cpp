@@ -24,6 +24,7 @@ class GraphBuilder {
     checkPorts();
     checkColumns();
     spanningTree();
+    checkCycles();
     return g_;
   }
 
@@ -138,8 +139,11 @@ class GraphBuilder {
     }
   }
 
-  // Depth-first from the base; a joint reaching a link already in the tree
-  // closes a cycle, a link never reached is disconnected.
+  // Depth-first from the base. A joint reaching a link already in the tree is
+  // a chord: found first from its deeper link (in a depth-first search of an
+  // undirected graph the other end is an ancestor, still being visited), it
+  // is put in the order where that ancestor, its parent link, reaches it. A
+  // link never reached is disconnected.
   void spanningTree() {
     const int rows = a_.rows(), cols = a_.cols();
     g_.parent_link.assign(cols, -1);
@@ -151,6 +155,7 @@ class GraphBuilder {
     g_.child_turn.assign(cols, 0.0);
     g_.parent_joint.assign(rows, -1);
     g_.child_joints.assign(rows, {});
+    g_.chord.assign(cols, false);
     // The joints on each row's ports, by port number (each port holds one).
     std::vector<std::vector<std::pair<int, int>>> on_ports(static_cast<size_t>(rows));
     for (int r = 0; r < rows; ++r) {
@@ -159,6 +164,15 @@ class GraphBuilder {
           on_ports[static_cast<size_t>(r)].emplace_back(std::abs(a_.aim(r, c)), c);
       std::sort(on_ports[static_cast<size_t>(r)].begin(), on_ports[static_cast<size_t>(r)].end());
     }
+    const auto attach = [&](int c, int parent, int child) {
+      g_.parent_link[c] = parent;
+      g_.child_link[c] = child;
+      g_.parent_port[c] = std::abs(a_.aim(parent, c));
+      g_.child_port[c] = std::abs(a_.aim(child, c));
+      g_.reversed[c] = a_.aim(parent, c) < 0;  // the output on the side of the base
+      g_.parent_turn[c] = a_.turn(parent, c);
+      g_.child_turn[c] = a_.turn(child, c);
+    };
     std::vector<bool> seen(rows, false);
     std::function<void(int)> visit = [&](int r) {
       seen[r] = true;
@@ -166,17 +180,16 @@ class GraphBuilder {
       for (const auto& [p, c] : on_ports[static_cast<size_t>(r)]) {
         if (c == g_.parent_joint[r]) continue;
         const int other = ends_[c][0] == r ? ends_[c][1] : ends_[c][0];
-        if (seen[other]) fail(a_.joints[c].line, "the assembly has a cycle: " + cycle(r, c, other));
-        g_.parent_link[c] = r;
-        g_.child_link[c] = other;
-        g_.parent_port[c] = p;
-        g_.child_port[c] = std::abs(a_.aim(other, c));
-        g_.reversed[c] = a_.aim(r, c) < 0;  // the output on the side of the base
-        g_.parent_turn[c] = a_.turn(r, c);
-        g_.child_turn[c] = a_.turn(other, c);
-        g_.parent_joint[other] = c;
+        if (!g_.chord[c] && seen[other]) {  // closes a cycle; its parent is `other`
+          g_.chord[c] = true;
+          attach(c, other, r);
+          continue;
+        }
         g_.child_joints[static_cast<size_t>(r)].push_back(c);
         g_.joint_order.push_back(c);
+        if (g_.chord[c]) continue;  // reached from its parent link: its place in the order
+        attach(c, r, other);
+        g_.parent_joint[other] = c;
         visit(other);
       }
     };
@@ -185,35 +198,62 @@ class GraphBuilder {
       if (!seen[r])
         fail(a_.links[r].line, row(r) + " is not connected to the base '" + a_.base +
                                    "' through joint modules; attach it (AIM entries) or remove it");
+    for (const int c : g_.joint_order) {
+      if (!g_.chord[c]) continue;
+      KinematicCycle k;
+      k.chord = c;
+      for (int r = g_.child_link[c]; r != g_.parent_link[c];
+           r = g_.parent_link[g_.parent_joint[r]]) {
+        k.links.push_back(r);
+        k.joints.push_back(g_.parent_joint[r]);
+      }
+      k.links.push_back(g_.parent_link[c]);
+      std::reverse(k.links.begin(), k.links.end());
+      std::reverse(k.joints.begin(), k.joints.end());
+      k.joints.push_back(c);
+      g_.cycles.push_back(std::move(k));
+    }
   }
 
-  // "a -j- b -k- c -l- a": the tree path from `to` up to the common ancestor
-  // and down to `from`, closed by joint `c`.
-  std::string cycle(int from, int c, int to) const {
-    const auto path = [&](int r) {
-      std::vector<int> p{r};
-      while (g_.parent_joint[p.back()] >= 0) p.push_back(g_.parent_link[g_.parent_joint[p.back()]]);
-      return p;
-    };
-    const std::vector<int> up = path(from), down = path(to);
-    int common = -1;
-    for (int r : up) {
-      for (int s : down)
-        if (r == s) common = r;
-      if (common >= 0) break;
+  // "a -j- b -k- c -l- a".
+  std::string cycleText(const KinematicCycle& k) const {
+    std::string s = a_.links[k.links[0]].name;
+    for (size_t i = 0; i < k.joints.size(); ++i)
+      s += " -" + a_.joints[k.joints[i]].name + "- " +
+           a_.links[k.links[(i + 1) % k.links.size()]].name;
+    return s;
+  }
+
+  // A cycle becomes a closed loop solved for its dependent joint modules
+  // (docs/modular.md#closed-loops): it needs at least one, and a dependent
+  // joint module off every cycle has no loop to solve it. Whether the counts
+  // match the cut's constraints is the model's loop analysis to say.
+  void checkCycles() {
+    std::vector<bool> on_cycle(static_cast<size_t>(a_.cols()), false);
+    for (const KinematicCycle& k : g_.cycles) {
+      bool dependent = false;
+      for (const int c : k.joints) {
+        on_cycle[static_cast<size_t>(c)] = true;
+        dependent |= a_.joints[c].mode == JointMode::Dependent;
+      }
+      if (!dependent)
+        fail(a_.joints[k.chord].line,
+             "the assembly has a cycle: " + cycleText(k) +
+                 ", and none of its joint modules is dependent; a closed loop is solved for its "
+                 "dependent joints: give the joint modules of the loop that are not actuated "
+                 "'mode: dependent' in 'joints' (the loop is cut rigidly at " +
+                 col(k.chord) +
+                 "; it needs as many dependent coordinates as the cut has independent "
+                 "constraints: 6 for a spatial loop, 3 for a planar one)");
     }
-    std::string s = a_.links[to].name;
-    for (int r = to; r != common; r = g_.parent_link[g_.parent_joint[r]])
-      s += " -" + a_.joints[g_.parent_joint[r]].name + "- " +
-           a_.links[g_.parent_link[g_.parent_joint[r]]].name;
-    std::vector<int> tail;
-    for (int r = from; r != common; r = g_.parent_link[g_.parent_joint[r]]) tail.push_back(r);
-    for (size_t k = tail.size(); k-- > 0;)  // down from the common ancestor
-      s += " -" + a_.joints[g_.parent_joint[tail[k]]].name + "- " + a_.links[tail[k]].name;
-    s += " -" + a_.joints[c].name + "- " + a_.links[to].name;
-    return s +
-           "; modular assemblies must be trees (closed loops are not supported), remove one of "
-           "these joint modules";
+    for (int c = 0; c < a_.cols(); ++c)
+      if (a_.joints[c].mode == JointMode::Dependent && !on_cycle[static_cast<size_t>(c)]) {
+        const int line = a_.joints[c].mode_line > 0 ? a_.joints[c].mode_line : a_.joints[c].line;
+        fail(line, col(c) + " is dependent, but it lies on no cycle of the assembly" +
+                       (g_.cycles.empty() ? std::string(" (the assembly is a tree)") : "") +
+                       "; only the joint modules of closed loops are solved from their loops, "
+                       "make it driven (remove 'mode: dependent')");
+      }
   }
 
   const Catalogue& c_;

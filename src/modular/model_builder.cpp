@@ -2,6 +2,7 @@
 // (docs/modular.md#the-model).
 #include "modyn/modular/model_builder.hpp"
 
+#include <algorithm>
 #include <map>
 
 #include "modyn/errors.hpp"
@@ -24,6 +25,7 @@ class Planner {
 
   ComponentPlan plan() {
     plan_.name = a_.name;
+    plan_.source = a_.source;
     PlannedComponent world;
     world.type = Type::Base;
     world.name = "world";
@@ -36,6 +38,7 @@ class Planner {
 
  private:
   void add(PlannedComponent pc, int line) {
+    pc.line = line;
     const auto [it, fresh] = lines_.emplace(pc.name, line);
     if (!fresh)
       throw ParseError(
@@ -43,11 +46,13 @@ class Planner {
           "the model generated from the assembly needs a component named '" + pc.name +
               "', which the module instance at line " + std::to_string(it->second) +
               " also names; rename one of them ('world' and the suffixes _mount, _housing, "
-              "_output are used by the generated components)");
+              "_output" +
+              std::string(g_.isTree() ? "" : ", _cut") + " are used by the generated components)");
     plan_.components.push_back(std::move(pc));
   }
-  void connect(const std::string& from, const std::string& connector, const std::string& to) {
-    plan_.connections.push_back({from, connector, to});
+  void connect(const std::string& from, const std::string& connector, const std::string& to,
+               const std::string& to_connector = "frame_a") {
+    plan_.connections.push_back({from, connector, to, to_connector});
   }
 
   void addLink(int r) {
@@ -69,6 +74,10 @@ class Planner {
     for (const int c : g_.child_joints[static_cast<size_t>(r)]) {
       addJoint(c);
       connect(a_.links[r].name, portName(g_.parent_port[c]), a_.joints[c].name + "_mount");
+      if (g_.chord[static_cast<size_t>(c)]) {
+        addCut(c);
+        continue;
+      }
       const int child = g_.child_link[c];
       const LinkModule& cm = *c_.findLink(a_.links[child].module);
       PlannedComponent mount;
@@ -89,6 +98,24 @@ class Planner {
       connect(mount.name, "frame_b", a_.links[child].name);
       visit(child);
     }
+  }
+
+  // A chord's module hangs from its parent link as a tree joint's does; the
+  // rigid cut "j_cut" ties its last link, at the mated port ("cut", where the
+  // child link's port is once the loop is closed), to the child link's port.
+  void addCut(int c) {
+    const std::string& jn = a_.joints[c].name;
+    const std::string first = jn + (g_.reversed[c] ? "_output" : "_housing");
+    const std::string second = jn + (g_.reversed[c] ? "_housing" : "_output");
+    connect(jn + "_mount", "frame_b", first);
+    connect(first, "frame_b", jn);
+    connect(jn, "frame_b", second);
+    PlannedComponent cut;
+    cut.type = Type::Cut;
+    cut.name = jn + "_cut";
+    add(cut, a_.joints[c].line);
+    connect(second, "cut", cut.name, "frame_a1");
+    connect(a_.links[g_.child_link[c]].name, portName(g_.child_port[c]), cut.name, "frame_a2");
   }
 
   // Normal: mated port -> input port -> module frame (housing) -> joint ->
@@ -116,11 +143,17 @@ class Planner {
     joint.axis = reversed ? Vector3(-m.axis) : m.axis;  // q stays the module's own coordinate
     joint.limits = m.limits;
     joint.gear = m.gear;
+    joint.mode = a_.joints[c].mode;
+    joint.assembly = a_.joints[c].assembly;
     PlannedComponent output;
     output.type = Type::Link;
     output.name = n + "_output";
     output.mass = m.rotor;
     if (!reversed) output.placement = m.output;
+    if (g_.chord[static_cast<size_t>(c)]) {  // the port the cut ties to the child link
+      PlannedComponent& last = reversed ? housing : output;
+      last.ports.emplace_back("cut", last.placement * mate(g_.child_turn[c]));
+    }
     add(reversed ? output : housing, line);
     add(joint, line);
     add(reversed ? housing : output, line);
@@ -140,7 +173,9 @@ ComponentPlan planComponents(const Catalogue& catalogue, const AssemblySpec& ass
   return Planner(catalogue, assembly, graph).plan();
 }
 
-std::unique_ptr<Manipulator> buildManipulator(const ComponentPlan& plan) {
+namespace {
+
+std::unique_ptr<Manipulator> build(const ComponentPlan& plan) {
   auto robot = std::make_unique<Manipulator>(plan.name);
   std::map<std::string, Component*> byName;
   for (const PlannedComponent& pc : plan.components) {
@@ -162,14 +197,17 @@ std::unique_ptr<Manipulator> buildManipulator(const ComponentPlan& plan) {
         break;
       }
       case Type::Revolute:
-        made = &robot->add<RevoluteJoint>(pc.axis, DRIVEN, pc.name)
-                    .setLimits(pc.limits)
-                    .setGear(pc.gear);
+      case Type::Prismatic: {
+        Joint& j = pc.type == Type::Revolute
+                       ? static_cast<Joint&>(robot->add<RevoluteJoint>(pc.axis, pc.mode, pc.name))
+                       : robot->add<PrismaticJoint>(pc.axis, pc.mode, pc.name);
+        j.setLimits(pc.limits).setGear(pc.gear);
+        if (pc.assembly) j.setAssembly(*pc.assembly);
+        made = &j;
         break;
-      case Type::Prismatic:
-        made = &robot->add<PrismaticJoint>(pc.axis, DRIVEN, pc.name)
-                    .setLimits(pc.limits)
-                    .setGear(pc.gear);
+      }
+      case Type::Cut:
+        made = &robot->add<CutJoint>(pc.cut_kind, pc.name);
         break;
     }
     byName[pc.name] = made;
@@ -180,9 +218,25 @@ std::unique_ptr<Manipulator> buildManipulator(const ComponentPlan& plan) {
     throw ModelError("modular: component '" + comp + "' has no connector '" + name + "'");
   };
   for (const PlannedConnection& c : plan.connections)
-    connect(connector(c.from, c.from_connector), connector(c.to, "frame_a"));
+    connect(connector(c.from, c.from_connector), connector(c.to, c.to_connector));
   robot->init();
   return robot;
+}
+
+}  // namespace
+
+std::unique_ptr<Manipulator> buildManipulator(const ComponentPlan& plan) {
+  const bool loops = std::any_of(plan.components.begin(), plan.components.end(),
+                                 [](const PlannedComponent& pc) { return pc.type == Type::Cut; });
+  if (!loops) return build(plan);
+  try {
+    return build(plan);
+  } catch (const ModelError& e) {
+    // The loop analysis names a joint or a cut: the module instance's line.
+    for (const PlannedComponent& pc : plan.components)
+      if (pc.name == e.component() && pc.line > 0) throw ParseError(plan.source, pc.line, e.what());
+    throw;
+  }
 }
 
 std::unique_ptr<Manipulator> assemble(const Catalogue& catalogue, const AssemblySpec& assembly) {

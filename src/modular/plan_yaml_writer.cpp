@@ -80,15 +80,21 @@ std::string toYaml(const ComponentPlan& plan) {
         out << ",\n     gear: {ratio: " << num(g.ratio)
             << ", rotor_inertia: " << num(g.rotor_inertia) << ", viscous: " << num(g.viscous)
             << ", coulomb: " << num(g.coulomb) << "}";
+        if (pc.mode == JointMode::Dependent) out << ", mode: dependent";
+        if (pc.assembly) out << ", assembly: " << num(*pc.assembly);
         break;
       }
+      case Type::Cut:
+        out << "cut_joint, kind: "
+            << (pc.cut_kind == CutJoint::Kind::Rigid ? "rigid" : "spherical");
+        break;
     }
     out << "}\n";
   }
   out << "connect:\n";
   for (const PlannedConnection& c : plan.connections)
     out << "  - [" << c.from << (c.from_connector == "frame_b" ? "" : "." + c.from_connector)
-        << ", " << c.to << "]\n";
+        << ", " << c.to << (c.to_connector == "frame_a" ? "" : "." + c.to_connector) << "]\n";
   return out.str();
 }
 

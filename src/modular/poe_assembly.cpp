@@ -2,6 +2,8 @@
 // (docs/modular.md#local-poe-kinematics).
 #include "modyn/modular/poe.hpp"
 
+#include "modyn/errors.hpp"
+
 namespace modyn::modular {
 
 namespace {
@@ -12,6 +14,10 @@ Inertia toInertia(const MassProperties& m) {
 
 PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly,
                          const KinematicGraph& graph) {
+  if (!graph.isTree())
+    throw ArgumentError("poeFromAssembly: assembly '" + assembly.name + "' has " +
+                        std::to_string(graph.cycles.size()) +
+                        " cycle(s); the local POE parameters are for tree-structured assemblies");
   PoeModel poe;
   poe.base = Transform::Identity();  // the base module frame is the world
   std::vector<int> index(static_cast<size_t>(assembly.cols()), -1);  // POE index of each column

@@ -8,8 +8,11 @@
 // port's axis (see mate()).
 // Reading checks the file's form; buildKinematicGraph() checks the assembly.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "modyn/model/joints.hpp"
 
 namespace modyn::modular {
 
@@ -17,6 +20,13 @@ struct ModuleInstance {
   std::string name;    // instance name, also the prefix of its frames
   std::string module;  // catalogue module name
   int line = 0;        // line in the assembly file (0: none)
+  // Joint modules (columns) only, as in the model format: a joint module of a
+  // closed loop that is not actuated is DEPENDENT (solved from its loop), and
+  // `assembly` is its value where the loops are closed (for a dependent one,
+  // the guess that picks the branch). docs/modular.md#closed-loops.
+  JointMode mode = JointMode::Driven;
+  std::optional<double> assembly;
+  int mode_line = 0;  // line of the 'mode' value (0: none)
 };
 
 struct AssemblySpec {

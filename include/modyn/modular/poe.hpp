@@ -45,7 +45,7 @@ struct PoeModel {
 // The local POE parameters of an assembly, from the modules' port geometry:
 // link frame i is the module frame of the link module that joint i carries
 // (the model's frame "<link>_mount"), the base link frame is the world; joints
-// in the model's q order.
+// in the model's q order. Throws ArgumentError for an assembly with cycles.
 PoeModel poeFromAssembly(const Catalogue& catalogue, const AssemblySpec& assembly,
                          const KinematicGraph& graph);
 
