@@ -48,7 +48,7 @@ if(MODYN_BUILD_TESTS)
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_ik ${case})
   endforeach()
   # modyn assemble and modyn info on assembly files (tools/modyn/tests/modular_tests.py).
-  foreach(case assemble poe info_text errors)
+  foreach(case assemble poe info_text errors cycles)
     add_test(NAME cli_modular_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/modular_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR}
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_modular ${case})

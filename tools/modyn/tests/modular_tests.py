@@ -4,7 +4,7 @@
 
   modular_tests.py --modyn EXE --source DIR --work DIR CASE
 
-CASE is one of: assemble, poe, info_text, errors. `poe` evaluates the POE
+CASE is one of: assemble, poe, info_text, errors, cycles. `poe` evaluates the POE
 parameters that `modyn info --json` prints with its own product of
 exponentials (below) and compares the link poses with `modyn compute` on the
 assembled model. Only the Python standard library is used.
@@ -195,6 +195,60 @@ def case_info_text():
     check(j["aim"][1][1] == 5 and j["aim_turns_deg"][1] == [0, 90, 0, 0, 0, 0], f"turns {j['aim_turns_deg']}")
 
 
+def case_cycles():
+    """modyn info and assemble on the assembly with a cycle (models/seven_r_loop_aim_assembly.yaml)."""
+    asm, cat = model("seven_r_loop_aim_assembly.yaml"), model("seven_r_loop_catalog.yaml")
+    out = run(["info", asm]).stdout
+    for needle in ["dof: 1  (7 link modules, 7 joint modules, base 'plate')",
+                   "port 2 -> j7 (RJ, revolute, dependent) -> port 2 of l6 (BENT6): closes a cycle, cut 'j7_cut'",
+                   "port 2 -> j2 (RJ, revolute, dependent) -> port 1 of l2 (BENT2)",
+                   "cycles (closed loops",
+                   "plate -j1- l1 -j2- l2 -j3- l3 -j4- l4 -j5- l5 -j6- l6 -j7- plate",
+                   "j7_cut (rigid)", "j7_output.cut = l6.p2", "j2, j3, j4, j5, j6, j7"]:
+        check(needle in out, f"'{needle}' not in the output:\n{out}")
+    check("local POE parameters (T_" not in out and "accessibility matrix (row" not in out,
+          f"POE parameters printed for a loop:\n{out}")
+    rows = [line.split() for line in out.splitlines() if line.startswith("  7 ") or line.startswith("  1 ")]
+    check(["7", "j7", "RJ", "revolute", "dependent"] in rows and ["1", "j1", "RJ", "revolute", "driven"] in rows,
+          f"joint module rows {rows}")
+    j = json.loads(run(["info", asm, "--json"]).stdout)
+    check(j["dof"] == 1, f"dof {j['dof']}")
+    check([x["mode"] for x in j["joints"]] == ["driven"] + ["dependent"] * 6, f"modes {j['joints']}")
+    cycles = j["graph"]["cycles"]
+    check(len(cycles) == 1, f"cycles {cycles}")
+    c = cycles[0]
+    check(c["links"] == ["plate", "l1", "l2", "l3", "l4", "l5", "l6"], f"cycle links {c['links']}")
+    check(c["joints"] == ["j1", "j2", "j3", "j4", "j5", "j6", "j7"] and c["chord"] == "j7", f"cycle {c}")
+    check(c["dependent"] == ["j2", "j3", "j4", "j5", "j6", "j7"], f"dependent {c['dependent']}")
+    check(c["cut"] == {"name": "j7_cut", "kind": "rigid", "frame_a1": "j7_output.cut", "frame_a2": "l6.p2"},
+          f"cut {c['cut']}")
+    check(j["poe"] is None and j["graph"]["accessibility"] is None, "POE or accessibility given for a loop")
+    check([e["joint"] for e in j["graph"]["edges"]] == ["j1", "j2", "j3", "j4", "j5", "j6"],
+          f"tree edges {j['graph']['edges']}")
+    # A tree has no cycles, and its joints are driven.
+    t = json.loads(run(["info", model("modular_6dof_assembly.yaml"), "--json"]).stdout)
+    check(t["graph"]["cycles"] == [] and all(x["mode"] == "driven" for x in t["joints"]), "tree cycles/modes")
+    # The assembled model has the cut as its loop; URDF refuses it.
+    out_yaml = work("seven_r.yaml")
+    p = run(["assemble", cat, asm, "--out", out_yaml])
+    check(f"wrote {out_yaml}: model 'seven_r_loop', 1 dof" in p.stdout, p.stdout)
+    m = json.loads(run(["info", out_yaml, "--json"]).stdout)
+    check([l["rod"] for l in m["loops"]] == ["j7_cut"], f"loops {m['loops']}")
+    check(m["joint_names"] == ["j1"], f"joint names {m['joint_names']}")
+    expect_error(["assemble", cat, asm, "--out", work("seven_r.urdf")],
+                 "has 1 closed loop (closed by rigid cut joint 'j7_cut'), which URDF cannot express")
+    check(not os.path.exists(work("seven_r.urdf")), "a URDF was written for a loop")
+    # A cycle without dependent joints: at the chord's line, naming the cycle.
+    with open(asm) as f:
+        text = f.read()
+    for k in range(2, 8):
+        text = text.replace(f"{{name: j{k}, module: RJ, mode: dependent, assembly: 0}}", f"{{name: j{k}, module: RJ}}")
+    bad = write("rigid_loop_assembly.yaml", text.replace("catalog: seven_r_loop_catalog.yaml", "catalog: " + os.path.abspath(cat)))
+    line = text.splitlines().index("  - {name: j7, module: RJ}") + 1
+    expect_error(["info", bad], f"rigid_loop_assembly.yaml:{line}: the assembly has a cycle: plate -j1- l1",
+                 "none of its joint modules is dependent")
+
+
 def expect_error(args, *needles, code=1):
     p = run(args, expect_ok=False)
     check(p.returncode == code, f"modyn {' '.join(args)}: exit {p.returncode}, expected {code}\n{p.stderr}")
@@ -242,7 +296,7 @@ def main():
     ap.add_argument("--modyn", required=True)
     ap.add_argument("--source", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("case", choices=["assemble", "poe", "info_text", "errors"])
+    ap.add_argument("case", choices=["assemble", "poe", "info_text", "errors", "cycles"])
     ARGS = ap.parse_args()
     # One work directory per case: ctest runs the cases in parallel.
     ARGS.work = os.path.join(ARGS.work, ARGS.case)
