@@ -141,6 +141,94 @@ TEST(ModularCycles, GraphHasOneCycleClosedByTheLastJoint) {
   EXPECT_THROW(poeFromAssembly(s.cat, s.spec, g), ArgumentError);
 }
 
+// Two cycles sharing the joint j2: b -j1- l1 -j2- l2 -j3- l3 and back to l1
+// by j4, and back to the base by j5. The spanning tree is the depth-first
+// chain; j4 and j5 are chords, put in the order where their parent links (l1,
+// the base) reach them, each with its cut; a cycle without dependent joints
+// is refused at its chord's line, the first in that order first.
+TEST(ModularCycles, TwoCyclesGraphAndCuts) {
+  const Catalogue cat = loadCatalogueString(R"(name: kit2
+modules:
+  B: {type: base, ports: [{}, {xyz: [0.3, 0, 0]}]}
+  R: {type: revolute, axis: z, input: {rpy: [3.141592653589793, 0, 0]}, output: {xyz: [0, 0, 0.1]}}
+  Y3: {type: link, mass: 1, inertia: {ixx: 0.01, iyy: 0.01, izz: 0.01},
+       ports: [{rpy: [3.141592653589793, 0, 0]}, {xyz: [0.1, 0, 0]}, {xyz: [-0.1, 0, 0]}]}
+  L2: {type: link, mass: 1, inertia: {ixx: 0.01, iyy: 0.01, izz: 0.01},
+       ports: [{rpy: [3.141592653589793, 0, 0]}, {xyz: [0.3, 0, 0]}]}
+)",
+                                            "kit2.yaml");
+  const std::string text = R"(name: two_cycles
+base: b
+links:
+  - {name: b, module: B}
+  - {name: l1, module: Y3}
+  - {name: l2, module: Y3}
+  - {name: l3, module: L2}
+joints:
+  - {name: j1, module: R}
+  - {name: j2, module: R, mode: dependent}
+  - {name: j3, module: R}
+  - {name: j4, module: R}
+  - {name: j5, module: R}
+aim:
+  - [1, 0, 0, 0, 2]
+  - [1, 2, 0, 3, 0]
+  - [0, 1, 2, 0, 3]
+  - [0, 0, 1, 2, 0]
+)";
+  const AssemblySpec spec = loadAssemblyString(text, "two.yaml");
+  const KinematicGraph g = buildKinematicGraph(cat, spec);
+  EXPECT_EQ(g.joint_order, (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(g.chord, (std::vector<bool>{false, false, false, true, true}));
+  EXPECT_EQ(g.child_joints[0], (std::vector<int>{0, 4}));  // b: j1, then the chord j5
+  EXPECT_EQ(g.child_joints[1], (std::vector<int>{1, 3}));  // l1: j2, then the chord j4
+  ASSERT_EQ(g.cycles.size(), 2u);
+  EXPECT_EQ(g.cycles[0].chord, 3);
+  EXPECT_EQ(g.cycles[0].links, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(g.cycles[0].joints, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(g.cycles[1].chord, 4);
+  EXPECT_EQ(g.cycles[1].links, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(g.cycles[1].joints, (std::vector<int>{0, 1, 4}));
+  EXPECT_EQ(g.parent_link[4], 0);
+  EXPECT_EQ(g.child_link[4], 2);
+  EXPECT_EQ(g.child_port[4], 3);
+  const ComponentPlan plan = planComponents(cat, spec, g);
+  const auto has = [&](const std::string& from, const std::string& to) {
+    for (const PlannedConnection& c : plan.connections)
+      if (c.from + "." + c.from_connector == from && c.to + "." + c.to_connector == to) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("j4_output.cut", "j4_cut.frame_a1"));
+  EXPECT_TRUE(has("l3.p2", "j4_cut.frame_a2"));
+  EXPECT_TRUE(has("j5_output.cut", "j5_cut.frame_a1"));
+  EXPECT_TRUE(has("l2.p3", "j5_cut.frame_a2"));
+  EXPECT_TRUE(has("b.p2", "j5_mount.frame_a"));
+  int cuts = 0;
+  for (const PlannedComponent& pc : plan.components)
+    cuts += pc.type == PlannedComponent::Type::Cut ? 1 : 0;
+  EXPECT_EQ(cuts, 2);
+  // Without j2 dependent neither cycle has a dependent joint: the first
+  // chord's cycle is reported, at j4's line.
+  const std::string none =
+      cyclesReplaced(text, "{name: j2, module: R, mode: dependent}", "{name: j2, module: R}");
+  std::string message;
+  int line = 0;
+  std::tie(message, line) = cyclesFailure(cat, none);
+  EXPECT_EQ(line, 12);
+  EXPECT_NE(message.find("loop.yaml:12: the assembly has a cycle: l1 -j2- l2 -j3- l3 -j4- l1, and "
+                         "none of its joint modules is dependent"),
+            std::string::npos)
+      << message;
+  // j3 dependent instead: the first cycle has one, the second (b -j1- l1 -j2- l2 -j5- b) not.
+  const std::string second =
+      cyclesReplaced(none, "{name: j3, module: R}", "{name: j3, module: R, mode: dependent}");
+  std::tie(message, line) = cyclesFailure(cat, second);
+  EXPECT_EQ(line, 13);
+  EXPECT_NE(message.find("the assembly has a cycle: b -j1- l1 -j2- l2 -j5- b, and none"),
+            std::string::npos)
+      << message;
+}
+
 // The loop closes at every actuated angle (the two cut frames coincide), and
 // every link frame and dependent coordinate equals the hand-written loop's.
 TEST(ModularCycles, SevenRLoopClosesAndEqualsTheHandWrittenLoop) {
