@@ -68,12 +68,9 @@ class Writer {
     // rather than dropped, so that the file always re-imports to the same model.
     if (!m_.loops.empty()) {
       const LoopClosure& l = m_.loops.front();
-      const char* element = l.kind == ConstraintKind::Distance ? "connecting rod"
-                            : l.kind == ConstraintKind::Rigid  ? "rigid cut joint"
-                                                               : "spherical cut joint";
       throw Error(model + " has " + std::to_string(m_.loops.size()) + " closed loop" +
-                  (m_.loops.size() == 1 ? "" : "s") + " (closed by " + element + " '" + l.rod +
-                  "'), which URDF cannot express (URDF describes trees)");
+                  (m_.loops.size() == 1 ? "" : "s") + " (closed by " + toString(l.kind) + " '" +
+                  l.rod + "'), which URDF cannot express (URDF describes trees)");
     }
     if (!m_.springs.empty())
       throw Error(model + " has spring '" + m_.springs.front().name +

@@ -46,6 +46,21 @@ std::string massKeys(const MassProperties& m) {
          num(I(2, 2)) + "]";
 }
 
+// The model format's `kind` of a cut joint.
+const char* cutKindName(CutJoint::Kind k) {
+  switch (k) {
+    case CutJoint::Kind::Spherical:
+      return "spherical";
+    case CutJoint::Kind::Rigid:
+      return "rigid";
+    case CutJoint::Kind::Revolute:
+      return "revolute";
+    case CutJoint::Kind::Universal:
+      return "universal";
+  }
+  return "rigid";
+}
+
 }  // namespace
 
 std::string toYaml(const ComponentPlan& plan) {
@@ -85,8 +100,7 @@ std::string toYaml(const ComponentPlan& plan) {
         break;
       }
       case Type::Cut:
-        out << "cut_joint, kind: "
-            << (pc.cut_kind == CutJoint::Kind::Rigid ? "rigid" : "spherical");
+        out << "cut_joint, kind: " << cutKindName(pc.cut_kind);
         break;
     }
     out << "}\n";
