@@ -322,10 +322,10 @@ TEST(UniversalJoint, UrdfWritesTwoRevoluteJointsAndAMasslessLink) {
   const auto stewart = loadYaml(test::sourcePath("tests/data/yaml/stewart_explicit.yaml"));
   EXPECT_ERROR(
       toUrdf(stewart->model()), Error,
-      "toUrdf: model 'stewart' has 6 closed loops (spherical cut joint 'leg1_top'), which URDF "
+      "toUrdf: model 'stewart' has 6 closed loops (closed by spherical cut joint 'leg1_top'), which URDF "
       "cannot express");
   const auto rods = loadYaml(test::sourcePath("models/stewart.yaml"));
-  EXPECT_ERROR(toUrdf(rods->model()), Error, "closed loops (spherical cut joint 'leg1.cut')");
+  EXPECT_ERROR(toUrdf(rods->model()), Error, "closed loops (closed by spherical cut joint 'leg1.cut')");
   Manipulator ball("ball");
   auto& base = ball.add<Base>("base");
   auto& s = ball.add<SphericalJoint>("s");

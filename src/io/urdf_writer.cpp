@@ -71,8 +71,8 @@ class Writer {
     if (!m_.loops.empty()) {
       const LoopClosure& l = m_.loops.front();
       throw Error(model + " has " + std::to_string(m_.loops.size()) + " closed loop" +
-                  (m_.loops.size() == 1 ? "" : "s") + " (" + toString(l.kind) + " '" + l.rod +
-                  "'), which URDF cannot express");
+                  (m_.loops.size() == 1 ? "" : "s") + " (closed by " + toString(l.kind) + " '" +
+                  l.rod + "'), which URDF cannot express (URDF describes trees)");
     }
     if (!m_.springs.empty())
       throw Error(model + " has spring '" + m_.springs.front().name +

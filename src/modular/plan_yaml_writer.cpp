@@ -46,6 +46,21 @@ std::string massKeys(const MassProperties& m) {
          num(I(2, 2)) + "]";
 }
 
+// The model format's `kind` of a cut joint.
+const char* cutKindName(CutJoint::Kind k) {
+  switch (k) {
+    case CutJoint::Kind::Spherical:
+      return "spherical";
+    case CutJoint::Kind::Rigid:
+      return "rigid";
+    case CutJoint::Kind::Revolute:
+      return "revolute";
+    case CutJoint::Kind::Universal:
+      return "universal";
+  }
+  return "rigid";
+}
+
 }  // namespace
 
 std::string toYaml(const ComponentPlan& plan) {
@@ -80,15 +95,20 @@ std::string toYaml(const ComponentPlan& plan) {
         out << ",\n     gear: {ratio: " << num(g.ratio)
             << ", rotor_inertia: " << num(g.rotor_inertia) << ", viscous: " << num(g.viscous)
             << ", coulomb: " << num(g.coulomb) << "}";
+        if (pc.mode == JointMode::Dependent) out << ", mode: dependent";
+        if (pc.assembly) out << ", assembly: " << num(*pc.assembly);
         break;
       }
+      case Type::Cut:
+        out << "cut_joint, kind: " << cutKindName(pc.cut_kind);
+        break;
     }
     out << "}\n";
   }
   out << "connect:\n";
   for (const PlannedConnection& c : plan.connections)
     out << "  - [" << c.from << (c.from_connector == "frame_b" ? "" : "." + c.from_connector)
-        << ", " << c.to << "]\n";
+        << ", " << c.to << (c.to_connector == "frame_a" ? "" : "." + c.to_connector) << "]\n";
   return out.str();
 }
 
