@@ -4,8 +4,9 @@
 // cut frames coincide) and equals the same loop written by hand from the
 // module conventions; the generated YAML reloads to the same model bitwise;
 // URDF export refuses it; the assembly errors of loops, with their lines.
-// The planar five-bar of tests/data/modular/five_bar_aim_assembly.yaml (a rigid cut with
-// redundant rows): its distal point is the intersection of its distal circles.
+// The planar five-bar of models/five_bar_aim_assembly.yaml (a rigid cut with
+// redundant rows): its distal point is the intersection of its distal circles,
+// and the cut keeps 3 of its 6 constraints.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -432,35 +433,20 @@ TEST(ModularCycles, Errors) {
                          "'mode: dependent')");
 }
 
-// The modular planar five-bar of tests/data/modular/five_bar_aim_assembly.yaml: the
+// The modular planar five-bar of models/five_bar_aim_assembly.yaml: the
 // distal joint's position from the two actuated angles by intersecting the
 // circles (radius 0.2 m) about the two elbows, on the branch of the assembly
 // (the point on the left of the line from elbow a to elbow b). Its rigid cut
 // has 6 rows of rank 3 (a planar loop) for 3 dependent joints: the loop
 // closure keeps 3. The YAML written for it reloads to the same model, bitwise.
-// Skipped while the loop closure does not close it: its tree, every joint
-// driven at the assembly values, does put the cut's frames together (checked
-// with modyn compute), but the redundant-row closure stops 0.2 m away.
 TEST(ModularCycles, PlanarFiveBarDistalPointIsTheCircleIntersection) {
-  const Catalogue cat = loadCatalogue(test::sourcePath("tests/data/modular/five_bar_catalog.yaml"));
-  const AssemblySpec spec =
-      loadAssembly(test::sourcePath("tests/data/modular/five_bar_aim_assembly.yaml"));
+  const Catalogue cat = loadCatalogue(test::sourcePath("models/five_bar_catalog.yaml"));
+  const AssemblySpec spec = loadAssembly(test::sourcePath("models/five_bar_aim_assembly.yaml"));
   const KinematicGraph g = buildKinematicGraph(cat, spec);
   ASSERT_EQ(g.cycles.size(), 1u);
   EXPECT_EQ(spec.joints[g.cycles[0].chord].name, "a2");
   const ComponentPlan plan = planComponents(cat, spec, g);
-  std::unique_ptr<Manipulator> robot;
-  try {
-    robot = buildManipulator(plan);
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    if (what.find("rigid cut joint 'a2_cut'") != std::string::npos &&
-        what.find("close") != std::string::npos)
-      GTEST_SKIP() << "the loop closure with redundant rows does not close this planar rigid cut "
-                      "(reported; src/closure is not this branch's to change): "
-                   << what;
-    throw;
-  }
+  const std::unique_ptr<Manipulator> robot = buildManipulator(plan);
   const auto reloaded = loadYamlString(toYaml(plan), {}, "five_bar_generated.yaml");
   const Model& m = robot->model();
   const Model& r = reloaded->model();
@@ -469,6 +455,8 @@ TEST(ModularCycles, PlanarFiveBarDistalPointIsTheCircleIntersection) {
   ASSERT_EQ(m.loops.size(), 1u);
   EXPECT_EQ(m.loops[0].rod, "a2_cut");
   EXPECT_EQ(m.loops[0].kind, ConstraintKind::Rigid);
+  EXPECT_EQ(m.closure_rows, 6);
+  EXPECT_EQ(m.closure_dofs, 3);  // the in-plane point and the turn about the normal
   Data d(m), dr(r);
   const int distal = m.frameId("distal"), cut_a = m.frameId("a2_output.cut"),
             cut_b = m.frameId("lb.p1");

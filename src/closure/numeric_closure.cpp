@@ -134,17 +134,24 @@ int chooseKeptRows(Model& m, Data& d, int group) {
           }
         }
   }
+  // A row zero up to rounding (a planar loop's out-of-plane rows, away from
+  // q = 0) stays zero: normalised, its rounding would look independent.
+  const double largest = rows_t.colwise().norm().maxCoeff();
   for (int r = 0; r < g.rows; ++r) {
     const double norm = rows_t.col(r).norm();
-    if (norm > 0.0) rows_t.col(r) /= norm;
+    if (norm > 1e-10 * largest)
+      rows_t.col(r) /= norm;
+    else
+      rows_t.col(r).setZero();
   }
+  // The rows independent over all the rates: a redundant row is a
+  // combination of the kept ones over the independent rates too (over the
+  // group's own columns alone, a singular start would let a zero row in).
   Eigen::ColPivHouseholderQR<MatrixX> all(rows_t);
   all.setThreshold(1e-9);
-  const MatrixX own = rows_t.topRows(g.ndofs);
-  const Eigen::ColPivHouseholderQR<MatrixX> qr(own);
   if (g.rows > g.ndofs) {
     for (int r = 0; r < g.ndofs; ++r)
-      g.keep[static_cast<size_t>(r)] = qr.colsPermutation().indices()(r);
+      g.keep[static_cast<size_t>(r)] = all.colsPermutation().indices()(r);
     std::sort(g.keep.begin(), g.keep.end());
   }
   g.keep_pos.assign(static_cast<size_t>(g.rows), -1);

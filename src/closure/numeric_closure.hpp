@@ -42,10 +42,10 @@ struct ClosureOutcome {
 ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_iterations);
 // At the assembly: the group's kept constraints (ClosureGroup::keep), the
 // ndofs most independent of its rows at the group's coordinates in
-// data.q_tree (column-pivoted QR of the rows over its own columns; all of
-// them when there are no more rows than unknowns). Returns the rank of its
-// rows over its own and the independent rates (through data.G_tree): more
-// than ndofs when its loops constrain the independent joints, i.e. they
+// data.q_tree, over its own and the independent rates (through
+// data.G_tree; column-pivoted QR of the normalised rows; all of them when
+// there are no more rows than unknowns). Returns the rank of those rows:
+// more than ndofs when its loops constrain the independent joints, i.e. they
 // have too few dependent coordinates. Allocates (compile time).
 int chooseKeptRows(Model& m, Data& d, int group);
 // The ClosureError for an outcome that is not Ok, naming the group's rods.

@@ -5,8 +5,8 @@
 # chain base -a1- la -elbow_a- lc -distal- ld -elbow_b- lb; a2 closes the cycle and
 # is cut rigidly ('a2_cut', between 'a2_output.cut' and 'lb.p1'). A planar loop
 # closed rigidly has 6 constraint rows of rank 3: three dependent joints (the
-# loop closure keeps 3 rows, docs/model-format.md). Not in models/ yet: the
-# closure does not close it (tests/test_modular_cycles.cpp skips its test).
+# loop closure keeps 3 rows, docs/model-format.md); tests/test_modular_cycles.cpp
+# checks the distal joint against the intersection of the distal circles.
 # Assembly: a1 = a2 = 0 (proximal links at 100 and 80 degrees), the distal joint
 # above the base, at (0.1, 0.303) m; the elbows' assembly values are the guesses
 # of that branch (the distal point on the left of the line from elbow a to elbow b).
