@@ -320,12 +320,13 @@ TEST(UniversalJoint, UrdfWritesTwoRevoluteJointsAndAMasslessLink) {
   }
   // Closed loops and spherical joints stay refused.
   const auto stewart = loadYaml(test::sourcePath("tests/data/yaml/stewart_explicit.yaml"));
-  EXPECT_ERROR(
-      toUrdf(stewart->model()), Error,
-      "toUrdf: model 'stewart' has 6 closed loops (closed by spherical cut joint 'leg1_top'), which URDF "
-      "cannot express");
+  EXPECT_ERROR(toUrdf(stewart->model()), Error,
+               "toUrdf: model 'stewart' has 6 closed loops (closed by spherical cut joint "
+               "'leg1_top'), which URDF "
+               "cannot express");
   const auto rods = loadYaml(test::sourcePath("models/stewart.yaml"));
-  EXPECT_ERROR(toUrdf(rods->model()), Error, "closed loops (closed by spherical cut joint 'leg1.cut')");
+  EXPECT_ERROR(toUrdf(rods->model()), Error,
+               "closed loops (closed by spherical cut joint 'leg1.cut')");
   Manipulator ball("ball");
   auto& base = ball.add<Base>("base");
   auto& s = ball.add<SphericalJoint>("s");
