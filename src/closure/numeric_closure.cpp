@@ -77,12 +77,19 @@ double evaluate(const Model& m, Data& d, const ClosureGroup& g) {
 void factor(const Model& m, Data& d, int group) {
   const ClosureGroup& g = m.closure_groups[group];
   MatrixX& Kd = d.closure.Kd[group];
-  for (int r = 0; r < g.ndofs; ++r)
-    for (size_t i = 0; i < g.bodies.size(); ++i) {
-      const int b = g.bodies[i];
-      for (int c = 0; c < m.nv_joint[b]; ++c)
-        Kd(r, g.offset[i] + c) = d.closure.K(g.keep[r], m.idx_v[b] + c);
+  const bool all_kept = g.rows == g.ndofs;
+  for (size_t i = 0; i < g.bodies.size(); ++i) {
+    const int b = g.bodies[i];
+    for (int c = 0; c < m.nv_joint[b]; ++c) {
+      const auto from = d.closure.K.col(m.idx_v[b] + c);
+      auto to = Kd.col(g.offset[i] + c);
+      if (all_kept) {
+        to = from.head(g.ndofs);
+      } else {
+        for (int r = 0; r < g.ndofs; ++r) to(r) = from(g.keep[static_cast<size_t>(r)]);
+      }
     }
+  }
   d.closure.lu[group].compute(Kd);
 }
 
@@ -218,7 +225,8 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
                      d.q_tree.data() + m.idx_q[b]);
   }
   const double tolerance = 1e-10 * g.scale;
-  double residual = evaluate(m, d, g);
+  double redundant = 0.0;  // the redundant rows' residual at the last evaluation
+  double residual = evaluate(m, d, g, redundant);
   bool polished = false;
   while (!polished) {
     if (!std::isfinite(residual) || out.iterations == max_iterations) {
@@ -240,10 +248,10 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
     }
     saveGroup(m, d, g);
     applyStep(m, d, g, 1.0);
-    double next = evaluate(m, d, g);
+    double next = evaluate(m, d, g, redundant);
     for (int h = 1; !polished && h <= 4 && !(next < residual); ++h) {
       applyStep(m, d, g, std::ldexp(1.0, -h));
-      next = evaluate(m, d, g);
+      next = evaluate(m, d, g, redundant);
     }
     residual = next;
     ++out.iterations;
@@ -255,8 +263,6 @@ ClosureOutcome solveNumericGroup(const Model& m, Data& d, int group, int max_ite
     return out;
   }
   // The redundant rows close with the kept ones, or the loop cannot close.
-  double redundant = 0.0;
-  evaluate(m, d, g, redundant);
   if (!(redundant <= tolerance)) {
     out.status = ClosureStatus::Inconsistent;
     out.residual = redundant;
