@@ -87,17 +87,22 @@ class Planner {
           mate(g_.child_turn[c]) * cm.ports[static_cast<size_t>(g_.child_port[c] - 1)].inverse();
       add(mount, a_.links[child].line);
       addLink(child);
-      // Base side first: housing then output, or output then housing when reversed.
-      const std::string& jn = a_.joints[c].name;
-      const std::string first = jn + (g_.reversed[c] ? "_output" : "_housing");
-      const std::string second = jn + (g_.reversed[c] ? "_housing" : "_output");
-      connect(jn + "_mount", "frame_b", first);
-      connect(first, "frame_b", jn);
-      connect(jn, "frame_b", second);
-      connect(second, "frame_b", mount.name);
+      connect(connectJointModule(c), "frame_b", mount.name);
       connect(mount.name, "frame_b", a_.links[child].name);
       visit(child);
     }
+  }
+
+  // Joint module c's chain from its mount: base side first, housing then
+  // output, or output then housing when reversed. Returns the last link's name.
+  std::string connectJointModule(int c) {
+    const std::string& jn = a_.joints[c].name;
+    const std::string first = jn + (g_.reversed[c] ? "_output" : "_housing");
+    std::string second = jn + (g_.reversed[c] ? "_housing" : "_output");
+    connect(jn + "_mount", "frame_b", first);
+    connect(first, "frame_b", jn);
+    connect(jn, "frame_b", second);
+    return second;
   }
 
   // A chord's module hangs from its parent link as a tree joint's does; the
@@ -105,11 +110,7 @@ class Planner {
   // child link's port is once the loop is closed), to the child link's port.
   void addCut(int c) {
     const std::string& jn = a_.joints[c].name;
-    const std::string first = jn + (g_.reversed[c] ? "_output" : "_housing");
-    const std::string second = jn + (g_.reversed[c] ? "_housing" : "_output");
-    connect(jn + "_mount", "frame_b", first);
-    connect(first, "frame_b", jn);
-    connect(jn, "frame_b", second);
+    const std::string second = connectJointModule(c);
     PlannedComponent cut;
     cut.type = Type::Cut;
     cut.name = jn + "_cut";
