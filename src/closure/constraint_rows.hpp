@@ -167,6 +167,14 @@ inline const char* constraintCountsNote() {
          "cut joint six)";
 }
 
+// "; the model has N dependent coordinate(s) (DEPENDENT joints J) but M loop
+// constraint(s) (each ...)", for messages about counts; joints: "'a', 'b'".
+inline std::string constraintCounts(int ndofs, const std::string& joints, int nrows) {
+  return "; the model has " + std::to_string(ndofs) +
+         " dependent coordinate(s) (DEPENDENT joints " + joints + ") but " + std::to_string(nrows) +
+         " loop constraint(s) " + constraintCountsNote();
+}
+
 // Its kind in error reports.
 inline ElementKind elementKind(ConstraintKind kind) {
   return kind == ConstraintKind::Distance ? ElementKind::Rod : ElementKind::CutJoint;

@@ -108,9 +108,7 @@ void analyzeLoops(const Model& model, const std::vector<PendingRod>& rods,
   const std::string counts =
       nd == nrows
           ? std::string()
-          : "; the model has " + std::to_string(nd) +
-                " dependent coordinate(s) (DEPENDENT joints " + names(model, dependent) + ") but " +
-                std::to_string(nrows) + " loop constraint(s) " + constraintCountsNote() +
+          : constraintCounts(nd, names(model, dependent), nrows) +
                 "; the loops determine the dependent coordinates when each has a constraint of "
                 "its own and the other constraints are redundant";
   std::vector<int> row_of(nd, -1), dof_of(nrows, -1);

@@ -44,9 +44,7 @@ std::string countsNote(const Model& model) {
   std::string joints;
   for (const ClosureGroup& h : model.closure_groups)
     for (int b : h.bodies) joints += (joints.empty() ? "'" : ", '") + model.joint_names[b] + "'";
-  return "; the model has " + std::to_string(model.closure_dofs) +
-         " dependent coordinate(s) (DEPENDENT joints " + joints + ") but " +
-         std::to_string(model.closure_rows) + " loop constraint(s) " + constraintCountsNote() +
+  return constraintCounts(model.closure_dofs, joints, model.closure_rows) +
          "; a constraint left without a dependent coordinate must be redundant (the loop's "
          "motion cannot violate it, as out of a planar loop's plane)";
 }
