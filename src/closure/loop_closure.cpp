@@ -318,6 +318,7 @@ void solvePositions(const Model& m, Data& d, bool marked) {
   d.closure_margin = 1.0;
   d.closure_margin_loop = -1;
   ClosureOutcome r = solveGroups(m, d, m.closure_max_iterations, marked);
+  if (r.status != ClosureStatus::Ok && !d.closure.continuation) throwClosureFailure(m, r);
   if (r.status != ClosureStatus::Ok) {
     // Newton's method from the reference did not reach this branch's solution:
     // follow the closure there in more and more steps.

@@ -48,6 +48,19 @@ struct SimulateOptions {
 };
 void runSimulate(const SimulateOptions& options, std::ostream& out);
 
+struct WorkspaceCommandOptions {
+  ModelOptions model;
+  std::string frame;
+  long long samples = 1'000'000;
+  int resolution = 64;
+  unsigned long long seed = 1;
+  int threads = 0;  // every core
+  std::string out_dir;
+  int indent = -1;
+};
+void runWorkspace(const WorkspaceCommandOptions& options,
+                  std::ostream& out);  // workspace_command.cpp
+
 // A modular assembly read and validated (assemble_command.cpp).
 struct ModularInput {
   modular::Catalogue catalogue;

@@ -5,6 +5,7 @@
 //   modyn simulate MODEL --time T [--dt DT] --out FILE.csv
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
+//   modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--out DIR]
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -128,6 +129,27 @@ int main(int argc, char** argv) {
       ->add_option("--out,-o", assemble.out_path, "Model file to write: .yaml, .yml or .urdf")
       ->required();
 
+  WorkspaceCommandOptions workspace;
+  bool workspace_pretty = false;
+  CLI::App* workspace_cmd = app.add_subcommand(
+      "workspace",
+      "Reachable workspace of a frame's position by joint-space sampling: volume, box, cells");
+  addModelOptions(*workspace_cmd, workspace.model);
+  workspace_cmd->add_option("--frame,-f", workspace.frame, "Name of the frame")->required();
+  workspace_cmd->add_option("--samples,-n", workspace.samples,
+                            "Joint-space samples (default 1000000)");
+  workspace_cmd
+      ->add_option(
+          "--resolution,-r", workspace.resolution,
+          "Cells along the bounding box's longest side (default 64; also counted at twice)")
+      ->check(CLI::PositiveNumber);
+  workspace_cmd->add_option("--seed", workspace.seed, "Seed of the samples (default 1)");
+  workspace_cmd->add_option("--threads", workspace.threads, "Threads (default: every core)")
+      ->check(CLI::NonNegativeNumber);
+  workspace_cmd->add_option("--out,-o", workspace.out_dir,
+                            "Directory for the reached cells (workspace_cells.ply) and plots");
+  workspace_cmd->add_flag("--pretty", workspace_pretty, "Indent the JSON output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -146,6 +168,9 @@ int main(int argc, char** argv) {
       runAssemble(assemble, out);
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
+    } else if (workspace_cmd->parsed()) {
+      workspace.indent = workspace_pretty ? 2 : -1;
+      runWorkspace(workspace, out);
     } else {
       // compute streams its output (it can be hundreds of MB); it writes
       // nothing unless every state succeeds.

@@ -148,6 +148,10 @@ struct Data {
     std::vector<Eigen::PartialPivLU<MatrixX>> lu;  // per group: factors of Kd
     int iterations = 0;                            // Newton iterations of the last solve
     bool follow = false;
+    // false: no continuation; Newton's method from the reference alone, and
+    // its failure is the closure's (workspace sampling, which starts each
+    // step from a nearby solution, and fails fast where loops cannot close).
+    bool continuation = true;
   } closure;
 };
 

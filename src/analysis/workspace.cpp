@@ -1,0 +1,367 @@
+#include "modyn/analysis/workspace.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "analysis/parallel_chunks.hpp"
+#include "analysis/workspace_sampler.hpp"
+#include "modyn/algorithms/kinematics.hpp"
+#include "modyn/errors.hpp"
+
+namespace modyn {
+
+namespace {
+
+using detail::SampledCoordinate;
+using detail::SampleEvaluator;
+using detail::SampleStatus;
+
+// Samples per chunk of work (the threads take chunks in turn).
+constexpr std::size_t kChunk = 4096;
+// Frontier cells per chunk of an expansion round.
+constexpr std::size_t kFrontierChunk = 64;
+// Configurations tried from each frontier cell in a round: a Jacobian step
+// towards each of its (up to six) face neighbours, then random perturbations.
+constexpr int kTries = 12;
+// Rounds of expansion at most (each moves the frontier by a cell or two).
+constexpr int kMaxRounds = 1000;
+// Coarse cells of margin around the sampled positions' box, on each side,
+// that the expansion may fill.
+constexpr int kMargin = 2;
+
+// Grid axes for the positions: world axes for a volume; for a planar set its
+// plane's axes (a world plane's when the plane is one, else the principal
+// axes), the normal last. Sets dimension (the count of principal extents
+// above 1e-9 of the largest).
+Matrix3 gridAxes(const std::vector<Vector3>& p, const std::vector<SampleStatus>& status,
+                 std::size_t reached, int& dimension) {
+  Vector3 mean = Vector3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (status[i] == SampleStatus::Reached) mean += p[i];
+  mean /= static_cast<double>(reached);
+  Matrix3 cov = Matrix3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (status[i] == SampleStatus::Reached) cov += (p[i] - mean) * (p[i] - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3> eig(cov / static_cast<double>(reached));
+  const Vector3 ext = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();  // ascending
+  const double tol = 1e-9 * std::max(ext(2), 1e-300);
+  dimension = (ext(0) > tol ? 1 : 0) + (ext(1) > tol ? 1 : 0) + (ext(2) > tol ? 1 : 0);
+  if (dimension != 2) return Matrix3::Identity();
+  const Vector3 n = eig.eigenvectors().col(0);
+  int k = 0;
+  n.cwiseAbs().maxCoeff(&k);
+  Matrix3 a;
+  if (std::abs(std::abs(n(k)) - 1.0) <
+      1e-9) {  // a world plane: its two world axes, then its normal
+    const int u = k == 0 ? 1 : 0, v = k == 2 ? 1 : 2;
+    a << Matrix3::Identity().col(u), Matrix3::Identity().col(v), Matrix3::Identity().col(k);
+  } else {
+    a << eig.eigenvectors().col(2), eig.eigenvectors().col(1), n;
+  }
+  if (a.determinant() < 0) a.col(2) = -a.col(2);
+  return a;
+}
+
+// A fine grid of cell h = (longest side) / (2 M) around the reached positions,
+// with a margin, its cell counts in pairs so that each coarse cell (2 h) is
+// 2 x 2 (x 2) fine ones.
+VoxelGrid fineGrid(const std::vector<Vector3>& p, const std::vector<SampleStatus>& status,
+                   const Matrix3& axes, int dimension, int resolution) {
+  Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity());
+  Vector3 hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (status[i] == SampleStatus::Reached) {
+      const Vector3 x = axes.transpose() * p[i];
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  const Vector3 ext = hi - lo;
+  const int used = dimension == 2 ? 2 : 3;
+  const double longest = ext.head(used).maxCoeff();
+  // A curve or a line: cells as if its extent were the longest side.
+  const double coarse = (longest > 0.0 ? longest : 1.0) / resolution;
+  int n[3] = {1, 1, 1};
+  Vector3 origin = lo;
+  for (int a = 0; a < used; ++a) {
+    const int cells = std::max(1, static_cast<int>(std::ceil(ext(a) / coarse - 1e-9)));
+    n[a] = 2 * (cells + 2 * kMargin);
+    origin(a) -= kMargin * coarse;
+  }
+  // A planar grid's one layer of cells is centred on the plane.
+  if (dimension == 2) origin.z() -= 0.25 * coarse;
+  return VoxelGrid(axes * origin, axes, 0.5 * coarse, n[0], n[1], n[2]);
+}
+
+// The coarse grid: each cell the sum of its 2 x 2 (x 2) fine cells.
+VoxelGrid coarseGrid(const VoxelGrid& fine, int dimension) {
+  const int nz = dimension == 2 ? 1 : fine.nz / 2;
+  VoxelGrid g(fine.origin, fine.axes, 2.0 * fine.cell, fine.nx / 2, fine.ny / 2, nz);
+  if (dimension == 2) g.origin -= fine.axes.col(2) * (0.5 * fine.cell);
+  for (int k = 0; k < fine.nz; ++k)
+    for (int j = 0; j < fine.ny; ++j)
+      for (int i = 0; i < fine.nx; ++i)
+        g.count[g.index(i / 2, j / 2, dimension == 2 ? 0 : k / 2)] +=
+            fine.count[fine.index(i, j, k)];
+  return g;
+}
+
+double cellMeasure(const VoxelGrid& g, int dimension) {
+  return static_cast<double>(g.reachedCells()) * std::pow(g.cell, dimension == 2 ? 2 : 3);
+}
+
+// Fills the cells that the samples missed: from each cell on the reached
+// cells' frontier, configurations near its own (a step that moves the frame by
+// up to about two fine cells) are tried, and the cells they reach join the
+// frontier of the next round, until a round reaches no new cell.
+struct Expansion {
+  const Model& model;
+  const std::vector<SampledCoordinate>& coords;
+  std::vector<SampleEvaluator>& eval;
+  const WorkspaceOptions& options;
+  VoxelGrid& grid;
+  std::vector<double>& config;      // per reached cell: a configuration that reaches it
+  std::vector<std::int32_t>& slot;  // per cell: its entry in config, -1 if unreached
+  std::vector<double>& tree;  // numeric loops: per reached cell, the solved tree configuration
+  Vector3& lo;
+  Vector3& hi;
+  int rounds = 0;
+  std::size_t added = 0;
+  std::size_t escaped = 0;  // reached positions beyond the grid's margin
+
+  void run(int threads) {
+    const std::size_t nc = coords.size();
+    // The step: revolute joints turn by up to 2 h / reach, prismatic ones
+    // slide by up to 2 h.
+    const double reach = std::max((hi - lo).norm(), 1e-9);
+    std::vector<double> step(nc);
+    for (std::size_t c = 0; c < nc; ++c)
+      step[c] = (coords[c].angular ? 2.0 / reach : 2.0) * grid.cell;
+    std::vector<std::int64_t> frontier;
+    for (int k = 0; k < grid.nz; ++k)
+      for (int j = 0; j < grid.ny; ++j)
+        for (int i = 0; i < grid.nx; ++i)
+          if (grid.onBoundary(i, j, k))
+            frontier.push_back(static_cast<std::int64_t>(grid.index(i, j, k)));
+    struct Hit {
+      std::ptrdiff_t cell = -1;
+      Vector3 p;
+    };
+    const bool loops = eval[0].numericLoops();
+    const auto nt = static_cast<std::size_t>(model.nq_tree);
+    std::vector<double> tried;       // per frontier cell and try: the configuration
+    std::vector<double> tried_tree;  // numeric loops: its solved tree configuration
+    std::vector<Hit> hits;
+    while (!frontier.empty() && rounds < kMaxRounds) {
+      ++rounds;
+      const std::size_t nf = frontier.size();
+      tried.assign(nf * kTries * nc, 0.0);
+      if (loops) tried_tree.assign(nf * kTries * nt, 0.0);
+      hits.assign(nf * kTries, Hit{});
+      auto work = [&](std::size_t chunk, int worker) {
+        SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
+        const std::size_t end = std::min(nf, (chunk + 1) * kFrontierChunk);
+        for (std::size_t f = chunk * kFrontierChunk; f < end; ++f) {
+          const auto from_slot =
+              static_cast<std::size_t>(slot[static_cast<std::size_t>(frontier[f])]);
+          const double* from = &config[from_slot * nc];
+          // Loops: every step starts Newton's method from the cell's own solution.
+          if (loops && !e.startFrom(from, &tree[from_slot * nt])) continue;
+          detail::Stream s(
+              options.seed ^ 0xA5A5A5A5ULL,
+              static_cast<std::uint64_t>(rounds) << 40 ^ static_cast<std::uint64_t>(frontier[f]));
+          const auto cell = static_cast<std::size_t>(frontier[f]);
+          const int ci = static_cast<int>(cell % static_cast<std::size_t>(grid.nx));
+          const int cj = static_cast<int>(cell / static_cast<std::size_t>(grid.nx) %
+                                          static_cast<std::size_t>(grid.ny));
+          const int ck = static_cast<int>(
+              cell / (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
+          for (int t = 0; t < kTries; ++t) {
+            double* x = &tried[(f * kTries + static_cast<std::size_t>(t)) * nc];
+            if (t < 6) {  // towards the face neighbour along axis t / 2, side t % 2 ...
+              int d[3] = {ci, cj, ck};
+              d[t / 2] += t % 2 == 0 ? -1 : 1;
+              const int n[3] = {grid.nx, grid.ny, grid.nz};
+              if (n[t / 2] == 1 || d[t / 2] < 0 || d[t / 2] >= n[t / 2] ||
+                  grid.reached(d[0], d[1], d[2]) ||
+                  !e.stepTowards(from, grid.center(d[0], d[1], d[2]), x))
+                continue;  // ... when it is a cell no one reached yet
+            } else {
+              for (std::size_t c = 0; c < nc; ++c) {
+                x[c] = from[c] + step[c] * (2.0 * s.next() - 1.0);
+                if (coords[c].bounded)
+                  x[c] = std::clamp(x[c], coords[c].lower, coords[c].lower + coords[c].width);
+              }
+            }
+            Hit& h = hits[f * kTries + static_cast<std::size_t>(t)];
+            if (e.evaluate(x, h.p) == SampleStatus::Reached) {
+              h.cell = grid.cellOf(h.p);
+              if (h.cell < 0) h.cell = -2;  // reached, beyond the margin
+              if (loops)
+                std::copy_n(e.treeConfiguration().data(), nt,
+                            &tried_tree[(f * kTries + static_cast<std::size_t>(t)) * nt]);
+            }
+          }
+        }
+      };
+      detail::runChunks((nf + kFrontierChunk - 1) / kFrontierChunk, threads, work, {});
+      // In frontier and try order, so that the result does not depend on
+      // which thread ran what.
+      std::vector<std::int64_t> next;
+      for (std::size_t h = 0; h < hits.size(); ++h) {
+        if (hits[h].cell == -1) continue;
+        lo = lo.cwiseMin(hits[h].p);
+        hi = hi.cwiseMax(hits[h].p);
+        if (hits[h].cell == -2) {
+          ++escaped;
+          continue;
+        }
+        const auto c = static_cast<std::size_t>(hits[h].cell);
+        ++grid.count[c];
+        if (slot[c] >= 0) continue;
+        slot[c] = static_cast<std::int32_t>(config.size() / nc);
+        config.insert(config.end(), &tried[h * nc], &tried[h * nc] + nc);
+        if (loops) tree.insert(tree.end(), &tried_tree[h * nt], &tried_tree[h * nt] + nt);
+        next.push_back(hits[h].cell);
+        ++added;
+      }
+      frontier.swap(next);
+    }
+  }
+};
+
+}  // namespace
+
+WorkspaceResult sampleWorkspace(const Model& model, const std::string& frame,
+                                const WorkspaceOptions& options) {
+  return sampleWorkspace(model, model.frameId(frame), options);
+}
+
+WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOptions& options) {
+  checkFrame(model, frame, "workspace");
+  if (options.samples == 0) throw ArgumentError("workspace: the sample count must be positive");
+  if (options.resolution < 1)
+    throw ArgumentError("workspace: the resolution must be at least 1 cell, got " +
+                        std::to_string(options.resolution));
+  if (options.resolution > 1024)
+    throw ArgumentError("workspace: a resolution of " + std::to_string(options.resolution) +
+                        " cells is more than the grid can hold; at most 1024");
+  if (options.samples > 100'000'000)
+    throw ArgumentError("workspace: " + std::to_string(options.samples) +
+                        " samples would not fit in memory; at most 100000000");
+  const std::vector<SampledCoordinate> coords = detail::sampledCoordinates(model, frame);
+  const std::size_t nc = coords.size();
+
+  const std::size_t n = options.samples;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  const int threads = detail::threadCount(options.threads, chunks);
+  std::vector<SampleEvaluator> eval;
+  eval.reserve(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) eval.emplace_back(model, frame, coords);
+
+  WorkspaceResult r;
+  r.frame = frame;
+  r.threads = threads;
+  r.samples = n;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Vector3> position(n);
+  std::vector<SampleStatus> status(n);
+  auto work = [&](std::size_t chunk, int worker) {
+    SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
+    double x[64];
+    const std::size_t end = std::min(n, (chunk + 1) * kChunk);
+    for (std::size_t s = chunk * kChunk; s < end; ++s) {
+      e.draw(options.seed, s, x);
+      status[s] = e.evaluate(x, position[s]);
+    }
+  };
+  if (nc > 64) throw ArgumentError("workspace: more than 64 joints move the frame");
+  std::function<void(std::size_t, std::size_t)> report;
+  if (options.progress)
+    report = [&](std::size_t done, std::size_t) {
+      options.progress(std::min(n, done * kChunk), n);
+    };
+  detail::runChunks(chunks, threads, work, report);
+
+  Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t s = 0; s < n; ++s) {
+    switch (status[s]) {
+      case SampleStatus::Reached:
+        ++r.reached;
+        lo = lo.cwiseMin(position[s]);
+        hi = hi.cwiseMax(position[s]);
+        break;
+      case SampleStatus::NoClosure:
+        ++r.closure_failures;
+        break;
+      case SampleStatus::PassiveLimit:
+        ++r.limit_violations;
+        break;
+    }
+  }
+  if (r.reached == 0) {
+    r.dimension = 0;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+  const Matrix3 axes = gridAxes(position, status, r.reached, r.dimension);
+  VoxelGrid fine = fineGrid(position, status, axes, r.dimension, options.resolution);
+  // Each reached cell keeps the configuration of its first sample.
+  std::vector<std::int32_t> slot(fine.count.size(), -1);
+  std::vector<double> config;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (status[s] != SampleStatus::Reached) continue;
+    const std::ptrdiff_t c = fine.cellOf(position[s]);
+    if (c < 0) continue;  // not in a grid made around these positions: rounding at most
+    ++fine.count[static_cast<std::size_t>(c)];
+    if (slot[static_cast<std::size_t>(c)] >= 0) continue;
+    slot[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(config.size() / nc);
+    config.resize(config.size() + nc);
+    eval[0].draw(options.seed, s, &config[config.size() - nc]);
+  }
+  // Numeric loops: the solved tree configuration of each cell's sample, from
+  // the assembly configuration as when it was sampled.
+  std::vector<double> tree;
+  if (r.dimension >= 2 && eval[0].numericLoops()) {
+    const auto nt = static_cast<std::size_t>(model.nq_tree);
+    const std::size_t slots = config.size() / nc;
+    tree.resize(slots * nt);
+    auto solve = [&](std::size_t chunk, int worker) {
+      SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
+      e.startFromAssembly();
+      Vector3 p;
+      for (std::size_t k = chunk * kChunk; k < std::min(slots, (chunk + 1) * kChunk); ++k) {
+        e.evaluate(&config[k * nc], p);
+        std::copy_n(e.treeConfiguration().data(), nt, &tree[k * nt]);
+      }
+    };
+    detail::runChunks((slots + kChunk - 1) / kChunk, threads, solve, {});
+  }
+  if (r.dimension >= 2) {
+    Expansion x{model, coords, eval, options, fine, config, slot, tree, lo, hi};
+    x.run(threads);
+    r.expansion_rounds = x.rounds;
+    r.expansion_cells = x.added;
+    if (x.rounds == kMaxRounds)
+      r.warnings.push_back("the expansion of the sampled cells stopped after " +
+                           std::to_string(kMaxRounds) + " rounds: the measure may be low");
+    if (x.escaped > 0)
+      r.warnings.push_back(std::to_string(x.escaped) +
+                           " positions found around the sampled ones lie beyond the grid's margin:"
+                           " the measure may be low; use more samples");
+  }
+  r.bounding_box_min = lo;
+  r.bounding_box_max = hi;
+  r.grid = coarseGrid(fine, r.dimension);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (r.dimension < 2) return r;
+  r.measure_coarse = cellMeasure(r.grid, r.dimension);
+  r.measure_fine = cellMeasure(fine, r.dimension);
+  r.uncertainty = std::abs(r.measure_fine - r.measure_coarse);
+  (r.dimension == 3 ? r.volume : r.area) = std::max(0.0, 2.0 * r.measure_fine - r.measure_coarse);
+  return r;
+}
+
+}  // namespace modyn

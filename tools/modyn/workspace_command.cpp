@@ -1,0 +1,98 @@
+// modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--seed S]
+//   [--threads T] [--out DIR]: the reachable workspace of a frame's position,
+// a JSON summary on stdout and, with --out, the reached cells as a point cloud.
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "modyn/analysis/workspace.hpp"
+#include "modyn/io/point_cloud.hpp"
+#include "progress_bar.hpp"
+
+namespace modyn::cli {
+
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+ojson vec3(const Vector3& v) {
+  return ojson::array({v.x(), v.y(), v.z()});
+}
+
+// The reached cells' centres at the grid's resolution, with their sample counts.
+void writeCells(const VoxelGrid& g, const std::string& path) {
+  std::vector<Vector3> points;
+  std::vector<double> counts;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        if (g.reached(i, j, k)) {
+          points.push_back(g.center(i, j, k));
+          counts.push_back(g.count[g.index(i, j, k)]);
+        }
+  writePointCloudPly(path, points, counts, "samples");
+}
+
+}  // namespace
+
+void runWorkspace(const WorkspaceCommandOptions& options, std::ostream& out) {
+  const std::unique_ptr<Manipulator> robot = loadForCli(options.model);
+  const Model& model = robot->model();
+  if (options.samples <= 0) throw InputError("--samples must be a positive number of samples");
+  WorkspaceOptions o;
+  o.samples = static_cast<std::size_t>(options.samples);
+  o.resolution = options.resolution;
+  o.seed = options.seed;
+  o.threads = options.threads;
+  WorkspaceResult r;
+  {
+    ProgressBar bar("workspace");
+    o.progress = [&bar](std::size_t done, std::size_t total) { bar.update(done, total); };
+    r = sampleWorkspace(model, options.frame, o);
+  }
+
+  ojson j;
+  j["model"] = model.name;
+  j["frame"] = options.frame;
+  j["samples"] = r.samples;
+  j["reached"] = r.reached;
+  j["closure_failures"] = r.closure_failures;
+  j["limit_violations"] = r.limit_violations;
+  j["dimension"] = r.dimension;
+  j["volume"] = r.volume;
+  j["area"] = r.area;
+  j["uncertainty"] = r.uncertainty;
+  j["resolution"] = options.resolution;
+  j["cell"] = r.grid.cell;
+  j["cell_measures"] =
+      ojson::array({ojson{{"resolution", options.resolution}, {"value", r.measure_coarse}},
+                    ojson{{"resolution", 2 * options.resolution}, {"value", r.measure_fine}}});
+  j["expansion"] = {{"rounds", r.expansion_rounds}, {"cells", r.expansion_cells}};
+  j["bounding_box"] = {{"min", vec3(r.bounding_box_min)}, {"max", vec3(r.bounding_box_max)}};
+  j["reached_cells"] = r.reached == 0 ? 0 : r.grid.reachedCells();
+  j["boundary_cells"] = r.reached == 0 ? 0 : r.grid.boundaryCells();
+  j["seed"] = options.seed;
+  j["threads"] = r.threads;
+  j["seconds"] = r.seconds;
+  j["warnings"] = r.warnings;
+  for (const std::string& w : r.warnings) std::cerr << "modyn: warning: " << w << "\n";
+
+  if (!options.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.out_dir, ec);
+    if (ec)
+      throw InputError("--out: cannot create directory '" + options.out_dir + "': " + ec.message());
+    ojson files = ojson::array();
+    if (r.reached > 0) {
+      const std::string cells =
+          (std::filesystem::path(options.out_dir) / "workspace_cells.ply").string();
+      writeCells(r.grid, cells);
+      files.push_back(cells);
+    }
+    j["files"] = files;
+  }
+  out << j.dump(options.indent) << "\n";
+}
+
+}  // namespace modyn::cli
