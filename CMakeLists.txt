@@ -57,6 +57,12 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
 find_package(yaml-cpp REQUIRED)
+# PNG figures (modyn/io/plot.hpp) are drawn by cairo; without it the library
+# builds and modyn::plot::writePng throws (SVG needs nothing).
+pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo)
+if(NOT CAIRO_FOUND)
+  modyn_missing_dependency("PNG plots (modyn::plot::writePng)" "cairo (pkg-config)")
+endif()
 
 # -Werror=switch: a switch over an enum that misses a value (a new joint kind
 # not handled yet) is an error, not a warning (docs/architecture.md).
@@ -64,6 +70,12 @@ set(MODYN_WARNINGS -Wall -Wextra -Wpedantic -Werror=switch)
 
 # The library: one target, sources grouped by pipeline stage.
 file(GLOB_RECURSE MODYN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# One of the two definitions of writePng.
+if(CAIRO_FOUND)
+  list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/plot/png_unavailable.cpp)
+else()
+  list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/plot/cairo_canvas.cpp)
+endif()
 add_library(modyn SHARED ${MODYN_SOURCES})
 add_library(modyn::modyn ALIAS modyn)
 target_include_directories(modyn PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -71,6 +83,9 @@ target_include_directories(modyn PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(modyn PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TINYXML2 yaml-cpp)
+if(CAIRO_FOUND)
+  target_link_libraries(modyn PRIVATE PkgConfig::CAIRO)
+endif()
 target_compile_options(modyn PRIVATE ${MODYN_WARNINGS} -fno-semantic-interposition)
 set_target_properties(modyn PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Eigen's headers are most of every translation unit (about 150 thousand

@@ -52,5 +52,7 @@ target_link_libraries(modyn_tests PRIVATE modyn_test_support GTest::gtest_main)
 target_compile_options(modyn_tests PRIVATE ${MODYN_WARNINGS})
 target_precompile_headers(modyn_tests REUSE_FROM modyn_test_support)
 set_target_properties(modyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+# The plot tests read the SVG files back with tinyxml2.
+target_link_libraries(modyn_tests PRIVATE PkgConfig::TINYXML2)
 gtest_discover_tests(modyn_tests DISCOVERY_TIMEOUT 120)
 modyn_link_test_extras()

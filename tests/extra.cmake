@@ -35,7 +35,16 @@ if(MODYN_TEST_HAVE_KDL)
   target_compile_options(modyn_kdl_support PRIVATE ${MODYN_WARNINGS})
 endif()
 
+# PNG plots are read back with cairo (found by the top level for the library).
+if(NOT CAIRO_FOUND)
+  modyn_missing_dependency("test_plot_png" "cairo (pkg-config)")
+  list(APPEND MODYN_TESTS_SKIPPED test_plot_png)
+endif()
+
 function(modyn_link_test_extras)
+  if(CAIRO_FOUND)
+    target_link_libraries(modyn_tests PRIVATE PkgConfig::CAIRO)
+  endif()
   if(TARGET test_kdl_compare)
     target_link_libraries(test_kdl_compare PRIVATE modyn_kdl_support nlohmann_json::nlohmann_json)
   endif()

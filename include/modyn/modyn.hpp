@@ -10,6 +10,7 @@
 #include "modyn/compile/compile.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/io/load.hpp"
+#include "modyn/io/plot.hpp"
 #include "modyn/io/svg_plot.hpp"
 #include "modyn/io/urdf.hpp"
 #include "modyn/io/yaml_model.hpp"
