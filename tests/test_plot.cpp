@@ -280,7 +280,7 @@ TEST(Plot, SvgHeatMapCellsAtTheirPlaceInTheirColour) {
   const auto* markers = svgById(root, "markers");
   EXPECT_EQ(svgTexts(markers), std::vector<std::string>{"singular"});
   const auto cross = svgAll(markers, "line");
-  ASSERT_EQ(cross.size(), 2u);
+  ASSERT_EQ(cross.size(), 4u);  // a white halo and the black cross
   for (const auto* l : cross) {
     EXPECT_NEAR((svgNumber(l, "x1") + svgNumber(l, "x2")) / 2, a.px(0.5), 0.01);
     EXPECT_NEAR((svgNumber(l, "y1") + svgNumber(l, "y2")) / 2, a.py(0.75), 0.01);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "io/plot/colors.hpp"
 #include "io/plot/ticks.hpp"
@@ -240,12 +241,18 @@ void drawData(const Figure& f, const Layout& L, Canvas& cv) {
   }
   if (!f.markers.empty()) {
     cv.beginGroup("markers", L.plot);
+    // Black on a white halo and the label on a white box: markers sit where
+    // a heat map is darkest (a singular configuration at the colour bar's min).
     for (const Marker& m : f.markers) {
       const Point p = L.map(m.x, m.y);
-      cv.line({p.x - 5, p.y - 5}, {p.x + 5, p.y + 5}, kBlack, 1.5);
-      cv.line({p.x - 5, p.y + 5}, {p.x + 5, p.y - 5}, kBlack, 1.5);
-      if (!m.label.empty())
-        cv.text({p.x + 7, p.y - 7}, m.label, kTickSize, Anchor::Start, 0, kBlack);
+      for (const auto& [color, width] : {std::pair{kWhite, 4.0}, std::pair{kBlack, 1.5}}) {
+        cv.line({p.x - 5, p.y - 5}, {p.x + 5, p.y + 5}, color, width);
+        cv.line({p.x - 5, p.y + 5}, {p.x + 5, p.y - 5}, color, width);
+      }
+      if (m.label.empty()) continue;
+      cv.fillRect({p.x + 6, p.y - 8 - kTickSize, textWidth(m.label, kTickSize) + 4, kTickSize + 4},
+                  kWhite, "");
+      cv.text({p.x + 8, p.y - 7}, m.label, kTickSize, Anchor::Start, 0, kBlack);
     }
     cv.endGroup();
   }
