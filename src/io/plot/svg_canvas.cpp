@@ -38,7 +38,7 @@ std::string hex(Rgb c) {
 }
 
 // Pixel coordinates to 1/100 pixel: finer than any screen, short files.
-std::string num(double v) {
+std::string pixels(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
   std::string s = buf;
@@ -63,8 +63,8 @@ std::string SvgCanvas::finish() {
 
 void SvgCanvas::beginGroup(const std::string& id, const std::optional<Rect>& clip) {
   if (clip) {
-    out_ << "<clipPath id=\"clip" << clips_ << "\"><rect x=\"" << num(clip->x) << "\" y=\""
-         << num(clip->y) << "\" width=\"" << num(clip->w) << "\" height=\"" << num(clip->h)
+    out_ << "<clipPath id=\"clip" << clips_ << "\"><rect x=\"" << pixels(clip->x) << "\" y=\""
+         << pixels(clip->y) << "\" width=\"" << pixels(clip->w) << "\" height=\"" << pixels(clip->h)
          << "\"/></clipPath>\n";
   }
   out_ << "<g id=\"" << svgEscape(id) << '"';
@@ -77,40 +77,41 @@ void SvgCanvas::endGroup() {
 }
 
 void SvgCanvas::line(Point a, Point b, Rgb color, double width) {
-  out_ << "<line x1=\"" << num(a.x) << "\" y1=\"" << num(a.y) << "\" x2=\"" << num(b.x)
-       << "\" y2=\"" << num(b.y) << "\" stroke=\"" << hex(color) << "\" stroke-width=\""
-       << num(width) << "\"/>\n";
+  out_ << "<line x1=\"" << pixels(a.x) << "\" y1=\"" << pixels(a.y) << "\" x2=\"" << pixels(b.x)
+       << "\" y2=\"" << pixels(b.y) << "\" stroke=\"" << hex(color) << "\" stroke-width=\""
+       << pixels(width) << "\"/>\n";
 }
 
 void SvgCanvas::polyline(const std::vector<Point>& points, Rgb color, double width) {
-  out_ << "<polyline fill=\"none\" stroke=\"" << hex(color) << "\" stroke-width=\"" << num(width)
+  out_ << "<polyline fill=\"none\" stroke=\"" << hex(color) << "\" stroke-width=\"" << pixels(width)
        << "\" stroke-linejoin=\"round\" points=\"";
   for (size_t k = 0; k < points.size(); ++k)
-    out_ << (k ? " " : "") << num(points[k].x) << ',' << num(points[k].y);
+    out_ << (k ? " " : "") << pixels(points[k].x) << ',' << pixels(points[k].y);
   out_ << "\"/>\n";
 }
 
 void SvgCanvas::circle(Point centre, double radius, Rgb fill) {
-  out_ << "<circle cx=\"" << num(centre.x) << "\" cy=\"" << num(centre.y) << "\" r=\""
-       << num(radius) << "\" fill=\"" << hex(fill) << "\"/>\n";
+  out_ << "<circle cx=\"" << pixels(centre.x) << "\" cy=\"" << pixels(centre.y) << "\" r=\""
+       << pixels(radius) << "\" fill=\"" << hex(fill) << "\"/>\n";
 }
 
 void SvgCanvas::fillRect(const Rect& r, Rgb fill, const std::string& id) {
   out_ << "<rect";
   if (!id.empty()) out_ << " id=\"" << svgEscape(id) << '"';
-  out_ << " x=\"" << num(r.x) << "\" y=\"" << num(r.y) << "\" width=\"" << num(r.w)
-       << "\" height=\"" << num(r.h) << "\" fill=\"" << hex(fill)
+  out_ << " x=\"" << pixels(r.x) << "\" y=\"" << pixels(r.y) << "\" width=\"" << pixels(r.w)
+       << "\" height=\"" << pixels(r.h) << "\" fill=\"" << hex(fill)
        << "\" shape-rendering=\"crispEdges\"/>\n";
 }
 
 void SvgCanvas::text(Point at, const std::string& s, double size, Anchor anchor, double degrees,
                      Rgb color) {
   static constexpr const char* kAnchors[] = {"start", "middle", "end"};
-  out_ << "<text x=\"" << num(at.x) << "\" y=\"" << num(at.y) << "\" font-size=\"" << num(size)
-       << "\" text-anchor=\"" << kAnchors[static_cast<int>(anchor)] << '"';
+  out_ << "<text x=\"" << pixels(at.x) << "\" y=\"" << pixels(at.y) << "\" font-size=\""
+       << pixels(size) << "\" text-anchor=\"" << kAnchors[static_cast<int>(anchor)] << '"';
   if (color != Rgb{}) out_ << " fill=\"" << hex(color) << '"';
   if (degrees != 0)
-    out_ << " transform=\"rotate(" << num(degrees) << ' ' << num(at.x) << ' ' << num(at.y) << ")\"";
+    out_ << " transform=\"rotate(" << pixels(degrees) << ' ' << pixels(at.x) << ' ' << pixels(at.y)
+         << ")\"";
   out_ << '>' << svgEscape(s) << "</text>\n";
 }
 
