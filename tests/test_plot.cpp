@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "modyn/errors.hpp"
@@ -318,6 +319,47 @@ TEST(Plot, SvgEqualAspectHasOneScaleOnBothAxes) {
     EXPECT_NEAR(svgNumber(circles[k], "cx"), a.px(f.scatters[0].x[k]), 0.006);
     EXPECT_NEAR(svgNumber(circles[k], "cy"), a.py(f.scatters[0].y[k]), 0.006);
   }
+  std::filesystem::remove(path);
+}
+
+TEST(Plot, SvgDegenerateRangesStillDraw) {
+  // A constant series: padded by 10 % of its value (or 1 about zero); values a
+  // few ulps apart count as constant.
+  const double one_up = std::nextafter(2.0, 3.0);
+  for (const auto& [y, lo, hi] :
+       {std::tuple{2.0, 1.8, 2.2}, std::tuple{0.0, -1.0, 1.0}, std::tuple{one_up, 1.8, 2.2}}) {
+    plot::Figure f;
+    f.x = {"t", "s", 0.0, 1.0};
+    f.y = {"q", "rad"};
+    const double first = y == one_up ? 2.0 : y;  // two points an ulp apart
+    f.scatters.push_back({"", {0.25, 0.75}, {first, y}, {}, 2});
+    const std::string path = plotTestPath("constant.svg");
+    plot::writeSvg(f, path);
+    tinyxml2::XMLDocument doc;
+    const auto* root = loadSvg(doc, path);
+    ASSERT_NE(root, nullptr);
+    const auto yt = plotTestTicks(root, "y-ticks");
+    expectNiceSteps(yt, "y");
+    const SvgPlotArea a = svgPlotArea(root, 0, 1, lo, hi);
+    const auto circles = svgAll(svgById(root, "scatter-0"), "circle");
+    ASSERT_EQ(circles.size(), 2u);
+    EXPECT_NEAR(svgNumber(circles[1], "cy"), a.py(y), 0.006) << y;
+    EXPECT_NEAR(svgNumber(circles[1], "cy"), a.y + a.h / 2, 0.006) << y;  // centred
+    std::filesystem::remove(path);
+  }
+  // An axis range given as one ulp wide still ends (ticks counted, not
+  // stepped) and draws its points.
+  plot::Figure f;
+  f.x = {"x", "m", 1.0, std::nextafter(1.0, 2.0)};
+  f.y = {"y", "m"};
+  f.scatters.push_back({"", {1.0}, {0.0}, {}, 2});
+  const std::string path = plotTestPath("ulp.svg");
+  plot::writeSvg(f, path);
+  tinyxml2::XMLDocument doc;
+  const auto* root = loadSvg(doc, path);
+  ASSERT_NE(root, nullptr);
+  EXPECT_EQ(svgAll(svgById(root, "scatter-0"), "circle").size(), 1u);
+  EXPECT_LE(svgAll(svgById(root, "x-ticks"), "text").size(), 1000u);
   std::filesystem::remove(path);
 }
 

@@ -42,14 +42,16 @@ struct Range {
   bool empty() const { return !(lo <= hi); }
 };
 
-// Points padded by 5 % of their range (a single value by 10 % of itself, or 1),
-// joined with the image extents; then the bounds given override.
+// Points padded by 5 % of their range (a single value, or values within 1e-12
+// of each other relative to their size, by 10 % of itself, or 1), joined with
+// the image extents; then the bounds given override.
 Range axisRange(const Range& points, const Range& images, double given_lo, double given_hi,
                 const std::string& what, const std::string& where) {
   Range r;
   if (!points.empty()) {
     double pad = 0.05 * (points.hi - points.lo);
-    if (pad == 0) pad = points.lo != 0 ? 0.1 * std::abs(points.lo) : 1.0;
+    const double size = std::max(std::abs(points.lo), std::abs(points.hi));
+    if (pad <= 1e-12 * size || pad == 0) pad = size != 0 ? 0.1 * size : 1.0;
     r = {points.lo - pad, points.hi + pad};
   }
   if (!images.empty()) {

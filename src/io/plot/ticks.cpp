@@ -22,8 +22,12 @@ Ticks niceTicks(double lo, double hi, int target) {
   // Integer multiples of step, so that 0.3 is written as 3 * 0.1 and not as
   // 0.1 + 0.1 + 0.1; the tolerance keeps a tick that falls on a bound.
   const double tol = 1e-9 * step;
-  for (double k = std::ceil((lo - tol) / step); k * step <= hi + tol; k += 1) {
-    const double v = k * step;
+  const double k0 = std::ceil((lo - tol) / step), k1 = std::floor((hi + tol) / step);
+  // Counted, not stepped until past hi: over a range of a few ulps k0 is
+  // beyond 2^53, where k0 + 1 == k0.
+  const double n = std::min(k1 - k0 + 1, 1000.0);
+  for (int i = 0; i < n; ++i) {
+    const double v = (k0 + i) * step;
     t.values.push_back(v == 0 ? 0.0 : v);  // no "-0"
   }
   return t;
