@@ -1,13 +1,14 @@
 // modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--seed S]
 //   [--threads T] [--out DIR]: the reachable workspace of a frame's position,
-// a JSON summary on stdout and, with --out, the reached cells as a point cloud.
+// a JSON summary on stdout and, with --out, pictures of its cells (slices as SVG
+// and PNG, the cells as a PLY point cloud).
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "modyn/analysis/workspace.hpp"
-#include "modyn/io/point_cloud.hpp"
+#include "modyn/analysis/workspace_plots.hpp"
 #include "progress_bar.hpp"
 
 namespace modyn::cli {
@@ -18,20 +19,6 @@ using ojson = nlohmann::ordered_json;
 
 ojson vec3(const Vector3& v) {
   return ojson::array({v.x(), v.y(), v.z()});
-}
-
-// The reached cells' centres at the grid's resolution, with their sample counts.
-void writeCells(const VoxelGrid& g, const std::string& path) {
-  std::vector<Vector3> points;
-  std::vector<double> counts;
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i)
-        if (g.reached(i, j, k)) {
-          points.push_back(g.center(i, j, k));
-          counts.push_back(g.count[g.index(i, j, k)]);
-        }
-  writePointCloudPly(path, points, counts, "samples");
 }
 
 }  // namespace
@@ -83,14 +70,7 @@ void runWorkspace(const WorkspaceCommandOptions& options, std::ostream& out) {
     std::filesystem::create_directories(options.out_dir, ec);
     if (ec)
       throw InputError("--out: cannot create directory '" + options.out_dir + "': " + ec.message());
-    ojson files = ojson::array();
-    if (r.reached > 0) {
-      const std::string cells =
-          (std::filesystem::path(options.out_dir) / "workspace_cells.ply").string();
-      writeCells(r.grid, cells);
-      files.push_back(cells);
-    }
-    j["files"] = files;
+    j["files"] = writeWorkspacePictures(model, r, sampleDensity(r), options.out_dir);
   }
   out << j.dump(options.indent) << "\n";
 }
