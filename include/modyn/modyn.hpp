@@ -7,6 +7,7 @@
 #include "modyn/algorithms/parameter_jacobian.hpp"
 #include "modyn/algorithms/regressor.hpp"
 #include "modyn/algorithms/simulation.hpp"
+#include "modyn/analysis/singularity.hpp"
 #include "modyn/compile/compile.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/io/load.hpp"
