@@ -48,6 +48,22 @@ struct SimulateOptions {
 };
 void runSimulate(const SimulateOptions& options, std::ostream& out);
 
+struct SingularityCommandOptions {
+  ModelOptions model;
+  std::string frame;
+  std::string q;            // comma-separated, model order
+  std::string states_path;  // a states file as `modyn compute` reads
+  std::string space = "full";
+  double length_scale = 1.0;  // m
+  double tolerance = 1e-6;
+  std::string map;      // "J1,J2": a map over two joints
+  int grid = 41;        // points per joint of the map
+  std::string out_dir;  // the map's CSV goes there
+  int indent = -1;
+};
+void runSingularity(const SingularityCommandOptions& options,
+                    std::ostream& out);  // singularity_command.cpp
+
 // A modular assembly read and validated (assemble_command.cpp).
 struct ModularInput {
   modular::Catalogue catalogue;

@@ -3,6 +3,7 @@
 //   modyn compute MODEL --frame NAME --states FILE.json
 //   modyn ik MODEL --frame NAME --targets FILE.json [--timeout-ms T] [--seed S]
 //   modyn simulate MODEL --time T [--dt DT] --out FILE.csv
+//   modyn singularity MODEL --frame NAME (--q LIST | --states FILE) [--map J1,J2 --out DIR]
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
@@ -116,6 +117,28 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("--limit-damping-ratio", simulate.limit_damping_ratio,
                            "Damping ratio of the limit springs (default 0.2)");
 
+  SingularityCommandOptions singular;
+  bool singular_pretty = false;
+  CLI::App* singular_cmd = app.add_subcommand(
+      "singularity",
+      "Singular values, condition, manipulability and singularity type of a frame (docs/cli.md)");
+  addModelOptions(*singular_cmd, singular.model);
+  singular_cmd->add_option("--frame,-f", singular.frame, "Name of the frame")->required();
+  singular_cmd->add_option("--q", singular.q, "Configuration, comma-separated, model order");
+  singular_cmd->add_option("--states,-s", singular.states_path,
+                           "JSON states file, as modyn compute reads");
+  singular_cmd->add_option("--space", singular.space, "full (default), position or orientation");
+  singular_cmd->add_option("--length-scale", singular.length_scale,
+                           "m: the angular rows times this (default 1)");
+  singular_cmd->add_option("--tolerance", singular.tolerance,
+                           "A distance under this is singular (default 1e-6)");
+  singular_cmd->add_option("--map", singular.map,
+                           "J1,J2: the serial and parallel distance over a grid of two joints");
+  singular_cmd->add_option("--grid", singular.grid, "Map points per joint (default 41)");
+  singular_cmd->add_option("--out,-o", singular.out_dir,
+                           "Directory of the map (singularity_map.csv)");
+  singular_cmd->add_flag("--pretty", singular_pretty, "Indent the JSON output");
+
   AssembleOptions assemble;
   CLI::App* assemble_cmd = app.add_subcommand(
       "assemble",
@@ -144,6 +167,9 @@ int main(int argc, char** argv) {
       runIk(ik, out);
     } else if (assemble_cmd->parsed()) {
       runAssemble(assemble, out);
+    } else if (singular_cmd->parsed()) {
+      singular.indent = singular_pretty ? 2 : -1;
+      runSingularity(singular, out);
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
     } else {
