@@ -303,6 +303,43 @@ PYBIND11_MODULE(modyn, m) {
       "6 x P pose sensitivity [v; w] (world-aligned) to the components' parameters, columns "
       "named by Model.component_parameter_names");
 
+  // Singularity analysis (docs/user-guide.md, "Singularities").
+  m.def(
+      "singularity",
+      [](const Model& model, const std::string& frame, const VectorX& q, const std::string& space,
+         double length_scale, double tolerance) {
+        SingularityOptions o;
+        if (space == "full")
+          o.space = TaskSpace::Full;
+        else if (space == "position")
+          o.space = TaskSpace::Position;
+        else if (space == "orientation")
+          o.space = TaskSpace::Orientation;
+        else
+          throw ArgumentError("space must be 'full', 'position' or 'orientation', not '" + space +
+                              "'");
+        o.length_scale = length_scale;
+        o.tolerance = tolerance;
+        SingularityAnalyzer an(model, frame, o);
+        const SingularityReport r = an.analyze(q);
+        py::dict out;
+        out["type"] = std::string(toString(r.type));
+        out["singular_values"] = VectorX(r.sigma.head(r.count));
+        out["condition"] = r.condition;  // inf at a singularity
+        out["manipulability"] = r.manipulability;
+        out["serial_distance"] = r.serial_distance;
+        out["parallel_distance"] = r.parallel_distance;
+        out["generic_rank"] = an.genericRank();
+        out["columns"] = an.columns();
+        out["lost_directions"] = r.lost_directions;
+        out["null_motions"] = r.null_motions;
+        return out;
+      },
+      py::arg("model"), py::arg("frame"), py::arg("q"), py::arg("space") = "full",
+      py::arg("length_scale") = 1.0, py::arg("tolerance") = 1e-6,
+      "Singular values, condition number, manipulability, serial and parallel distance, type "
+      "('none', 'serial', 'parallel', 'both'), lost directions and null motions of a frame at q");
+
   // Numerical inverse kinematics (docs/ik.md).
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("success", &IkResult::success)

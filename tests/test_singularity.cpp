@@ -26,16 +26,16 @@
 namespace modyn {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+constexpr double kSingPi = std::numbers::pi;
 
 std::unique_ptr<Manipulator> singPlanar2r() {
   return loadYaml(test::sourcePath("tests/data/yaml/planar_2r.yaml"));
 }
-constexpr double kL1 = 0.7, kL2 = 0.4;
+constexpr double kSingL1 = 0.7, kSingL2 = 0.4;
 
 // Distance of x from the nearest multiple of pi.
 double singOffPi(double x) {
-  return std::abs(x - kPi * std::round(x / kPi));
+  return std::abs(x - kSingPi * std::round(x / kSingPi));
 }
 
 TEST(Singularity, Planar2rAgainstClosedForm) {
@@ -52,19 +52,20 @@ TEST(Singularity, Planar2rAgainstClosedForm) {
     const VectorX q = randomConfiguration(m, rng);
     const double s1 = std::sin(q(0)), c1 = std::cos(q(0));
     const double s12 = std::sin(q(0) + q(1)), c12 = std::cos(q(0) + q(1));
-    const double a = -kL1 * s1 - kL2 * s12, b = -kL2 * s12, c = kL1 * c1 + kL2 * c12, d = kL2 * c12;
+    const double a = -kSingL1 * s1 - kSingL2 * s12, b = -kSingL2 * s12,
+                 c = kSingL1 * c1 + kSingL2 * c12, d = kSingL2 * c12;
     // sigma^2 are the roots of x^2 - T x + D^2 (T = |J|_F^2, D = det J).
     const double T = a * a + b * b + c * c + d * d, D = a * d - b * c;
     const double root = std::sqrt(std::max(0.0, T * T - 4 * D * D));
     const double sig1 = std::sqrt(0.5 * (T + root)),
                  sig2 = std::sqrt(std::max(0.0, 0.5 * (T - root)));
-    EXPECT_NEAR(D, kL1 * kL2 * std::sin(q(1)), 1e-12);
+    EXPECT_NEAR(D, kSingL1 * kSingL2 * std::sin(q(1)), 1e-12);
     SingularityMeasures out;
     ASSERT_TRUE(an.measure(q, out));
     EXPECT_EQ(out.count, 2);
     EXPECT_NEAR(out.sigma(0), sig1, 1e-12);
     EXPECT_NEAR(out.sigma(1), sig2, 1e-9);
-    EXPECT_NEAR(out.manipulability, kL1 * kL2 * std::abs(std::sin(q(1))), 1e-12);
+    EXPECT_NEAR(out.manipulability, kSingL1 * kSingL2 * std::abs(std::sin(q(1))), 1e-12);
     EXPECT_NEAR(std::abs(out.serial_distance), sig2 / sig1, 1e-9);
     EXPECT_NEAR(out.condition, sig1 / sig2, 1e-6 * sig1 / sig2);
     EXPECT_NEAR(out.parallel_distance, 1.0, 0.0);
@@ -72,7 +73,7 @@ TEST(Singularity, Planar2rAgainstClosedForm) {
     const int s = (out.serial_distance > 0) == (std::sin(q(1)) > 0) ? 1 : -1;
     if (sign_product == 0) sign_product = s;
     EXPECT_EQ(s, sign_product);
-    EXPECT_NEAR(an.data().oMf[m.frameId("tip")].p.x(), kL1 * c1 + kL2 * c12, 1e-12);
+    EXPECT_NEAR(an.data().oMf[m.frameId("tip")].p.x(), kSingL1 * c1 + kSingL2 * c12, 1e-12);
   }
 }
 
@@ -80,7 +81,7 @@ TEST(Singularity, Planar2rLostDirectionAndNullMotion) {
   const auto robot = singPlanar2r();
   const Model& m = robot->model();
   SingularityAnalyzer an(m, "tip", {TaskSpace::Position});
-  for (const double q2 : {0.0, kPi}) {
+  for (const double q2 : {0.0, kSingPi}) {
     const double q1 = 0.6;
     VectorX q(2);
     q << q1, q2;
@@ -96,7 +97,7 @@ TEST(Singularity, Planar2rLostDirectionAndNullMotion) {
     radial.head<3>() << std::cos(q1), std::sin(q1), 0.0;
     EXPECT_NEAR(std::abs(r.lost_directions[0].dot(radial)), 1.0, 1e-12);
     // The end point stays: l2 w1 + (l1 +- l2) ... from the two columns along the tangent.
-    Eigen::Vector2d n(kL2, q2 == 0.0 ? -(kL1 + kL2) : kL1 - kL2);
+    Eigen::Vector2d n(kSingL2, q2 == 0.0 ? -(kSingL1 + kSingL2) : kSingL1 - kSingL2);
     n.normalize();
     EXPECT_NEAR(std::abs(r.null_motions[0].dot(n)), 1.0, 1e-12);
   }
@@ -120,7 +121,7 @@ TEST(Singularity, Planar2rFoundOnGrid) {
   hi << 3.3;
   const auto pts = findSingularitiesOnGrid(an, q0, {1}, lo, hi, {14});
   ASSERT_EQ(pts.size(), 3u);
-  const double expected[] = {-kPi, 0.0, kPi};
+  const double expected[] = {-kSingPi, 0.0, kSingPi};
   for (size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(pts[k].type, SingularityType::Serial);
     EXPECT_NEAR(pts[k].q(1), expected[k], 1e-9);

@@ -181,11 +181,48 @@ def errors():
     print("errors: checked")
 
 
+def singularities():
+    # modyn.singularity against numpy's SVD of modyn.frame_jacobian (a
+    # different code path: the analyzer's own SVD works in a task basis).
+    m = modyn.load(os.path.join(SHARED, "robots", "ur5.urdf")).model
+    d = modyn.Data(m)
+    q = np.array([0.3, -1.1, 1.4, -0.8, 1.1, 0.4])
+    J = modyn.frame_jacobian(m, d, q, "tool0")
+    s = modyn.singularity(m, "tool0", q)
+    sv = np.linalg.svd(J, compute_uv=False)
+    check(s["type"] == "none", f"ur5 generic: {s['type']}")
+    check(rel(s["singular_values"], sv) < 1e-10, f"singular values {s['singular_values']} vs {sv}")
+    check(abs(s["manipulability"] - abs(np.linalg.det(J))) < 1e-10, "manipulability = |det J|")
+    check(abs(abs(s["serial_distance"]) - sv[-1] / sv[0]) < 1e-10, "serial distance")
+    check(s["generic_rank"] == 6 and list(s["columns"]) == list(range(6)), "rank and columns")
+    # The elbow stretched (q3 = 0): one lost direction, one null motion.
+    q[2] = 0.0
+    s = modyn.singularity(m, "tool0", q, space="full", length_scale=1.0, tolerance=1e-6)
+    J = modyn.frame_jacobian(m, d, q, "tool0")
+    check(s["type"] == "serial", f"elbow: {s['type']}")
+    check(s["condition"] == float("inf"), "condition inf at a singularity")
+    check(len(s["lost_directions"]) == 1 and len(s["null_motions"]) == 1, "one lost direction")
+    check(np.linalg.norm(np.asarray(s["lost_directions"][0]) @ J) < 1e-9, "u^T J = 0")
+    check(np.linalg.norm(J @ np.asarray(s["null_motions"][0])) < 1e-9, "J n = 0")
+    # The flange's position alone is not singular there: the wrist moves it.
+    p = modyn.singularity(m, "tool0", q, space="position")
+    sv = np.linalg.svd(J[:3], compute_uv=False)
+    check(p["type"] == "none" and rel(p["singular_values"], sv) < 1e-10, f"position space: {p}")
+    delta = modyn.load(os.path.join(SOURCE, "models", "delta.yaml")).model
+    s = modyn.singularity(delta, "platform", np.full(3, 0.3))
+    check(s["type"] == "none" and abs(s["parallel_distance"]) > 0.01, f"delta home: {s}")
+    expect_raises(modyn.ArgumentError, "space must be", modyn.singularity, m, "tool0", q, "joint")
+    expect_raises(modyn.ArgumentError, "has no frame 'nose'", modyn.singularity, m, "nose", q)
+    expect_raises(modyn.ArgumentError, "q has 3 entries", modyn.singularity, m, "tool0", np.zeros(3))
+    print("singularities: checked")
+
+
 def main():
     reference_robots()
     jacobian_by_differences()
     inverse_kinematics()
     modular_and_loops()
+    singularities()
     errors()
     if failures:
         print(f"{len(failures)} failure(s)")
