@@ -241,7 +241,8 @@ SingularityReport SingularityAnalyzer::analyze(ConstVectorRef q) {
     const Eigen::JacobiSVD<MatrixX> svd(k_norm_, Eigen::ComputeFullV);
     const VectorX& sv = svd.singularValues();
     for (Eigen::Index k = 0; k < sv.size(); ++k)
-      if (sv(k) < tol * sv(0) || !(sv(0) > 0.0)) rep.null_motions.push_back(svd.matrixV().col(k));
+      if (sv(k) < tol * sv(0) || !(sv(0) > 0.0))
+        rep.null_motions.emplace_back(svd.matrixV().col(k));
   }
   return rep;
 }

@@ -130,8 +130,8 @@ struct SingularPoint {
   VectorX q;
   SingularityType type = SingularityType::None;
   double distance = 0;   // the serial or the parallel distance there (by type)
-  double parameter = 0;  // path: segment index + fraction; grid: along its edge (0..1)
-  int segment = 0;       // path: first configuration of the segment; grid: edge index
+  double parameter = 0;  // along the path (grid: its line): segment index + fraction
+  int segment = 0;       // path: first configuration of the segment; grid: line number
   SingularityReport report;
 };
 
@@ -145,7 +145,9 @@ std::vector<SingularPoint> findSingularitiesAlongPath(SingularityAnalyzer& analy
                                                       const std::vector<VectorX>& path);
 // A grid over the q entries `joints` (each of a one-coordinate joint) from
 // lower to upper with counts points each (>= 2), the other entries at q0;
-// each grid edge searched as a path segment. Points sorted by edge.
+// every grid line (along each joint in turn) searched as a path. A grid step
+// holding two sign changes of a distance sees neither: the grid must be finer
+// than the singular set's features. Points in line order, each once.
 std::vector<SingularPoint> findSingularitiesOnGrid(SingularityAnalyzer& analyzer, ConstVectorRef q0,
                                                    const std::vector<int>& joints,
                                                    const VectorX& lower, const VectorX& upper,
