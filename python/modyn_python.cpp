@@ -340,6 +340,69 @@ PYBIND11_MODULE(modyn, m) {
       "Singular values, condition number, manipulability, serial and parallel distance, type "
       "('none', 'serial', 'parallel', 'both'), lost directions and null motions of a frame at q");
 
+  // Workspace analysis (docs/user-guide.md, "Workspaces").
+  m.def(
+      "workspace",
+      [](const Model& model, const std::string& frame, long long samples, int resolution,
+         unsigned long long seed, int threads) {
+        if (samples <= 0) throw ArgumentError("workspace: samples must be positive");
+        WorkspaceOptions o;
+        o.samples = static_cast<std::size_t>(samples);
+        o.resolution = resolution;
+        o.seed = seed;
+        o.threads = threads;
+        WorkspaceResult r;
+        {
+          py::gil_scoped_release release;
+          r = sampleWorkspace(model, frame, o);
+        }
+        py::dict out;
+        out["dimension"] = r.dimension;
+        out["volume"] = r.volume;
+        out["area"] = r.area;
+        out["uncertainty"] = r.uncertainty;
+        out["measure_coarse"] = r.measure_coarse;
+        out["measure_fine"] = r.measure_fine;
+        out["bounding_box_min"] = r.bounding_box_min;
+        out["bounding_box_max"] = r.bounding_box_max;
+        out["samples"] = r.samples;
+        out["reached"] = r.reached;
+        out["closure_failures"] = r.closure_failures;
+        out["limit_violations"] = r.limit_violations;
+        out["threads"] = r.threads;
+        out["seconds"] = r.seconds;
+        py::dict mstat;
+        mstat["cells"] = r.manipulability.count;
+        mstat["min"] = r.manipulability.min;
+        mstat["max"] = r.manipulability.max;
+        mstat["mean"] = r.manipulability.mean;
+        mstat["median"] = r.manipulability.median;
+        out["manipulability"] = mstat;
+        out["warnings"] = r.warnings;
+        // The reached cells' centres (k x 3) and their sample counts.
+        std::vector<Vector3> centres;
+        std::vector<double> counts;
+        const VoxelGrid& g = r.grid;
+        for (int k = 0; k < g.nz; ++k)
+          for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i)
+              if (!g.count.empty() && g.reached(i, j, k)) {
+                centres.push_back(g.center(i, j, k));
+                counts.push_back(g.count[g.index(i, j, k)]);
+              }
+        Eigen::MatrixX3d cells(static_cast<Eigen::Index>(centres.size()), 3);
+        for (std::size_t c = 0; c < centres.size(); ++c)
+          cells.row(static_cast<Eigen::Index>(c)) = centres[c];
+        out["cells"] = cells;
+        out["cell_counts"] = counts;
+        out["cell_size"] = g.cell;
+        return out;
+      },
+      py::arg("model"), py::arg("frame"), py::arg("samples") = 1000000, py::arg("resolution") = 64,
+      py::arg("seed") = 1, py::arg("threads") = 0,
+      "Reachable workspace of a frame's position by joint-space sampling: volume (or area), "
+      "bounding box, reached cells, manipulability statistics");
+
   // Numerical inverse kinematics (docs/ik.md).
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("success", &IkResult::success)

@@ -74,6 +74,36 @@ TEST(Workspace, TwoRArmAreaIsTheAnnulus) {
                              static_cast<int>(centre_local.y()), 0));
 }
 
+TEST(Workspace, TwoRArmCellsCarryTheClosedFormManipulability) {
+  // The tip's position Jacobian has |det| = l1 l2 |sin q2|, and at radius r
+  // cos q2 = (r^2 - l1^2 - l2^2) / (2 l1 l2): the manipulability at a cell's
+  // centre, up to its change across the cell (|dm/dr| < 0.45 m for
+  // 0.3 <= r <= 0.7, over a half diagonal of 0.018 m).
+  const Model& model = loadTwoR();
+  WorkspaceOptions o;
+  o.samples = 200'000;
+  const WorkspaceResult r = sampleWorkspace(model, "tip", o);
+  ASSERT_EQ(r.cell_manipulability.size(), r.grid.count.size());
+  int checked = 0;
+  for (int j = 0; j < r.grid.ny; ++j)
+    for (int i = 0; i < r.grid.nx; ++i) {
+      const double radius = r.grid.center(i, j, 0).norm();
+      const double value = r.cell_manipulability[r.grid.index(i, j, 0)];
+      if (!r.grid.reached(i, j, 0)) {
+        EXPECT_TRUE(std::isnan(value));
+        continue;
+      }
+      if (radius < 0.3 || radius > 0.7) continue;
+      const double c2 = (radius * radius - 0.25 - 0.09) / 0.3;
+      EXPECT_NEAR(value, 0.15 * std::sqrt(1.0 - c2 * c2), 0.45 * 0.018) << "cell at r = " << radius;
+      ++checked;
+    }
+  EXPECT_GT(checked, 1000);
+  EXPECT_NEAR(r.manipulability.max, 0.15, 1e-3);  // where q2 = pi/2
+  EXPECT_LT(r.manipulability.min, 0.01);          // near the boundary circles
+  EXPECT_GT(r.manipulability.count, 10'000u);
+}
+
 TEST(Workspace, TwoRArmAreaConvergesAsTheResolutionDoubles) {
   const Model& model = loadTwoR();
   double last = std::numeric_limits<double>::infinity();

@@ -217,12 +217,32 @@ def singularities():
     print("singularities: checked")
 
 
+def workspaces():
+    # modyn.workspace on the 2R arm of tests/data/yaml/workspace_2r.yaml: its
+    # tip reaches the annulus 0.2 <= r <= 0.8 (area 0.6 pi); the cells lie in
+    # it and the same seed gives the same cells on one and two threads.
+    m = modyn.load(os.path.join(SOURCE, "tests", "data", "yaml", "workspace_2r.yaml")).model
+    w = modyn.workspace(m, "tip", samples=200000, resolution=64, threads=1)
+    check(w["dimension"] == 2 and abs(w["area"] - 0.6 * np.pi) < 0.01 * 0.6 * np.pi, f"2R area: {w['area']}")
+    r = np.linalg.norm(np.asarray(w["cells"]), axis=1)
+    h = w["cell_size"]
+    check(r.min() > 0.2 - h and r.max() < 0.8 + h, f"cells within the annulus: {r.min()}, {r.max()}")
+    check(abs(w["manipulability"]["max"] - 0.15) < 1e-3, f"manipulability max l1 l2: {w['manipulability']}")
+    w2 = modyn.workspace(m, "tip", samples=200000, resolution=64, threads=2)
+    check(np.array_equal(np.asarray(w["cells"]), np.asarray(w2["cells"])) and w["area"] == w2["area"],
+          "same cells on 1 and 2 threads")
+    expect_raises(modyn.ArgumentError, "samples must be positive", modyn.workspace, m, "tip", 0)
+    expect_raises(modyn.ArgumentError, "no joint moves frame 'base'", modyn.workspace, m, "base")
+    print("workspaces: checked")
+
+
 def main():
     reference_robots()
     jacobian_by_differences()
     inverse_kinematics()
     modular_and_loops()
     singularities()
+    workspaces()
     errors()
     if failures:
         print(f"{len(failures)} failure(s)")

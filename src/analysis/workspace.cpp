@@ -8,6 +8,7 @@
 
 #include "analysis/parallel_chunks.hpp"
 #include "analysis/workspace_sampler.hpp"
+#include "modyn/algorithms/configuration.hpp"
 #include "modyn/algorithms/kinematics.hpp"
 #include "modyn/errors.hpp"
 
@@ -232,6 +233,52 @@ struct Expansion {
   }
 };
 
+// The manipulability of each fine cell's configuration: per coarse cell the
+// largest, and the statistics over the fine cells.
+void measureCells(const Model& model, int frame, const WorkspaceOptions& options, int threads,
+                  const std::vector<SampledCoordinate>& coords, const VoxelGrid& fine,
+                  const std::vector<std::int32_t>& slot, const std::vector<double>& config,
+                  WorkspaceResult& r) {
+  const std::size_t nc = coords.size(), slots = config.size() / nc;
+  std::vector<double> value(slots, std::numeric_limits<double>::quiet_NaN());
+  std::vector<SingularityAnalyzer> an;
+  for (int t = 0; t < threads; ++t) an.emplace_back(model, frame, options.singularity);
+  std::vector<VectorX> q(static_cast<std::size_t>(threads), neutralConfiguration(model));
+  auto work = [&](std::size_t chunk, int w) {
+    SingularityMeasures m;
+    VectorX& x = q[static_cast<std::size_t>(w)];
+    for (std::size_t k = chunk * kChunk; k < std::min(slots, (chunk + 1) * kChunk); ++k) {
+      for (std::size_t c = 0; c < nc; ++c) x(coords[c].q) = config[k * nc + c];
+      if (an[static_cast<std::size_t>(w)].measure(x, m)) value[k] = m.manipulability;
+    }
+  };
+  detail::runChunks((slots + kChunk - 1) / kChunk, threads, work, {});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.cell_manipulability.assign(r.grid.count.size(), nan);
+  std::vector<double> measured;
+  for (int k = 0; k < fine.nz; ++k)
+    for (int j = 0; j < fine.ny; ++j)
+      for (int i = 0; i < fine.nx; ++i) {
+        const std::int32_t s = slot[fine.index(i, j, k)];
+        if (s < 0 || !std::isfinite(value[static_cast<std::size_t>(s)])) continue;
+        const double v = value[static_cast<std::size_t>(s)];
+        measured.push_back(v);
+        double& cell =
+            r.cell_manipulability[r.grid.index(i / 2, j / 2, r.dimension == 2 ? 0 : k / 2)];
+        cell = std::isfinite(cell) ? std::max(cell, v) : v;
+      }
+  SampleStatistics& st = r.manipulability;
+  st.count = measured.size();
+  if (measured.empty()) return;
+  double sum = 0.0;
+  for (double v : measured) sum += v;
+  st.mean = sum / static_cast<double>(measured.size());
+  std::sort(measured.begin(), measured.end());
+  st.min = measured.front();
+  st.max = measured.back();
+  st.median = measured[measured.size() / 2];
+}
+
 }  // namespace
 
 WorkspaceResult sampleWorkspace(const Model& model, const std::string& frame,
@@ -355,6 +402,8 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
   r.bounding_box_min = lo;
   r.bounding_box_max = hi;
   r.grid = coarseGrid(fine, r.dimension);
+  if (options.manipulability)
+    measureCells(model, frame, options, threads, coords, fine, slot, config, r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (r.dimension < 2) return r;
   r.measure_coarse = cellMeasure(r.grid, r.dimension);

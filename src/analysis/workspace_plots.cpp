@@ -61,6 +61,12 @@ void writeBoth(const plot::Figure& f, const std::filesystem::path& stem,
 
 }  // namespace
 
+CellValues cellManipulability(const WorkspaceResult& result) {
+  if (result.cell_manipulability.size() != result.grid.count.size())
+    throw Error("workspace pictures: the workspace was sampled without its manipulability");
+  return {result.cell_manipulability, "manipulability", ""};
+}
+
 CellValues sampleDensity(const WorkspaceResult& result) {
   CellValues c;
   c.values.resize(result.grid.count.size());

@@ -59,6 +59,9 @@ void runWorkspace(const WorkspaceCommandOptions& options, std::ostream& out) {
   j["bounding_box"] = {{"min", vec3(r.bounding_box_min)}, {"max", vec3(r.bounding_box_max)}};
   j["reached_cells"] = r.reached == 0 ? 0 : r.grid.reachedCells();
   j["boundary_cells"] = r.reached == 0 ? 0 : r.grid.boundaryCells();
+  const SampleStatistics& m = r.manipulability;
+  j["manipulability"] = {
+      {"cells", m.count}, {"min", m.min}, {"max", m.max}, {"mean", m.mean}, {"median", m.median}};
   j["seed"] = options.seed;
   j["threads"] = r.threads;
   j["seconds"] = r.seconds;
@@ -70,7 +73,7 @@ void runWorkspace(const WorkspaceCommandOptions& options, std::ostream& out) {
     std::filesystem::create_directories(options.out_dir, ec);
     if (ec)
       throw InputError("--out: cannot create directory '" + options.out_dir + "': " + ec.message());
-    j["files"] = writeWorkspacePictures(model, r, sampleDensity(r), options.out_dir);
+    j["files"] = writeWorkspacePictures(model, r, cellManipulability(r), options.out_dir);
   }
   out << j.dump(options.indent) << "\n";
 }

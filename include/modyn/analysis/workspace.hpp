@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "modyn/analysis/singularity.hpp"
 #include "modyn/analysis/voxel_grid.hpp"
 #include "modyn/compile/model.hpp"
 
@@ -35,6 +36,11 @@ struct WorkspaceOptions {
   int resolution = 64;              // cells along the bounding box's longest side (M)
   std::uint64_t seed = 1;
   int threads = 0;  // 0: every core (std::thread::hardware_concurrency)
+  // The manipulability of one configuration per fine cell (the first that
+  // reached it), for the cells' colours and statistics; the measure's task
+  // space (default: the frame's position, as the workspace is) and length scale.
+  bool manipulability = true;
+  SingularityOptions singularity{TaskSpace::Position, 1.0, 1e-6};
   // Called from the calling thread about ten times a second while the samples
   // run, with the samples done and the total (for a progress bar).
   std::function<void(std::size_t done, std::size_t total)> progress;
@@ -74,6 +80,11 @@ struct WorkspaceResult {
   // bounding box), each with the count of the samples and expansion
   // configurations in it.
   VoxelGrid grid;
+  // Per cell of `grid`: the largest manipulability of its fine cells'
+  // configurations (NaN where no cell was reached or measured), and its
+  // statistics over the fine cells (manipulability option).
+  std::vector<double> cell_manipulability;
+  SampleStatistics manipulability;
 };
 
 // Samples the reachable positions of `frame`'s origin. Throws ArgumentError

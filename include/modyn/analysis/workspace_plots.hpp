@@ -25,6 +25,8 @@ struct CellValues {
 std::vector<std::string> writeWorkspacePictures(const Model& model, const WorkspaceResult& result,
                                                 const CellValues& colour, const std::string& dir);
 
+// The largest manipulability in each cell (result.cell_manipulability).
+CellValues cellManipulability(const WorkspaceResult& result);
 // The samples in each cell (result.grid.count), as a colouring.
 CellValues sampleDensity(const WorkspaceResult& result);
 
