@@ -10,6 +10,8 @@
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/analysis/singularity.hpp"
 #include "modyn/errors.hpp"
+#include "modyn/io/plot.hpp"
+#include "modyn/joint/joint_type.hpp"
 #include "states_file.hpp"
 
 namespace modyn::cli {
@@ -191,11 +193,24 @@ void runSingularity(const SingularityCommandOptions& o, std::ostream& out) {
     f << "j1,j2,serial_distance,parallel_distance,closes\n";
     SingularityMeasures m;
     VectorX q = q0;
+    // The picture: one cell per grid point, coloured by the serial distance
+    // (empty where the loops do not close), the singular points marked.
+    plot::Image image;
+    image.nx = image.ny = o.grid;
+    const double dx = (hi(0) - lo(0)) / (o.grid - 1), dy = (hi(1) - lo(1)) / (o.grid - 1);
+    image.x0 = lo(0) - dx / 2;
+    image.x1 = hi(0) + dx / 2;
+    image.y0 = lo(1) - dy / 2;
+    image.y1 = hi(1) + dy / 2;
+    image.values.assign(static_cast<size_t>(o.grid) * static_cast<size_t>(o.grid), plot::kAuto);
     for (int a = 0; a < o.grid; ++a)
       for (int b = 0; b < o.grid; ++b) {
         q(idx[0]) = lo(0) + (hi(0) - lo(0)) * a / (o.grid - 1);
         q(idx[1]) = lo(1) + (hi(1) - lo(1)) * b / (o.grid - 1);
         const bool closes = an.measure(q, m);
+        if (closes)
+          image.values[static_cast<size_t>(b) * static_cast<size_t>(o.grid) +
+                       static_cast<size_t>(a)] = m.serial_distance;
         f << q(idx[0]) << ',' << q(idx[1]) << ',' << (closes ? m.serial_distance : 0.0) << ','
           << (closes ? m.parallel_distance : 0.0) << ',' << (closes ? 1 : 0) << '\n';
       }
@@ -218,6 +233,31 @@ void runSingularity(const SingularityCommandOptions& o, std::ostream& out) {
       pj.push_back(s);
     }
     mj["singular_points"] = pj;
+    plot::Figure fig;
+    fig.title = "Singularity map of '" + o.frame + "' (" + model.name + ")";
+    auto unit = [&](int k) {
+      return isRevolute(
+                 model
+                     .joint_type[static_cast<size_t>(model.jointId(names[static_cast<size_t>(k)]))])
+                 ? "rad"
+                 : "m";
+    };
+    fig.x = {names[0], unit(0), plot::kAuto, plot::kAuto};
+    fig.y = {names[1], unit(1), plot::kAuto, plot::kAuto};
+    fig.color = {an.signedSerialDistance() ? "serial distance (signed) sigma_r / sigma_1"
+                                           : "serial distance sigma_r / sigma_1",
+                 "", plot::kAuto, plot::kAuto};
+    fig.images.push_back(image);
+    for (const SingularPoint& p : pts)
+      fig.markers.push_back({p.q(idx[0]), p.q(idx[1]), toString(p.type)});
+    ojson files = ojson::array();
+    for (const char* ext : {".svg", ".png"}) {
+      const std::string path =
+          (std::filesystem::path(o.out_dir) / "singularity_map").string() + ext;
+      plot::write(fig, path);
+      files.push_back(path);
+    }
+    mj["files"] = files;
     j["map"] = mj;
   }
   out << j.dump(o.indent, ' ', false, ojson::error_handler_t::replace) << "\n";

@@ -20,6 +20,7 @@ import json
 import math
 import os
 import sys
+import xml.etree.ElementTree as ET
 
 from clitest import Failure, check, run_modyn
 
@@ -104,6 +105,18 @@ def case_2r():
     for p in pts:
         off = abs(p["j2"] - math.pi * round(p["j2"] / math.pi))
         check(off < 1e-9 and p["type"] == "serial", f"point {p}")
+    # The picture: the grid as cells coloured by the serial distance, with
+    # its axes (the joints, rad), the colour bar and a marker per point.
+    names = sorted(os.path.basename(f) for f in mp["files"])
+    check(names == ["singularity_map.png", "singularity_map.svg"], f"files {names}")
+    svg = ET.parse(os.path.join(out_dir, "singularity_map.svg")).getroot()
+    texts = [t.text for t in svg.iter() if t.tag.endswith("text")]
+    for label in ("j1 [rad]", "j2 [rad]"):
+        check(label in texts, f"'{label}' in the SVG's texts {texts[:12]}")
+    check(any(t and t.startswith("serial distance") for t in texts), "the colour bar's label")
+    check(texts.count("serial") >= len(pts), f"{texts.count('serial')} markers labelled for {len(pts)} points")
+    with open(os.path.join(out_dir, "singularity_map.png"), "rb") as f:
+        check(f.read(8) == b"\x89PNG\r\n\x1a\n", "a PNG file")
 
 
 def case_delta():
