@@ -161,6 +161,7 @@ std::vector<Matrix3> orientationCone(const Matrix3& centre, double half_angle, i
     throw ArgumentError("orientation cone: the half angle must be in [0, pi] rad");
   if (count < 1) throw ArgumentError("orientation cone: at least one orientation");
   std::vector<Matrix3> out;
+  out.reserve(static_cast<std::size_t>(count));
   out.push_back(centre);
   // A Fibonacci spiral over the spherical cap: even in area.
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
@@ -169,7 +170,7 @@ std::vector<Matrix3> orientationCone(const Matrix3& centre, double half_angle, i
     const double tilt = std::acos(std::clamp(cos_t, -1.0, 1.0));
     const double az = golden * i;
     const Vector3 axis(-std::sin(az), std::cos(az), 0.0);  // normal to z, in centre's axes
-    out.push_back(centre * Eigen::AngleAxisd(tilt, axis).toRotationMatrix());
+    out.emplace_back(centre * Eigen::AngleAxisd(tilt, axis).toRotationMatrix());
   }
   return out;
 }
@@ -214,6 +215,7 @@ PoseWorkspaceResult poseWorkspace(const Model& model, int frame, const PoseWorks
   const int threads = detail::threadCount(o.threads, 1u << 20);
   r.threads = threads;
   std::vector<SampleEvaluator> eval;
+  eval.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) eval.emplace_back(model, frame, coords);
   // Starting points: the neutral configuration and random ones.
   std::vector<std::vector<double>> seeds;

@@ -38,14 +38,31 @@ constexpr int kMargin = 2;
 // axes), the normal last. Sets dimension (the count of principal extents
 // above 1e-9 of the largest).
 Matrix3 gridAxes(const std::vector<Vector3>& p, const std::vector<SampleStatus>& status,
-                 std::size_t reached, int& dimension) {
+                 std::size_t reached, int& dimension, int threads) {
+  // Sums per chunk, added in chunk order: the same whatever the thread count.
+  const std::size_t chunks = (p.size() + kChunk - 1) / kChunk;
+  std::vector<Vector3> sums(chunks, Vector3::Zero());
+  std::vector<Matrix3> squares(chunks, Matrix3::Zero());
+  detail::runChunks(chunks, threads,
+                    [&](std::size_t c, int) {
+                      for (std::size_t i = c * kChunk; i < std::min(p.size(), (c + 1) * kChunk);
+                           ++i)
+                        if (status[i] == SampleStatus::Reached) sums[c] += p[i];
+                    },
+                    {});
   Vector3 mean = Vector3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (status[i] == SampleStatus::Reached) mean += p[i];
+  for (const Vector3& v : sums) mean += v;
   mean /= static_cast<double>(reached);
+  detail::runChunks(chunks, threads,
+                    [&](std::size_t c, int) {
+                      for (std::size_t i = c * kChunk; i < std::min(p.size(), (c + 1) * kChunk);
+                           ++i)
+                        if (status[i] == SampleStatus::Reached)
+                          squares[c] += (p[i] - mean) * (p[i] - mean).transpose();
+                    },
+                    {});
   Matrix3 cov = Matrix3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (status[i] == SampleStatus::Reached) cov += (p[i] - mean) * (p[i] - mean).transpose();
+  for (const Matrix3& m : squares) cov += m;
   const Eigen::SelfAdjointEigenSolver<Matrix3> eig(cov / static_cast<double>(reached));
   const Vector3 ext = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();  // ascending
   const double tol = 1e-9 * std::max(ext(2), 1e-300);
@@ -158,8 +175,9 @@ struct Expansion {
     while (!frontier.empty() && rounds < kMaxRounds) {
       ++rounds;
       const std::size_t nf = frontier.size();
-      tried.assign(nf * kTries * nc, 0.0);
-      if (loops) tried_tree.assign(nf * kTries * nt, 0.0);
+      // Written before they are read (only the tries that reached are).
+      tried.resize(nf * kTries * nc);
+      if (loops) tried_tree.resize(nf * kTries * nt);
       hits.assign(nf * kTries, Hit{});
       auto work = [&](std::size_t chunk, int worker) {
         SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
@@ -242,6 +260,7 @@ void measureCells(const Model& model, int frame, const WorkspaceOptions& options
   const std::size_t nc = coords.size(), slots = config.size() / nc;
   std::vector<double> value(slots, std::numeric_limits<double>::quiet_NaN());
   std::vector<SingularityAnalyzer> an;
+  an.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) an.emplace_back(model, frame, options.singularity);
   std::vector<VectorX> q(static_cast<std::size_t>(threads), neutralConfiguration(model));
   auto work = [&](std::size_t chunk, int w) {
@@ -353,15 +372,24 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }
-  const Matrix3 axes = gridAxes(position, status, r.reached, r.dimension);
+  const Matrix3 axes = gridAxes(position, status, r.reached, r.dimension, threads);
   VoxelGrid fine = fineGrid(position, status, axes, r.dimension, options.resolution);
-  // Each reached cell keeps the configuration of its first sample.
+  // Each sample's cell, on every thread; then, in sample order, the counts,
+  // and each reached cell keeps the configuration of its first sample.
+  std::vector<std::ptrdiff_t> cell_of(n);
+  detail::runChunks(chunks, threads,
+                    [&](std::size_t c, int) {
+                      for (std::size_t s = c * kChunk; s < std::min(n, (c + 1) * kChunk); ++s)
+                        cell_of[s] =
+                            status[s] == SampleStatus::Reached ? fine.cellOf(position[s]) : -1;
+                    },
+                    {});
   std::vector<std::int32_t> slot(fine.count.size(), -1);
   std::vector<double> config;
+  config.reserve(std::min(n, fine.count.size()) * nc);
   for (std::size_t s = 0; s < n; ++s) {
-    if (status[s] != SampleStatus::Reached) continue;
-    const std::ptrdiff_t c = fine.cellOf(position[s]);
-    if (c < 0) continue;  // not in a grid made around these positions: rounding at most
+    const std::ptrdiff_t c = cell_of[s];
+    if (c < 0) continue;  // not reached, or (rounding) outside the grid made around them
     ++fine.count[static_cast<std::size_t>(c)];
     if (slot[static_cast<std::size_t>(c)] >= 0) continue;
     slot[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(config.size() / nc);
