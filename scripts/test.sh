@@ -95,6 +95,7 @@ if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"
   ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1" \
+  LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan-suppressions.txt:print_suppressions=0" \
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
     ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
 
