@@ -94,8 +94,10 @@ double threeRrrReferenceArea(double h, double& least_det_ratio) {
 
 TEST(PoseWorkspace, ThreeRrrConstantOrientationAreaIsTheClosedForm) {
   double least_det = 0.0;
-  const double fine = threeRrrReferenceArea(0.0005, least_det);
-  const double finer = threeRrrReferenceArea(0.00025, least_det);
+  // (1 mm and 0.5 mm cells: 1.8 million closed-form solves, seconds under
+  // the sanitizers.)
+  const double fine = threeRrrReferenceArea(0.001, least_det);
+  const double finer = threeRrrReferenceArea(0.0005, least_det);
   // The reference itself: converged to well under the 1 % asked of modyn,
   // and no singular configuration inside (the determinant keeps its sign).
   ASSERT_NEAR(fine, finer, 1e-3 * finer);
