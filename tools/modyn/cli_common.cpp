@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -91,6 +92,34 @@ void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream&
     }
     out << line << "\n";
   }
+}
+
+VectorX parseNumberList(const std::string& text, int size, const std::string& what) {
+  VectorX x(size);
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    if (n >= size) {  // one entry too many: counted, so that n != size below
+      ++n;
+      break;
+    }
+    try {
+      size_t used = 0;
+      x(n) = std::stod(item, &used);
+      if (item.find_first_not_of(" \t", used) != std::string::npos)
+        throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(what + ": '" + item + "' is not a number");
+    }
+    if (!std::isfinite(x(n)))
+      throw InputError(what + ": entry " + std::to_string(n) + " is not finite");
+    ++n;
+  }
+  if (n != size)
+    throw InputError(what + " needs " + std::to_string(size) +
+                     " comma-separated numbers (model order)");
+  return x;
 }
 
 }  // namespace modyn::cli

@@ -42,5 +42,8 @@ std::string readFile(const std::string& path, const std::string& what);
 void printTable(const std::vector<std::vector<std::string>>& rows, std::ostream& out);
 // A number for a table or a message: 6 significant digits.
 std::string num(double x);
+// `size` comma-separated finite numbers (a --q0, --v0 or --q option, model
+// order); throws InputError naming `what`.
+VectorX parseNumberList(const std::string& text, int size, const std::string& what);
 
 }  // namespace modyn::cli

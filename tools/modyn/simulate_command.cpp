@@ -26,31 +26,6 @@ constexpr double kDriftWarning = 1e-3;
 // model cannot gain energy, so this is the integration diverging.
 constexpr double kBlowUp = 1e3;
 
-VectorX parseVector(const std::string& text, int size, const std::string& what) {
-  VectorX x(size);
-  std::stringstream ss(text);
-  std::string item;
-  int n = 0;
-  while (std::getline(ss, item, ',')) {
-    if (n >= size) break;
-    try {
-      size_t used = 0;
-      x(n) = std::stod(item, &used);
-      if (item.find_first_not_of(" \t", used) != std::string::npos)
-        throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError(what + ": '" + item + "' is not a number");
-    }
-    if (!std::isfinite(x(n)))
-      throw InputError(what + ": entry " + std::to_string(n) + " is not finite");
-    ++n;
-  }
-  if (n != size || std::getline(ss, item, ','))
-    throw InputError(what + " needs " + std::to_string(size) +
-                     " comma-separated numbers (model order)");
-  return x;
-}
-
 // Number of steps covering [0, time] with steps of dt, the last one shorter
 // when dt does not divide time (a ratio within rounding of an integer counts
 // as dividing it).
@@ -149,8 +124,8 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
 
   auto robot = loadForCli(o.model);
   const Model& m = robot->model();
-  const VectorX q0 = o.q0.empty() ? neutralConfiguration(m) : parseVector(o.q0, m.nq, "--q0");
-  const VectorX v0 = o.v0.empty() ? VectorX::Zero(m.nv) : parseVector(o.v0, m.nv, "--v0");
+  const VectorX q0 = o.q0.empty() ? neutralConfiguration(m) : parseNumberList(o.q0, m.nq, "--q0");
+  const VectorX v0 = o.v0.empty() ? VectorX::Zero(m.nv) : parseNumberList(o.v0, m.nv, "--v0");
 
   Simulator sim(m, integrator, o.dt, options);
   try {

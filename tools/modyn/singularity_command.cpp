@@ -38,34 +38,6 @@ TaskSpace parseSpace(const std::string& s) {
   throw InputError("--space must be full, position or orientation, not '" + s + "'");
 }
 
-VectorX parseList(const std::string& text, int size, const std::string& what) {
-  VectorX x(size);
-  std::stringstream ss(text);
-  std::string item;
-  int n = 0;
-  while (std::getline(ss, item, ',')) {
-    if (n >= size) {
-      ++n;
-      break;
-    }
-    try {
-      size_t used = 0;
-      x(n) = std::stod(item, &used);
-      if (item.find_first_not_of(" \t", used) != std::string::npos)
-        throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError(what + ": '" + item + "' is not a number");
-    }
-    if (!std::isfinite(x(n)))
-      throw InputError(what + ": entry " + std::to_string(n) + " is not finite");
-    ++n;
-  }
-  if (n != size)
-    throw InputError(what + " needs " + std::to_string(size) +
-                     " comma-separated numbers (model order)");
-  return x;
-}
-
 // q in the joint_names order (joint by joint as v; in model order when the
 // model has quaternions, whose q and v differ).
 VectorX qOut(const Model& m, const JointOrder& order, const VectorX& q) {
@@ -132,7 +104,7 @@ void runSingularity(const SingularityCommandOptions& o, std::ostream& out) {
     order = file.order;
     for (State& s : file.states) states.push_back(std::move(s.q));
   } else if (!o.q.empty()) {
-    states.push_back(parseList(o.q, model.nq, "--q"));
+    states.push_back(parseNumberList(o.q, model.nq, "--q"));
   }
 
   ojson j = ojson::object();
