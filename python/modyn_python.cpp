@@ -371,6 +371,12 @@ PYBIND11_MODULE(modyn, m) {
         out["limit_violations"] = r.limit_violations;
         out["threads"] = r.threads;
         out["seconds"] = r.seconds;
+        py::dict phases;
+        phases["sampling"] = r.phase_seconds.sampling;
+        phases["binning"] = r.phase_seconds.binning;
+        phases["expansion"] = r.phase_seconds.expansion;
+        phases["manipulability"] = r.phase_seconds.manipulability;
+        out["phase_seconds"] = phases;
         py::dict mstat;
         mstat["cells"] = r.manipulability.count;
         mstat["min"] = r.manipulability.min;

@@ -139,6 +139,15 @@ TEST(Workspace, SameSeedSameResultOnOneAndTwoThreads) {
   EXPECT_EQ(a.grid.count, b.grid.count);
   EXPECT_EQ(a.bounding_box_min, b.bounding_box_min);
   EXPECT_EQ(a.bounding_box_max, b.bounding_box_max);
+  // The phases' wall times are each part of the whole.
+  for (const WorkspaceResult* w : {&a, &b}) {
+    const WorkspaceResult::PhaseSeconds& ph = w->phase_seconds;
+    EXPECT_GT(ph.sampling, 0.0);
+    EXPECT_GT(ph.manipulability, 0.0);
+    EXPECT_GE(ph.binning, 0.0);
+    EXPECT_GE(ph.expansion, 0.0);
+    EXPECT_LE(ph.sampling + ph.binning + ph.expansion + ph.manipulability, w->seconds);
+  }
   o.seed = 2;  // and another seed gives other samples
   const WorkspaceResult c = sampleWorkspace(model, "tip", o);
   EXPECT_NE(a.grid.count, c.grid.count);

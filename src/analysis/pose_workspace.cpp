@@ -198,6 +198,7 @@ PoseWorkspaceResult poseWorkspace(const Model& model, int frame, const PoseWorks
   wo.resolution = o.resolution;
   wo.seed = o.seed;
   wo.threads = o.threads;
+  wo.manipulability = false;  // the cells are what is needed, not their dexterity
   const WorkspaceResult positions = sampleWorkspace(model, frame, wo);
   PoseWorkspaceResult r;
   r.dimension = positions.dimension;

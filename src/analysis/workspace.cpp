@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/large_pages.hpp"
 #include "analysis/parallel_chunks.hpp"
 #include "analysis/workspace_sampler.hpp"
 #include "modyn/algorithms/configuration.hpp"
@@ -16,6 +17,7 @@ namespace modyn {
 
 namespace {
 
+using detail::LargeVector;
 using detail::SampledCoordinate;
 using detail::SampleEvaluator;
 using detail::SampleStatus;
@@ -37,17 +39,21 @@ constexpr int kMargin = 2;
 // plane's axes (a world plane's when the plane is one, else the principal
 // axes), the normal last. Sets dimension (the count of principal extents
 // above 1e-9 of the largest).
-Matrix3 gridAxes(const std::vector<Vector3>& p, const std::vector<SampleStatus>& status,
+Matrix3 gridAxes(const LargeVector<Vector3>& p, const LargeVector<SampleStatus>& status,
                  std::size_t reached, int& dimension, int threads) {
   // Sums per chunk, added in chunk order: the same whatever the thread count.
+  // (Each summed in a local and stored once: neighbouring chunks' sums share
+  // cache lines, which two threads adding into them would pass back and forth.)
   const std::size_t chunks = (p.size() + kChunk - 1) / kChunk;
   std::vector<Vector3> sums(chunks, Vector3::Zero());
   std::vector<Matrix3> squares(chunks, Matrix3::Zero());
   detail::runChunks(chunks, threads,
                     [&](std::size_t c, int) {
+                      Vector3 sum = Vector3::Zero();
                       for (std::size_t i = c * kChunk; i < std::min(p.size(), (c + 1) * kChunk);
                            ++i)
-                        if (status[i] == SampleStatus::Reached) sums[c] += p[i];
+                        if (status[i] == SampleStatus::Reached) sum += p[i];
+                      sums[c] = sum;
                     },
                     {});
   Vector3 mean = Vector3::Zero();
@@ -55,10 +61,12 @@ Matrix3 gridAxes(const std::vector<Vector3>& p, const std::vector<SampleStatus>&
   mean /= static_cast<double>(reached);
   detail::runChunks(chunks, threads,
                     [&](std::size_t c, int) {
+                      Matrix3 square = Matrix3::Zero();
                       for (std::size_t i = c * kChunk; i < std::min(p.size(), (c + 1) * kChunk);
                            ++i)
                         if (status[i] == SampleStatus::Reached)
-                          squares[c] += (p[i] - mean) * (p[i] - mean).transpose();
+                          square.noalias() += (p[i] - mean) * (p[i] - mean).transpose();
+                      squares[c] = square;
                     },
                     {});
   Matrix3 cov = Matrix3::Zero();
@@ -86,16 +94,32 @@ Matrix3 gridAxes(const std::vector<Vector3>& p, const std::vector<SampleStatus>&
 // A fine grid of cell h = (longest side) / (2 M) around the reached positions,
 // with a margin, its cell counts in pairs so that each coarse cell (2 h) is
 // 2 x 2 (x 2) fine ones.
-VoxelGrid fineGrid(const std::vector<Vector3>& p, const std::vector<SampleStatus>& status,
-                   const Matrix3& axes, int dimension, int resolution) {
-  Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity());
-  Vector3 hi = -lo;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (status[i] == SampleStatus::Reached) {
-      const Vector3 x = axes.transpose() * p[i];
-      lo = lo.cwiseMin(x);
-      hi = hi.cwiseMax(x);
-    }
+VoxelGrid fineGrid(const LargeVector<Vector3>& p, const LargeVector<SampleStatus>& status,
+                   const Matrix3& axes, int dimension, int resolution, int threads) {
+  // The reached positions' box in the grid's axes, per chunk (min and max:
+  // the same whatever the thread count).
+  const std::size_t chunks = (p.size() + kChunk - 1) / kChunk;
+  const Vector3 inf = Vector3::Constant(std::numeric_limits<double>::infinity());
+  std::vector<Vector3> chunk_lo(chunks, inf), chunk_hi(chunks, -inf);
+  detail::runChunks(chunks, threads,
+                    [&](std::size_t c, int) {
+                      Vector3 l = inf, h = -inf;
+                      for (std::size_t i = c * kChunk; i < std::min(p.size(), (c + 1) * kChunk);
+                           ++i)
+                        if (status[i] == SampleStatus::Reached) {
+                          const Vector3 x = axes.transpose() * p[i];
+                          l = l.cwiseMin(x);
+                          h = h.cwiseMax(x);
+                        }
+                      chunk_lo[c] = l;
+                      chunk_hi[c] = h;
+                    },
+                    {});
+  Vector3 lo = inf, hi = -inf;
+  for (std::size_t c = 0; c < chunks; ++c) {
+    lo = lo.cwiseMin(chunk_lo[c]);
+    hi = hi.cwiseMax(chunk_hi[c]);
+  }
   const Vector3 ext = hi - lo;
   const int used = dimension == 2 ? 2 : 3;
   const double longest = ext.head(used).maxCoeff();
@@ -140,9 +164,9 @@ struct Expansion {
   std::vector<SampleEvaluator>& eval;
   const WorkspaceOptions& options;
   VoxelGrid& grid;
-  std::vector<double>& config;      // per reached cell: a configuration that reaches it
-  std::vector<std::int32_t>& slot;  // per cell: its entry in config, -1 if unreached
-  std::vector<double>& tree;  // numeric loops: per reached cell, the solved tree configuration
+  LargeVector<double>& config;      // per reached cell: a configuration that reaches it
+  LargeVector<std::int32_t>& slot;  // per cell: its entry in config, -1 if unreached
+  LargeVector<double>& tree;  // numeric loops: per reached cell, the solved tree configuration
   Vector3& lo;
   Vector3& hi;
   int rounds = 0;
@@ -163,24 +187,33 @@ struct Expansion {
         for (int i = 0; i < grid.nx; ++i)
           if (grid.onBoundary(i, j, k))
             frontier.push_back(static_cast<std::int64_t>(grid.index(i, j, k)));
-    struct Hit {
-      std::ptrdiff_t cell = -1;
+    // What a chunk of the frontier found, in frontier and try order: only
+    // the tries that reached (a round's tries are a dozen per frontier cell,
+    // and most reach nowhere new), each chunk's lists kept from round to round.
+    struct Found {
+      std::ptrdiff_t cell;  // -2: reached, beyond the margin
       Vector3 p;
+    };
+    struct ChunkFinds {
+      std::vector<Found> found;
+      std::vector<double> config, tree;  // per found: its configuration, solved tree (loops)
     };
     const bool loops = eval[0].numericLoops();
     const auto nt = static_cast<std::size_t>(model.nq_tree);
-    std::vector<double> tried;       // per frontier cell and try: the configuration
-    std::vector<double> tried_tree;  // numeric loops: its solved tree configuration
-    std::vector<Hit> hits;
+    std::vector<ChunkFinds> finds;
+    std::vector<std::int64_t> next;
     while (!frontier.empty() && rounds < kMaxRounds) {
       ++rounds;
       const std::size_t nf = frontier.size();
-      // Written before they are read (only the tries that reached are).
-      tried.resize(nf * kTries * nc);
-      if (loops) tried_tree.resize(nf * kTries * nt);
-      hits.assign(nf * kTries, Hit{});
+      const std::size_t chunks = (nf + kFrontierChunk - 1) / kFrontierChunk;
+      if (finds.size() < chunks) finds.resize(chunks);
       auto work = [&](std::size_t chunk, int worker) {
         SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
+        ChunkFinds& out = finds[chunk];
+        out.found.clear();
+        out.config.clear();
+        out.tree.clear();
+        double x[64];
         const std::size_t end = std::min(nf, (chunk + 1) * kFrontierChunk);
         for (std::size_t f = chunk * kFrontierChunk; f < end; ++f) {
           const auto from_slot =
@@ -198,7 +231,6 @@ struct Expansion {
           const int ck = static_cast<int>(
               cell / (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
           for (int t = 0; t < kTries; ++t) {
-            double* x = &tried[(f * kTries + static_cast<std::size_t>(t)) * nc];
             if (t < 6) {  // towards the face neighbour along axis t / 2, side t % 2 ...
               int d[3] = {ci, cj, ck};
               d[t / 2] += t % 2 == 0 ? -1 : 1;
@@ -214,37 +246,40 @@ struct Expansion {
                   x[c] = std::clamp(x[c], coords[c].lower, coords[c].lower + coords[c].width);
               }
             }
-            Hit& h = hits[f * kTries + static_cast<std::size_t>(t)];
-            if (e.evaluate(x, h.p) == SampleStatus::Reached) {
-              h.cell = grid.cellOf(h.p);
-              if (h.cell < 0) h.cell = -2;  // reached, beyond the margin
-              if (loops)
-                std::copy_n(e.treeConfiguration().data(), nt,
-                            &tried_tree[(f * kTries + static_cast<std::size_t>(t)) * nt]);
-            }
+            Vector3 p;
+            if (e.evaluate(x, p) != SampleStatus::Reached) continue;
+            const std::ptrdiff_t c = grid.cellOf(p);
+            out.found.push_back({c < 0 ? -2 : c, p});
+            out.config.insert(out.config.end(), x, x + nc);
+            if (loops)
+              out.tree.insert(out.tree.end(), e.treeConfiguration().data(),
+                              e.treeConfiguration().data() + nt);
           }
         }
       };
-      detail::runChunks((nf + kFrontierChunk - 1) / kFrontierChunk, threads, work, {});
-      // In frontier and try order, so that the result does not depend on
-      // which thread ran what.
-      std::vector<std::int64_t> next;
-      for (std::size_t h = 0; h < hits.size(); ++h) {
-        if (hits[h].cell == -1) continue;
-        lo = lo.cwiseMin(hits[h].p);
-        hi = hi.cwiseMax(hits[h].p);
-        if (hits[h].cell == -2) {
-          ++escaped;
-          continue;
+      detail::runChunks(chunks, threads, work, {});
+      // In chunk, frontier and try order, so that the result does not depend
+      // on which thread ran what.
+      next.clear();
+      for (std::size_t chunk = 0; chunk < chunks; ++chunk) {
+        const ChunkFinds& in = finds[chunk];
+        for (std::size_t h = 0; h < in.found.size(); ++h) {
+          const Found& f = in.found[h];
+          lo = lo.cwiseMin(f.p);
+          hi = hi.cwiseMax(f.p);
+          if (f.cell == -2) {
+            ++escaped;
+            continue;
+          }
+          const auto c = static_cast<std::size_t>(f.cell);
+          ++grid.count[c];
+          if (slot[c] >= 0) continue;
+          slot[c] = static_cast<std::int32_t>(config.size() / nc);
+          config.insert(config.end(), &in.config[h * nc], &in.config[h * nc] + nc);
+          if (loops) tree.insert(tree.end(), &in.tree[h * nt], &in.tree[h * nt] + nt);
+          next.push_back(f.cell);
+          ++added;
         }
-        const auto c = static_cast<std::size_t>(hits[h].cell);
-        ++grid.count[c];
-        if (slot[c] >= 0) continue;
-        slot[c] = static_cast<std::int32_t>(config.size() / nc);
-        config.insert(config.end(), &tried[h * nc], &tried[h * nc] + nc);
-        if (loops) tree.insert(tree.end(), &tried_tree[h * nt], &tried_tree[h * nt] + nt);
-        next.push_back(hits[h].cell);
-        ++added;
       }
       frontier.swap(next);
     }
@@ -255,10 +290,10 @@ struct Expansion {
 // largest, and the statistics over the fine cells.
 void measureCells(const Model& model, int frame, const WorkspaceOptions& options, int threads,
                   const std::vector<SampledCoordinate>& coords, const VoxelGrid& fine,
-                  const std::vector<std::int32_t>& slot, const std::vector<double>& config,
+                  const LargeVector<std::int32_t>& slot, const LargeVector<double>& config,
                   WorkspaceResult& r) {
   const std::size_t nc = coords.size(), slots = config.size() / nc;
-  std::vector<double> value(slots, std::numeric_limits<double>::quiet_NaN());
+  LargeVector<double> value(slots, std::numeric_limits<double>::quiet_NaN());
   std::vector<SingularityAnalyzer> an;
   an.reserve(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) an.emplace_back(model, frame, options.singularity);
@@ -274,7 +309,8 @@ void measureCells(const Model& model, int frame, const WorkspaceOptions& options
   detail::runChunks((slots + kChunk - 1) / kChunk, threads, work, {});
   const double nan = std::numeric_limits<double>::quiet_NaN();
   r.cell_manipulability.assign(r.grid.count.size(), nan);
-  std::vector<double> measured;
+  LargeVector<double> measured;
+  measured.reserve(slots);
   for (int k = 0; k < fine.nz; ++k)
     for (int j = 0; j < fine.ny; ++j)
       for (int i = 0; i < fine.nx; ++i) {
@@ -292,10 +328,13 @@ void measureCells(const Model& model, int frame, const WorkspaceOptions& options
   double sum = 0.0;
   for (double v : measured) sum += v;
   st.mean = sum / static_cast<double>(measured.size());
-  std::sort(measured.begin(), measured.end());
-  st.min = measured.front();
-  st.max = measured.back();
-  st.median = measured[measured.size() / 2];
+  const auto [least, most] = std::minmax_element(measured.begin(), measured.end());
+  st.min = *least;
+  st.max = *most;
+  // The upper median: the element a sort would put at size / 2, found in linear time.
+  const auto middle = measured.begin() + static_cast<std::ptrdiff_t>(measured.size() / 2);
+  std::nth_element(measured.begin(), middle, measured.end());
+  st.median = *middle;
 }
 
 }  // namespace
@@ -332,16 +371,48 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
   r.threads = threads;
   r.samples = n;
   const auto start = std::chrono::steady_clock::now();
-  std::vector<Vector3> position(n);
-  std::vector<SampleStatus> status(n);
+  auto lap = start;
+  // The wall time since the last lap, s.
+  auto sinceLap = [&lap] {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - lap).count();
+    lap = now;
+    return s;
+  };
+  LargeVector<Vector3> position(n);
+  LargeVector<SampleStatus> status(n);
+  // Per chunk: the box of its reached positions and its samples' outcomes,
+  // stored once at its end (merged in chunk order below).
+  struct ChunkSummary {
+    Vector3 lo, hi;
+    std::size_t reached = 0, no_closure = 0, passive_limit = 0;
+  };
+  std::vector<ChunkSummary> summary(chunks);
   auto work = [&](std::size_t chunk, int worker) {
     SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
     double x[64];
+    ChunkSummary cs;
+    cs.lo = Vector3::Constant(std::numeric_limits<double>::infinity());
+    cs.hi = -cs.lo;
     const std::size_t end = std::min(n, (chunk + 1) * kChunk);
     for (std::size_t s = chunk * kChunk; s < end; ++s) {
       e.draw(options.seed, s, x);
       status[s] = e.evaluate(x, position[s]);
+      switch (status[s]) {
+        case SampleStatus::Reached:
+          ++cs.reached;
+          cs.lo = cs.lo.cwiseMin(position[s]);
+          cs.hi = cs.hi.cwiseMax(position[s]);
+          break;
+        case SampleStatus::NoClosure:
+          ++cs.no_closure;
+          break;
+        case SampleStatus::PassiveLimit:
+          ++cs.passive_limit;
+          break;
+      }
     }
+    summary[chunk] = cs;
   };
   if (nc > 64) throw ArgumentError("workspace: more than 64 joints move the frame");
   std::function<void(std::size_t, std::size_t)> report;
@@ -350,22 +421,15 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
       options.progress(std::min(n, done * kChunk), n);
     };
   detail::runChunks(chunks, threads, work, report);
+  r.phase_seconds.sampling = sinceLap();
 
   Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (std::size_t s = 0; s < n; ++s) {
-    switch (status[s]) {
-      case SampleStatus::Reached:
-        ++r.reached;
-        lo = lo.cwiseMin(position[s]);
-        hi = hi.cwiseMax(position[s]);
-        break;
-      case SampleStatus::NoClosure:
-        ++r.closure_failures;
-        break;
-      case SampleStatus::PassiveLimit:
-        ++r.limit_violations;
-        break;
-    }
+  for (const ChunkSummary& cs : summary) {
+    r.reached += cs.reached;
+    r.closure_failures += cs.no_closure;
+    r.limit_violations += cs.passive_limit;
+    lo = lo.cwiseMin(cs.lo);
+    hi = hi.cwiseMax(cs.hi);
   }
   if (r.reached == 0) {
     r.dimension = 0;
@@ -373,32 +437,60 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
     return r;
   }
   const Matrix3 axes = gridAxes(position, status, r.reached, r.dimension, threads);
-  VoxelGrid fine = fineGrid(position, status, axes, r.dimension, options.resolution);
-  // Each sample's cell, on every thread; then, in sample order, the counts,
-  // and each reached cell keeps the configuration of its first sample.
-  std::vector<std::ptrdiff_t> cell_of(n);
+  VoxelGrid fine = fineGrid(position, status, axes, r.dimension, options.resolution, threads);
+  // Each sample's cell, on every thread. Then the cells' counts and each
+  // cell's first sample, a stripe of cells per thread, each thread reading
+  // every sample's cell in sample order and writing its own cells only (no
+  // atomic operation and no cache line shared: the cells are random, and
+  // threads adding into one array took longer than one thread alone), so the
+  // same whatever the thread count. Then the reached cells' slots in cell
+  // order, each with the configuration of the cell's first sample.
+  LargeVector<std::ptrdiff_t> cell_of(n);
   detail::runChunks(chunks, threads,
                     [&](std::size_t c, int) {
                       for (std::size_t s = c * kChunk; s < std::min(n, (c + 1) * kChunk); ++s)
-                        cell_of[s] =
-                            status[s] == SampleStatus::Reached ? fine.cellOf(position[s]) : -1;
+                        cell_of[s] = status[s] == SampleStatus::Reached
+                                         ? fine.cellOf(position[s])
+                                         : -1;  // (-1 too, rounding, outside the grid)
                     },
                     {});
-  std::vector<std::int32_t> slot(fine.count.size(), -1);
-  std::vector<double> config;
-  config.reserve(std::min(n, fine.count.size()) * nc);
-  for (std::size_t s = 0; s < n; ++s) {
-    const std::ptrdiff_t c = cell_of[s];
-    if (c < 0) continue;  // not reached, or (rounding) outside the grid made around them
-    ++fine.count[static_cast<std::size_t>(c)];
-    if (slot[static_cast<std::size_t>(c)] >= 0) continue;
-    slot[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(config.size() / nc);
-    config.resize(config.size() + nc);
-    eval[0].draw(options.seed, s, &config[config.size() - nc]);
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  const std::size_t cells = fine.count.size();
+  LargeVector<std::uint32_t> first(cells, kNone);
+  const auto stripes = static_cast<std::size_t>(threads);
+  detail::runChunks(stripes, threads,
+                    [&](std::size_t t, int) {
+                      const auto from = static_cast<std::ptrdiff_t>(cells * t / stripes);
+                      const auto to = static_cast<std::ptrdiff_t>(cells * (t + 1) / stripes);
+                      for (std::size_t s = 0; s < n; ++s) {
+                        const std::ptrdiff_t c = cell_of[s];
+                        if (c < from || c >= to) continue;
+                        const auto k = static_cast<std::size_t>(c);
+                        ++fine.count[k];
+                        if (first[k] == kNone) first[k] = static_cast<std::uint32_t>(s);
+                      }
+                    },
+                    {});
+  LargeVector<std::int32_t> slot(fine.count.size(), -1);
+  LargeVector<std::uint32_t> slot_sample;  // per slot: the sample whose configuration it keeps
+  slot_sample.reserve(std::min(n, first.size()));
+  for (std::size_t c = 0; c < first.size(); ++c) {
+    if (first[c] == kNone) continue;
+    slot[c] = static_cast<std::int32_t>(slot_sample.size());
+    slot_sample.push_back(first[c]);
   }
+  LargeVector<double> config(slot_sample.size() * nc);
+  detail::runChunks((slot_sample.size() + kChunk - 1) / kChunk, threads,
+                    [&](std::size_t c, int worker) {
+                      const SampleEvaluator& e = eval[static_cast<std::size_t>(worker)];
+                      for (std::size_t k = c * kChunk;
+                           k < std::min(slot_sample.size(), (c + 1) * kChunk); ++k)
+                        e.draw(options.seed, slot_sample[k], &config[k * nc]);
+                    },
+                    {});
   // Numeric loops: the solved tree configuration of each cell's sample, from
   // the assembly configuration as when it was sampled.
-  std::vector<double> tree;
+  LargeVector<double> tree;
   if (r.dimension >= 2 && eval[0].numericLoops()) {
     const auto nt = static_cast<std::size_t>(model.nq_tree);
     const std::size_t slots = config.size() / nc;
@@ -414,6 +506,7 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
     };
     detail::runChunks((slots + kChunk - 1) / kChunk, threads, solve, {});
   }
+  r.phase_seconds.binning = sinceLap();
   if (r.dimension >= 2) {
     Expansion x{model, coords, eval, options, fine, config, slot, tree, lo, hi};
     x.run(threads);
@@ -430,8 +523,10 @@ WorkspaceResult sampleWorkspace(const Model& model, int frame, const WorkspaceOp
   r.bounding_box_min = lo;
   r.bounding_box_max = hi;
   r.grid = coarseGrid(fine, r.dimension);
+  r.phase_seconds.expansion = sinceLap();
   if (options.manipulability)
     measureCells(model, frame, options, threads, coords, fine, slot, config, r);
+  r.phase_seconds.manipulability = sinceLap();
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (r.dimension < 2) return r;
   r.measure_coarse = cellMeasure(r.grid, r.dimension);

@@ -65,6 +65,11 @@ void runWorkspace(const WorkspaceCommandOptions& options, std::ostream& out) {
   j["seed"] = options.seed;
   j["threads"] = r.threads;
   j["seconds"] = r.seconds;
+  const WorkspaceResult::PhaseSeconds& ph = r.phase_seconds;
+  j["phase_seconds"] = {{"sampling", ph.sampling},
+                        {"binning", ph.binning},
+                        {"expansion", ph.expansion},
+                        {"manipulability", ph.manipulability}};
   j["warnings"] = r.warnings;
   for (const std::string& w : r.warnings) std::cerr << "modyn: warning: " << w << "\n";
 

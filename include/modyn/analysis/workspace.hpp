@@ -75,6 +75,11 @@ struct WorkspaceResult {
   std::size_t limit_violations = 0;  // a passive joint out of its limits
   double seconds = 0.0;              // wall time of the sampling
   int threads = 1;                   // used
+  // Wall time of each phase, s: the samples; their cells (and the solved
+  // loops of each cell's sample); the expansion; the cells' manipulability.
+  struct PhaseSeconds {
+    double sampling = 0.0, binning = 0.0, expansion = 0.0, manipulability = 0.0;
+  } phase_seconds;
   // The reached cells at resolution M (the grid's axes: world axes, or for a
   // planar workspace its plane's; two cells of margin on every side of the
   // bounding box), each with the count of the samples and expansion
