@@ -48,6 +48,9 @@ if(MODYN_SANITIZE)
   # allocated there and freed here reads a header that is not there. ASan's
   # malloc is 16-byte aligned like glibc's, so keep Eigen's normal path.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/ubsan-ignorelist.txt)
+  endif()
 endif()
 
 include(GNUInstallDirs)

@@ -15,6 +15,7 @@
 #include "modyn/ik/numerical_ik.hpp"
 #include "modyn/math/lie.hpp"
 #include "modyn/modyn.hpp"
+#include "support/sanitizers.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -224,7 +225,8 @@ TEST(Palletizer, NumericalIkSolvesReachableFlangePoses) {
   IkResult r;
   int tried = 0, solved = 0;
   double worst = 0.0;
-  while (tried < 10000) {
+  const int targets = test::releaseOr(10000, 1000);  // 1000 under the sanitizers
+  while (tried < targets) {
     VectorX q;
     Transform target;
     test::randomPalletizerFlangeTarget(m, d, flange, rng, q, target);
@@ -235,7 +237,7 @@ TEST(Palletizer, NumericalIkSolvesReachableFlangePoses) {
     worst = std::max(worst, (T.p - target.p).norm() + logSO3(target.R * T.R.transpose()).norm());
     EXPECT_TRUE(ik.withinLimits(r.q, 1e-12));
   }
-  EXPECT_GE(solved, 9990) << "of " << tried;  // at least 99.9 %
+  EXPECT_GE(solved, tried - tried / 1000) << "of " << tried;  // at least 99.9 %
   std::printf("palletizer numerical IK: %d of %d flange poses solved\n", solved, tried);
   EXPECT_LT(worst, 3e-6);
 }

@@ -22,6 +22,7 @@
 #include "modyn/errors.hpp"
 #include "modyn/io/load.hpp"
 #include "modyn/io/yaml_model.hpp"
+#include "support/sanitizers.hpp"
 #include "support/test_models.hpp"
 #include "support/three_rrr_geometry.hpp"
 
@@ -105,6 +106,9 @@ TEST(PoseWorkspace, ThreeRrrConstantOrientationAreaIsTheClosedForm) {
   const auto robot = poseWorkspaceThreeRrr();
   PoseWorkspaceOptions o;
   o.orientations = {Matrix3::Identity()};
+  // (Under the sanitizers, where a solve takes 100 times longer: fewer
+  // samples of the position workspace, and the convergence to M = 32.)
+  o.samples = test::releaseOr<std::size_t>(o.samples, 30'000);
   const PoseWorkspaceResult r = poseWorkspace(robot->model(), "platform", o);
   EXPECT_EQ(r.dimension, 2);
   EXPECT_EQ(r.volume, 0.0);
@@ -115,6 +119,7 @@ TEST(PoseWorkspace, ThreeRrrConstantOrientationAreaIsTheClosedForm) {
   double bound_last = std::numeric_limits<double>::infinity();
   o.samples = 30'000;  // enough for the cells to search at these resolutions
   for (int m : {16, 32, 64}) {
+    if (test::kUnderSanitizers && m > 32) break;
     o.resolution = m;
     const PoseWorkspaceResult rm = poseWorkspace(robot->model(), "platform", o);
     const double bound = static_cast<double>(rm.grid.boundaryCells()) * rm.grid.cell * rm.grid.cell;

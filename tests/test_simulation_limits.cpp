@@ -9,10 +9,13 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "modyn/algorithms/simulation.hpp"
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/sanitizers.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -300,8 +303,11 @@ TEST(SimulationLimits, DependentJointLimitActsThroughTheClosure) {
   o.limits.damping_ratio = 0.0;
   VectorX q0(4);
   q0 << 0.0, 0.3, 0.2, 0.0;  // R6 = -0.3
-  for (const auto& [model, dt] :
-       {std::pair<const Model*, double>{&m, 5e-4}, {&m, 2.5e-4}, {&numeric->model(), 5e-4}}) {
+  // (The run at half the step in Release only: under the sanitizers it takes
+  // over a minute.)
+  std::vector<std::pair<const Model*, double>> runs{{&m, 5e-4}, {&numeric->model(), 5e-4}};
+  if (!test::kUnderSanitizers) runs.emplace_back(&m, 2.5e-4);
+  for (const auto& [model, dt] : runs) {
     Simulator sim(*model, Integrator::RK4, dt, o);
     ASSERT_EQ(sim.limitSprings().size(), 6u);
     sim.setState(q0, VectorX::Zero(4));

@@ -17,6 +17,7 @@
 #include "modyn/errors.hpp"
 #include "modyn/io/load.hpp"
 #include "modyn/io/yaml_model.hpp"
+#include "support/sanitizers.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -43,9 +44,12 @@ constexpr double kTwoRArea = std::numbers::pi * (0.8 * 0.8 - 0.2 * 0.2);
 
 TEST(Workspace, TwoRArmAreaIsTheAnnulus) {
   const Model& model = loadTwoR();
-  const WorkspaceResult r = sampleWorkspace(model, "tip");
+  // The default samples (5 times fewer under the sanitizers).
+  WorkspaceOptions o;
+  o.samples = test::releaseOr<std::size_t>(o.samples, 200'000);
+  const WorkspaceResult r = sampleWorkspace(model, "tip", o);
   EXPECT_EQ(r.dimension, 2);
-  EXPECT_EQ(r.samples, WorkspaceOptions{}.samples);
+  EXPECT_EQ(r.samples, o.samples);
   EXPECT_EQ(r.reached, r.samples);
   EXPECT_EQ(r.volume, 0.0);
   EXPECT_NEAR(r.area, kTwoRArea, 0.01 * kTwoRArea)
@@ -110,6 +114,7 @@ TEST(Workspace, TwoRArmAreaConvergesAsTheResolutionDoubles) {
   for (int m : {16, 32, 64}) {
     WorkspaceOptions o;
     o.resolution = m;
+    o.samples = test::releaseOr<std::size_t>(o.samples, 200'000);
     const WorkspaceResult r = sampleWorkspace(model, "tip", o);
     const double error = std::abs(r.area - kTwoRArea);
     std::printf(
