@@ -338,7 +338,7 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("model"), py::arg("frame"), py::arg("q"), py::arg("space") = "full",
       py::arg("length_scale") = 1.0, py::arg("tolerance") = 1e-6,
       "Singular values, condition number, manipulability, serial and parallel distance, type "
-      "('none', 'serial', 'parallel', 'both'), lost directions and null motions of a frame at q");
+      "('none', 'serial', 'parallel'), lost directions and null motions of a frame at q");
 
   // Workspace analysis (docs/user-guide.md, "Workspaces").
   m.def(

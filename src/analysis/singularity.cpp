@@ -31,8 +31,6 @@ const char* toString(SingularityType t) {
       return "serial";
     case SingularityType::Parallel:
       return "parallel";
-    case SingularityType::Both:
-      return "both";
   }
   return "?";
 }
@@ -219,10 +217,10 @@ SingularityReport SingularityAnalyzer::analyze(ConstVectorRef q) {
   const double tol = options_.tolerance;
   const bool parallel = model_.closure_dofs > 0 && std::abs(rep.parallel_distance) < tol;
   const bool serial = rep.count > 0 && std::abs(rep.serial_distance) < tol;
-  rep.type = parallel && serial ? SingularityType::Both
-             : parallel         ? SingularityType::Parallel
-             : serial           ? SingularityType::Serial
-                                : SingularityType::None;
+  // (At a type II singularity measure() computes no serial measures: count 0.)
+  rep.type = parallel ? SingularityType::Parallel
+             : serial ? SingularityType::Serial
+                      : SingularityType::None;
   if (serial) {
     const Eigen::JacobiSVD<MatrixX> svd(reduced_, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const VectorX& sv = svd.singularValues();

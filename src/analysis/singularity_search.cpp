@@ -204,10 +204,7 @@ class PathSearch {
     if (closure_boundary) {
       // The edge of the actuated domain is a type II singularity, whatever
       // distance the last closing configuration, 1e-10 inside, still shows.
-      sp.report.type =
-          sp.report.type == SingularityType::Serial || sp.report.type == SingularityType::Both
-              ? SingularityType::Both
-              : SingularityType::Parallel;
+      sp.report.type = SingularityType::Parallel;
     }
     sp.type = sp.report.type;
     sp.distance = sp.type == SingularityType::Serial ? sp.report.serial_distance

@@ -60,7 +60,7 @@ ojson reportJson(const SingularityReport& r, const JointOrder& order) {
   for (const Vector6& u : r.lost_directions) lost.push_back(vector(u));
   j["lost_directions"] = lost;
   ojson nulls = ojson::array();
-  const bool parallel = r.type == SingularityType::Parallel || r.type == SingularityType::Both;
+  const bool parallel = r.type == SingularityType::Parallel;
   for (const VectorX& n : r.null_motions)
     nulls.push_back(vector(parallel ? n : order.vFromModel(n)));
   j["null_motions"] = nulls;

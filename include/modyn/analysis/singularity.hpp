@@ -32,10 +32,12 @@
 namespace modyn {
 
 enum class TaskSpace { Full, Position, Orientation };  // rows of the world-aligned frame Jacobian
-// None; Serial (type I); Parallel (type II); Both.
-enum class SingularityType { None, Serial, Parallel, Both };
+// None; Serial (type I); Parallel (type II). A configuration singular in
+// both ways (a combined, "type III" singularity) is reported as Parallel: at
+// a type II singularity the serial measures, taken through G, are undefined.
+enum class SingularityType { None, Serial, Parallel };
 const char* toString(TaskSpace s);        // "full", "position", "orientation"
-const char* toString(SingularityType t);  // "none", "serial", "parallel", "both"
+const char* toString(SingularityType t);  // "none", "serial", "parallel"
 
 struct SingularityOptions {
   TaskSpace space = TaskSpace::Full;
