@@ -1,6 +1,7 @@
 #include "modyn/analysis/pose_workspace.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -55,32 +56,20 @@ struct CellSearch {
                  const Matrix3& R, Solved& s) {
     s.cell = cell;
     s.x.resize(nc);
-    int i = 0, j = 0, k = 0;
-    cellIndices(cell, i, j, k);
-    s.ok = e.solvePose(x0, t0, Transform(R, grid.center(i, j, k)), o.position_tolerance,
+    const std::array<int, 3> c = grid.indices(static_cast<std::size_t>(cell));
+    s.ok = e.solvePose(x0, t0, Transform(R, grid.center(c[0], c[1], c[2])), o.position_tolerance,
                        o.orientation_tolerance, s.x.data());
     if (s.ok) s.t.assign(e.treeConfiguration().data(), e.treeConfiguration().data() + nt);
   }
 
-  void cellIndices(std::ptrdiff_t c, int& i, int& j, int& k) const {
-    const auto u = static_cast<std::size_t>(c);
-    i = static_cast<int>(u % static_cast<std::size_t>(grid.nx));
-    j = static_cast<int>(u / static_cast<std::size_t>(grid.nx) % static_cast<std::size_t>(grid.ny));
-    k = static_cast<int>(u /
-                         (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
-  }
-
   // Face neighbours of a cell within the grid, in a fixed order.
   int neighbours(std::ptrdiff_t c, std::ptrdiff_t out[6]) const {
-    int i = 0, j = 0, k = 0, m = 0;
-    cellIndices(c, i, j, k);
-    const int n[3] = {grid.nx, grid.ny, grid.nz};
-    for (int t = 0; t < 6; ++t) {
-      int d[3] = {i, j, k};
-      d[t / 2] += t % 2 == 0 ? -1 : 1;
-      if (d[t / 2] < 0 || d[t / 2] >= n[t / 2]) continue;
-      out[m++] = static_cast<std::ptrdiff_t>(grid.index(d[0], d[1], d[2]));
-    }
+    const std::array<int, 3> at = grid.indices(static_cast<std::size_t>(c));
+    std::array<int, 3> d{};
+    int m = 0;
+    for (int f = 0; f < 6; ++f)
+      if (grid.faceNeighbour(at, f, d))
+        out[m++] = static_cast<std::ptrdiff_t>(grid.index(d[0], d[1], d[2]));
     return m;
   }
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -224,19 +225,11 @@ struct Expansion {
           detail::Stream s(
               options.seed ^ 0xA5A5A5A5ULL,
               static_cast<std::uint64_t>(rounds) << 40 ^ static_cast<std::uint64_t>(frontier[f]));
-          const auto cell = static_cast<std::size_t>(frontier[f]);
-          const int ci = static_cast<int>(cell % static_cast<std::size_t>(grid.nx));
-          const int cj = static_cast<int>(cell / static_cast<std::size_t>(grid.nx) %
-                                          static_cast<std::size_t>(grid.ny));
-          const int ck = static_cast<int>(
-              cell / (static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny)));
+          const std::array<int, 3> at = grid.indices(static_cast<std::size_t>(frontier[f]));
           for (int t = 0; t < kTries; ++t) {
-            if (t < 6) {  // towards the face neighbour along axis t / 2, side t % 2 ...
-              int d[3] = {ci, cj, ck};
-              d[t / 2] += t % 2 == 0 ? -1 : 1;
-              const int n[3] = {grid.nx, grid.ny, grid.nz};
-              if (n[t / 2] == 1 || d[t / 2] < 0 || d[t / 2] >= n[t / 2] ||
-                  grid.reached(d[0], d[1], d[2]) ||
+            if (t < 6) {  // towards the face neighbour across face t ...
+              std::array<int, 3> d{};
+              if (!grid.faceNeighbour(at, t, d) || grid.reached(d[0], d[1], d[2]) ||
                   !e.stepTowards(from, grid.center(d[0], d[1], d[2]), x))
                 continue;  // ... when it is a cell no one reached yet
             } else {

@@ -2,6 +2,7 @@
 // A regular grid of cubic cells counting the points that fall in each: the
 // reachable-workspace estimate of sampleWorkspace (workspace.hpp), its volume,
 // boundary and slices.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -27,6 +28,21 @@ struct VoxelGrid {
            static_cast<std::size_t>(nx) *
                (static_cast<std::size_t>(j) +
                 static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
+  }
+  // The (i, j, k) of a cell index.
+  std::array<int, 3> indices(std::size_t cell) const {
+    const auto x = static_cast<std::size_t>(nx), y = static_cast<std::size_t>(ny);
+    return {static_cast<int>(cell % x), static_cast<int>(cell / x % y),
+            static_cast<int>(cell / (x * y))};
+  }
+  // The neighbour of cell c across its face f (0 to 5: -x, +x, -y, +y, -z,
+  // +z), false when it is outside the grid.
+  bool faceNeighbour(const std::array<int, 3>& c, int f, std::array<int, 3>& out) const {
+    out = c;
+    out[static_cast<std::size_t>(f / 2)] += f % 2 == 0 ? -1 : 1;
+    const int n[3] = {nx, ny, nz};
+    const int v = out[static_cast<std::size_t>(f / 2)];
+    return v >= 0 && v < n[f / 2];
   }
   bool reached(int i, int j, int k) const { return count[index(i, j, k)] > 0; }
   // Centre of a cell, world.
