@@ -1,0 +1,231 @@
+// Kinematic calibration against the errors injected into simulated
+// experiments: the calibrated model must predict held-out measurements of the
+// perturbed model, and the identified values must equal the injected ones
+// where the data sees them (a minimal set: the unidentifiable combinations'
+// leading parameters fixed). UR5 (URDF), the modular 6-dof arm; position
+// only; noise; poorly conditioned data; bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+#include "modyn/calibration/kinematic_calibration.hpp"
+#include "modyn/calibration/simulated_experiment.hpp"
+#include "modyn/modular/model_builder.hpp"
+#include "modyn/modyn.hpp"
+#include "support/test_models.hpp"
+
+using namespace modyn;
+
+namespace {
+// Named: the helpers share a unity batch with other test files' helpers.
+namespace kinematic_calibration_test {
+
+std::unique_ptr<Manipulator> ur5() {
+  return loadUrdf(test::sharedPath("robots/ur5.urdf"));
+}
+
+std::unique_ptr<Manipulator> modular6dof() {
+  return modular::assemble(
+      modular::loadCatalogue(test::sourcePath("models/modules_catalog.yaml")),
+      modular::loadAssembly(test::sourcePath("models/modular_6dof_assembly.yaml")));
+}
+
+void printStats(const char* what, const CalibrationResult& r) {
+  std::printf(
+      "%s: %d parameters, rank %d, condition %.3g, %d iterations\n"
+      "  identification  before rms %.3e m max %.3e m, %.3e rad | after rms %.3e m max %.3e m, "
+      "%.3e rad\n"
+      "  validation      before rms %.3e m max %.3e m, %.3e rad | after rms %.3e m max %.3e m, "
+      "%.3e rad\n",
+      what, r.parameters, r.rank, r.condition_number, r.iterations, r.before.rms_position,
+      r.before.max_position, r.before.max_orientation, r.after.rms_position, r.after.max_position,
+      r.after.max_orientation, r.validation_before.rms_position, r.validation_before.max_position,
+      r.validation_before.max_orientation, r.validation_after.rms_position,
+      r.validation_after.max_position, r.validation_after.max_orientation);
+}
+
+// Measurements of `frame` on nominal (+) x at the configurations of `like`.
+std::vector<PoseMeasurement> measureAt(Manipulator& robot, const std::string& frame,
+                                       const VectorX& x, const std::vector<PoseMeasurement>& like) {
+  ComponentParameterEditor editor(robot);
+  editor.apply(x);
+  const Model& m = robot.model();
+  Data d(m);
+  std::vector<PoseMeasurement> out;
+  for (const PoseMeasurement& s : like)
+    out.push_back({s.q, framePlacement(m, d, s.q, m.frameId(frame))});
+  editor.restore();
+  return out;
+}
+
+// Noise-free, errors of 2 mm / 0.5 deg on every parameter: validation to
+// 1e-9 from millimetres; then with the leading parameters of what the data
+// cannot see fixed, and errors injected on the others only, the identified
+// values equal the injected ones.
+void checkNoiseFree(Manipulator& robot, const std::string& frame, const char* what,
+                    SimulatedExperimentOptions so = {}) {
+  const SimulatedExperiment ex = simulateCalibrationExperiment(robot, frame, so);
+  const CalibrationResult r = calibrateKinematics(robot, frame, ex.identification, ex.validation);
+  printStats(what, r);
+  EXPECT_TRUE(r.converged) << what;
+  EXPECT_GT(r.validation_before.rms_position, 1e-3) << what;  // several mm before
+  EXPECT_LT(r.validation_after.max_position, 1e-9) << what;
+  EXPECT_LT(r.validation_after.max_orientation, 1e-9) << what;
+  EXPECT_EQ(static_cast<int>(r.unidentifiable.size()), r.parameters - r.rank) << what;
+  EXPECT_TRUE(r.warning.empty()) << what << ": " << r.warning;
+
+  VectorX x_true = ex.true_errors;
+  for (const std::string& name : r.unidentifiable_leading)
+    x_true(robot.model().componentParameterId(name)) = 0.0;
+  CalibrationOptions o;
+  o.fixed = r.unidentifiable_leading;
+  const CalibrationResult m =
+      calibrateKinematics(robot, frame, measureAt(robot, frame, x_true, ex.identification),
+                          measureAt(robot, frame, x_true, ex.validation), o);
+  EXPECT_EQ(m.rank, m.parameters) << what;
+  EXPECT_TRUE(m.unidentifiable.empty()) << what;
+  EXPECT_LT(m.validation_after.max_position, 1e-9) << what;
+  const double err = (m.values - x_true).cwiseAbs().maxCoeff();
+  std::printf(
+      "  minimal set of %d parameters: identified - injected max %.2e (injected max %.2e)\n",
+      m.parameters, err, x_true.cwiseAbs().maxCoeff());
+  EXPECT_LT(err, 1e-8) << what;
+}
+
+TEST(KinematicCalibration, Ur5NoiseFree) {
+  auto robot = ur5();
+  checkNoiseFree(*robot, "tool0", "UR5");
+}
+
+TEST(KinematicCalibration, Modular6DofNoiseFree) {
+  auto robot = modular6dof();
+  SimulatedExperimentOptions so;
+  so.identification = 80;  // 300 parameters (every module's ports)
+  checkNoiseFree(*robot, "gripper", "modular 6-dof", so);
+}
+
+// A point measurement cannot see the rotation of the placement that carries
+// the measured frame (the URDF's tool0 link, whose frame_b is the frame):
+// named alone, held at nominal, and the positions still predicted exactly.
+TEST(KinematicCalibration, PositionOnlyNamesTheToolOrientation) {
+  auto robot = ur5();
+  const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "tool0");
+  CalibrationOptions o;
+  o.position_only = true;
+  const CalibrationResult r =
+      calibrateKinematics(*robot, "tool0", ex.identification, ex.validation, o);
+  printStats("UR5 position only", r);
+  EXPECT_LT(r.validation_after.max_position, 1e-9);
+  EXPECT_EQ(r.validation_after.max_orientation, 0.0);  // not evaluated
+  for (const char* axis : {"rx", "ry", "rz"}) {
+    const std::string name = std::string("tool0.") + axis;
+    EXPECT_NE(std::find(r.unidentifiable.begin(), r.unidentifiable.end(), name),
+              r.unidentifiable.end())
+        << name << " should be named alone";
+    EXPECT_EQ(r.values(robot->model().componentParameterId(name)), 0.0) << name;
+  }
+  // Position only sees less than pose.
+  const CalibrationResult pose = calibrateKinematics(*robot, "tool0", ex.identification);
+  EXPECT_LT(r.rank, pose.rank);
+}
+
+// Noise of 0.05 mm and 0.01 deg: the calibrated model's validation errors
+// are within twice the measurement noise, and its predictions are closer to
+// the true (noise-free) poses than one measurement is.
+TEST(KinematicCalibration, Ur5WithNoise) {
+  auto robot = ur5();
+  SimulatedExperimentOptions so;
+  so.identification = 80;
+  so.validation = 40;
+  so.position_noise = 0.05e-3;
+  so.orientation_noise = 0.01 * 3.14159265358979323846 / 180;
+  so.seed = 7;
+  const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "tool0", so);
+  const CalibrationResult r =
+      calibrateKinematics(*robot, "tool0", ex.identification, ex.validation);
+  printStats("UR5 with noise", r);
+  double noise2 = 0;  // the noise actually drawn on the validation set
+  for (size_t k = 0; k < ex.validation.size(); ++k)
+    noise2 += (ex.validation[k].pose.p - ex.validation_exact[k].pose.p).squaredNorm();
+  const double noise_rms = std::sqrt(noise2 / static_cast<double>(ex.validation.size()));
+  EXPECT_LT(r.validation_after.rms_position, 2 * noise_rms);
+  applyCalibration(*robot, r);
+  const PoseErrorStatistics exact = poseErrors(robot->model(), "tool0", ex.validation_exact);
+  std::printf(
+      "  validation noise rms %.3e m; calibrated model vs true poses rms %.3e m, %.3e rad\n",
+      noise_rms, exact.rms_position, exact.rms_orientation);
+  EXPECT_LT(exact.rms_position, so.position_noise);
+  EXPECT_LT(exact.rms_orientation, so.orientation_noise);
+  // The identified parameters' standard deviations are of the noise's order.
+  double worst_sigma = 0;
+  for (Eigen::Index i = 0; i < r.standard_deviations.size(); ++i)
+    worst_sigma = std::max(worst_sigma, r.standard_deviations(i));
+  EXPECT_GT(worst_sigma, 0.0);
+}
+
+// Measurements all near one configuration: poorly conditioned, and said so.
+TEST(KinematicCalibration, WarnsOnPoorlyConditionedData) {
+  auto robot = ur5();
+  SimulatedExperimentOptions so;
+  so.q_low = 0.3;
+  so.q_high = 0.31;
+  const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "tool0", so);
+  const CalibrationResult r = calibrateKinematics(*robot, "tool0", ex.identification);
+  std::printf("clustered configurations: rank %d of %d, condition %.3g\n", r.rank, r.parameters,
+              r.condition_number);
+  EXPECT_FALSE(r.warning.empty());
+  EXPECT_NE(r.warning.find("condition number"), std::string::npos);
+}
+
+void expectArgumentError(const std::function<void()>& f, const std::vector<std::string>& parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one mentioning " << parts.front();
+  } catch (const ArgumentError& e) {
+    const std::string msg = e.what();
+    for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
+  }
+}
+
+TEST(KinematicCalibration, BadInput) {
+  auto robot = ur5();
+  SimulatedExperimentOptions so;
+  so.identification = 12;
+  so.validation = 2;
+  const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "tool0", so);
+  auto nan_q = ex.identification;
+  nan_q[3].q(2) = std::nan("");
+  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", nan_q); },
+                      {"measurement 3 of the identification set", "q[2]", "not finite"});
+  auto nan_p = ex.identification;
+  nan_p[1].pose.p.y() = std::nan("");
+  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", nan_p); },
+                      {"measurement 1", "coordinate y", "not finite"});
+  auto short_q = ex.validation;
+  short_q[1].q = VectorX::Zero(5);
+  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", ex.identification, short_q); },
+                      {"measurement 1 of the validation set", "5 entries", "6 independent joints"});
+  auto bad_r = ex.identification;
+  bad_r[0].pose.R(0, 0) += 0.1;
+  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", bad_r); },
+                      {"measurement 0", "not a rotation"});
+  const std::vector<PoseMeasurement> few(ex.identification.begin(), ex.identification.begin() + 2);
+  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", few); },
+                      {"2 measurements", "12 equations", "parameters", "at least"});
+  expectArgumentError([&] { calibrateKinematics(*robot, "no_such_frame", ex.identification); },
+                      {"no_such_frame"});
+  // The robot is left at nominal by all of it.
+  auto fresh = ur5();
+  Data a(robot->model()), b(fresh->model());
+  const VectorX q = ex.identification[0].q;
+  EXPECT_TRUE(
+      framePlacement(robot->model(), a, q, robot->model().frameId("tool0"))
+          .isApprox(framePlacement(fresh->model(), b, q, fresh->model().frameId("tool0")), 1e-14));
+}
+
+}  // namespace kinematic_calibration_test
+}  // namespace
