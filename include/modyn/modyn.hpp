@@ -11,6 +11,8 @@
 #include "modyn/analysis/singularity.hpp"
 #include "modyn/analysis/workspace.hpp"
 #include "modyn/analysis/workspace_plots.hpp"
+#include "modyn/calibration/kinematic_calibration.hpp"
+#include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/compile/compile.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/io/load.hpp"
