@@ -66,11 +66,15 @@ std::vector<PoseMeasurement> measureAt(Manipulator& robot, const std::string& fr
 // 1e-9 from millimetres; then with the leading parameters of what the data
 // cannot see fixed, and errors injected on the others only, the identified
 // values equal the injected ones.
+// The rank is the count of independent kinematic parameters of a serial arm
+// measured in full pose, 4 R + 2 P + 6 (Everett, Driels and Mooring 1987:
+// four per revolute joint, two per prismatic one, six for the base and tool).
 void checkNoiseFree(Manipulator& robot, const std::string& frame, const char* what,
                     SimulatedExperimentOptions so = {}) {
   const SimulatedExperiment ex = simulateCalibrationExperiment(robot, frame, so);
   const CalibrationResult r = calibrateKinematics(robot, frame, ex.identification, ex.validation);
   printStats(what, r);
+  EXPECT_EQ(r.rank, 4 * 6 + 6) << what;  // six revolute joints
   EXPECT_TRUE(r.converged) << what;
   EXPECT_GT(r.validation_before.rms_position, 1e-3) << what;  // several mm before
   EXPECT_LT(r.validation_after.max_position, 1e-9) << what;
@@ -128,9 +132,10 @@ TEST(KinematicCalibration, PositionOnlyNamesTheToolOrientation) {
         << name << " should be named alone";
     EXPECT_EQ(r.values(robot->model().componentParameterId(name)), 0.0) << name;
   }
-  // Position only sees less than pose.
+  // Position only sees the three tool rotations less than pose: 4 R + 2 P + 3.
   const CalibrationResult pose = calibrateKinematics(*robot, "tool0", ex.identification);
-  EXPECT_LT(r.rank, pose.rank);
+  EXPECT_EQ(r.rank, 4 * 6 + 3);
+  EXPECT_EQ(pose.rank, 4 * 6 + 6);
 }
 
 // Noise of 0.05 mm and 0.01 deg: the calibrated model's validation errors
