@@ -155,13 +155,14 @@ double evaluate(ComponentParameterEditor& editor, const VectorX& x, int frame,
 }  // namespace
 
 PoseErrorStatistics poseErrors(const Model& model, const std::string& frame,
-                               const std::vector<PoseMeasurement>& ms, bool position_only) {
+                               const std::vector<PoseMeasurement>& measurements,
+                               bool position_only) {
   PoseErrorStatistics s;
-  if (ms.empty()) return s;
+  if (measurements.empty()) return s;
   Data d(model);
   const int f = model.frameId(frame);
   double sp = 0, sp2 = 0, so = 0, so2 = 0;
-  for (const PoseMeasurement& m : ms) {
+  for (const PoseMeasurement& m : measurements) {
     const Transform& T = framePlacement(model, d, m.q, f);
     const double ep = (m.pose.p - T.p).norm();
     const double eo = position_only ? 0.0 : logSO3(m.pose.R * T.R.transpose()).norm();
@@ -172,8 +173,8 @@ PoseErrorStatistics poseErrors(const Model& model, const std::string& frame,
     s.max_position = std::max(s.max_position, ep);
     s.max_orientation = std::max(s.max_orientation, eo);
   }
-  const double n = static_cast<double>(ms.size());
-  s.count = static_cast<int>(ms.size());
+  const double n = static_cast<double>(measurements.size());
+  s.count = static_cast<int>(measurements.size());
   s.mean_position = sp / n;
   s.rms_position = std::sqrt(sp2 / n);
   s.mean_orientation = so / n;
@@ -182,38 +183,38 @@ PoseErrorStatistics poseErrors(const Model& model, const std::string& frame,
 }
 
 CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& frame_name,
-                                      const std::vector<PoseMeasurement>& ms,
+                                      const std::vector<PoseMeasurement>& measurements,
                                       const std::vector<PoseMeasurement>& validation,
-                                      const CalibrationOptions& o) {
+                                      const CalibrationOptions& options) {
   if (!robot.initialized()) robot.init();
   const int frame = robot.model().frameId(frame_name);
-  if (!(o.length_scale > 0) || !std::isfinite(o.length_scale))
+  if (!(options.length_scale > 0) || !std::isfinite(options.length_scale))
     throw ArgumentError("calibrateKinematics: length_scale must be positive and finite");
-  checkMeasurements(robot, ms, "identification", o.position_only);
-  checkMeasurements(robot, validation, "validation", o.position_only);
+  checkMeasurements(robot, measurements, "identification", options.position_only);
+  checkMeasurements(robot, validation, "validation", options.position_only);
   ComponentParameterEditor editor(robot);
   const int n = editor.size();
   CalibrationResult res;
   res.names = editor.names();
   std::vector<bool> is_fixed(static_cast<size_t>(n), false);
-  for (const std::string& f : o.fixed)
+  for (const std::string& f : options.fixed)
     is_fixed[static_cast<size_t>(robot.model().componentParameterId(f))] = true;
   std::vector<int> free;
   for (int j = 0; j < n; ++j)
     if (!is_fixed[static_cast<size_t>(j)]) free.push_back(j);
   res.parameters = static_cast<int>(free.size());
-  const int rows = o.position_only ? 3 : 6;
-  const long equations = rows * static_cast<long>(ms.size());
+  const int rows = options.position_only ? 3 : 6;
+  const long equations = rows * static_cast<long>(measurements.size());
   if (equations < res.parameters)
-    throw ArgumentError("calibrateKinematics: " + std::to_string(ms.size()) + " measurements of '" +
-                        frame_name + "' give " + std::to_string(equations) + " equations for " +
-                        std::to_string(res.parameters) + " parameters of robot '" + robot.name() +
-                        "'; measure at least " +
+    throw ArgumentError("calibrateKinematics: " + std::to_string(measurements.size()) +
+                        " measurements of '" + frame_name + "' give " + std::to_string(equations) +
+                        " equations for " + std::to_string(res.parameters) +
+                        " parameters of robot '" + robot.name() + "'; measure at least " +
                         std::to_string((res.parameters + rows - 1) / rows) +
                         " configurations or fix parameters (CalibrationOptions::fixed)");
 
-  res.before = poseErrors(robot.model(), frame_name, ms, o.position_only);
-  res.validation_before = poseErrors(robot.model(), frame_name, validation, o.position_only);
+  res.before = poseErrors(robot.model(), frame_name, measurements, options.position_only);
+  res.validation_before = poseErrors(robot.model(), frame_name, validation, options.position_only);
 
   const auto nf = static_cast<Eigen::Index>(free.size());
   VectorX x = VectorX::Zero(n), r, r_try, scale(nf);
@@ -223,7 +224,7 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
   int rank = 0;
   // Linearise at x: the free columns scaled to unit norm, and their SVD.
   const auto linearise = [&]() {
-    const double cost = evaluate(editor, x, frame, ms, o, r, &J);
+    const double cost = evaluate(editor, x, frame, measurements, options, r, &J);
     // Columns at rounding level (a tool's rotation seen through a point) are
     // zero: scaled to unit norm, their rounding would look identifiable.
     double biggest = 0;
@@ -241,7 +242,7 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
     svd.compute(Js, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const VectorX& s = svd.singularValues();
     rank = 0;
-    while (rank < s.size() && s(rank) > o.rank_tolerance * s(0)) ++rank;
+    while (rank < s.size() && s(rank) > options.rank_tolerance * s(0)) ++rank;
     return cost;
   };
   const auto scaledNorm = [&]() {
@@ -253,7 +254,7 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
   double cost = linearise();
   double lambda = 0.0;
   const double s0 = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
-  for (res.iterations = 0; res.iterations < o.max_iterations;) {
+  for (res.iterations = 0; res.iterations < options.max_iterations;) {
     // Minimum-norm damped step on the kept directions: r + J dx = 0.
     const VectorX ur = svd.matrixU().leftCols(rank).transpose() * r;
     const VectorX s = svd.singularValues().head(rank);
@@ -261,7 +262,7 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
                           (s.array() / (s.array().square() + lambda) * ur.array()).matrix());
     VectorX xt = x;
     for (Eigen::Index j = 0; j < nf; ++j) xt(free[static_cast<size_t>(j)]) += dxs(j) / scale(j);
-    const double cost_try = evaluate(editor, xt, frame, ms, o, r_try, nullptr);
+    const double cost_try = evaluate(editor, xt, frame, measurements, options, r_try, nullptr);
     if (cost_try < cost) {
       x = xt;
       ++res.iterations;
@@ -269,14 +270,15 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
       const double previous = cost;
       cost = linearise();
       // A tiny step, or a decrease at rounding level (the noise floor reached).
-      if (dxs.norm() <= o.step_tolerance * (1.0 + scaledNorm()) ||
+      if (dxs.norm() <= options.step_tolerance * (1.0 + scaledNorm()) ||
           previous - cost <= 1e-12 * previous) {
         res.converged = true;
         break;
       }
     } else {
       // No decrease: at the minimum to rounding if the undamped step is tiny.
-      const bool tiny = lambda == 0.0 && dxs.norm() <= 10 * o.step_tolerance * (1.0 + scaledNorm());
+      const bool tiny =
+          lambda == 0.0 && dxs.norm() <= 10 * options.step_tolerance * (1.0 + scaledNorm());
       if (tiny || lambda > 1e8 * s0 * s0) {
         res.converged = tiny;
         editor.apply(x);
@@ -295,10 +297,10 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
     res.unidentifiable = nameNullDirections(svd.matrixV().rightCols(nf - rank).transpose(), scale,
                                             blind, res.names, free, res.unidentifiable_leading);
   }
-  if (res.condition_number > o.warn_condition)
+  if (res.condition_number > options.warn_condition)
     res.warning =
         "calibrateKinematics: the identification is poorly conditioned (condition number " +
-        std::to_string(res.condition_number) + " > " + std::to_string(o.warn_condition) +
+        std::to_string(res.condition_number) + " > " + std::to_string(options.warn_condition) +
         "): measure more varied configurations or fix parameters";
   res.values = x;
   res.standard_deviations = VectorX::Zero(n);
@@ -308,8 +310,8 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
   for (Eigen::Index j = 0; j < nf; ++j)
     res.standard_deviations(free[static_cast<size_t>(j)]) =
         std::sqrt(sigma2 * W.row(j).squaredNorm()) / scale(j);
-  res.after = poseErrors(robot.model(), frame_name, ms, o.position_only);
-  res.validation_after = poseErrors(robot.model(), frame_name, validation, o.position_only);
+  res.after = poseErrors(robot.model(), frame_name, measurements, options.position_only);
+  res.validation_after = poseErrors(robot.model(), frame_name, validation, options.position_only);
   editor.restore();
   return res;
 }

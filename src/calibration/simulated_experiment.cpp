@@ -1,6 +1,7 @@
 // Simulated calibration experiments with known injected errors.
 #include "modyn/calibration/simulated_experiment.hpp"
 
+#include <algorithm>
 #include <random>
 
 #include "modyn/algorithms/configuration.hpp"
@@ -56,6 +57,7 @@ SimulatedExperiment simulateCalibrationExperiment(Manipulator& robot, const std:
   std::normal_distribution<double> g;
   std::vector<VectorX> qs;
   const int total = o.identification + o.validation;
+  qs.reserve(static_cast<std::size_t>(std::max(total, 0)));
   for (int k = 0; k < total; ++k)
     qs.push_back(range ? VectorX(VectorX::NullaryExpr(nq, [&] { return uq(rng); }))
                        : randomConfiguration(nominal, rng));

@@ -62,11 +62,11 @@ struct CalibrationResult {
 };
 
 // Calibrates `robot` (its current description is the nominal model) from
-// `measurements` of frame `frame`; statistics also on `validation` if given.
+// `measurements` of frame `frame_name`; statistics also on `validation` if given.
 // Leaves `robot` at nominal; applyCalibration corrects it. Throws ArgumentError
 // for an unknown frame, a wrong q size, a non-finite value, an invalid rotation
 // or fewer equations than parameters.
-CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& frame,
+CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& frame_name,
                                       const std::vector<PoseMeasurement>& measurements,
                                       const std::vector<PoseMeasurement>& validation = {},
                                       const CalibrationOptions& options = {});
