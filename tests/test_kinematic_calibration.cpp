@@ -9,13 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <random>
 
 #include "modyn/calibration/kinematic_calibration.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
+#include "support/expect_error.hpp"
 #include "support/test_models.hpp"
 
 using namespace modyn;
@@ -186,16 +186,6 @@ TEST(KinematicCalibration, WarnsOnPoorlyConditionedData) {
   EXPECT_NE(r.warning.find("condition number"), std::string::npos);
 }
 
-void expectArgumentError(const std::function<void()>& f, const std::vector<std::string>& parts) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one mentioning " << parts.front();
-  } catch (const ArgumentError& e) {
-    const std::string msg = e.what();
-    for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
-  }
-}
-
 TEST(KinematicCalibration, BadInput) {
   auto robot = ur5();
   SimulatedExperimentOptions so;
@@ -204,25 +194,28 @@ TEST(KinematicCalibration, BadInput) {
   const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "tool0", so);
   auto nan_q = ex.identification;
   nan_q[3].q(2) = std::nan("");
-  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", nan_q); },
-                      {"measurement 3 of the identification set", "q[2]", "not finite"});
+  test::expectErrorContaining<ArgumentError>(
+      [&] { calibrateKinematics(*robot, "tool0", nan_q); },
+      {"measurement 3 of the identification set", "q[2]", "not finite"});
   auto nan_p = ex.identification;
   nan_p[1].pose.p.y() = std::nan("");
-  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", nan_p); },
-                      {"measurement 1", "coordinate y", "not finite"});
+  test::expectErrorContaining<ArgumentError>([&] { calibrateKinematics(*robot, "tool0", nan_p); },
+                                             {"measurement 1", "coordinate y", "not finite"});
   auto short_q = ex.validation;
   short_q[1].q = VectorX::Zero(5);
-  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", ex.identification, short_q); },
-                      {"measurement 1 of the validation set", "5 entries", "6 independent joints"});
+  test::expectErrorContaining<ArgumentError>(
+      [&] { calibrateKinematics(*robot, "tool0", ex.identification, short_q); },
+      {"measurement 1 of the validation set", "5 entries", "6 independent joints"});
   auto bad_r = ex.identification;
   bad_r[0].pose.R(0, 0) += 0.1;
-  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", bad_r); },
-                      {"measurement 0", "not a rotation"});
+  test::expectErrorContaining<ArgumentError>([&] { calibrateKinematics(*robot, "tool0", bad_r); },
+                                             {"measurement 0", "not a rotation"});
   const std::vector<PoseMeasurement> few(ex.identification.begin(), ex.identification.begin() + 2);
-  expectArgumentError([&] { calibrateKinematics(*robot, "tool0", few); },
-                      {"2 measurements", "12 equations", "parameters", "at least"});
-  expectArgumentError([&] { calibrateKinematics(*robot, "no_such_frame", ex.identification); },
-                      {"no_such_frame"});
+  test::expectErrorContaining<ArgumentError>(
+      [&] { calibrateKinematics(*robot, "tool0", few); },
+      {"2 measurements", "12 equations", "parameters", "at least"});
+  test::expectErrorContaining<ArgumentError>(
+      [&] { calibrateKinematics(*robot, "no_such_frame", ex.identification); }, {"no_such_frame"});
   // The robot is left at nominal by all of it.
   auto fresh = ur5();
   Data a(robot->model()), b(fresh->model());
