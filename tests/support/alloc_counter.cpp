@@ -1,5 +1,7 @@
 #include "support/alloc_counter.hpp"
 
+#include "support/sanitizers.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -13,17 +15,7 @@ std::atomic<std::size_t> g_allocations{0};
 // algorithm. Without a sanitizer (which owns malloc itself), the executable's
 // malloc counts every call and forwards to glibc's. Under a sanitizer, only
 // operator new is counted.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define MODYN_COUNT_MALLOC 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
-    __has_feature(memory_sanitizer)
-#define MODYN_COUNT_MALLOC 0
-#endif
-#endif
-#ifndef MODYN_COUNT_MALLOC
-#define MODYN_COUNT_MALLOC 1
-#endif
+#define MODYN_COUNT_MALLOC (!MODYN_TEST_SANITIZED)
 
 #if MODYN_COUNT_MALLOC
 extern "C" void* __libc_malloc(std::size_t n);  // NOLINT(bugprone-reserved-identifier): glibc's own
