@@ -34,7 +34,7 @@ Vector6 poseRate(const Transform& Tm, const Transform& Tp, double h) {
 // placement would change it too. Hold every rod at its compiled length.
 void holdRodLengths(Manipulator& robot) {
   for (const LoopClosure& l : robot.model().loops)
-    static_cast<ConnectingRod*>(robot.find(l.rod))->setLength(l.length);
+    if (auto* rod = dynamic_cast<ConnectingRod*>(robot.find(l.rod))) rod->setLength(l.length);
   robot.init();
 }
 
@@ -89,6 +89,15 @@ std::function<void(double)> kinematicEdit(Manipulator& robot, const ComponentPar
       auto* r = static_cast<ConnectingRod*>(c);
       const double L0 = r->length();
       return [=](double s) { r->setLength(L0 + s); };
+    }
+    case ComponentParameterKind::Offset: {
+      if (auto* j = dynamic_cast<Joint*>(c)) {
+        const double o0 = j->offset();
+        return [=](double s) { j->setOffset(o0 + s); };
+      }
+      auto* r = static_cast<ActuatedRod*>(c);
+      const double o0 = r->offset();
+      return [=](double s) { r->setOffset(o0 + s); };
     }
   }
   return nullptr;
@@ -365,6 +374,41 @@ TEST(ComponentParameters, KinematicColumnsOnRandomTrees) {
   std::printf("random trees: worst relative error %.2e\n", worst);
 }
 
+// Joint offsets folded into the placements: each joint moves by q + offset
+// (the same poses as the model without offsets at q + offset), and the columns
+// (the offsets' own, and the axes', which act on X_J(q + offset)) still match
+// finite differences.
+TEST(ComponentParameters, KinematicColumnsWithJointOffsets) {
+  std::mt19937_64 rng(1301);
+  std::uniform_real_distribution<double> u(-0.7, 0.7);
+  double worst = 0.0;
+  for (int trial = 0; trial < 4; ++trial) {
+    auto robot = test::randomTree(rng, {.joints = 3 + trial});
+    const Model m0 = robot->model();  // one-coordinate joints only: q index = joint order
+    VectorX offsets(m0.nq);
+    for (int k = 0; k < m0.nq; ++k) {
+      offsets(k) = u(rng);
+      static_cast<Joint*>(robot->find(m0.jointNamesInOrder()[static_cast<size_t>(k)]))
+          ->setOffset(offsets(k));
+    }
+    robot->init();
+    const Model& m = robot->model();
+    int named = 0;  // every offset a parameter, named after its joint
+    for (const std::string& n : m.component_parameter_names)
+      named += n.size() > 7 && n.compare(n.size() - 7, 7, ".offset") == 0 ? 1 : 0;
+    EXPECT_EQ(named, m0.nq);
+    const VectorX q = randomConfiguration(m, rng);
+    Data d(m), d0(m0);
+    const std::string f = m.frames.back().name;
+    EXPECT_TRUE(framePlacement(m, d, q, m.frameId(f))
+                    .isApprox(framePlacement(m0, d0, q + offsets, m0.frameId(f)), 1e-12))
+        << "trial " << trial;
+    worst =
+        std::max(worst, checkKinematicColumns(*robot, f, {q}, "offsets " + std::to_string(trial)));
+  }
+  std::printf("random trees with offsets: worst relative error %.2e\n", worst);
+}
+
 TEST(ComponentParameters, KinematicColumnsThroughLoops) {
   struct Case {
     std::unique_ptr<Manipulator> robot;
@@ -375,6 +419,8 @@ TEST(ComponentParameters, KinematicColumnsThroughLoops) {
   Case cases[] = {
       {loadYaml(test::sourcePath("models/palletizer.yaml")), "flange", -0.4, 0.4, "palletizer"},
       {loadYaml(test::sourcePath("models/delta.yaml")), "platform", -0.3, 0.7, "delta"},
+      // Actuated rods: the leg-length offsets' columns.
+      {loadYaml(test::sourcePath("models/stewart.yaml")), "platform", 0.82, 0.90, "stewart"},
       {fourBarWithPayload(), "payload", -0.5, 0.5, "four-bar"},
       {fourBarWithPayload(), "tool", -0.5, 0.5, "four-bar tool"}};
   for (Case& c : cases) {

@@ -192,6 +192,23 @@ TEST(AnalyticIk, Ur5FromItsUrdf) {
   EXPECT_THROW(makePieperIk(m, frame), ArgumentError);
 }
 
+// Joint offsets (a calibrated UR5's encoder offsets) fold into the
+// placements: the closed form still applies, its solutions are q readings.
+TEST(AnalyticIk, Ur5WithJointOffsets) {
+  auto robot = loadUrdf(test::sharedPath("robots/ur5.urdf"));
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  for (const std::string& j : robot->model().jointNamesInOrder())
+    static_cast<Joint*>(robot->find(j))->setOffset(u(rng));
+  robot->init();
+  const Model& m = robot->model();
+  auto ik = findAnalyticIk(m, m.frameId("tool0"));
+  ASSERT_TRUE(ik);
+  int eight = 0;
+  for (int t = 0; t < 100; ++t) eight += checkSolutions(*ik, randomQ(m, rng)) == 8;
+  EXPECT_GT(eight, 50);
+}
+
 TEST(AnalyticIk, PieperOnRandomSphericalWristArms) {
   std::mt19937_64 rng(23);
   for (int arm = 0; arm < 8; ++arm) {

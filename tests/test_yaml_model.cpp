@@ -87,6 +87,21 @@ TEST(YamlModel, PendulumParses) {
   EXPECT_LT((T.p - Vector3(-1, 0, 0)).norm(), 1e-15);
 }
 
+// `offset:` is the joint's zero offset: the arm turns by q + offset.
+TEST(YamlModel, JointOffset) {
+  auto robot = loadYamlString(replaced(kPendulum, "axis: y", "axis: y, offset: 0.25"));
+  const Model& m = robot->model();
+  EXPECT_EQ(static_cast<Joint*>(robot->find("r1"))->offset(), 0.25);
+  auto plain = loadYamlString(kPendulum);
+  Data d(m), d0(plain->model());
+  const Transform& T = framePlacement(m, d, VectorX::Constant(1, 0.5), m.frameId("arm"));
+  EXPECT_TRUE(T.isApprox(
+      framePlacement(plain->model(), d0, VectorX::Constant(1, 0.75), plain->model().frameId("arm")),
+      1e-15));
+  expectError(replaced(kPendulum, "axis: y", "axis: y, offset: left"), 4,
+              "revolute 'r1' 'offset' must be a number, got 'left'");
+}
+
 // Every component type and parameter form, compared with the same robot written
 // in C++ components: same frames at random configurations, same body inertias,
 // joint kinds, axes, pitches and limits.

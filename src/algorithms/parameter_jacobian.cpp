@@ -17,9 +17,11 @@ namespace {
 
 // Sensitivity (6 x 3, world-aligned twist at pf) of the world point pf moving
 // with body `point_body` to the parameters `kind` of body `body`.
+// For the axis, `offset` is the joint's offset folded into its placement
+// (Joint::setOffset): the axis change acts on X_J(q + offset).
 Eigen::Matrix<double, 6, 3> pointSensitivity(const Model& model, const Data& data, ConstVectorRef q,
                                              int point_body, const Vector3& pf, int body,
-                                             KinematicParameter kind) {
+                                             KinematicParameter kind, double offset = 0.0) {
   Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
   bool supports = false;
   for (int s = point_body; s > 0; s = model.parent[s]) supports |= s == body;
@@ -38,7 +40,8 @@ Eigen::Matrix<double, 6, 3> pointSensitivity(const Model& model, const Data& dat
     }
     case KinematicParameter::Axis: {
       const JointType t = model.joint_type[body];
-      const double qi = nqOf(t) == 1 ? detail::treeCoordinate(model, data, q, body) : 0.0;
+      const double qi =
+          (nqOf(t) == 1 ? detail::treeCoordinate(model, data, q, body) : 0.0) + offset;
       const Vector3& a = model.axis[body];
       Matrix3 dw = Matrix3::Zero(),
               dp = Matrix3::Zero();  // joint-frame rotation and translation per d
@@ -58,9 +61,13 @@ Eigen::Matrix<double, 6, 3> pointSensitivity(const Model& model, const Data& dat
           dp = Matrix3::Identity() * (model.pitch[body] * qi);
           break;
       }
+      // The joint frame before the offset's rotation (prismatic: the same axes).
+      const Matrix3 R0 = family(t) == JointFamily::Prismatic || offset == 0.0
+                             ? RJ
+                             : Matrix3(RJ * expSO3(-offset * a));
       // Rotation about the body origin (where the joint motion has taken it), then translation.
-      const Matrix3 W = RJ * dw;
-      J.topRows<3>() = -skew(pf - data.oMi[body].p) * W + RJ * dp;
+      const Matrix3 W = R0 * dw;
+      J.topRows<3>() = -skew(pf - data.oMi[body].p) * W + R0 * dp;
       J.bottomRows<3>() = W;
       return J;
     }
@@ -88,8 +95,25 @@ void componentPointSensitivity(const Model& model, const Data& data, ConstVector
     case ComponentParameterKind::Axis: {
       Eigen::Matrix<double, 3, 2> U;
       U << p.u1, p.u2;
-      J.leftCols<2>() =
-          pointSensitivity(model, data, q, point_body, pw, p.body, KinematicParameter::Axis) * U;
+      J.leftCols<2>() = pointSensitivity(model, data, q, point_body, pw, p.body,
+                                         KinematicParameter::Axis, p.offset) *
+                        U;
+      return;
+    }
+    case ComponentParameterKind::Offset: {
+      // The joint's own motion, as a unit rate of its coordinate.
+      bool supports = false;
+      for (int s = point_body; s > 0; s = model.parent[s]) supports |= s == p.body;
+      if (!supports) return;
+      const Transform& X = data.oMi[p.body];
+      const Vector3 a = X.R * model.axis[p.body];
+      const JointFamily f = family(model.joint_type[p.body]);
+      if (f == JointFamily::Revolute || f == JointFamily::Screw) {
+        J.block<3, 1>(0, 0) = a.cross(pw - X.p);
+        J.block<3, 1>(3, 0) = a;
+      }
+      if (f == JointFamily::Prismatic) J.block<3, 1>(0, 0) = a;
+      if (f == JointFamily::Screw) J.block<3, 1>(0, 0) += model.pitch[p.body] * a;
       return;
     }
     case ComponentParameterKind::Length:

@@ -69,6 +69,15 @@ ComponentParameterEditor::ComponentParameterEditor(Manipulator& robot) : robot_(
         n.L0 = r->length();
         break;
       }
+      case ComponentParameterKind::Offset:
+        if (auto* j = dynamic_cast<Joint*>(n.component))
+          n.o0 = j->offset();
+        else if (auto* r = dynamic_cast<ActuatedRod*>(n.component))
+          n.o0 = r->offset();
+        else
+          throw ArgumentError("ComponentParameterEditor: '" + p.component +
+                              "' has an offset but is not a joint or an actuated rod");
+        break;
     }
     nominal_.push_back(std::move(n));
   }
@@ -108,6 +117,12 @@ void ComponentParameterEditor::apply(const VectorX& x) {
       }
       case ComponentParameterKind::Length:
         static_cast<ConnectingRod*>(n.component)->setLength(n.L0 + x(p.col));
+        break;
+      case ComponentParameterKind::Offset:
+        if (auto* j = dynamic_cast<Joint*>(n.component))
+          j->setOffset(n.o0 + x(p.col));
+        else
+          static_cast<ActuatedRod*>(n.component)->setOffset(n.o0 + x(p.col));
         break;
     }
   }

@@ -48,6 +48,12 @@ SimulatedExperiment simulateCalibrationExperiment(Manipulator& robot, const std:
       case ComponentParameterKind::Length:
         ex.true_errors(p.col) = inBall(rng, 1, o.max_translation)(0);
         break;
+      case ComponentParameterKind::Offset: {  // an angle, or a length for a sliding joint
+        const JointType t = nominal.joint_type[static_cast<size_t>(p.body)];
+        const bool slides = family(t) == JointFamily::Prismatic;
+        ex.true_errors(p.col) = inBall(rng, 1, slides ? o.max_translation : o.max_rotation)(0);
+        break;
+      }
     }
   }
   // Configurations from the nominal model (its limits), measured on the perturbed one.

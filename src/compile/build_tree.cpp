@@ -185,7 +185,14 @@ class TreeBuilder {
         const int node = newNode(in_node);
         const int b =
             addBody(c, body, bodyTin, classify(j.jointKind(), axis), axis, j.pitch(), node);
-        addAxisParameter(c, b, axis);
+        if (!std::isfinite(j.offset()))
+          throw ModelError(j.describe() + ": offset is not finite", j);
+        foldOffset(b, j.offset());
+        addAxisParameter(c, b, axis, j.offset());
+        // An offset of a DEPENDENT joint moves nothing (its loop re-solves), and a
+        // coupled joint's is its coupling's offset.
+        if (j.mode() != JointMode::Dependent && j.coupling().master == nullptr)
+          addOffsetParameter(c, b, j.offset());
         joint_body_[&j] = b;
         if (j.mode() == JointMode::Dependent) dependent_.push_back(b);
         if (j.assembly()) {
@@ -448,6 +455,9 @@ class TreeBuilder {
     const int n3 = newNode(n2);
     const int piston = addBody(name, named, "", cylinder, Transform::Identity(),
                                JointType::PrismaticZ, Vector3::UnitZ(), 0.0, n3);
+    if (!std::isfinite(r.offset())) throw ModelError(r.describe() + ": offset is not finite", r);
+    foldOffset(piston, r.offset());
+    if (r.mode() != JointMode::Dependent) addOffsetParameter(r, piston, r.offset());
     dependent_.push_back(cross);
     dependent_.push_back(cylinder);
     if (r.mode() == JointMode::Dependent) dependent_.push_back(piston);
@@ -484,7 +494,7 @@ class TreeBuilder {
       if (e.has_assembly) continue;
       if (pose.empty()) pose = assemblyPoses();
       const double length = (pose[e.body_b].act(e.b) - pose[e.body_a].act(e.a)).norm();
-      assembly_.push_back({e.piston, length});
+      assembly_.push_back({e.piston, length - e.rod->offset()});  // the coordinate
     }
   }
   std::vector<Transform> assemblyPoses() const {
@@ -648,10 +658,28 @@ class TreeBuilder {
   }
   // The two directions an axis can turn to: the coordinate axis least aligned
   // with it, made orthogonal to it, and their cross product.
-  void addAxisParameter(const Component& c, int body, const Vector3& axis) {
-    if (!c.name().empty()) addAxisParameter(c.fullName(), body, axis);
+  // A joint offset moves the joint by q + offset: its placement becomes
+  // placement * X_J(offset), so the algorithms never see it.
+  void foldOffset(int body, double offset) {
+    if (offset == 0.0) return;
+    Transform X;
+    jointPlacement(model_, body, &offset, X);
+    model_.placement[body] = X;
   }
-  void addAxisParameter(const std::string& component, int body, const Vector3& axis) {
+  void addOffsetParameter(const Component& c, int body, double offset) {
+    if (c.name().empty()) return;
+    ComponentParameter p;
+    p.component = c.fullName();
+    p.kind = ComponentParameterKind::Offset;
+    p.body = body;
+    p.offset = offset;
+    addParameter(std::move(p), {".offset"});
+  }
+  void addAxisParameter(const Component& c, int body, const Vector3& axis, double offset = 0.0) {
+    if (!c.name().empty()) addAxisParameter(c.fullName(), body, axis, offset);
+  }
+  void addAxisParameter(const std::string& component, int body, const Vector3& axis,
+                        double offset = 0.0) {
     int k = 0;
     for (int i = 1; i < 3; ++i)
       if (std::abs(axis(i)) < std::abs(axis(k))) k = i;
@@ -661,6 +689,7 @@ class TreeBuilder {
     p.body = body;
     p.u1 = (Vector3::Unit(k) - axis(k) * axis).normalized();
     p.u2 = axis.cross(p.u1);
+    p.offset = offset;
     addParameter(std::move(p), {".axis1", ".axis2"});
   }
 

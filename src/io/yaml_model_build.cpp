@@ -152,6 +152,7 @@ class YamlBuilder {
         auto& r = owner.make<ActuatedRod>(c.mode, c.name);
         r.setLimits(c.limits).setCylinder(c.cylinder).setPiston(c.piston);
         if (c.assembly) r.setAssembly(*c.assembly);
+        r.setOffset(c.offset);
         return r;
       }
       case Kind::Spring:
@@ -168,6 +169,7 @@ class YamlBuilder {
   static Joint& joint(Joint& j, const ComponentSpec& c) {
     j.setLimits(c.limits).setGear(c.gear).setSpring(c.joint_spring);
     if (c.assembly) j.setAssembly(*c.assembly);
+    j.setOffset(c.offset);
     return j;
   }
 

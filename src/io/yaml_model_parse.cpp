@@ -31,15 +31,15 @@ const std::vector<TypeInfo>& builtinTypes() {
       {"base", Kind::Base, {"placement"}, {"frame_b"}},
       {"revolute",
        Kind::Revolute,
-       {"axis", "mode", "limits", "gear", "spring", "mimic", "assembly"},
+       {"axis", "mode", "limits", "gear", "spring", "mimic", "assembly", "offset"},
        {"frame_a", "frame_b"}},
       {"prismatic",
        Kind::Prismatic,
-       {"axis", "mode", "limits", "gear", "spring", "mimic", "assembly"},
+       {"axis", "mode", "limits", "gear", "spring", "mimic", "assembly", "offset"},
        {"frame_a", "frame_b"}},
       {"screw",
        Kind::Screw,
-       {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic", "assembly"},
+       {"axis", "pitch", "mode", "limits", "gear", "spring", "mimic", "assembly", "offset"},
        {"frame_a", "frame_b"}},
       {"spherical", Kind::Spherical, {"mode"}, {"frame_a", "frame_b"}},
       {"universal",
@@ -57,7 +57,7 @@ const std::vector<TypeInfo>& builtinTypes() {
       {"cut_joint", Kind::Cut, {"kind"}, {"frame_a1", "frame_a2"}},
       {"actuated_rod",
        Kind::ActuatedRod,
-       {"mode", "limits", "assembly", "cylinder", "piston"},
+       {"mode", "limits", "assembly", "offset", "cylinder", "piston"},
        {"frame_a1", "frame_a2"}},
       {"spring", Kind::Spring, {"stiffness", "rest_length", "damping"}, {"frame_a1", "frame_a2"}},
       {"external_load", Kind::Load, {"force", "torque", "axes"}, {"frame_a"}},
@@ -255,6 +255,7 @@ class ModelReader {
         c.pitch = r_.number(r_.require(f, "pitch", what), what + " 'pitch'");
       if (const YAML::Node* a = optional("assembly"))
         c.assembly = r_.number(*a, what + " 'assembly'");
+      if (const YAML::Node* o = optional("offset")) c.offset = r_.number(*o, what + " 'offset'");
       if (const YAML::Node* l = optional("limits")) c.limits = r_.limits(*l, what + " 'limits'");
       if (const YAML::Node* g = optional("gear")) c.gear = r_.gear(*g, what + " 'gear'");
       if (const YAML::Node* mm = optional("mimic")) {
@@ -290,6 +291,7 @@ class ModelReader {
     }
     if (c.kind == Kind::ActuatedRod) {
       if (const YAML::Node* l = optional("limits")) c.limits = r_.limits(*l, what + " 'limits'");
+      if (const YAML::Node* o = optional("offset")) c.offset = r_.number(*o, what + " 'offset'");
       if (const YAML::Node* a = optional("assembly")) {
         c.assembly = r_.number(*a, what + " 'assembly'");
         if (!(*c.assembly > 0.0))

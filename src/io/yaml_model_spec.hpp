@@ -57,6 +57,7 @@ struct ComponentSpec {
   Gear gear;                           // joints
   JointSpring joint_spring;            // joints
   std::optional<double> assembly;      // joints: `assembly:` value
+  double offset = 0.0;                 // joints, actuated rods: `offset:` (Joint::setOffset)
   std::string mimic_joint;             // joints: `mimic:` master in the same scope ("" none)
   double mimic_multiplier = 1.0, mimic_offset = 0.0;
   int mimic_line = 0;

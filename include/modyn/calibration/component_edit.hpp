@@ -6,6 +6,7 @@
 //   Placement (x y z rx ry rz): placement = (p0 + [x y z], R0 exp([rx ry rz]))
 //   Axis (axis1 axis2):         axis = normalize(a0 + axis1 u1 + axis2 u2), u1, u2 nominal
 //   Length:                     length = L0 + value
+//   Offset:                     offset = o0 + value (Joint, ActuatedRod)
 // so that x = 0 is the nominal model and small x match the Jacobian's columns.
 #include "modyn/manipulator.hpp"
 
@@ -42,6 +43,7 @@ class ComponentParameterEditor {
     Transform T0;
     Vector3 a0 = Vector3::Zero();
     double L0 = 0.0;
+    double o0 = 0.0;
   };
   Manipulator& robot_;
   std::vector<Nominal> nominal_;

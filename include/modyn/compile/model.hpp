@@ -135,7 +135,9 @@ struct ClosureGroup {
 //     axes) becomes normalize(a + e1 u1 + e2 u2), u1 the coordinate axis least
 //     aligned with a made orthogonal to it (x before y before z on ties), u2 = a x u1.
 //   Length (1) of a connecting rod.
-enum class ComponentParameterKind : std::uint8_t { Placement, Axis, Length };
+//   Offset (1) of an independent revolute, prismatic or screw joint, or of an
+//     actuated rod's length (Joint::setOffset): the joint moves by q + offset.
+enum class ComponentParameterKind : std::uint8_t { Placement, Axis, Length, Offset };
 struct ComponentParameter {
   std::string component;  // full name
   ComponentParameterKind kind = ComponentParameterKind::Placement;
@@ -145,7 +147,8 @@ struct ComponentParameter {
   int node = -1;        // Placement: the node of its frame_b (or port)
   Vector3 u1 = Vector3::Zero(), u2 = Vector3::Zero();  // Axis: the two directions
   int loop = -1;                                       // Length: index in Model::loops
-  int col = 0;                                         // first column
+  double offset = 0.0;  // Axis, Offset: the joint's offset (folded into its placement)
+  int col = 0;          // first column
   int ncols() const {
     return kind == ComponentParameterKind::Placement ? 6
            : kind == ComponentParameterKind::Axis    ? 2

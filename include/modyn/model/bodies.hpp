@@ -181,6 +181,12 @@ class ActuatedRod : public Component {
     assembly_ = length;
     return *this;
   }
+  // As Joint::setOffset: the length between the joint centres is q + offset.
+  double offset() const { return offset_; }
+  ActuatedRod& setOffset(double offset) {
+    offset_ = offset;
+    return *this;
+  }
   const MassProperties& cylinder() const { return cylinder_; }
   ActuatedRod& setCylinder(const MassProperties& mp) {
     cylinder_ = mp;
@@ -197,6 +203,7 @@ class ActuatedRod : public Component {
   JointMode mode_;
   JointLimits limits_;
   std::optional<double> assembly_;
+  double offset_ = 0.0;
   MassProperties cylinder_, piston_;
 };
 

@@ -97,6 +97,14 @@ class Joint : public Component {
     return *this;
   }
   const std::optional<double>& assembly() const { return assembly_; }
+  // The zero offset (rad or m; a calibration's encoder offset): the joint
+  // moves by q + offset, q its coordinate (what the encoder reads; limits and
+  // assembly values are in q). init() folds it into the joint's placement.
+  double offset() const { return offset_; }
+  Joint& setOffset(double offset) {
+    offset_ = offset;
+    return *this;
+  }
   std::vector<Connector*> connectors() override { return {&frame_a, &frame_b}; }
 
  protected:
@@ -117,6 +125,7 @@ class Joint : public Component {
   JointSpring spring_;
   Coupling coupling_;
   std::optional<double> assembly_;
+  double offset_ = 0.0;
 };
 
 class RevoluteJoint : public Joint {
