@@ -66,27 +66,45 @@ std::vector<PoseMeasurement> measureAt(Manipulator& robot, const std::string& fr
 // 1e-9 from millimetres; then with the leading parameters of what the data
 // cannot see fixed, and errors injected on the others only, the identified
 // values equal the injected ones.
-// The rank is the count of independent kinematic parameters of a serial arm
+// For a serial arm the rank is the count of independent kinematic parameters
 // measured in full pose, 4 R + 2 P + 6 (Everett, Driels and Mooring 1987:
 // four per revolute joint, two per prismatic one, six for the base and tool).
+struct NoiseFreeCase {
+  int rank = 4 * 6 + 6;  // six revolute joints; -1: no count known
+  // Validation error after calibrating errors on every parameter (second-order
+  // effects the first-order identifiable set cannot absorb; see the palletizer).
+  double full_bound = 1e-9;
+};
 void checkNoiseFree(Manipulator& robot, const std::string& frame, const char* what,
-                    SimulatedExperimentOptions so = {}) {
+                    SimulatedExperimentOptions so = {}, NoiseFreeCase c = {}) {
   const SimulatedExperiment ex = simulateCalibrationExperiment(robot, frame, so);
   const CalibrationResult r = calibrateKinematics(robot, frame, ex.identification, ex.validation);
   printStats(what, r);
-  EXPECT_EQ(r.rank, 4 * 6 + 6) << what;  // six revolute joints
-  EXPECT_TRUE(r.converged) << what;
   EXPECT_GT(r.validation_before.rms_position, 1e-3) << what;  // several mm before
-  EXPECT_LT(r.validation_after.max_position, 1e-9) << what;
-  EXPECT_LT(r.validation_after.max_orientation, 1e-9) << what;
+  EXPECT_LT(r.validation_after.max_position, c.full_bound) << what;
   EXPECT_EQ(static_cast<int>(r.unidentifiable.size()), r.parameters - r.rank) << what;
-  EXPECT_TRUE(r.warning.empty()) << what << ": " << r.warning;
+  if (c.full_bound <= 1e-9) {
+    if (c.rank >= 0) {
+      EXPECT_EQ(r.rank, c.rank) << what;
+    }
+    EXPECT_TRUE(r.converged) << what;
+    EXPECT_LT(r.validation_after.max_orientation, 1e-9) << what;
+    EXPECT_TRUE(r.warning.empty()) << what << ": " << r.warning;
+  }
 
+  // The minimal set: what the nominal model's data cannot see fixed.
+  CalibrationOptions at_nominal;
+  at_nominal.max_iterations = 0;
+  const CalibrationResult n =
+      calibrateKinematics(robot, frame, ex.identification, ex.validation, at_nominal);
+  if (c.rank >= 0) {
+    EXPECT_EQ(n.rank, c.rank) << what;
+  }
   VectorX x_true = ex.true_errors;
-  for (const std::string& name : r.unidentifiable_leading)
+  for (const std::string& name : n.unidentifiable_leading)
     x_true(robot.model().componentParameterId(name)) = 0.0;
   CalibrationOptions o;
-  o.fixed = r.unidentifiable_leading;
+  o.fixed = n.unidentifiable_leading;
   const CalibrationResult m =
       calibrateKinematics(robot, frame, measureAt(robot, frame, x_true, ex.identification),
                           measureAt(robot, frame, x_true, ex.validation), o);
@@ -103,6 +121,52 @@ void checkNoiseFree(Manipulator& robot, const std::string& frame, const char* wh
 TEST(KinematicCalibration, Ur5NoiseFree) {
   auto robot = ur5();
   checkNoiseFree(*robot, "tool0", "UR5");
+}
+
+TEST(KinematicCalibration, PandaNoiseFree) {
+  auto robot = loadUrdf(test::sharedPath("robots/panda.urdf"));
+  SimulatedExperimentOptions so;
+  so.identification = 60;
+  NoiseFreeCase c;
+  c.rank = 4 * 7 + 6;  // seven revolute joints
+  checkNoiseFree(*robot, "panda_hand_tcp", "Panda", so, c);
+}
+
+// A Gough-Stewart platform: each leg's base joint centre, platform joint
+// centre and length offset, 6 x 7 = 42 parameters (Zhuang 1997); errors of
+// the base and platform frames are those of their six joint centres moved
+// together. Leg lengths within 4 cm of home, where the platform assembles.
+TEST(KinematicCalibration, StewartNoiseFree) {
+  auto robot = loadYaml(test::sourcePath("models/stewart.yaml"));
+  SimulatedExperimentOptions so;
+  so.identification = 60;
+  so.q_low = 0.82;
+  so.q_high = 0.90;
+  NoiseFreeCase c;
+  c.rank = 6 * 7;
+  checkNoiseFree(*robot, "platform", "Stewart", so, c);
+}
+
+// The palletizer: two parallelograms closed by rods (spherical ends). An
+// out-of-plane offset dy between a rod's two pivots changes the in-plane
+// distance it holds only by dy^2 / (2 L): to first order at the nominal model
+// (planar loops) it is unseen, and named so. With 2 mm errors on every
+// parameter the offsets between pivots reach 4 mm, so each rod holds a
+// distance off by up to (4 mm)^2 / (2 * 1.25 m) = 6.4 um that the identifiable
+// set can only partly absorb; the flange moves by about that much per rod
+// (its lever of 0.25 m below the wrist over the upper rod's pivot 0.25 m above
+// it; the lower rod's through the plate likewise): at most 2 x 6.4 um. With
+// errors on the identifiable set only, it is exact.
+TEST(KinematicCalibration, PalletizerNoiseFree) {
+  auto robot = loadYaml(test::sourcePath("models/palletizer.yaml"));
+  SimulatedExperimentOptions so;
+  so.identification = 60;
+  so.q_low = -0.4;  // R2 + R3 within the R4 stop (1.3 rad) and away from folding
+  so.q_high = 0.4;
+  NoiseFreeCase c;
+  c.rank = -1;
+  c.full_bound = 2 * 6.4e-6;
+  checkNoiseFree(*robot, "flange", "palletizer", so, c);
 }
 
 TEST(KinematicCalibration, Modular6DofNoiseFree) {
@@ -170,6 +234,38 @@ TEST(KinematicCalibration, Ur5WithNoise) {
   for (Eigen::Index i = 0; i < r.standard_deviations.size(); ++i)
     worst_sigma = std::max(worst_sigma, r.standard_deviations(i));
   EXPECT_GT(worst_sigma, 0.0);
+}
+
+// The closed-loop cases with the same noise: within twice the noise too.
+TEST(KinematicCalibration, ClosedLoopsWithNoise) {
+  struct Case {
+    const char* file;
+    const char* frame;
+    double lo, hi;
+  };
+  for (const Case& c : {Case{"models/palletizer.yaml", "flange", -0.4, 0.4},
+                        Case{"models/stewart.yaml", "platform", 0.82, 0.90}}) {
+    auto robot = loadYaml(test::sourcePath(c.file));
+    SimulatedExperimentOptions so;
+    so.identification = 100;
+    so.validation = 40;
+    so.position_noise = 0.05e-3;
+    so.orientation_noise = 0.01 * 3.14159265358979323846 / 180;
+    so.q_low = c.lo;
+    so.q_high = c.hi;
+    so.seed = 8;
+    const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, c.frame, so);
+    const CalibrationResult r =
+        calibrateKinematics(*robot, c.frame, ex.identification, ex.validation);
+    printStats(c.file, r);
+    double noise2 = 0;
+    for (size_t k = 0; k < ex.validation.size(); ++k)
+      noise2 += (ex.validation[k].pose.p - ex.validation_exact[k].pose.p).squaredNorm();
+    const double noise_rms = std::sqrt(noise2 / static_cast<double>(ex.validation.size()));
+    std::printf("  validation noise rms %.3e m\n", noise_rms);
+    EXPECT_GT(r.validation_before.rms_position, 1e-3) << c.file;
+    EXPECT_LT(r.validation_after.rms_position, 2 * noise_rms) << c.file;
+  }
 }
 
 // Measurements all near one configuration: poorly conditioned, and said so.

@@ -219,12 +219,27 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
   const auto nf = static_cast<Eigen::Index>(free.size());
   VectorX x = VectorX::Zero(n), r, r_try, scale(nf);
   MatrixX J, Js(static_cast<Eigen::Index>(equations), nf);
-  Eigen::BDCSVD<MatrixX> svd;
   std::vector<bool> blind(static_cast<size_t>(nf), false);
+
+  // Iterations in phases. Each phase decides what the data can see at its
+  // starting point (the identifiable subspace, basis B, of the scaled
+  // Jacobian) and solves within it. Directions that a perturbed model shows
+  // only weakly (a point on the last joint's axis at nominal; out-of-plane
+  // offsets of a rod's pivots, which act on its loop at second order) join at
+  // the next phase if the solution sees them; chasing them from the start
+  // turns the problem into a narrow curved valley.
+  MatrixX B, Jr;
   int rank = 0;
-  // Linearise at x: the free columns scaled to unit norm, and their SVD.
-  const auto linearise = [&]() {
-    const double cost = evaluate(editor, x, frame, measurements, options, r, &J);
+  Eigen::BDCSVD<MatrixX> svd;
+  const auto scaledFree = [&]() {
+    for (Eigen::Index j = 0; j < nf; ++j)
+      if (blind[static_cast<size_t>(j)])
+        Js.col(j).setZero();
+      else
+        Js.col(j) = J.col(free[static_cast<size_t>(j)]) / scale(j);
+  };
+  // The identifiable subspace at x (J evaluated there).
+  const auto decideSubspace = [&]() {
     // Columns at rounding level (a tool's rotation seen through a point) are
     // zero: scaled to unit norm, their rounding would look identifiable.
     double biggest = 0;
@@ -234,15 +249,20 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
       const double c = J.col(free[static_cast<size_t>(j)]).norm();
       blind[static_cast<size_t>(j)] = !(c > 1e-10 * biggest);
       scale(j) = blind[static_cast<size_t>(j)] ? 1.0 : c;
-      if (blind[static_cast<size_t>(j)])
-        Js.col(j).setZero();
-      else
-        Js.col(j) = J.col(free[static_cast<size_t>(j)]) / c;
     }
+    scaledFree();
     svd.compute(Js, Eigen::ComputeThinU | Eigen::ComputeThinV);
     const VectorX& s = svd.singularValues();
     rank = 0;
     while (rank < s.size() && s(rank) > options.rank_tolerance * s(0)) ++rank;
+    B = svd.matrixV().leftCols(rank);
+  };
+  // Linearise at x: the Jacobian in the subspace's coordinates z, and its SVD.
+  const auto linearise = [&]() {
+    const double cost = evaluate(editor, x, frame, measurements, options, r, &J);
+    scaledFree();
+    Jr.noalias() = Js * B;
+    svd.compute(Jr, Eigen::ComputeThinU | Eigen::ComputeThinV);
     return cost;
   };
   const auto scaledNorm = [&]() {
@@ -251,52 +271,66 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
       s2 += std::pow(x(free[static_cast<size_t>(j)]) * scale(j), 2);
     return std::sqrt(s2);
   };
-  double cost = linearise();
-  double lambda = 0.0;
-  const double s0 = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
-  for (res.iterations = 0; res.iterations < options.max_iterations;) {
-    // Minimum-norm damped step on the kept directions: r + J dx = 0.
-    const VectorX ur = svd.matrixU().leftCols(rank).transpose() * r;
-    const VectorX s = svd.singularValues().head(rank);
-    const VectorX dxs = -(svd.matrixV().leftCols(rank) *
-                          (s.array() / (s.array().square() + lambda) * ur.array()).matrix());
-    VectorX xt = x;
-    for (Eigen::Index j = 0; j < nf; ++j) xt(free[static_cast<size_t>(j)]) += dxs(j) / scale(j);
-    const double cost_try = evaluate(editor, xt, frame, measurements, options, r_try, nullptr);
-    if (cost_try < cost) {
-      x = xt;
-      ++res.iterations;
-      lambda = lambda / 10 < 1e-12 * s0 * s0 ? 0.0 : lambda / 10;
-      const double previous = cost;
-      cost = linearise();
-      // A tiny step, or a decrease at rounding level (the noise floor reached).
-      if (dxs.norm() <= options.step_tolerance * (1.0 + scaledNorm()) ||
-          previous - cost <= 1e-12 * previous) {
-        res.converged = true;
-        break;
+  evaluate(editor, x, frame, measurements, options, r, &J);
+  decideSubspace();
+  for (int phase = 0;; ++phase) {
+    double cost = linearise();
+    double lambda = 0.0;
+    const double s0 = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
+    bool converged = rank == 0;  // nothing to identify
+    while (!converged && res.iterations < options.max_iterations) {
+      // Damped least-squares step in the subspace: r + Jr dz = 0.
+      const VectorX ur = svd.matrixU().transpose() * r;
+      const VectorX& s = svd.singularValues();
+      const VectorX dz =
+          -(svd.matrixV() * (s.array() / (s.array().square() + lambda) * ur.array()).matrix());
+      const VectorX dxs = B * dz;
+      VectorX xt = x;
+      for (Eigen::Index j = 0; j < nf; ++j) xt(free[static_cast<size_t>(j)]) += dxs(j) / scale(j);
+      // A trial model whose loops cannot close (a step too long for the
+      // linearisation) is a failed step: more damping.
+      double cost_try = std::numeric_limits<double>::infinity();
+      try {
+        cost_try = evaluate(editor, xt, frame, measurements, options, r_try, nullptr);
+      } catch (const ClosureError&) {
       }
-    } else {
-      // No decrease: at the minimum to rounding if the undamped step is tiny.
-      const bool tiny =
-          lambda == 0.0 && dxs.norm() <= 10 * options.step_tolerance * (1.0 + scaledNorm());
-      if (tiny || lambda > 1e8 * s0 * s0) {
-        res.converged = tiny;
-        editor.apply(x);
-        break;
+      if (cost_try < cost) {
+        x = xt;
+        ++res.iterations;
+        lambda = lambda / 10 < 1e-12 * s0 * s0 ? 0.0 : lambda / 10;
+        const double previous = cost;
+        cost = linearise();
+        // A tiny step, or a decrease at rounding level (the noise floor reached).
+        converged = dz.norm() <= options.step_tolerance * (1.0 + scaledNorm()) ||
+                    previous - cost <= 1e-12 * previous;
+      } else {
+        // No decrease: at the minimum to rounding if the undamped step is tiny.
+        const bool tiny =
+            lambda == 0.0 && dz.norm() <= 10 * options.step_tolerance * (1.0 + scaledNorm());
+        if (tiny || lambda > 1e8 * s0 * s0) {
+          converged = tiny;
+          break;
+        }
+        lambda = std::max(1e-6 * s0 * s0, 10 * lambda);
       }
-      lambda = std::max(1e-6 * s0 * s0, 10 * lambda);
     }
+    evaluate(editor, x, frame, measurements, options, r, &J);
+    const int phase_rank = rank;
+    decideSubspace();
+    res.converged = converged && rank == phase_rank;
+    if (rank == phase_rank || res.iterations >= options.max_iterations || phase >= 4) break;
   }
-  if (!res.converged) linearise();  // the final linearisation for the statistics
-
-  // Identifiability and uncertainty at the solution.
-  const VectorX& sv = svd.singularValues();
   res.rank = rank;
-  res.condition_number = rank > 0 ? sv(0) / sv(rank - 1) : std::numeric_limits<double>::infinity();
   if (rank < nf) {
     res.unidentifiable = nameNullDirections(svd.matrixV().rightCols(nf - rank).transpose(), scale,
                                             blind, res.names, free, res.unidentifiable_leading);
   }
+  linearise();  // the model at x, and the statistics' linearisation
+
+  // Conditioning and uncertainty at the solution, in the identifiable subspace.
+  const VectorX& sv = svd.singularValues();
+  res.condition_number =
+      rank > 0 && sv(rank - 1) > 0 ? sv(0) / sv(rank - 1) : std::numeric_limits<double>::infinity();
   if (res.condition_number > options.warn_condition)
     res.warning =
         "calibrateKinematics: the identification is poorly conditioned (condition number " +
@@ -306,7 +340,7 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
   res.standard_deviations = VectorX::Zero(n);
   const double dof = static_cast<double>(equations - rank);
   const double sigma2 = dof > 0 ? r.squaredNorm() / dof : 0.0;
-  const MatrixX W = svd.matrixV().leftCols(rank) * sv.head(rank).cwiseInverse().asDiagonal();
+  const MatrixX W = B * svd.matrixV() * sv.cwiseInverse().asDiagonal();
   for (Eigen::Index j = 0; j < nf; ++j)
     res.standard_deviations(free[static_cast<size_t>(j)]) =
         std::sqrt(sigma2 * W.row(j).squaredNorm()) / scale(j);
