@@ -57,7 +57,8 @@ std::vector<PoseMeasurement> measureAt(Manipulator& robot, const std::string& fr
   Data d(m);
   std::vector<PoseMeasurement> out;
   for (const PoseMeasurement& s : like)
-    out.push_back({s.q, framePlacement(m, d, s.q, m.frameId(frame))});
+    out.push_back(
+        {s.q, framePlacement(m, d, s.q, m.frameId(s.frame.empty() ? frame : s.frame)), s.frame});
   editor.restore();
   return out;
 }
@@ -167,6 +168,31 @@ TEST(KinematicCalibration, PalletizerNoiseFree) {
   c.rank = -1;
   c.full_bound = 2 * 6.4e-6;
   checkNoiseFree(*robot, "flange", "palletizer", so, c);
+}
+
+// A tree with its two tools measured together: a lift (P) carrying two arms
+// of yaw (R), pitch (R) and slide (P). Each joint adds 4 (R) or 2 (P), each
+// measured tool frame 6: 4 x 4 + 2 x 3 + 6 x 2 = 34. One tool alone sees its
+// branch only.
+TEST(KinematicCalibration, TreeWithTwoToolsNoiseFree) {
+  auto robot = loadYaml(test::sourcePath("models/two_branch_tree.yaml"));
+  SimulatedExperimentOptions so;
+  so.other_frames = {"right/finger"};
+  NoiseFreeCase c;
+  c.rank = 4 * 4 + 2 * 3 + 6 * 2;
+  checkNoiseFree(*robot, "left/finger", "tree, two tools", so, c);
+  const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "left/finger", so);
+  ASSERT_EQ(ex.identification.size(), 2u * 40u);
+  std::vector<PoseMeasurement> left;
+  for (const PoseMeasurement& m : ex.identification)
+    if (m.frame.empty()) left.push_back(m);
+  const CalibrationResult one = calibrateKinematics(*robot, "left/finger", left);
+  EXPECT_EQ(one.rank, 4 * 2 + 2 * 2 + 6);  // lift, yaw, pitch, slide and the tool
+  auto unknown = ex.validation;
+  unknown[3].frame = "middle/finger";
+  test::expectErrorContaining<ArgumentError>(
+      [&] { calibrateKinematics(*robot, "left/finger", ex.identification, unknown); },
+      {"measurement 3 of the validation set", "no frame 'middle/finger'"});
 }
 
 TEST(KinematicCalibration, Modular6DofNoiseFree) {

@@ -52,6 +52,25 @@ void checkMeasurements(const Manipulator& robot, const std::vector<PoseMeasureme
   }
 }
 
+// The frame of each measurement: its own, or the calibration's.
+std::vector<int> measuredFrames(const Model& m, int frame, const std::vector<PoseMeasurement>& ms,
+                                const char* set) {
+  std::vector<int> ids;
+  ids.reserve(ms.size());
+  for (size_t k = 0; k < ms.size(); ++k) {
+    if (ms[k].frame.empty()) {
+      ids.push_back(frame);
+      continue;
+    }
+    if (!m.hasFrame(ms[k].frame))
+      throw ArgumentError(std::string("calibrateKinematics: measurement ") + std::to_string(k) +
+                          " of the " + set + " set: robot '" + m.name + "' has no frame '" +
+                          ms[k].frame + "'");
+    ids.push_back(m.frameId(ms[k].frame));
+  }
+  return ids;
+}
+
 // Residual of one measurement: [p_meas - p; w log(R_meas R^T)] (3 rows if position only).
 void residual(const Transform& meas, const Transform& pred, bool position_only, double w,
               Eigen::Ref<VectorX> r) {
@@ -128,7 +147,7 @@ std::vector<std::string> nameNullDirections(MatrixX Ns, const VectorX& scale,
 
 // The stacked residual (and Jacobian d residual / dx if J != nullptr) of the
 // robot at nominal (+) x.
-double evaluate(ComponentParameterEditor& editor, const VectorX& x, int frame,
+double evaluate(ComponentParameterEditor& editor, const VectorX& x, const std::vector<int>& frame,
                 const std::vector<PoseMeasurement>& ms, const CalibrationOptions& o, VectorX& r,
                 MatrixX* J) {
   editor.apply(x);
@@ -140,10 +159,10 @@ double evaluate(ComponentParameterEditor& editor, const VectorX& x, int frame,
   Matrix6X Jk;
   for (size_t k = 0; k < ms.size(); ++k) {
     const Eigen::Index row = rows * static_cast<Eigen::Index>(k);
-    const Transform pred = framePlacement(m, d, ms[k].q, frame);
+    const Transform pred = framePlacement(m, d, ms[k].q, frame[k]);
     residual(ms[k].pose, pred, o.position_only, o.length_scale, r.segment(row, rows));
     if (J == nullptr) continue;
-    Jk = frameComponentParameterJacobian(m, d, ms[k].q, frame);
+    Jk = frameComponentParameterJacobian(m, d, ms[k].q, frame[k]);
     editor.chainToOffsets(x, Jk);
     // d residual = -d prediction (the orientation's to first order).
     J->middleRows(row, 3) = -Jk.topRows<3>();
@@ -160,10 +179,11 @@ PoseErrorStatistics poseErrors(const Model& model, const std::string& frame,
   PoseErrorStatistics s;
   if (measurements.empty()) return s;
   Data d(model);
-  const int f = model.frameId(frame);
+  const std::vector<int> f = measuredFrames(model, model.frameId(frame), measurements, "given");
   double sp = 0, sp2 = 0, so = 0, so2 = 0;
-  for (const PoseMeasurement& m : measurements) {
-    const Transform& T = framePlacement(model, d, m.q, f);
+  for (size_t k = 0; k < measurements.size(); ++k) {
+    const PoseMeasurement& m = measurements[k];
+    const Transform& T = framePlacement(model, d, m.q, f[k]);
     const double ep = (m.pose.p - T.p).norm();
     const double eo = position_only ? 0.0 : logSO3(m.pose.R * T.R.transpose()).norm();
     sp += ep;
@@ -187,7 +207,9 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
                                       const std::vector<PoseMeasurement>& validation,
                                       const CalibrationOptions& options) {
   if (!robot.initialized()) robot.init();
-  const int frame = robot.model().frameId(frame_name);
+  const std::vector<int> frame = measuredFrames(robot.model(), robot.model().frameId(frame_name),
+                                                measurements, "identification");
+  measuredFrames(robot.model(), 0, validation, "validation");
   if (!(options.length_scale > 0) || !std::isfinite(options.length_scale))
     throw ArgumentError("calibrateKinematics: length_scale must be positive and finite");
   checkMeasurements(robot, measurements, "identification", options.position_only);

@@ -32,7 +32,8 @@ SimulatedExperiment simulateCalibrationExperiment(Manipulator& robot, const std:
         "simulateCalibrationExperiment: counts, error sizes and noise must be >= 0");
   ComponentParameterEditor editor(robot);
   const Model& nominal = robot.model();
-  const int frame = nominal.frameId(frame_name);
+  std::vector<int> frames{nominal.frameId(frame_name)};
+  for (const std::string& f : o.other_frames) frames.push_back(nominal.frameId(f));
   std::mt19937_64 rng(o.seed);
   SimulatedExperiment ex;
   ex.true_errors = VectorX::Zero(editor.size());
@@ -71,20 +72,22 @@ SimulatedExperiment simulateCalibrationExperiment(Manipulator& robot, const std:
   {
     const Model& m = robot.model();
     Data d(m);
-    for (int k = 0; k < total; ++k) {
-      PoseMeasurement exact{qs[static_cast<size_t>(k)],
-                            framePlacement(m, d, qs[static_cast<size_t>(k)], frame)};
-      PoseMeasurement noisy = exact;
-      noisy.pose.p += o.position_noise * Vector3::NullaryExpr([&] { return g(rng); });
-      noisy.pose.R =
-          expSO3(o.orientation_noise * Vector3::NullaryExpr([&] { return g(rng); })) * noisy.pose.R;
-      if (k < o.identification) {
-        ex.identification.push_back(noisy);
-      } else {
-        ex.validation.push_back(noisy);
-        ex.validation_exact.push_back(exact);
+    for (int k = 0; k < total; ++k)
+      for (size_t f = 0; f < frames.size(); ++f) {
+        PoseMeasurement exact{qs[static_cast<size_t>(k)],
+                              framePlacement(m, d, qs[static_cast<size_t>(k)], frames[f]),
+                              f == 0 ? std::string() : o.other_frames[f - 1]};
+        PoseMeasurement noisy = exact;
+        noisy.pose.p += o.position_noise * Vector3::NullaryExpr([&] { return g(rng); });
+        noisy.pose.R = expSO3(o.orientation_noise * Vector3::NullaryExpr([&] { return g(rng); })) *
+                       noisy.pose.R;
+        if (k < o.identification) {
+          ex.identification.push_back(noisy);
+        } else {
+          ex.validation.push_back(noisy);
+          ex.validation_exact.push_back(exact);
+        }
       }
-    }
   }
   editor.restore();
   return ex;

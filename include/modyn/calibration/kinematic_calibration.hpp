@@ -18,9 +18,12 @@ namespace modyn {
 
 // One measurement: the independent joint vector (Model::nq) and the frame's
 // measured world pose (its rotation is ignored in position-only calibration).
+// `frame` names the measured frame when it is not the one the calibration is
+// given (a tree's several tools measured together).
 struct PoseMeasurement {
   VectorX q;
   Transform pose;
+  std::string frame;  // empty: the calibration's frame
 };
 
 struct CalibrationOptions {
@@ -62,7 +65,8 @@ struct CalibrationResult {
 };
 
 // Calibrates `robot` (its current description is the nominal model) from
-// `measurements` of frame `frame_name`; statistics also on `validation` if given.
+// `measurements` of frame `frame_name` (or of their own `frame`); statistics
+// also on `validation` if given.
 // Leaves `robot` at nominal; applyCalibration corrects it. Throws ArgumentError
 // for an unknown frame, a wrong q size, a non-finite value, an invalid rotation
 // or fewer equations than parameters.
@@ -75,7 +79,8 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
 // values and re-initialises it.
 void applyCalibration(Manipulator& robot, const CalibrationResult& result);
 
-// Errors of `model`'s poses of `frame` against the measurements.
+// Errors of `model`'s poses of `frame` (or of a measurement's own) against the
+// measurements.
 PoseErrorStatistics poseErrors(const Model& model, const std::string& frame,
                                const std::vector<PoseMeasurement>& measurements,
                                bool position_only = false);
