@@ -65,6 +65,12 @@ if(MODYN_BUILD_TESTS)
       --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR}
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_workspace ${case})
   endforeach()
+  # modyn identify (tools/modyn/tests/identify_tests.py).
+  foreach(case identify_ur5 identify_friction identify_positions identify_palletizer identify_consistent identify_errors)
+    add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/identify_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR} --shared ${PROJECT_SOURCE_DIR}/../shared
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_identify ${case})
+  endforeach()
   # The hand-written YAML UR5 against the same reference values.
   add_test(NAME cli_compute_ur5_yaml COMMAND ${MODYN_CLI_TEST}
     --model ${PROJECT_SOURCE_DIR}/models/ur5.yaml compute_reference ur5)

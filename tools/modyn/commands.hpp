@@ -98,4 +98,35 @@ void runAssemble(const AssembleOptions& options, std::ostream& out);  // assembl
 // modyn info on an assembly file: AIM, kinematic graph, POE parameters (assembly_info.cpp).
 void runAssemblyInfo(const InfoOptions& options, std::ostream& out);
 
+// modyn identify: dynamic parameter identification from a torque data file,
+// or (--simulate) writing such a file from an excitation trajectory
+// (identify_command.cpp).
+struct IdentifyOptions {
+  ModelOptions model;
+  std::string data_path;
+  std::string out_path;     // .urdf (the identified model)
+  std::string report_path;  // JSON report
+  bool friction = false;
+  bool rotor_inertia = false;
+  double coulomb_smoothing = 0.0;
+  bool consistent = false;
+  bool json = false;        // the report on stdout
+  int sg_half_window = 10;  // t, q, tau data: Savitzky-Golay window and order
+  int sg_order = 4;
+  // --simulate FILE.csv: an excitation trajectory's q, v, a and tau.
+  std::string simulate_path;
+  double noise = 0.0;  // N m (N), standard deviation of the torque noise
+  unsigned long long seed = 1;
+  double duration = 0.0;        // s; 0: one period
+  double rate = 100.0;          // samples per second
+  double base_frequency = 0.1;  // Hz
+  int harmonics = 5;
+  double range = 0.5;           // of each joint's position range, about its middle
+  int evaluations = 300;        // condition-number evaluations of the excitation optimisation
+  bool positions_only = false;  // write t, q, tau only
+  double perturb = 0.0;         // relative change of the simulated robot's inertial parameters
+  double viscous = 0.0, coulomb = 0.0;  // friction added to the simulated robot's joints
+};
+void runIdentify(const IdentifyOptions& options, std::ostream& out);
+
 }  // namespace modyn::cli

@@ -7,6 +7,9 @@
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 //   modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--out DIR]
+//   modyn identify MODEL --data FILE.csv [--out IDENTIFIED.urdf] [--friction] [--consistent]
+//                        [--report REPORT.json] [--json]
+//   modyn identify MODEL --simulate FILE.csv [--noise TAU] [--seed S] [--duration T]
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -173,6 +176,56 @@ int main(int argc, char** argv) {
                             "Directory for the reached cells (workspace_cells.ply) and plots");
   workspace_cmd->add_flag("--pretty", workspace_pretty, "Indent the JSON output");
 
+  // modyn identify (identify_command.cpp).
+  IdentifyOptions identify;
+  CLI::App* identify_cmd = app.add_subcommand(
+      "identify",
+      "Dynamic parameter identification from measured joint torques, or --simulate a data file");
+  addModelOptions(*identify_cmd, identify.model);
+  identify_cmd->add_option("--data,-d", identify.data_path,
+                           "CSV: q_<joint>, v_<joint>, a_<joint>, tau_<joint> per joint, or t, "
+                           "q_<joint>, tau_<joint>");
+  identify_cmd->add_option("--out,-o", identify.out_path, "Identified model to write (.urdf)");
+  identify_cmd->add_option("--report", identify.report_path, "JSON report to write");
+  identify_cmd->add_flag("--json", identify.json, "Print the JSON report instead of text");
+  identify_cmd->add_flag("--friction", identify.friction,
+                         "Also identify viscous and Coulomb friction per joint");
+  identify_cmd->add_flag("--rotor-inertia", identify.rotor_inertia,
+                         "Also identify a rotor (reflected) inertia per joint");
+  identify_cmd->add_option("--coulomb-smoothing", identify.coulomb_smoothing,
+                           "Coulomb friction as tanh(v / S) instead of sign(v) (default 0: sign)");
+  identify_cmd->add_flag("--consistent", identify.consistent,
+                         "Physically consistent bodies (log-Cholesky) instead of least squares");
+  identify_cmd->add_option("--sg-window", identify.sg_half_window,
+                           "t, q, tau data: Savitzky-Golay half window, samples (default 10)");
+  identify_cmd->add_option("--sg-order", identify.sg_order,
+                           "t, q, tau data: Savitzky-Golay polynomial order (default 4)");
+  identify_cmd->add_option("--simulate", identify.simulate_path,
+                           "Write a simulated data file (optimised excitation trajectory)");
+  identify_cmd->add_option("--noise", identify.noise,
+                           "--simulate: torque noise standard deviation, N m (default 0)");
+  identify_cmd->add_option("--seed", identify.seed, "--simulate: random seed (default 1)");
+  identify_cmd->add_option("--duration", identify.duration,
+                           "--simulate: s (default one period, 1 / --base-frequency)");
+  identify_cmd->add_option("--rate", identify.rate, "--simulate: samples per second (default 100)");
+  identify_cmd->add_option("--base-frequency", identify.base_frequency,
+                           "--simulate: Fourier base frequency, Hz (default 0.1)");
+  identify_cmd->add_option("--harmonics", identify.harmonics,
+                           "--simulate: Fourier harmonics (default 5)");
+  identify_cmd->add_option("--range", identify.range,
+                           "--simulate: fraction of each joint's range used (default 0.5)");
+  identify_cmd->add_option("--evaluations", identify.evaluations,
+                           "--simulate: excitation optimisation budget (default 300)");
+  identify_cmd->add_flag("--positions-only", identify.positions_only,
+                         "--simulate: write t, q_, tau_ only");
+  identify_cmd->add_option("--perturb", identify.perturb,
+                           "--simulate: relative random change of the robot's inertial "
+                           "parameters (default 0)");
+  identify_cmd->add_option("--viscous", identify.viscous,
+                           "--simulate: viscous friction added to every joint (default 0)");
+  identify_cmd->add_option("--coulomb", identify.coulomb,
+                           "--simulate: Coulomb friction added to every joint (default 0)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -194,6 +247,8 @@ int main(int argc, char** argv) {
       runSingularity(singular, out);
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
+    } else if (identify_cmd->parsed()) {
+      runIdentify(identify, out);
     } else if (workspace_cmd->parsed()) {
       workspace.indent = workspace_pretty ? 2 : -1;
       runWorkspace(workspace, out);
