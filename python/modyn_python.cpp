@@ -9,6 +9,8 @@
 #include <cmath>
 #include <random>
 
+#include "modyn/calibration/excitation_trajectory.hpp"
+#include "modyn/calibration/filtered_differentiation.hpp"
 #include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
@@ -68,6 +70,22 @@ struct PyIk {
   NumericalIk ik;
   IkResult result;
 };
+
+// Dynamic identification: samples as rows of N x nq / N x nv matrices.
+std::vector<TorqueSample> torqueSamples(const Model& m, const Eigen::MatrixXd& q,
+                                        const Eigen::MatrixXd& v, const Eigen::MatrixXd& a,
+                                        const Eigen::MatrixXd& tau) {
+  const Eigen::Index n = q.rows();
+  if (q.cols() != m.nq || v.cols() != m.nv || a.cols() != m.nv || tau.cols() != m.nv ||
+      v.rows() != n || a.rows() != n || tau.rows() != n)
+    throw ArgumentError("identify_dynamics: q, v, a, tau must be N x " + std::to_string(m.nq) +
+                        ", N x " + std::to_string(m.nv) + " (three times) with the same N");
+  std::vector<TorqueSample> s(static_cast<size_t>(n));
+  for (Eigen::Index k = 0; k < n; ++k)
+    s[static_cast<size_t>(k)] = {q.row(k).transpose(), v.row(k).transpose(), a.row(k).transpose(),
+                                 tau.row(k).transpose()};
+  return s;
+}
 
 }  // namespace
 
@@ -452,4 +470,109 @@ PYBIND11_MODULE(modyn, m) {
           },
           py::arg("target"), py::arg("q0"),
           "an IkResult; result.q is the best configuration found");
+
+  // Dynamic identification (include/modyn/calibration/dynamic_identification.hpp).
+  py::class_<DynamicIdentificationResult>(m, "DynamicIdentificationResult")
+      .def_readonly("names", &DynamicIdentificationResult::names)
+      .def_readonly("nominal", &DynamicIdentificationResult::nominal)
+      .def_readonly("parameters", &DynamicIdentificationResult::parameters)
+      .def_property_readonly("base_names",
+                             [](const DynamicIdentificationResult& r) { return r.base.names; })
+      .def_property_readonly("base_K",
+                             [](const DynamicIdentificationResult& r) { return r.base.K; })
+      .def_property_readonly("rank",
+                             [](const DynamicIdentificationResult& r) { return r.base.rank(); })
+      .def_readonly("base_values", &DynamicIdentificationResult::base_values)
+      .def_readonly("base_standard_deviations",
+                    &DynamicIdentificationResult::base_standard_deviations)
+      .def_readonly("joint_noise", &DynamicIdentificationResult::joint_noise)
+      .def_readonly("condition_number", &DynamicIdentificationResult::condition_number)
+      .def_readonly("structural_rank", &DynamicIdentificationResult::structural_rank)
+      .def_readonly("warning", &DynamicIdentificationResult::warning)
+      .def_readonly("rms_tau_before", &DynamicIdentificationResult::rms_tau_before)
+      .def_readonly("rms_tau_after", &DynamicIdentificationResult::rms_tau_after)
+      .def_readonly("rms_tau_least_squares", &DynamicIdentificationResult::rms_tau_least_squares)
+      .def_readonly("consistent", &DynamicIdentificationResult::consistent)
+      .def_readonly("iterations", &DynamicIdentificationResult::iterations)
+      .def_readonly("non_physical", &DynamicIdentificationResult::non_physical);
+  m.def(
+      "identify_dynamics",
+      [](const Model& model, const Eigen::MatrixXd& q, const Eigen::MatrixXd& v,
+         const Eigen::MatrixXd& a, const Eigen::MatrixXd& tau, bool friction, bool rotor_inertia,
+         double coulomb_smoothing, bool consistent, bool weighted) {
+        DynamicIdentificationOptions o;
+        o.layout = {friction, rotor_inertia, coulomb_smoothing};
+        o.consistent = consistent;
+        o.weighted = weighted;
+        return identifyDynamics(model, torqueSamples(model, q, v, a, tau), o);
+      },
+      py::arg("model"), py::arg("q"), py::arg("v"), py::arg("a"), py::arg("tau"),
+      py::arg("friction") = false, py::arg("rotor_inertia") = false,
+      py::arg("coulomb_smoothing") = 0.0, py::arg("consistent") = false, py::arg("weighted") = true,
+      "Base parameters (two-pass weighted LS) and the identified parameters; rows are samples");
+  m.def(
+      "identified_model",
+      [](const Model& model, const DynamicIdentificationResult& r, bool friction,
+         bool rotor_inertia, double coulomb_smoothing) {
+        return identifiedModel(model, r, {friction, rotor_inertia, coulomb_smoothing});
+      },
+      py::arg("model"), py::arg("result"), py::arg("friction") = false,
+      py::arg("rotor_inertia") = false, py::arg("coulomb_smoothing") = 0.0,
+      "A copy of the model with the identified parameters (same layout flags as "
+      "identify_dynamics)");
+  m.def(
+      "differentiate_positions",
+      [](const std::vector<double>& t, const Eigen::MatrixXd& q, int half_window, int order) {
+        MatrixX v, a;
+        differentiatePositions(t, q, {half_window, order}, v, a);
+        return py::make_tuple(v, a);
+      },
+      py::arg("t"), py::arg("q"), py::arg("half_window") = 10, py::arg("order") = 4,
+      "(v, a) of positions q (rows: samples) by Savitzky-Golay differentiation");
+  m.def(
+      "excitation_trajectory",
+      [](const Model& model, double base_frequency, int harmonics, int samples,
+         const VectorX& lower, const VectorX& upper, const VectorX& velocity,
+         const VectorX& acceleration, int restarts, int evaluations, unsigned long long seed,
+         bool friction) {
+        ExcitationOptions o;
+        o.base_frequency = base_frequency;
+        o.harmonics = harmonics;
+        o.samples = samples;
+        o.lower = lower;
+        o.upper = upper;
+        o.velocity = velocity;
+        o.acceleration = acceleration;
+        o.restarts = restarts;
+        o.evaluations = evaluations;
+        o.seed = seed;
+        o.layout.friction = friction;
+        const ExcitationResult r = optimizeExcitation(model, o);
+        const auto n = static_cast<Eigen::Index>(r.times.size());
+        MatrixX Q(n, model.nv), V(n, model.nv), A(n, model.nv);
+        VectorX qi, vi, ai;
+        for (Eigen::Index k = 0; k < n; ++k) {
+          r.trajectory.evaluate(r.times[static_cast<size_t>(k)], qi, vi, ai);
+          Q.row(k) = qi.transpose();
+          V.row(k) = vi.transpose();
+          A.row(k) = ai.transpose();
+        }
+        py::dict d;
+        d["t"] = r.times;
+        d["q"] = Q;
+        d["v"] = V;
+        d["a"] = A;
+        d["condition"] = r.condition;
+        d["initial_condition"] = r.initial_condition;
+        d["q0"] = r.trajectory.q0;
+        d["a_coefficients"] = r.trajectory.a;
+        d["b_coefficients"] = r.trajectory.b;
+        return d;
+      },
+      py::arg("model"), py::arg("base_frequency") = 0.1, py::arg("harmonics") = 5,
+      py::arg("samples") = 200, py::arg("lower") = VectorX(), py::arg("upper") = VectorX(),
+      py::arg("velocity") = VectorX(), py::arg("acceleration") = VectorX(), py::arg("restarts") = 5,
+      py::arg("evaluations") = 2000, py::arg("seed") = 1, py::arg("friction") = false,
+      "Optimised Fourier excitation: dict t, q, v, a (one period's grid), condition, "
+      "initial_condition, q0, a_coefficients, b_coefficients");
 }

@@ -236,6 +236,41 @@ def workspaces():
     print("workspaces: checked")
 
 
+def dynamic_identification():
+    # Identification from Pinocchio's reference states of the UR5 (q, v, a and
+    # its rnea torques): noise-free, so the nominal's base parameters K pi come
+    # back and the identified model reproduces the torques.
+    ref = json.load(open(os.path.join(SHARED, "robots", "reference", "ur5.json")))
+    m = modyn.load(os.path.join(SHARED, "robots", "ur5.urdf")).model
+    d = modyn.Data(m)
+    q, v, a, tau = (np.array([s[k] for s in ref["states"]]) for k in ("q", "v", "a", "tau_rnea"))
+    r = modyn.identify_dynamics(m, q, v, a, tau)
+    check(r.rms_tau_after < 1e-8 * (1 + r.rms_tau_before + np.abs(tau).max()), f"identify: rms {r.rms_tau_after}")
+    check(rel(r.base_values, r.base_K @ r.nominal) < 1e-8, "identify: base values of the nominal")
+    check(len(r.base_names) == r.rank and r.rank <= r.structural_rank, "identify: base names")
+    mi = modyn.identified_model(m, r)
+    di = modyn.Data(mi)
+    check(max(rel(modyn.rnea(mi, di, q[k], v[k], a[k]), tau[k]) for k in range(len(q))) < 1e-8,
+          "identified model: rnea")
+    expect_raises(modyn.ArgumentError, "equations", modyn.identify_dynamics, m, q[:2], v[:2], a[:2], tau[:2])
+    # The excitation generator: limits on its grid, a lower condition number.
+    e = modyn.excitation_trajectory(m, samples=100, evaluations=100, acceleration=np.full(m.nv, 4.0))
+    check(e["condition"] < e["initial_condition"], f"excitation: {e['condition']} vs {e['initial_condition']}")
+    check(np.abs(e["a"]).max() <= 4.0, "excitation: acceleration limit")
+    lim = [j for j in ref["joint_names"]]
+    check(e["q"].shape == (100, m.nv) and len(lim) == m.nv, "excitation: shape")
+    # Savitzky-Golay differentiation is exact for polynomials up to its order
+    # (the error bound on smooth data is checked in the C++ tests).
+    t = np.linspace(0.0, 2.0, 201)
+    qp = np.stack([0.3 - 1.2 * t + 2.0 * t**2 - 0.7 * t**3 + 0.4 * t**4, 0.5 * t**3], axis=1)
+    vp = np.stack([-1.2 + 4.0 * t - 2.1 * t**2 + 1.6 * t**3, 1.5 * t**2], axis=1)
+    ap = np.stack([4.0 - 4.2 * t + 4.8 * t**2, 3.0 * t], axis=1)
+    dv, da = modyn.differentiate_positions(list(t), qp, 10, 4)
+    check(rel(dv, vp) < 1e-9 and rel(da, ap) < 1e-8, f"differentiate: {rel(dv, vp)}, {rel(da, ap)}")
+    expect_raises(modyn.ArgumentError, "window", modyn.differentiate_positions, list(t[:5]), qp[:5], 10, 4)
+    print(f"dynamic identification: rank {r.rank}, excitation condition {e['initial_condition']:.4g} -> {e['condition']:.4g}")
+
+
 def main():
     reference_robots()
     jacobian_by_differences()
@@ -243,6 +278,7 @@ def main():
     modular_and_loops()
     singularities()
     workspaces()
+    dynamic_identification()
     errors()
     if failures:
         print(f"{len(failures)} failure(s)")
