@@ -65,8 +65,8 @@ void differentiatePositions(const std::vector<double>& t, const MatrixX& q,
   // Weights per window position (centre for the interior, shifted at the ends).
   std::vector<VectorX> wv, wa;
   for (int at = 0; at <= 2 * h; ++at) {
-    wv.push_back(savitzkyGolayWeights(h, options.order, 1, at) / dt);
-    wa.push_back(savitzkyGolayWeights(h, options.order, 2, at) / (dt * dt));
+    wv.emplace_back(savitzkyGolayWeights(h, options.order, 1, at) / dt);
+    wa.emplace_back(savitzkyGolayWeights(h, options.order, 2, at) / (dt * dt));
   }
   v.resize(N, q.cols());
   a.resize(N, q.cols());
@@ -77,7 +77,7 @@ void differentiatePositions(const std::vector<double>& t, const MatrixX& q,
       at = static_cast<int>(k);
       start = 0;
     } else if (k + h >= N) {
-      start = N - 1 - 2 * h;
+      start = N - 1 - 2 * Eigen::Index{h};
       at = static_cast<int>(k - start);
     }
     const auto window = q.middleRows(start, 2 * h + 1);

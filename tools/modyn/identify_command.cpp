@@ -231,7 +231,12 @@ void runIdentify(const IdentifyOptions& o, std::ostream& out) {
               : std::string())
       << "\n";
   if (!r.warning.empty()) out << "warning: " << r.warning << "\n";
-  if (!r.non_physical.empty()) out << "not physical: " << r.non_physical << "\n";
+  if (!r.non_physical.empty())
+    out << "not physical: " << r.non_physical
+        << (r.consistent ? std::string()
+                         : " (the minimum-norm least-squares model; --consistent keeps bodies "
+                           "physical)")
+        << "\n";
   std::vector<std::vector<std::string>> rows{{"base parameter", "value", "std"}};
   for (int k = 0; k < r.base.rank(); ++k)
     rows.push_back({r.base.names[static_cast<size_t>(k)], num(r.base_values(k)),

@@ -68,7 +68,7 @@ TorqueCsv parseTorqueCsv(const std::string& text, const std::string& path,
   std::map<std::string, int> seen;
   for (size_t c = 0; c < header.size(); ++c) {
     const Field& f = header[c];
-    if (seen.count(f.text) != 0)
+    if (seen.contains(f.text))
       fail(1, f.column,
            "column '" + f.text + "' appears twice (also column " +
                std::to_string(seen[f.text] + 1) + ")");
