@@ -12,6 +12,7 @@
 #include "modyn/analysis/workspace.hpp"
 #include "modyn/analysis/workspace_plots.hpp"
 #include "modyn/calibration/kinematic_calibration.hpp"
+#include "modyn/calibration/measurement_selection.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/compile/compile.hpp"
 #include "modyn/errors.hpp"
