@@ -77,6 +77,32 @@ struct SingularityCommandOptions {
 void runSingularity(const SingularityCommandOptions& options,
                     std::ostream& out);  // singularity_command.cpp
 
+// modyn calibrate (calibrate_command.cpp): kinematic calibration from a
+// measurement CSV, or (simulate_dir set) a simulated experiment written as
+// the files calibration reads.
+struct CalibrateOptions {
+  ModelOptions model;
+  std::string frame;
+  std::string measurements_path, validation_path;
+  std::string out_path;     // .yaml, .yml or .urdf
+  std::string report_path;  // JSON
+  std::string plot_path;    // .svg or .png
+  bool position_only = false;
+  bool json = false;
+  int indent = 2;
+  // --simulate DIR
+  std::string simulate_dir;
+  int count = 40, validation_count = 20;
+  double noise_position = 0, noise_orientation = 0;  // m, rad (standard deviations)
+  double max_translation = 2e-3, max_rotation = 0.5 * 3.14159265358979323846 / 180;
+  std::string q_range;  // "LOW,HIGH": every joint uniform in it (default: within the limits)
+  unsigned long long seed = 1;
+  // --select K --candidates FILE.csv: K configurations chosen by O1, written to out_path
+  int select = 0;
+  std::string candidates_path;
+};
+void runCalibrate(const CalibrateOptions& options, std::ostream& out);
+
 // A modular assembly read and validated (assemble_command.cpp).
 struct ModularInput {
   modular::Catalogue catalogue;

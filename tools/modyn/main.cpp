@@ -7,6 +7,9 @@
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 //   modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--out DIR]
+//   modyn calibrate MODEL --frame NAME --measurements FILE.csv --out CALIBRATED.yaml|.urdf
+//   modyn calibrate MODEL --frame NAME --simulate DIR [--noise-position M] [--seed S]
+//   modyn calibrate MODEL --frame NAME --select K --candidates FILE.csv --out CHOSEN.csv
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -173,6 +176,49 @@ int main(int argc, char** argv) {
                             "Directory for the reached cells (workspace_cells.ply) and plots");
   workspace_cmd->add_flag("--pretty", workspace_pretty, "Indent the JSON output");
 
+  // modyn calibrate (calibrate_command.cpp).
+  CalibrateOptions calibrate;
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "Kinematic calibration from measured poses or positions of a frame (CSV), or --simulate");
+  addModelOptions(*calibrate_cmd, calibrate.model);
+  calibrate_cmd->add_option("--frame,-f", calibrate.frame, "Name of the measured frame")
+      ->required();
+  calibrate_cmd->add_option("--measurements,-m", calibrate.measurements_path,
+                            "CSV: one column per independent joint, x,y,z[,qx,qy,qz,qw]");
+  calibrate_cmd->add_option("--out,-o", calibrate.out_path,
+                            "Calibrated model to write: .yaml, .yml or .urdf");
+  calibrate_cmd->add_flag("--position-only", calibrate.position_only,
+                          "Use the measured positions only (also when the file has no q columns)");
+  calibrate_cmd->add_option("--report", calibrate.report_path, "JSON report to write");
+  calibrate_cmd->add_option("--validation", calibrate.validation_path,
+                            "CSV of held-out measurements for before/after statistics");
+  calibrate_cmd->add_option("--plot", calibrate.plot_path,
+                            "Before/after position error plot: .svg or .png");
+  calibrate_cmd->add_flag("--json", calibrate.json, "Print the report as JSON instead of a table");
+  calibrate_cmd->add_option("--simulate", calibrate.simulate_dir,
+                            "Write a simulated experiment to DIR instead of calibrating");
+  calibrate_cmd->add_option("--count", calibrate.count,
+                            "--simulate: identification measurements (default 40)");
+  calibrate_cmd->add_option("--validation-count", calibrate.validation_count,
+                            "--simulate: validation measurements (default 20)");
+  calibrate_cmd->add_option("--noise-position", calibrate.noise_position,
+                            "--simulate: position noise, m, standard deviation (default 0)");
+  calibrate_cmd->add_option("--noise-orientation", calibrate.noise_orientation,
+                            "--simulate: orientation noise, rad, standard deviation (default 0)");
+  calibrate_cmd->add_option("--max-translation", calibrate.max_translation,
+                            "--simulate: largest injected translation error, m (default 0.002)");
+  calibrate_cmd->add_option("--max-rotation", calibrate.max_rotation,
+                            "--simulate: largest injected rotation error, rad (default 0.5 deg)");
+  calibrate_cmd->add_option("--q-range", calibrate.q_range,
+                            "--simulate: LOW,HIGH for every joint (default: within the limits)");
+  calibrate_cmd->add_option("--seed", calibrate.seed, "--simulate: random seed (default 1)");
+  calibrate_cmd->add_option(
+      "--select", calibrate.select,
+      "Choose K of --candidates by the observability index O1, write to --out");
+  calibrate_cmd->add_option("--candidates", calibrate.candidates_path,
+                            "--select: CSV of candidate configurations (joint columns)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -194,6 +240,8 @@ int main(int argc, char** argv) {
       runSingularity(singular, out);
     } else if (simulate_cmd->parsed()) {
       runSimulate(simulate, out);
+    } else if (calibrate_cmd->parsed()) {
+      runCalibrate(calibrate, out);
     } else if (workspace_cmd->parsed()) {
       workspace.indent = workspace_pretty ? 2 : -1;
       runWorkspace(workspace, out);
