@@ -28,7 +28,9 @@ install(TARGETS modyn_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3
 if(MODYN_BUILD_TESTS)
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_python.py
-            ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared)
+            ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared
+            # The calibration is compared with the command line's when it is built.
+            $<$<TARGET_EXISTS:modyn_cli>:$<TARGET_FILE:modyn_cli>>)
   add_test(NAME python_example_quickstart
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/quickstart.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_bindings python_example_quickstart PROPERTIES

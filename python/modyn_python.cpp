@@ -7,8 +7,13 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
+#include <Eigen/Geometry>
+
+#include "modyn/calibration/measurement_selection.hpp"
+#include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
@@ -68,6 +73,59 @@ struct PyIk {
   NumericalIk ik;
   IkResult result;
 };
+
+// Measurements from numpy rows: Q (n x nq), positions (n x 3), quaternions
+// (n x 4, x y z w) or none (position only: identity rotations).
+std::vector<PoseMeasurement> measurements(const Eigen::MatrixXd& Q, const Eigen::MatrixXd& P,
+                                          const std::optional<Eigen::MatrixXd>& quaternions,
+                                          const char* what) {
+  if (P.rows() != Q.rows() || P.cols() != 3)
+    throw ArgumentError(std::string(what) + ": positions must be " + std::to_string(Q.rows()) +
+                        " x 3 (one row per row of Q), got " + std::to_string(P.rows()) + " x " +
+                        std::to_string(P.cols()));
+  if (quaternions && (quaternions->rows() != Q.rows() || quaternions->cols() != 4))
+    throw ArgumentError(std::string(what) + ": quaternions must be " + std::to_string(Q.rows()) +
+                        " x 4 (x, y, z, w), got " + std::to_string(quaternions->rows()) + " x " +
+                        std::to_string(quaternions->cols()));
+  std::vector<PoseMeasurement> out;
+  out.reserve(static_cast<size_t>(Q.rows()));
+  for (Eigen::Index k = 0; k < Q.rows(); ++k) {
+    PoseMeasurement m{Q.row(k).transpose(), Transform::Identity()};
+    m.pose.p = P.row(k).transpose();
+    if (quaternions) {
+      const auto& qr = *quaternions;
+      const Eigen::Quaterniond quat(qr(k, 3), qr(k, 0), qr(k, 1), qr(k, 2));
+      if (!(std::abs(quat.norm() - 1.0) <= 1e-6))
+        throw ArgumentError(std::string(what) + ": quaternion of row " + std::to_string(k) +
+                            " is not of unit norm (to 1e-6)");
+      m.pose.R = quat.normalized().toRotationMatrix();
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+// Measurements as numpy arrays {prefix}q, {prefix}positions, {prefix}quaternions.
+void putMeasurements(py::dict& out, const std::string& prefix,
+                     const std::vector<PoseMeasurement>& ms, int nq) {
+  Eigen::MatrixXd Q(static_cast<Eigen::Index>(ms.size()), nq), P(Q.rows(), 3), W(Q.rows(), 4);
+  for (size_t k = 0; k < ms.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    Q.row(i) = ms[k].q.transpose();
+    P.row(i) = ms[k].pose.p.transpose();
+    const Eigen::Quaterniond quat(ms[k].pose.R);
+    W.row(i) << quat.x(), quat.y(), quat.z(), quat.w();
+  }
+  out[(prefix + "q").c_str()] = Q;
+  out[(prefix + "positions").c_str()] = P;
+  out[(prefix + "quaternions").c_str()] = W;
+}
+
+std::vector<VectorX> rowsOf(const Eigen::MatrixXd& Q) {
+  std::vector<VectorX> out;
+  for (Eigen::Index k = 0; k < Q.rows(); ++k) out.emplace_back(Q.row(k).transpose());
+  return out;
+}
 
 }  // namespace
 
@@ -452,4 +510,135 @@ PYBIND11_MODULE(modyn, m) {
           },
           py::arg("target"), py::arg("q0"),
           "an IkResult; result.q is the best configuration found");
+
+  // Kinematic calibration, measurement choice and the YAML writer (docs/user-guide.md,
+  // "Calibration").
+  m.def("to_yaml", &toYaml, py::arg("robot"), "The robot's description as a modyn YAML model");
+  m.def("save_yaml", &saveYaml, py::arg("robot"), py::arg("path"));
+  py::class_<PoseErrorStatistics>(m, "PoseErrorStatistics")
+      .def_readonly("count", &PoseErrorStatistics::count)
+      .def_readonly("mean_position", &PoseErrorStatistics::mean_position)
+      .def_readonly("rms_position", &PoseErrorStatistics::rms_position)
+      .def_readonly("max_position", &PoseErrorStatistics::max_position)
+      .def_readonly("mean_orientation", &PoseErrorStatistics::mean_orientation)
+      .def_readonly("rms_orientation", &PoseErrorStatistics::rms_orientation)
+      .def_readonly("max_orientation", &PoseErrorStatistics::max_orientation);
+  py::class_<CalibrationResult>(m, "CalibrationResult")
+      .def_readonly("names", &CalibrationResult::names)
+      .def_readonly("values", &CalibrationResult::values)
+      .def_readonly("standard_deviations", &CalibrationResult::standard_deviations)
+      .def_readonly("parameters", &CalibrationResult::parameters)
+      .def_readonly("rank", &CalibrationResult::rank)
+      .def_readonly("condition_number", &CalibrationResult::condition_number)
+      .def_readonly("unidentifiable", &CalibrationResult::unidentifiable)
+      .def_readonly("unidentifiable_leading", &CalibrationResult::unidentifiable_leading)
+      .def_readonly("warning", &CalibrationResult::warning)
+      .def_readonly("iterations", &CalibrationResult::iterations)
+      .def_readonly("converged", &CalibrationResult::converged)
+      .def_readonly("before", &CalibrationResult::before)
+      .def_readonly("after", &CalibrationResult::after)
+      .def_readonly("validation_before", &CalibrationResult::validation_before)
+      .def_readonly("validation_after", &CalibrationResult::validation_after);
+  m.def(
+      "calibrate_kinematics",
+      [](Manipulator& robot, const std::string& frame, const Eigen::MatrixXd& Q,
+         const Eigen::MatrixXd& positions, const std::optional<Eigen::MatrixXd>& quaternions,
+         const std::optional<Eigen::MatrixXd>& validation_q,
+         const std::optional<Eigen::MatrixXd>& validation_positions,
+         const std::optional<Eigen::MatrixXd>& validation_quaternions, bool position_only,
+         double length_scale, int max_iterations, const std::vector<std::string>& fixed) {
+        CalibrationOptions o;
+        o.position_only = position_only || !quaternions;
+        o.length_scale = length_scale;
+        o.max_iterations = max_iterations;
+        o.fixed = fixed;
+        std::vector<PoseMeasurement> validation;
+        if (validation_q.has_value() != validation_positions.has_value())
+          throw ArgumentError("give validation_q and validation_positions together");
+        if (validation_q)
+          validation = measurements(*validation_q, *validation_positions, validation_quaternions,
+                                    "validation");
+        if (!o.position_only && validation_q && !validation_quaternions)
+          throw ArgumentError(
+              "validation_quaternions are needed for a pose calibration (or position_only=True)");
+        return calibrateKinematics(robot, frame, measurements(Q, positions, quaternions, "Q"),
+                                   validation, o);
+      },
+      py::arg("robot"), py::arg("frame"), py::arg("q"), py::arg("positions"),
+      py::arg("quaternions") = py::none(), py::arg("validation_q") = py::none(),
+      py::arg("validation_positions") = py::none(), py::arg("validation_quaternions") = py::none(),
+      py::arg("position_only") = false, py::arg("length_scale") = 0.1,
+      py::arg("max_iterations") = 50, py::arg("fixed") = std::vector<std::string>{},
+      "Kinematic calibration from measured positions (n x 3) and optionally quaternions (n x 4, "
+      "x y z w) of a frame at the joint vectors Q (n x nq); the robot is left at nominal");
+  m.def("apply_calibration", &applyCalibration, py::arg("robot"), py::arg("result"),
+        "Set the robot's description to the calibrated one (and re-initialise it)");
+  m.def(
+      "simulate_calibration_experiment",
+      [](Manipulator& robot, const std::string& frame, int identification, int validation,
+         double max_translation, double max_rotation, double position_noise,
+         double orientation_noise, double q_low, double q_high, unsigned long long seed) {
+        SimulatedExperimentOptions o;
+        o.identification = identification;
+        o.validation = validation;
+        o.max_translation = max_translation;
+        o.max_rotation = max_rotation;
+        o.position_noise = position_noise;
+        o.orientation_noise = orientation_noise;
+        o.q_low = q_low;
+        o.q_high = q_high;
+        o.seed = seed;
+        const SimulatedExperiment ex = simulateCalibrationExperiment(robot, frame, o);
+        py::dict out;
+        out["true_errors"] = ex.true_errors;
+        const int nq = robot.model().nq;
+        putMeasurements(out, "", ex.identification, nq);
+        putMeasurements(out, "validation_", ex.validation, nq);
+        putMeasurements(out, "validation_exact_", ex.validation_exact, nq);
+        return out;
+      },
+      py::arg("robot"), py::arg("frame"), py::arg("identification") = 40,
+      py::arg("validation") = 20, py::arg("max_translation") = 2e-3,
+      py::arg("max_rotation") = 0.5 * M_PI / 180, py::arg("position_noise") = 0.0,
+      py::arg("orientation_noise") = 0.0, py::arg("q_low") = 0.0, py::arg("q_high") = 0.0,
+      py::arg("seed") = 1,
+      "A simulated experiment: dict of true_errors, q, positions, quaternions and the same "
+      "with prefixes validation_ and validation_exact_");
+  m.def(
+      "observability_index",
+      [](Manipulator& robot, const std::string& frame, const Eigen::MatrixXd& Q, bool position_only,
+         double length_scale) {
+        MeasurementSelectionOptions o;
+        o.position_only = position_only;
+        o.length_scale = length_scale;
+        const ObservabilityIndex x = observabilityIndex(robot, frame, rowsOf(Q), o);
+        py::dict out;
+        out["o1"] = x.o1;
+        out["condition_number"] = x.condition_number;
+        out["rank"] = x.rank;
+        return out;
+      },
+      py::arg("robot"), py::arg("frame"), py::arg("q"), py::arg("position_only") = false,
+      py::arg("length_scale") = 0.1,
+      "O1 (Borm and Menq), condition number and rank of the scaled identification Jacobian");
+  m.def(
+      "select_measurement_configurations",
+      [](Manipulator& robot, const std::string& frame, const Eigen::MatrixXd& candidates, int k,
+         bool position_only, double length_scale) {
+        MeasurementSelectionOptions o;
+        o.position_only = position_only;
+        o.length_scale = length_scale;
+        const MeasurementSelection sel =
+            selectMeasurementConfigurations(robot, frame, rowsOf(candidates), k, o);
+        py::dict out;
+        out["chosen"] = sel.chosen;
+        out["o1"] = sel.index.o1;
+        out["condition_number"] = sel.index.condition_number;
+        out["rank"] = sel.index.rank;
+        out["exchanges"] = sel.exchanges;
+        return out;
+      },
+      py::arg("robot"), py::arg("frame"), py::arg("candidates"), py::arg("k"),
+      py::arg("position_only") = false, py::arg("length_scale") = 0.1,
+      "k of the candidate rows (n x nq) chosen for the largest O1 (greedy, then exchanges)");
 }

@@ -2,10 +2,12 @@
 ../shared/robots/reference (Pinocchio), finite differences, and the
 identities tau = M a + h and aba(rnea(a)) = a; and every error path.
 
-Usage: test_python.py SOURCE_DIR SHARED_DIR (ctest passes both; the module
-is found on PYTHONPATH)."""
+Usage: test_python.py SOURCE_DIR SHARED_DIR [MODYN_CLI] (ctest passes them;
+the module is found on PYTHONPATH; with the command-line tool, the Python
+calibration is compared with `modyn calibrate` on the same data)."""
 import json
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -14,6 +16,7 @@ import numpy as np
 import modyn
 
 SOURCE, SHARED = sys.argv[1], sys.argv[2]
+CLI = sys.argv[3] if len(sys.argv) > 3 else None
 failures = []
 
 
@@ -236,6 +239,88 @@ def workspaces():
     print("workspaces: checked")
 
 
+def calibration():
+    """Kinematic calibration, the simulated experiment, measurement choice and
+    the YAML writer; against the C++ command line on the same data."""
+    ur5 = os.path.join(SHARED, "robots", "ur5.urdf")
+    robot = modyn.load(ur5)
+    m = robot.model
+    ex = modyn.simulate_calibration_experiment(robot, "tool0", identification=40, validation=20, seed=4)
+    check(ex["q"].shape == (40, 6) and ex["positions"].shape == (40, 3) and ex["quaternions"].shape == (40, 4),
+          f"experiment shapes {ex['q'].shape} {ex['positions'].shape} {ex['quaternions'].shape}")
+    check(ex["true_errors"].shape == (len(m.component_parameter_names),), "true_errors size")
+    val = dict(validation_q=ex["validation_q"], validation_positions=ex["validation_positions"],
+               validation_quaternions=ex["validation_quaternions"])
+    r = modyn.calibrate_kinematics(robot, "tool0", ex["q"], ex["positions"], ex["quaternions"], **val)
+    check(r.rank == 30 and r.converged, f"UR5 pose calibration rank {r.rank}")
+    check(r.validation_before.rms_position > 1e-3, f"before {r.validation_before.rms_position}")
+    check(r.validation_after.max_position < 1e-9, f"after {r.validation_after.max_position}")
+    check(len(r.names) == len(r.values) == len(r.standard_deviations), "result sizes")
+    rp = modyn.calibrate_kinematics(robot, "tool0", ex["q"], ex["positions"])
+    check(rp.rank == 27 and all(f"tool0.{a}" in rp.unidentifiable for a in ("rx", "ry", "rz")),
+          f"position only: rank {rp.rank}, {rp.unidentifiable[:5]}")
+    if CLI:
+        # The same measurements as a CSV for `modyn calibrate`: the same numbers.
+        tmp = tempfile.mkdtemp()
+
+        def write_csv(path, q, p, w):
+            with open(path, "w") as f:
+                f.write(",".join(m.joint_names) + ",x,y,z,qx,qy,qz,qw\n")
+                for row in np.hstack([q, p, w]):
+                    f.write(",".join(repr(float(x)) for x in row) + "\n")
+
+        write_csv(os.path.join(tmp, "m.csv"), ex["q"], ex["positions"], ex["quaternions"])
+        write_csv(os.path.join(tmp, "v.csv"), ex["validation_q"], ex["validation_positions"],
+                  ex["validation_quaternions"])
+        out = subprocess.run([CLI, "calibrate", ur5, "--frame", "tool0", "--measurements",
+                              os.path.join(tmp, "m.csv"), "--validation", os.path.join(tmp, "v.csv"),
+                              "--out", os.path.join(tmp, "c.yaml"), "--json"],
+                             capture_output=True, text=True)
+        check(out.returncode == 0, f"modyn calibrate: {out.stderr}")
+        if out.returncode == 0:
+            j = json.loads(out.stdout)
+            check(j["rank"] == r.rank and j["iterations"] == r.iterations, "CLI rank, iterations")
+            check(abs(j["condition_number"] - r.condition_number) <= 1e-12 * r.condition_number,
+                  f"CLI condition {j['condition_number']} vs {r.condition_number}")
+            cli_values = np.array([p["value"] for p in j["parameters"]])
+            cli_sd = np.array([p["standard_deviation"] for p in j["parameters"]])
+            check([p["name"] for p in j["parameters"]] == r.names, "CLI parameter names")
+            check(np.max(np.abs(cli_values - r.values)) < 1e-15, "CLI parameter values")
+            check(np.max(np.abs(cli_sd - r.standard_deviations)) < 1e-15, "CLI standard deviations")
+            check(abs(j["validation"]["before"]["rms_position"] - r.validation_before.rms_position) < 1e-15,
+                  "CLI validation before")
+            check(j["unidentifiable"] == r.unidentifiable, "CLI unidentifiable")
+    # Applied and written as YAML, the model read back predicts the validation poses.
+    modyn.apply_calibration(robot, r)
+    path = os.path.join(tempfile.mkdtemp(), "ur5_calibrated.yaml")
+    modyn.save_yaml(robot, path)
+    check(modyn.to_yaml(robot) == open(path).read(), "to_yaml and save_yaml")
+    back = modyn.load(path).model
+    d = modyn.Data(back)
+    err = max(np.linalg.norm(modyn.frame_placement(back, d, q, "tool0")[:3, 3] - p)
+              for q, p in zip(ex["validation_q"], ex["validation_positions"]))
+    check(err < 1e-9, f"calibrated YAML read back: {err} m")
+    # Measurement choice: better than the first k candidates, and its O1 that of the chosen rows.
+    nominal = modyn.load(ur5)
+    cand = modyn.simulate_calibration_experiment(nominal, "tool0", identification=80, validation=0, seed=9)["q"]
+    sel = modyn.select_measurement_configurations(nominal, "tool0", cand, 10)
+    check(len(sel["chosen"]) == 10 and sel["rank"] == 30, f"selection {sel}")
+    chosen = modyn.observability_index(nominal, "tool0", cand[sel["chosen"]])
+    first = modyn.observability_index(nominal, "tool0", cand[:10])
+    check(chosen["o1"] == sel["o1"], "O1 of the chosen rows")
+    check(sel["o1"] > first["o1"] and sel["condition_number"] < first["condition_number"],
+          f"chosen O1 {sel['o1']} vs first {first['o1']}")
+    expect_raises(modyn.ArgumentError, "positions must be 40 x 3", modyn.calibrate_kinematics, nominal,
+                  "tool0", ex["q"], ex["positions"][:, :2])
+    bad = ex["quaternions"].copy()
+    bad[3] *= 2
+    expect_raises(modyn.ArgumentError, "quaternion of row 3 is not of unit norm", modyn.calibrate_kinematics,
+                  nominal, "tool0", ex["q"], ex["positions"], bad)
+    expect_raises(modyn.ArgumentError, "must be between 1 and the 80 candidates",
+                  modyn.select_measurement_configurations, nominal, "tool0", cand, 0)
+    print("calibration: checked" + (" (and against modyn calibrate)" if CLI else ""))
+
+
 def main():
     reference_robots()
     jacobian_by_differences()
@@ -243,6 +328,7 @@ def main():
     modular_and_loops()
     singularities()
     workspaces()
+    calibration()
     errors()
     if failures:
         print(f"{len(failures)} failure(s)")
