@@ -10,9 +10,9 @@
 #include <optional>
 #include <random>
 
+#include <Eigen/Geometry>
 #include "modyn/calibration/excitation_trajectory.hpp"
 #include "modyn/calibration/filtered_differentiation.hpp"
-#include <Eigen/Geometry>
 
 #include "modyn/calibration/measurement_selection.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
@@ -90,6 +90,8 @@ std::vector<TorqueSample> torqueSamples(const Model& m, const Eigen::MatrixXd& q
     s[static_cast<size_t>(k)] = {q.row(k).transpose(), v.row(k).transpose(), a.row(k).transpose(),
                                  tau.row(k).transpose()};
   return s;
+}
+
 // Measurements from numpy rows: Q (n x nq), positions (n x 3), quaternions
 // (n x 4, x y z w) or none (position only: identity rotations).
 std::vector<PoseMeasurement> measurements(const Eigen::MatrixXd& Q, const Eigen::MatrixXd& P,
@@ -106,7 +108,7 @@ std::vector<PoseMeasurement> measurements(const Eigen::MatrixXd& Q, const Eigen:
   std::vector<PoseMeasurement> out;
   out.reserve(static_cast<size_t>(Q.rows()));
   for (Eigen::Index k = 0; k < Q.rows(); ++k) {
-    PoseMeasurement m{Q.row(k).transpose(), Transform::Identity()};
+    PoseMeasurement m{Q.row(k).transpose(), Transform::Identity(), {}};
     m.pose.p = P.row(k).transpose();
     if (quaternions) {
       const auto& qr = *quaternions;

@@ -13,6 +13,7 @@
 #include "modyn/calibration/dynamic_identification.hpp"
 #include "modyn/calibration/excitation_trajectory.hpp"
 #include "modyn/calibration/filtered_differentiation.hpp"
+#include "modyn/calibration/identified_description.hpp"
 #include "modyn/calibration/pseudo_inertia.hpp"
 #include "modyn/modyn.hpp"
 #include "support/expect_error.hpp"
@@ -107,7 +108,9 @@ TEST_P(DynamicIdentificationRobots, RegressorReproducesRnea) {
       m.armature[static_cast<size_t>(i)] = u(rng);
     }
   IdentificationRegressor reg(m, {.friction = true, .rotor_inertia = true});
-  if (m.name == "palletizer") EXPECT_EQ(reg.rods().size(), 2u);
+  if (m.name == "palletizer") {
+    EXPECT_EQ(reg.rods().size(), 2u);
+  }
   Data d(m);
   MatrixX W;
   for (const TorqueSample& s : randomTrajectorySamples(m, 3)) {
@@ -147,6 +150,37 @@ TEST_P(DynamicIdentificationRobots, NoiseFreeRecoversBaseParameters) {
   EXPECT_LT(torqueRms(identified, validation), 1e-8 * tau_scale);
   EXPECT_GT(torqueRms(nominal, validation), 1e-2 * tau_scale);
   EXPECT_LT(r.rms_tau_after, 1e-8 * tau_scale);
+}
+
+// The identification written into the description (applyIdentification)
+// and saved as YAML: the re-read model predicts the same torques as the
+// identified one, rods with mass (the palletizer) and friction included.
+TEST_P(DynamicIdentificationRobots, WrittenAsYamlPredictsTheIdentifiedTorques) {
+  auto robot = load();
+  Model truth = perturbedModel(robot->model(), 13);
+  for (int i = 1; i < truth.nbodies; ++i) {
+    truth.damping[static_cast<size_t>(i)] += 0.5;
+    truth.coulomb[static_cast<size_t>(i)] += 0.3;
+  }
+  const std::vector<TorqueSample> data = randomTrajectorySamples(truth, 31, 2);
+  DynamicIdentificationOptions o;
+  o.layout.friction = true;
+  o.consistent = true;  // physical bodies: a model file holds positive masses
+  const DynamicIdentificationResult r = identifyDynamics(robot->model(), data, o);
+  const Model identified = identifiedModel(robot->model(), r, o.layout);
+  applyIdentification(*robot, r, o.layout);
+  auto back = loadYamlString(toYaml(*robot), YamlOptions{.strict_inertia = false}, "identified");
+  const std::vector<TorqueSample> validation = randomTrajectorySamples(truth, 32);
+  Data di(identified), db(back->model());
+  double worst = 0, scale = 0;
+  for (const TorqueSample& s : validation) {
+    const VectorX want = rnea(identified, di, s.q, s.v, s.a);
+    worst = std::max(worst, (rnea(back->model(), db, s.q, s.v, s.a) - want).cwiseAbs().maxCoeff());
+    scale = std::max(scale, want.cwiseAbs().maxCoeff());
+  }
+  std::printf("%s written as YAML: worst torque difference %.3g of %.3g\n",
+              robot->model().name.c_str(), worst, scale);
+  EXPECT_LT(worst, 1e-10 * scale);
 }
 
 // Gaussian torque noise: the validation RMS against noisy validation torques
@@ -282,7 +316,9 @@ TEST(DynamicIdentification, ConsistentVariantGivesPhysicalBodies) {
   const double sigma = 2.0;
   addNoise(data, sigma, 82);
   const DynamicIdentificationResult ls = identifyDynamics(nominal, data);
-  const DynamicIdentificationResult cs = identifyDynamics(nominal, data, {.consistent = true});
+  DynamicIdentificationOptions consistent;
+  consistent.consistent = true;
+  const DynamicIdentificationResult cs = identifyDynamics(nominal, data, consistent);
   std::printf(
       "LS: rms %.4g, non-physical: %s\nconsistent: rms %.4g (%d iterations), "
       "non-physical: '%s'\n",
@@ -307,8 +343,10 @@ TEST(DynamicIdentification, ConsistentVariantOnRichDataFitsExactly) {
   const Model& nominal = robot->model();
   const Model truth = perturbedModel(nominal, 15);
   const std::vector<TorqueSample> data = randomTrajectorySamples(truth, 91, 2);
-  const DynamicIdentificationResult r =
-      identifyDynamics(nominal, data, {.consistent = true, .regularization = 1e-12});
+  DynamicIdentificationOptions o;
+  o.consistent = true;
+  o.regularization = 1e-12;
+  const DynamicIdentificationResult r = identifyDynamics(nominal, data, o);
   std::printf("palletizer consistent: rms before %.4g after %.4g, %d iterations\n",
               r.rms_tau_before, r.rms_tau_after, r.iterations);
   EXPECT_EQ(r.non_physical, "");

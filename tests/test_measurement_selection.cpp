@@ -97,7 +97,7 @@ double validationAfter(Manipulator& robot, const VectorX& truth, const std::vect
       Transform T = framePlacement(robot.model(), d, q, f);
       T.p += noise_p * Vector3::NullaryExpr([&] { return g(rng); });
       T.R = expSO3(noise_r * Vector3::NullaryExpr([&] { return g(rng); })) * T.R;
-      ms.push_back({q, T});
+      ms.push_back({q, T, {}});
     }
   }
   editor.restore();

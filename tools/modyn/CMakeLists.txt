@@ -70,6 +70,7 @@ if(MODYN_BUILD_TESTS)
     add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/identify_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR} --shared ${PROJECT_SOURCE_DIR}/../shared
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_identify ${case})
+  endforeach()
   # modyn calibrate (tools/modyn/tests/calibrate_tests.py).
   foreach(case calibrate_ur5 calibrate_position_only calibrate_noise calibrate_errors calibrate_select)
     add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/calibrate_tests.py

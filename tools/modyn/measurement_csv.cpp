@@ -148,7 +148,7 @@ MeasurementFile parseMeasurementCsv(const Model& model, const std::string& text,
       fail(line_no, static_cast<int>(std::min(fields.size(), header.size())) + 1,
            "the row has " + std::to_string(fields.size()) + " fields, the header " +
                std::to_string(header.size()));
-    PoseMeasurement m{VectorX::Zero(model.nq), Transform::Identity()};
+    PoseMeasurement m{VectorX::Zero(model.nq), Transform::Identity(), {}};
     double pose[7] = {0, 0, 0, 0, 0, 0, 1};
     for (size_t c = 0; c < fields.size(); ++c) {
       const int col = static_cast<int>(c) + 1;
