@@ -130,6 +130,26 @@ TEST(YamlWriter, CalibratedUr5WrittenAndReReadPredictsTheCalibratedPoses) {
   }
 }
 
+// A calibrated Stewart platform: its legs' length offsets are written too.
+TEST(YamlWriter, CalibratedStewartKeepsItsLegOffsets) {
+  auto robot = loadYaml(test::sourcePath("models/stewart.yaml"));
+  SimulatedExperimentOptions so;
+  so.identification = 60;
+  so.q_low = 0.82;
+  so.q_high = 0.90;
+  const SimulatedExperiment ex = simulateCalibrationExperiment(*robot, "platform", so);
+  const CalibrationResult r =
+      calibrateKinematics(*robot, "platform", ex.identification, ex.validation);
+  applyCalibration(*robot, r);
+  EXPECT_NE(static_cast<ActuatedRod*>(robot->find("leg1"))->offset(), 0.0);
+  const std::string text = toYaml(*robot);
+  EXPECT_NE(text.find("offset: "), std::string::npos);
+  auto back = loadYamlString(text, YamlOptions{.strict_inertia = false}, "stewart.yaml");
+  const PoseErrorStatistics s = poseErrors(back->model(), "platform", ex.validation);
+  EXPECT_LT(s.max_position, 1e-9);
+  EXPECT_LT(s.max_orientation, 1e-9);
+}
+
 TEST(YamlWriter, NamesWhatTheFormatCannotExpress) {
   Manipulator robot("r");
   auto& base = robot.add<Base>("base");

@@ -310,6 +310,7 @@ class YamlWriter {
         e += std::string("actuated_rod, mode: ") + mode(r.mode());
         if (!unlimited(r.limits())) e += ", limits: " + limits(r.limits());
         if (r.assembly()) e += ", assembly: " + num(*r.assembly());
+        if (r.offset() != 0.0) e += ", offset: " + num(r.offset());
         e += ", cylinder: {" + massKeys(r.cylinder()) + "}, piston: {" + massKeys(r.piston()) + "}";
         break;
       }
@@ -354,6 +355,7 @@ class YamlWriter {
            ", offset: " + num(j.coupling().offset) + "}";
     }
     if (j.assembly()) e += ", assembly: " + num(*j.assembly());
+    if (j.offset() != 0.0) e += ", offset: " + num(j.offset());
     return e;
   }
 

@@ -9,8 +9,10 @@
 #include "commands.hpp"
 #include "modyn/calibration/excitation_trajectory.hpp"
 #include "modyn/calibration/filtered_differentiation.hpp"
+#include "modyn/calibration/identified_description.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/io/urdf.hpp"
+#include "modyn/io/yaml_model.hpp"
 #include "torque_csv.hpp"
 
 namespace modyn::cli {
@@ -172,13 +174,14 @@ void runIdentify(const IdentifyOptions& o, std::ostream& out) {
     throw InputError("modyn identify: give --data FILE.csv (or --simulate FILE.csv to write one)");
   if (!o.simulate_path.empty() && !o.data_path.empty())
     throw InputError("modyn identify: --simulate and --data exclude each other");
-  if (!o.out_path.empty()) {
-    const std::string& p = o.out_path;
-    if (p.size() < 5 || p.substr(p.size() - 5) != ".urdf")
-      throw InputError("modyn identify: --out '" + p +
-                       "': the identified model is written as .urdf (YAML output is not "
-                       "available yet)");
-  }
+  const auto endsWith = [](const std::string& s, const char* e) {
+    const std::string x(e);
+    return s.size() > x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+  };
+  const bool yaml_out = endsWith(o.out_path, ".yaml") || endsWith(o.out_path, ".yml");
+  if (!o.out_path.empty() && !yaml_out && !endsWith(o.out_path, ".urdf"))
+    throw InputError("modyn identify: --out '" + o.out_path +
+                     "': give a .yaml, .yml or .urdf file name");
   const auto robot = loadForCli(o.model);
   const Model& model = robot->model();
   checkScalarJoints(model);
@@ -217,7 +220,12 @@ void runIdentify(const IdentifyOptions& o, std::ostream& out) {
     f << j.dump(2) << "\n";
     if (!f) throw InputError("cannot write '" + o.report_path + "'");
   }
-  if (!o.out_path.empty()) saveUrdf(identifiedModel(model, r, opt.layout), o.out_path);
+  if (yaml_out) {
+    applyIdentification(*robot, r, opt.layout);  // the description, for the model format
+    saveYaml(*robot, o.out_path);
+  } else if (!o.out_path.empty()) {
+    saveUrdf(identifiedModel(model, r, opt.layout), o.out_path);
+  }
   if (o.json) {
     out << j.dump(2) << "\n";
     return;

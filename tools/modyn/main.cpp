@@ -7,7 +7,7 @@
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 //   modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--out DIR]
-//   modyn identify MODEL --data FILE.csv [--out IDENTIFIED.urdf] [--friction] [--consistent]
+//   modyn identify MODEL --data FILE.csv [--out IDENTIFIED.yaml|.urdf] [--friction] [--consistent]
 //                        [--report REPORT.json] [--json]
 //   modyn identify MODEL --simulate FILE.csv [--noise TAU] [--seed S] [--duration T]
 //   modyn calibrate MODEL --frame NAME --measurements FILE.csv --out CALIBRATED.yaml|.urdf
@@ -188,7 +188,8 @@ int main(int argc, char** argv) {
   identify_cmd->add_option("--data,-d", identify.data_path,
                            "CSV: q_<joint>, v_<joint>, a_<joint>, tau_<joint> per joint, or t, "
                            "q_<joint>, tau_<joint>");
-  identify_cmd->add_option("--out,-o", identify.out_path, "Identified model to write (.urdf)");
+  identify_cmd->add_option("--out,-o", identify.out_path,
+                           "Identified model to write (.yaml, .yml or .urdf)");
   identify_cmd->add_option("--report", identify.report_path, "JSON report to write");
   identify_cmd->add_flag("--json", identify.json, "Print the JSON report instead of text");
   identify_cmd->add_flag("--friction", identify.friction,

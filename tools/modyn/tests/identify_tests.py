@@ -96,6 +96,13 @@ def case_palletizer():
     out = work("palletizer.urdf")
     p = run([model, "--data", data, "--out", out], expect_ok=False)
     check(p.returncode == 1 and "loop" in p.stderr, f"{p.returncode} {p.stderr!r}")
+    # The model format holds them: identified from the same data, the written
+    # model fits it as the report says (identify's own rms on the re-read model).
+    out = work("palletizer_identified.yaml")
+    cs = identify_json(model, data, ["--consistent", "--out", out])
+    again = identify_json(out, data)
+    check(abs(again["rms_tau_before"] - cs["rms_tau_after"]) < 1e-9 * r["rms_tau_before"],
+          f"re-read model: rms {again['rms_tau_before']}, identified {cs['rms_tau_after']}")
 
 
 def case_consistent():
@@ -155,8 +162,8 @@ def case_errors():
     variant("few.csv", "\n".join(lines[:4]) + "\n", ["few.csv:4:1:", "3 data rows", "base parameters"])
     p = run([ur5()], expect_ok=False)
     check(p.returncode == 1 and "--data" in p.stderr, f"no data: {p.stderr!r}")
-    p = run([ur5(), "--data", data, "--out", work("x.yaml")], expect_ok=False)
-    check(p.returncode == 1 and ".urdf" in p.stderr, f"yaml out: {p.stderr!r}")
+    p = run([ur5(), "--data", data, "--out", work("x.txt")], expect_ok=False)
+    check(p.returncode == 1 and ".yaml, .yml or .urdf" in p.stderr, f"txt out: {p.stderr!r}")
 
 
 CASES = {"identify_ur5": case_ur5, "identify_friction": case_friction,
