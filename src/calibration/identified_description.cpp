@@ -48,7 +48,7 @@ void applyIdentification(Manipulator& robot, const DynamicIdentificationResult& 
   const VectorX delta = inertialParameters(target) - inertialParameters(now);
   const double scale = 1.0 + inertialParameters(target).cwiseAbs().maxCoeff();
   for (int b = 1; b < now.nbodies; ++b) {
-    const InertialParameters d = delta.segment<10>(10 * (b - 1));
+    const InertialParameters d = delta.segment<10>(10 * static_cast<Eigen::Index>(b - 1));
     if (d.cwiseAbs().maxCoeff() <= 1e-14 * scale) continue;
     bool done = false;
     for (const MassComponent& mc : now.mass_components) {
