@@ -16,14 +16,12 @@ calibrate_select (--select K --candidates: K configurations written, their
 rows those of the candidates file).
 Only the Python standard library is used.
 """
-import argparse
 import csv
 import json
 import math
 import os
-import sys
 
-from clitest import Failure, check, run_modyn
+from clitest import check, run_case, run_modyn
 
 
 def run(args, expect_ok=True):
@@ -234,16 +232,4 @@ CASES = {"calibrate_select": case_select, "calibrate_ur5": case_ur5, "calibrate_
          "calibrate_noise": case_noise, "calibrate_errors": case_errors}
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--modyn", required=True)
-    ap.add_argument("--shared", required=True)
-    ap.add_argument("--source", required=True)
-    ap.add_argument("--work", required=True)
-    ap.add_argument("case", choices=sorted(CASES))
-    ARGS = ap.parse_args()
-    try:
-        CASES[ARGS.case]()
-    except Failure as e:
-        print(f"FAIL {ARGS.case}: {e}", file=sys.stderr)
-        sys.exit(1)
-    print(f"ok {ARGS.case}")
+    run_case(CASES, ["--modyn", "--shared", "--source", "--work"], globals())

@@ -1,5 +1,8 @@
-"""Shared helpers of the modyn CLI test scripts (cli_tests.py, ik_tests.py, modular_tests.py)."""
+"""Shared helpers of the modyn CLI test scripts."""
+import argparse
+import os
 import subprocess
+import sys
 
 
 class Failure(Exception):
@@ -18,3 +21,22 @@ def run_modyn(exe, args, expect_ok=True):
     if expect_ok:
         check(p.returncode == 0, f"modyn {' '.join(args)} exited {p.returncode}:\n{p.stderr}")
     return p
+
+
+def run_case(cases, options, scope):
+    """A test script's __main__: parse the required `options` (--modyn, --work, ...) and
+    the case name, set scope["ARGS"] for the cases, create --work, and run the case;
+    exit 1 with "FAIL case: why" when it fails."""
+    parser = argparse.ArgumentParser()
+    for o in options:
+        parser.add_argument(o, required=True)
+    parser.add_argument("case", choices=sorted(cases))
+    args = parser.parse_args()
+    scope["ARGS"] = args
+    os.makedirs(args.work, exist_ok=True)
+    try:
+        cases[args.case]()
+    except Failure as e:
+        print(f"FAIL {args.case}: {e}", file=sys.stderr)
+        sys.exit(1)
+    print(f"{args.case}: passed")

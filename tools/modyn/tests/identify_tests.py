@@ -13,12 +13,10 @@ identify_consistent (noisy data, --consistent: no non-physical body),
 identify_errors (malformed files: exit status 1 and FILE:LINE:COLUMN).
 Only the Python standard library is used.
 """
-import argparse
 import json
 import os
-import sys
 
-from clitest import Failure, check, run_modyn
+from clitest import check, run_case, run_modyn
 
 
 def run(args, expect_ok=True):
@@ -171,16 +169,4 @@ CASES = {"identify_ur5": case_ur5, "identify_friction": case_friction,
          "identify_consistent": case_consistent, "identify_errors": case_errors}
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--modyn", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--shared", required=True)
-    parser.add_argument("--work", required=True)
-    parser.add_argument("case", choices=sorted(CASES))
-    ARGS = parser.parse_args()
-    try:
-        CASES[ARGS.case]()
-    except Failure as e:
-        print(f"FAIL {ARGS.case}: {e}")
-        sys.exit(1)
-    print(f"{ARGS.case}: passed")
+    run_case(CASES, ["--modyn", "--source", "--shared", "--work"], globals())

@@ -14,15 +14,13 @@ bisection on the exit status, reported as type II),
 singularity_errors (bad input: a clear message and exit status 1 or 2).
 Only the Python standard library is used.
 """
-import argparse
 import csv
 import json
 import math
 import os
-import sys
 import xml.etree.ElementTree as ET
 
-from clitest import Failure, check, run_modyn
+from clitest import check, run_case, run_modyn
 
 L1, L2 = 0.7, 0.4
 
@@ -189,15 +187,4 @@ def case_errors():
 CASES = {"singularity_2r": case_2r, "singularity_delta": case_delta, "singularity_errors": case_errors}
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--modyn", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--work", required=True)
-    parser.add_argument("case", choices=sorted(CASES))
-    ARGS = parser.parse_args()
-    try:
-        CASES[ARGS.case]()
-    except Failure as e:
-        print(f"FAIL {ARGS.case}: {e}")
-        sys.exit(1)
-    print(f"{ARGS.case}: passed")
+    run_case(CASES, ["--modyn", "--source", "--work"], globals())

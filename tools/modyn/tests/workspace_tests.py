@@ -11,14 +11,12 @@ centres lie in the annulus), workspace_errors (bad input: a clear message and
 exit status 1 or 2, nothing on stdout).
 Only the Python standard library is used.
 """
-import argparse
 import json
 import math
 import os
-import sys
 import xml.etree.ElementTree as ET
 
-from clitest import Failure, check, run_modyn
+from clitest import check, run_case, run_modyn
 
 
 def run(args, expect_ok=True):
@@ -81,16 +79,4 @@ def case_errors():
 CASES = {"workspace_2r": case_2r, "workspace_errors": case_errors}
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--modyn", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--work", required=True)
-    parser.add_argument("case", choices=sorted(CASES))
-    ARGS = parser.parse_args()
-    os.makedirs(ARGS.work, exist_ok=True)
-    try:
-        CASES[ARGS.case]()
-    except Failure as e:
-        print(f"FAIL {ARGS.case}: {e}")
-        sys.exit(1)
-    print(f"{ARGS.case}: passed")
+    run_case(CASES, ["--modyn", "--source", "--work"], globals())
