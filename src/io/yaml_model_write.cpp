@@ -20,7 +20,9 @@
 
 namespace modyn {
 
+// Named as well: in a unity batch with the URDF writer, whose helpers share names.
 namespace {
+namespace yaml_write {
 
 bool validName(const std::string& s) {
   if (s.empty() || s.size() > 128) return false;
@@ -371,10 +373,11 @@ class YamlWriter {
   int port_count_ = 0;
 };
 
+}  // namespace yaml_write
 }  // namespace
 
 std::string toYaml(const Manipulator& robot) {
-  return YamlWriter(robot).write();
+  return yaml_write::YamlWriter(robot).write();
 }
 
 void saveYaml(const Manipulator& robot, const std::string& path) {
