@@ -48,6 +48,14 @@ void printStats(const char* what, const CalibrationResult& r) {
       r.validation_after.max_position, r.validation_after.max_orientation);
 }
 
+// RMS of the position noise actually drawn on the validation set.
+double validationNoiseRms(const SimulatedExperiment& ex) {
+  double noise2 = 0;
+  for (size_t k = 0; k < ex.validation.size(); ++k)
+    noise2 += (ex.validation[k].pose.p - ex.validation_exact[k].pose.p).squaredNorm();
+  return std::sqrt(noise2 / static_cast<double>(ex.validation.size()));
+}
+
 // Measurements of `frame` on nominal (+) x at the configurations of `like`.
 std::vector<PoseMeasurement> measureAt(Manipulator& robot, const std::string& frame,
                                        const VectorX& x, const std::vector<PoseMeasurement>& like) {
@@ -243,10 +251,7 @@ TEST(KinematicCalibration, Ur5WithNoise) {
   const CalibrationResult r =
       calibrateKinematics(*robot, "tool0", ex.identification, ex.validation);
   printStats("UR5 with noise", r);
-  double noise2 = 0;  // the noise actually drawn on the validation set
-  for (size_t k = 0; k < ex.validation.size(); ++k)
-    noise2 += (ex.validation[k].pose.p - ex.validation_exact[k].pose.p).squaredNorm();
-  const double noise_rms = std::sqrt(noise2 / static_cast<double>(ex.validation.size()));
+  const double noise_rms = validationNoiseRms(ex);
   EXPECT_LT(r.validation_after.rms_position, 2 * noise_rms);
   applyCalibration(*robot, r);
   const PoseErrorStatistics exact = poseErrors(robot->model(), "tool0", ex.validation_exact);
@@ -284,10 +289,7 @@ TEST(KinematicCalibration, ClosedLoopsWithNoise) {
     const CalibrationResult r =
         calibrateKinematics(*robot, c.frame, ex.identification, ex.validation);
     printStats(c.file, r);
-    double noise2 = 0;
-    for (size_t k = 0; k < ex.validation.size(); ++k)
-      noise2 += (ex.validation[k].pose.p - ex.validation_exact[k].pose.p).squaredNorm();
-    const double noise_rms = std::sqrt(noise2 / static_cast<double>(ex.validation.size()));
+    const double noise_rms = validationNoiseRms(ex);
     std::printf("  validation noise rms %.3e m\n", noise_rms);
     EXPECT_GT(r.validation_before.rms_position, 1e-3) << c.file;
     EXPECT_LT(r.validation_after.rms_position, 2 * noise_rms) << c.file;

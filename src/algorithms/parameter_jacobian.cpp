@@ -15,6 +15,14 @@ namespace modyn {
 
 namespace {
 
+// Whether body `body` is on the path from `point_body` to the root (so that
+// its joint and placement move a point fixed to `point_body`).
+bool pointMovesWith(const Model& model, int point_body, int body) {
+  for (int s = point_body; s > 0; s = model.parent[s])
+    if (s == body) return true;
+  return false;
+}
+
 // Sensitivity (6 x 3, world-aligned twist at pf) of the world point pf moving
 // with body `point_body` to the parameters `kind` of body `body`.
 // For the axis, `offset` is the joint's offset folded into its placement
@@ -23,9 +31,7 @@ Eigen::Matrix<double, 6, 3> pointSensitivity(const Model& model, const Data& dat
                                              int point_body, const Vector3& pf, int body,
                                              KinematicParameter kind, double offset = 0.0) {
   Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
-  bool supports = false;
-  for (int s = point_body; s > 0; s = model.parent[s]) supports |= s == body;
-  if (!supports) return J;
+  if (!pointMovesWith(model, point_body, body)) return J;
   const Transform& parent = data.oMi[model.parent[body]];
   const Matrix3 RJ = parent.R * model.placement[body].R;  // joint frame axes in the world
   switch (kind) {
@@ -102,9 +108,7 @@ void componentPointSensitivity(const Model& model, const Data& data, ConstVector
     }
     case ComponentParameterKind::Offset: {
       // The joint's own motion, as a unit rate of its coordinate.
-      bool supports = false;
-      for (int s = point_body; s > 0; s = model.parent[s]) supports |= s == p.body;
-      if (!supports) return;
+      if (!pointMovesWith(model, point_body, p.body)) return;
       const Transform& X = data.oMi[p.body];
       const Vector3 a = X.R * model.axis[p.body];
       const JointFamily f = family(model.joint_type[p.body]);

@@ -45,28 +45,30 @@ void applyIdentification(Manipulator& robot, const DynamicIdentificationResult& 
     if (auto* rod = dynamic_cast<ConnectingRod*>(robot.find(l.rod))) rod->setMass(l.mass);
   robot.init();
   const Model& now = robot.model();
-  const VectorX delta = inertialParameters(target) - inertialParameters(now);
-  const double scale = 1.0 + inertialParameters(target).cwiseAbs().maxCoeff();
+  const VectorX wanted = inertialParameters(target);
+  const VectorX delta = wanted - inertialParameters(now);
+  const double scale = 1.0 + wanted.cwiseAbs().maxCoeff();
   for (int b = 1; b < now.nbodies; ++b) {
     const InertialParameters d = delta.segment<10>(10 * static_cast<Eigen::Index>(b - 1));
     if (d.cwiseAbs().maxCoeff() <= 1e-14 * scale) continue;
+    // The first Link or Body of the body takes the change (false: it cannot).
+    const auto carry = [&](auto* part, const Transform& frame_a) {
+      MassProperties mp = part->massProperties();
+      if (!fromBody(inBody(mp, frame_a) + d, frame_a, mp)) return false;
+      part->setMassProperties(mp);
+      return true;
+    };
     bool done = false;
     for (const MassComponent& mc : now.mass_components) {
       if (mc.body != b || mc.loop >= 0) continue;
       Component* c = robot.find(mc.component);
-      MassProperties mp;
       if (auto* l = dynamic_cast<Link*>(c)) {
-        mp = l->massProperties();
-        if (!fromBody(inBody(mp, mc.frame_a) + d, mc.frame_a, mp)) break;
-        l->setMassProperties(mp);
+        done = carry(l, mc.frame_a);
       } else if (auto* bd = dynamic_cast<Body*>(c)) {
-        mp = bd->massProperties();
-        if (!fromBody(inBody(mp, mc.frame_a) + d, mc.frame_a, mp)) break;
-        bd->setMassProperties(mp);
+        done = carry(bd, mc.frame_a);
       } else {
         continue;
       }
-      done = true;
       break;
     }
     if (!done)

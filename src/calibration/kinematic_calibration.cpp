@@ -207,9 +207,10 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
                                       const std::vector<PoseMeasurement>& validation,
                                       const CalibrationOptions& options) {
   if (!robot.initialized()) robot.init();
-  const std::vector<int> frame = measuredFrames(robot.model(), robot.model().frameId(frame_name),
-                                                measurements, "identification");
-  measuredFrames(robot.model(), 0, validation, "validation");
+  const int default_frame = robot.model().frameId(frame_name);
+  const std::vector<int> frame =
+      measuredFrames(robot.model(), default_frame, measurements, "identification");
+  measuredFrames(robot.model(), default_frame, validation, "validation");  // its frames exist
   if (!(options.length_scale > 0) || !std::isfinite(options.length_scale))
     throw ArgumentError("calibrateKinematics: length_scale must be positive and finite");
   checkMeasurements(robot, measurements, "identification", options.position_only);
@@ -279,13 +280,19 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
     while (rank < s.size() && s(rank) > options.rank_tolerance * s(0)) ++rank;
     B = svd.matrixV().leftCols(rank);
   };
-  // Linearise at x: the Jacobian in the subspace's coordinates z, and its SVD.
-  const auto linearise = [&]() {
-    const double cost = evaluate(editor, x, frame, measurements, options, r, &J);
+  // r and J always hold the residual and Jacobian at x (a trial step's go to
+  // r_try; the robot itself may be left at the trial).
+  // The Jacobian in the subspace's coordinates z, and its SVD; the cost at x.
+  const auto project = [&]() {
     scaledFree();
     Jr.noalias() = Js * B;
     svd.compute(Jr, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    return cost;
+    return r.squaredNorm();
+  };
+  // Linearise at a new x.
+  const auto linearise = [&]() {
+    evaluate(editor, x, frame, measurements, options, r, &J);
+    return project();
   };
   const auto scaledNorm = [&]() {
     double s2 = 0;
@@ -296,7 +303,7 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
   evaluate(editor, x, frame, measurements, options, r, &J);
   decideSubspace();
   for (int phase = 0;; ++phase) {
-    double cost = linearise();
+    double cost = project();
     double lambda = 0.0;
     const double s0 = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
     bool converged = rank == 0;  // nothing to identify
@@ -336,9 +343,8 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
         lambda = std::max(1e-6 * s0 * s0, 10 * lambda);
       }
     }
-    evaluate(editor, x, frame, measurements, options, r, &J);
     const int phase_rank = rank;
-    decideSubspace();
+    decideSubspace();  // at x
     res.converged = converged && rank == phase_rank;
     if (rank == phase_rank || res.iterations >= options.max_iterations || phase >= 4) break;
   }
@@ -347,7 +353,8 @@ CalibrationResult calibrateKinematics(Manipulator& robot, const std::string& fra
     res.unidentifiable = nameNullDirections(svd.matrixV().rightCols(nf - rank).transpose(), scale,
                                             blind, res.names, free, res.unidentifiable_leading);
   }
-  linearise();  // the model at x, and the statistics' linearisation
+  editor.apply(x);  // the robot at x (not at the last trial), for the statistics
+  project();
 
   // Conditioning and uncertainty at the solution, in the identifiable subspace.
   const VectorX& sv = svd.singularValues();
