@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "modyn/io/svg_plot.hpp"
+#include "modyn/io/plot.hpp"
 #include "modyn/io/trajectory_csv.hpp"
 #include "modyn/modyn.hpp"
 
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     TrajectoryCsv csv(m, csv_file);
     std::vector<double> t;
     const auto names = m.jointNamesInOrder();
-    std::vector<PlotSeries> Q(m.nv), V(m.nv), A(m.nv);
+    std::vector<plot::Line> Q(m.nv), V(m.nv), A(m.nv);
     for (int k = 0; k < m.nv; ++k) Q[k].name = V[k].name = A[k].name = names[k];
     const double E0 = sim.energy();  // kinetic + potential, the joint-limit springs' included
     const int steps = static_cast<int>(seconds / sim.dt());
@@ -53,24 +53,37 @@ int main(int argc, char** argv) {
       if (s > 0) csv.write(sim);  // a() and tau() belong to the start of the last step
       t.push_back(sim.time());
       for (int k = 0; k < m.nv; ++k) {
-        Q[k].values.push_back(sim.q()(k));
-        V[k].values.push_back(sim.v()(k));
-        A[k].values.push_back(s > 0 ? sim.a()(k) : 0.0);
+        Q[k].y.push_back(sim.q()(k));
+        V[k].y.push_back(sim.v()(k));
+        A[k].y.push_back(s > 0 ? sim.a()(k) : 0.0);
       }
     }
-    for (int k = 0; k < m.nv; ++k)
-      A[k].values.front() = A[k].values.size() > 1 ? A[k].values[1] : 0.0;
-    writeSvgPlot((out_dir / "q.svg").string(),
-                 "Two-branch tree released from rest: joint displacement", "q [rad or m]", t, Q);
-    writeSvgPlot((out_dir / "v.svg").string(), "Joint velocity", "v [rad/s or m/s]", t, V);
-    writeSvgPlot((out_dir / "a.svg").string(), "Joint acceleration", "a [rad/s^2 or m/s^2]", t, A);
+    for (int k = 0; k < m.nv; ++k) {
+      A[k].y.front() = A[k].y.size() > 1 ? A[k].y[1] : 0.0;
+      Q[k].x = V[k].x = A[k].x = t;
+    }
+    // One figure per quantity, as SVG and (when modyn has cairo) PNG.
+    auto figure = [&](const char* file, const std::string& title, const std::string& label,
+                      const std::string& unit, const std::vector<plot::Line>& lines) {
+      plot::Figure f;
+      f.title = title;
+      f.x = {"time", "s", plot::kAuto, plot::kAuto};
+      f.y = {label, unit, plot::kAuto, plot::kAuto};
+      f.lines = lines;
+      plot::writeSvg(f, (out_dir / (std::string(file) + ".svg")).string());
+      if (plot::pngAvailable())
+        plot::writePng(f, (out_dir / (std::string(file) + ".png")).string());
+    };
+    figure("q", "Two-branch tree released from rest: joint displacement", "q", "rad or m", Q);
+    figure("v", "Joint velocity", "v", "rad/s or m/s", V);
+    figure("a", "Joint acceleration", "a", "rad/s^2 or m/s^2", A);
     const double E1 = sim.energy();
     std::printf("simulated %.2f s of %s (%d dof) with RK4, dt = 1 ms\n", seconds, m.name.c_str(),
                 m.nv);
     std::printf("final q:");
     for (int k = 0; k < m.nv; ++k) std::printf(" %s=%.4f", names[k].c_str(), sim.q()(k));
     std::printf("\nenergy change %.4f J (the prismatic drives do work)\n", E1 - E0);
-    std::printf("wrote %s/{trajectory.csv,q.svg,v.svg,a.svg}\n", out_dir.c_str());
+    std::printf("wrote %s/{trajectory.csv,q,v,a}.{svg,png}\n", out_dir.c_str());
   } catch (const std::exception& e) {  // modyn::Error, or a filesystem error for the output
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -14,7 +14,8 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 # NO_EXTRAS: no LTO or stripping (keeps the build short; the work is in libmodyn).
-pybind11_add_module(modyn_python NO_EXTRAS modyn_python.cpp)
+pybind11_add_module(modyn_python NO_EXTRAS modyn_python.cpp bind_building.cpp bind_simulation.cpp
+  bind_analytic_ik.cpp)
 set_target_properties(modyn_python PROPERTIES
   OUTPUT_NAME modyn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
@@ -24,6 +25,13 @@ target_link_libraries(modyn_python PRIVATE modyn)
 target_compile_options(modyn_python PRIVATE ${MODYN_WARNINGS})
 target_compile_definitions(modyn_python PRIVATE MODYN_VERSION_STRING="${PROJECT_VERSION}")
 install(TARGETS modyn_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+# Type stubs from the built module's signatures (python/make_stubs.py), so that
+# they always match it.
+add_custom_command(TARGET modyn_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
+          ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py ${CMAKE_CURRENT_BINARY_DIR}/modyn.pyi
+  COMMENT "Type stubs of the Python module (modyn.pyi)" VERBATIM)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/modyn.pyi DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 
 if(MODYN_BUILD_TESTS)
   add_test(NAME python_bindings
@@ -33,6 +41,9 @@ if(MODYN_BUILD_TESTS)
             $<$<TARGET_EXISTS:modyn_cli>:$<TARGET_FILE:modyn_cli>>)
   add_test(NAME python_example_quickstart
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/quickstart.py ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python_bindings python_example_quickstart PROPERTIES
+  add_test(NAME python_building
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_python_building.py
+            ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared ${CMAKE_CURRENT_BINARY_DIR}/modyn.pyi)
+  set_tests_properties(python_bindings python_example_quickstart python_building PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}")
 endif()

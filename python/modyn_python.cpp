@@ -14,6 +14,7 @@
 #include "modyn/calibration/excitation_trajectory.hpp"
 #include "modyn/calibration/filtered_differentiation.hpp"
 
+#include "bindings.hpp"
 #include "modyn/calibration/measurement_selection.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/ik/numerical_ik.hpp"
@@ -22,22 +23,9 @@
 
 namespace py = pybind11;
 using namespace modyn;
+using namespace modyn::python;
 
 namespace {
-
-// Work space of the algorithms for one model.
-struct PyData {
-  explicit PyData(const Model& m) : model(&m), data(m) {}
-  const Model* model;
-  Data data;
-};
-
-Data& dataFor(const Model& m, PyData& d) {
-  if (d.model != &m)
-    throw ArgumentError("the Data was made for model '" + d.model->name + "', not for model '" +
-                        m.name + "'; make one with modyn.Data(model)");
-  return d.data;
-}
 
 ReferenceFrame referenceFrame(const std::string& name) {
   if (name == "world_aligned") return ReferenceFrame::WorldAligned;
@@ -47,31 +35,12 @@ ReferenceFrame referenceFrame(const std::string& name) {
                       "'; expected 'world_aligned', 'local' or 'world'");
 }
 
-Matrix4 matrix(const Transform& T) {
-  return T.matrix();
-}
-
-// A 4x4 homogeneous matrix as a Transform; anything else is an ArgumentError.
-Transform transform(const Eigen::MatrixXd& T, const char* what) {
-  if (T.rows() != 4 || T.cols() != 4)
-    throw ArgumentError(std::string(what) + " must be a 4x4 homogeneous matrix, got " +
-                        std::to_string(T.rows()) + "x" + std::to_string(T.cols()));
-  const Matrix3 R = T.topLeftCorner<3, 3>();
-  const double err = (R * R.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff();
-  const bool last_row = T(3, 0) == 0.0 && T(3, 1) == 0.0 && T(3, 2) == 0.0 && T(3, 3) == 1.0;
-  if (!T.allFinite() || !(err <= 1e-9) || !(R.determinant() > 0.0) || !last_row)
-    throw ArgumentError(
-        std::string(what) +
-        " is not a rigid transform (its rotation must be orthonormal with determinant +1 "
-        "to 1e-9, its last row 0 0 0 1)");
-  return Transform(R, T.topRightCorner<3, 1>());
-}
-
 // The solver and the model it keeps a reference to.
 struct PyIk {
-  PyIk(const Model& m, const std::string& frame, const IkOptions& o) : ik(m, frame, o) {
+  PyIk(const Model& m, const std::string& frame, const IkOptions& o) : stamp(m), ik(m, frame, o) {
     result.q.resize(m.nq);
   }
+  ModelStamp stamp;
   NumericalIk ik;
   IkResult result;
 };
@@ -147,6 +116,25 @@ std::vector<VectorX> rowsOf(const Eigen::MatrixXd& Q) {
 
 }  // namespace
 
+namespace modyn::python {
+
+Transform transform(const Eigen::MatrixXd& T, const char* what) {
+  if (T.rows() != 4 || T.cols() != 4)
+    throw ArgumentError(std::string(what) + " must be a 4x4 homogeneous matrix, got " +
+                        std::to_string(T.rows()) + "x" + std::to_string(T.cols()));
+  const Matrix3 R = T.topLeftCorner<3, 3>();
+  const double err = (R * R.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff();
+  const bool last_row = T(3, 0) == 0.0 && T(3, 1) == 0.0 && T(3, 2) == 0.0 && T(3, 3) == 1.0;
+  if (!T.allFinite() || !(err <= 1e-9) || !(R.determinant() > 0.0) || !last_row)
+    throw ArgumentError(
+        std::string(what) +
+        " is not a rigid transform (its rotation must be orthonormal with determinant +1 "
+        "to 1e-9, its last row 0 0 0 1)");
+  return Transform(R, T.topRightCorner<3, 1>());
+}
+
+}  // namespace modyn::python
+
 PYBIND11_MODULE(modyn, m) {
   m.doc() = "modyn: kinematics and dynamics of serial, tree, closed-loop and modular robots";
   m.attr("__version__") = MODYN_VERSION_STRING;
@@ -177,6 +165,11 @@ PYBIND11_MODULE(modyn, m) {
       error(e.what());
     }
   });
+
+  // Robots from components (bind_building.cpp); Robot is the type load() returns.
+  bindBuilding(m);
+  bindSimulation(m);
+  bindAnalyticIk(m);
 
   py::class_<Model>(m, "Model", "A compiled robot model (read-only here)")
       .def_property_readonly("name", [](const Model& x) { return x.name; })
@@ -214,10 +207,6 @@ PYBIND11_MODULE(modyn, m) {
                std::to_string(x.nv) + ">";
       });
 
-  py::class_<Manipulator>(m, "Robot", "A robot description and its compiled model")
-      .def_property_readonly("model", &Manipulator::model,
-                             py::return_value_policy::reference_internal);
-
   py::class_<PyData>(m, "Data", "Work space of the algorithms for one model")
       .def(py::init<const Model&>(), py::arg("model"), py::keep_alive<1, 2>());
 
@@ -252,14 +241,14 @@ PYBIND11_MODULE(modyn, m) {
   // Kinematics.
   m.def(
       "frame_placement",
-      [](const Model& model, PyData& d, const VectorX& q, const std::string& frame) {
+      [](const Model& model, PyData& d, ConstVectorRef q, const std::string& frame) {
         return matrix(framePlacement(model, dataFor(model, d), q, model.frameId(frame)));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("frame"),
       "world_T_frame as a 4x4 matrix");
   m.def(
       "frame_placements",
-      [](const Model& model, PyData& d, const VectorX& q) {
+      [](const Model& model, PyData& d, ConstVectorRef q) {
         Data& data = dataFor(model, d);
         forwardKinematics(model, data, q);
         updateFramePlacements(model, data);
@@ -271,7 +260,7 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("model"), py::arg("data"), py::arg("q"), "every frame's world_T_frame, by name");
   m.def(
       "frame_jacobian",
-      [](const Model& model, PyData& d, const VectorX& q, const std::string& frame,
+      [](const Model& model, PyData& d, ConstVectorRef q, const std::string& frame,
          const std::string& reference) {
         return MatrixX(computeFrameJacobian(model, dataFor(model, d), q, model.frameId(frame),
                                             referenceFrame(reference)));
@@ -284,14 +273,14 @@ PYBIND11_MODULE(modyn, m) {
   // Dynamics.
   m.def(
       "rnea",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
         return VectorX(rnea(model, dataFor(model, d), q, v, a));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
       "inverse dynamics tau");
   m.def(
       "rod_forces",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
         return VectorX(rodForces(model, dataFor(model, d), q, v, a));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
@@ -299,7 +288,7 @@ PYBIND11_MODULE(modyn, m) {
       "cut joint's force magnitude");
   m.def(
       "constraint_forces",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
         return VectorX(constraintForces(model, dataFor(model, d), q, v, a));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
@@ -307,45 +296,45 @@ PYBIND11_MODULE(modyn, m) {
       "entries), N");
   m.def(
       "crba",
-      [](const Model& model, PyData& d, const VectorX& q) {
+      [](const Model& model, PyData& d, ConstVectorRef q) {
         return MatrixX(crba(model, dataFor(model, d), q));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), "joint-space inertia matrix M(q)");
   m.def(
       "aba",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& tau) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau) {
         return VectorX(aba(model, dataFor(model, d), q, v, tau));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"),
       "forward dynamics qdd");
   m.def(
       "gravity_torques",
-      [](const Model& model, PyData& d, const VectorX& q) {
+      [](const Model& model, PyData& d, ConstVectorRef q) {
         return VectorX(computeGeneralizedGravity(model, dataFor(model, d), q));
       },
       py::arg("model"), py::arg("data"), py::arg("q"));
   m.def(
       "nonlinear_effects",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v) {
         return VectorX(nonLinearEffects(model, dataFor(model, d), q, v));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"),
       "C(q, v) v + g(q) (and the drives' terms)");
   m.def(
       "kinetic_energy",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v) {
         return kineticEnergy(model, dataFor(model, d), q, v);
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"));
   m.def(
       "potential_energy",
-      [](const Model& model, PyData& d, const VectorX& q) {
+      [](const Model& model, PyData& d, ConstVectorRef q) {
         return potentialEnergy(model, dataFor(model, d), q);
       },
       py::arg("model"), py::arg("data"), py::arg("q"));
   m.def(
       "joint_torque_regressor",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a) {
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
         return MatrixX(jointTorqueRegressor(model, dataFor(model, d), q, v, a));
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
@@ -353,7 +342,7 @@ PYBIND11_MODULE(modyn, m) {
   m.def("inertial_parameters", &inertialParameters, py::arg("model"), "pi: 10 per body");
   m.def(
       "joint_torque_component_derivative",
-      [](const Model& model, PyData& d, const VectorX& q, const VectorX& v, const VectorX& a,
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a,
          const std::string& component, const std::string& parameter) {
         static const char* names[] = {"mass", "com_x", "com_y", "com_z", "ixx",
                                       "ixy",  "ixz",   "iyy",   "iyz",   "izz"};
@@ -371,7 +360,7 @@ PYBIND11_MODULE(modyn, m) {
       "d tau / d (a named link's or body's own mass, centre of mass or inertia about it)");
   m.def(
       "frame_component_parameter_jacobian",
-      [](const Model& model, PyData& d, const VectorX& q, const std::string& frame) {
+      [](const Model& model, PyData& d, ConstVectorRef q, const std::string& frame) {
         return Matrix6X(
             frameComponentParameterJacobian(model, dataFor(model, d), q, model.frameId(frame)));
       },
@@ -382,7 +371,7 @@ PYBIND11_MODULE(modyn, m) {
   // Singularity analysis (docs/user-guide.md, "Singularities").
   m.def(
       "singularity",
-      [](const Model& model, const std::string& frame, const VectorX& q, const std::string& space,
+      [](const Model& model, const std::string& frame, ConstVectorRef q, const std::string& space,
          double length_scale, double tolerance) {
         SingularityOptions o;
         if (space == "full")
@@ -522,7 +511,8 @@ PYBIND11_MODULE(modyn, m) {
            py::keep_alive<1, 2>())
       .def(
           "solve",
-          [](PyIk& s, const Eigen::MatrixXd& target, const VectorX& q0) {
+          [](PyIk& s, const Eigen::MatrixXd& target, ConstVectorRef q0) {
+            s.stamp.check(*s.stamp.model, "NumericalIk");
             s.ik.solve(transform(target, "target"), q0, s.result);
             return s.result;  // a copy: the next solve reuses the solver's
           },
@@ -590,8 +580,8 @@ PYBIND11_MODULE(modyn, m) {
   m.def(
       "excitation_trajectory",
       [](const Model& model, double base_frequency, int harmonics, int samples,
-         const VectorX& lower, const VectorX& upper, const VectorX& velocity,
-         const VectorX& acceleration, int restarts, int evaluations, unsigned long long seed,
+         ConstVectorRef lower, ConstVectorRef upper, ConstVectorRef velocity,
+         ConstVectorRef acceleration, int restarts, int evaluations, unsigned long long seed,
          bool friction) {
         ExcitationOptions o;
         o.base_frequency = base_frequency;

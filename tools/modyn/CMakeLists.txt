@@ -41,6 +41,12 @@ if(MODYN_BUILD_TESTS)
     get_filename_component(robot ${urdf} NAME_WE)
     add_test(NAME cli_compute_${robot} COMMAND ${MODYN_CLI_TEST} compute_reference ${robot})
   endforeach()
+  # Plots, --json and --help of the commands (tools/modyn/tests/output_tests.py).
+  foreach(case simulate_plot ik_plot json_everywhere help)
+    add_test(NAME cli_output_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/output_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_output/${case} ${case})
+  endforeach()
   # modyn ik (tools/modyn/tests/ik_tests.py).
   foreach(case ik_delta ik_stewart ik_three_rrr ik_palletizer ik_ur5 ik_panda ik_errors)
     add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/ik_tests.py

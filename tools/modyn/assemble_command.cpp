@@ -1,6 +1,7 @@
 // modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "modyn/io/urdf.hpp"
@@ -39,6 +40,18 @@ void runAssemble(const AssembleOptions& options, std::ostream& out) {
   file << text;
   file.close();
   if (!file) throw InputError("error while writing '" + options.out_path + "'");
+  if (options.json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    j["out"] = options.out_path;
+    j["model"] = m.name;
+    j["dof"] = m.nv;
+    j["link_modules"] = in.assembly.rows();
+    j["joint_modules"] = in.assembly.cols();
+    j["catalogue"] = in.catalogue.name;
+    j["joint_names"] = m.jointNamesInOrder();
+    out << j.dump(2) << "\n";
+    return;
+  }
   out << "wrote " << options.out_path << ": model '" << m.name << "', " << m.nv << " dof, "
       << in.assembly.rows() << " link modules, " << in.assembly.cols()
       << " joint modules from catalogue '" << in.catalogue.name << "'\n";

@@ -213,6 +213,20 @@ void runSimulation(const CalibrateOptions& o, Manipulator& robot, std::ostream& 
   editor.apply(ex.true_errors);
   saveYaml(robot, (dir / "true_model.yaml").string());
   editor.restore();
+  if (o.json) {
+    out << ojson{{"frame", o.frame},
+                 {"model", nominal.name},
+                 {"measurements", ex.identification.size()},
+                 {"validation", ex.validation.size()},
+                 {"parameters", nominal.component_parameter_names.size()},
+                 {"files",
+                  {(dir / "measurements.csv").string(), (dir / "validation.csv").string(),
+                   (dir / "validation_exact.csv").string(), (dir / "true_model.yaml").string(),
+                   (dir / "true_errors.json").string()}}}
+               .dump(o.indent)
+        << "\n";
+    return;
+  }
   out << "simulated experiment on frame '" << o.frame << "' of '" << nominal.name
       << "': " << ex.identification.size() << " measurements, " << ex.validation.size()
       << " for validation, errors of up to " << num(o.max_translation) << " m and "

@@ -32,6 +32,7 @@ struct IkCommandOptions {
   unsigned long long seed = 42;
   std::string solver = "auto";  // auto (closed form when the model admits one), numerical, analytic
   int indent = -1;
+  std::string plot_dir;  // --plot: solve times and errors per target (SVG and PNG)
 };
 void runIk(const IkCommandOptions& options, std::ostream& out);  // ik_command.cpp
 
@@ -45,6 +46,8 @@ struct SimulateOptions {
   std::string limits = "springs";  // springs or off (JointLimitMode)
   double limit_frequency = 50.0;   // Hz (JointLimitSprings::frequency)
   double limit_damping_ratio = 0.2;
+  std::string plot_dir;  // --plot: joint positions, velocities, energy (SVG and PNG)
+  bool json = false;     // print the summary as one JSON object
 };
 void runSimulate(const SimulateOptions& options, std::ostream& out);
 
@@ -118,6 +121,7 @@ struct AssembleOptions {
   std::string catalogue_path;
   std::string assembly_path;
   std::string out_path;  // .yaml, .yml or .urdf
+  bool json = false;     // print the summary as one JSON object
 };
 void runAssemble(const AssembleOptions& options, std::ostream& out);  // assemble_command.cpp
 

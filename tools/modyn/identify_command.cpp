@@ -111,6 +111,16 @@ void simulate(const IdentifyOptions& o, const Model& model, std::ostream& out) {
     f << "\n";
   }
   if (!f) throw InputError("cannot write '" + o.simulate_path + "'");
+  if (o.json) {
+    out << ojson{{"data", o.simulate_path},
+                 {"samples", samples.size()},
+                 {"duration", duration},
+                 {"excitation_condition_number", exc.condition},
+                 {"random_start_condition_number", exc.initial_condition}}
+               .dump(2)
+        << "\n";
+    return;
+  }
   out << "wrote " << o.simulate_path << ": " << samples.size() << " samples over " << num(duration)
       << " s, excitation condition number " << num(exc.condition) << " (random start "
       << num(exc.initial_condition) << ")\n";

@@ -1,5 +1,5 @@
 // modyn ik MODEL --frame NAME --targets FILE.json [--timeout-ms T] [--seed S]
-//                [--solver auto|numerical|analytic]
+//                [--solver auto|numerical|analytic] [--plot DIR]
 //
 // FILE.json: {"targets": [{"pose": [16 numbers, 4x4 row-major world_T_frame],
 //                          "q0": [...] (optional initial guess, model joint order)}]};
@@ -18,10 +18,12 @@
 #include <string>
 
 #include "commands.hpp"
+#include "ik_plots.hpp"
 #include "ik_targets.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/ik/analytic_ik.hpp"
 #include "modyn/ik/numerical_ik.hpp"
+#include "progress_bar.hpp"
 
 namespace modyn::cli {
 
@@ -93,7 +95,10 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
   const VectorX middle = middleOfLimits(model);
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   IkResult r;
+  std::vector<IkOutcome> outcomes;
+  ProgressBar progress("ik");
   for (const IkTargetEntry& t : targets) {
+    progress.update(outcomes.size(), targets.size());
     const VectorX& q0 = t.has_q0 ? t.q0 : middle;
     std::string reason;
     bool claimed = false;
@@ -156,6 +161,7 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
     res["time_us"] = r.time_us;
     if (!success) res["reason"] = reason;
     results.push_back(std::move(res));
+    outcomes.push_back({success, t.position_only, r.time_us, perr, oerr});
   }
   nlohmann::ordered_json result = nlohmann::ordered_json::object();
   result["joint_names"] = model.jointNamesInOrder();
@@ -163,6 +169,9 @@ void runIk(const IkCommandOptions& options, std::ostream& out) {
   result["solver"] =
       analytic ? std::string("analytic:") + analytic->name() : std::string("numerical");
   result["results"] = std::move(results);
+  if (!options.plot_dir.empty())
+    result["plots"] =
+        writeIkPlots(options.plot_dir, "ik of frame '" + options.frame + "'", outcomes);
   out << result.dump(options.indent) << "\n";
 }
 

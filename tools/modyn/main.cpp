@@ -2,7 +2,7 @@
 //   modyn info MODEL [--json]
 //   modyn compute MODEL --frame NAME --states FILE.json
 //   modyn ik MODEL --frame NAME --targets FILE.json [--timeout-ms T] [--seed S]
-//   modyn simulate MODEL --time T [--dt DT] --out FILE.csv
+//   modyn simulate MODEL --time T [--dt DT] --out FILE.csv [--plot DIR] [--json]
 //   modyn singularity MODEL --frame NAME (--q LIST | --states FILE) [--map J1,J2 --out DIR]
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
@@ -39,6 +39,12 @@ void addModelOptions(CLI::App& cmd, modyn::cli::ModelOptions& m) {
                "URDF only: put a free-flyer joint between the world and the root link");
 }
 
+// Commands whose output is JSON already take --json too, so that every
+// command accepts it (scripts can pass it everywhere).
+void addJsonAlways(CLI::App& cmd) {
+  cmd.add_flag("--json")->description("Output is JSON (always, for this command); accepted too");
+}
+
 constexpr const char* kOutOfMemory =
     "modyn: error: out of memory: the input is too large for the memory available\n";
 
@@ -66,6 +72,9 @@ int main(int argc, char** argv) {
   using namespace modyn::cli;
   std::set_terminate(onTerminate);
   CLI::App app{"modyn: robot kinematics and dynamics from URDF or modyn YAML models", "modyn"};
+  app.footer(
+      "Every command takes --json (machine-readable output) and --help. "
+      "docs/cli.md has the reference.\nRun 'modyn COMMAND --help' for a command's options.");
   app.set_version_flag("--version", "modyn " MODYN_VERSION);
   app.require_subcommand(1);
 
@@ -88,6 +97,7 @@ int main(int argc, char** argv) {
                    "JSON file {\"joint_names\": [...], \"states\": [{\"q\": [...]}, ...]}")
       ->required();
   compute_cmd->add_flag("--pretty", pretty, "Indent the JSON output");
+  addJsonAlways(*compute_cmd);
 
   IkCommandOptions ik;
   bool ik_pretty = false;
@@ -103,6 +113,9 @@ int main(int argc, char** argv) {
   ik_cmd->add_option("--seed", ik.seed, "Seed of the random restarts (default 42)");
   ik_cmd->add_option("--solver", ik.solver, "auto (default), numerical or analytic");
   ik_cmd->add_flag("--pretty", ik_pretty, "Indent the JSON output");
+  ik_cmd->add_option("--plot", ik.plot_dir,
+                     "Directory for plots of solve times and errors per target (SVG and PNG)");
+  addJsonAlways(*ik_cmd);
 
   SimulateOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand(
@@ -123,6 +136,9 @@ int main(int argc, char** argv) {
                            "Natural frequency of a joint on its limit spring, Hz (default 50)");
   simulate_cmd->add_option("--limit-damping-ratio", simulate.limit_damping_ratio,
                            "Damping ratio of the limit springs (default 0.2)");
+  simulate_cmd->add_option("--plot", simulate.plot_dir,
+                           "Directory for plots of q, v and energy over time (SVG and PNG)");
+  simulate_cmd->add_flag("--json", simulate.json, "Print the run's summary as JSON");
 
   SingularityCommandOptions singular;
   bool singular_pretty = false;
@@ -145,6 +161,7 @@ int main(int argc, char** argv) {
   singular_cmd->add_option("--out,-o", singular.out_dir,
                            "Directory of the map (singularity_map.csv)");
   singular_cmd->add_flag("--pretty", singular_pretty, "Indent the JSON output");
+  addJsonAlways(*singular_cmd);
 
   AssembleOptions assemble;
   CLI::App* assemble_cmd = app.add_subcommand(
@@ -157,6 +174,7 @@ int main(int argc, char** argv) {
   assemble_cmd
       ->add_option("--out,-o", assemble.out_path, "Model file to write: .yaml, .yml or .urdf")
       ->required();
+  assemble_cmd->add_flag("--json", assemble.json, "Print the summary as JSON");
 
   WorkspaceCommandOptions workspace;
   bool workspace_pretty = false;
@@ -178,6 +196,7 @@ int main(int argc, char** argv) {
   workspace_cmd->add_option("--out,-o", workspace.out_dir,
                             "Directory for the reached cells (workspace_cells.ply) and plots");
   workspace_cmd->add_flag("--pretty", workspace_pretty, "Indent the JSON output");
+  addJsonAlways(*workspace_cmd);
 
   // modyn identify (identify_command.cpp).
   IdentifyOptions identify;

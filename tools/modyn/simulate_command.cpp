@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "commands.hpp"
@@ -12,6 +13,8 @@
 #include "modyn/algorithms/simulation.hpp"
 #include "modyn/errors.hpp"
 #include "modyn/io/trajectory_csv.hpp"
+#include "progress_bar.hpp"
+#include "simulation_plots.hpp"
 
 namespace modyn::cli {
 
@@ -139,6 +142,12 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
     throw InputError(o.model.path + ": " + (o.q0.empty() ? "the neutral configuration" : "--q0") +
                      ": " + what);
   }
+  if (!o.plot_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.plot_dir, ec);
+    if (ec)
+      throw InputError("--plot: cannot create directory '" + o.plot_dir + "': " + ec.message());
+  }
   PendingFile csv_file(o.out_path);
   TrajectoryCsv csv(m, csv_file.stream());
   Data d(m);
@@ -150,6 +159,9 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
   double E1 = E0;
   double worst = 0.0, worst_t = 0.0;  // the largest |E - E0| and when it occurred
   const std::string fail = o.model.path + ": simulation failed at t = ";
+  SimulationRecord record(m);
+  if (!o.plot_dir.empty()) record.offer(0, 0.0, q0, v0, K0, E0 - K0);
+  ProgressBar progress("simulate");
   for (long k = 1; k <= steps; ++k) {
     const double t_start = sim.time();
     try {
@@ -167,8 +179,16 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
       worst_t = sim.time();
     }
     csv.write(sim);
+    if (!o.plot_dir.empty() && (record.keeps(k) || k == steps)) {
+      const double K = kineticEnergy(m, d, sim.q(), sim.v());
+      record.offer(k, sim.time(), sim.q(), sim.v(), K, E1 - K, k == steps);
+    }
+    if ((k & 1023) == 0)
+      progress.update(static_cast<std::size_t>(k), static_cast<std::size_t>(steps));
   }
   csv_file.commit();
+  std::vector<std::string> plots;
+  if (!o.plot_dir.empty()) plots = record.write(o.plot_dir, "simulation of '" + m.name + "'");
 
   const double drift = worst / scale;
   if (std::abs(drift) > kDriftWarning && (drift > 0.0 || conservative(m, sim)))
@@ -182,10 +202,29 @@ void runSimulate(const SimulateOptions& o, std::ostream& out) {
               << (integrator == Integrator::SemiImplicitEuler ? " or --integrator rk4" : "")
               << "\n";
   const double last = o.time - static_cast<double>(steps - 1) * o.dt;
+  if (o.json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    j["model"] = m.name;
+    j["steps"] = steps;
+    j["dt"] = o.dt;
+    j["last_dt"] = last;
+    j["integrator"] = o.integrator;
+    j["time"] = sim.time();
+    j["energy_start"] = E0;
+    j["energy_end"] = E1;
+    j["max_energy_change"] = worst;
+    j["max_energy_change_time"] = worst_t;
+    j["relative_energy_drift"] = drift;
+    j["csv"] = o.out_path;
+    j["plots"] = plots;
+    out << j.dump(2) << "\n";
+    return;
+  }
   out << "simulated " << steps << " steps of " << o.dt << " s";
   if (std::abs(last - o.dt) > 1e-9 * o.dt) out << " (the last one " << num(last) << " s)";
   out << " (" << o.integrator << ") of model '" << m.name << "' to t = " << sim.time()
       << " s; energy " << E0 << " J -> " << E1 << " J; wrote " << o.out_path << "\n";
+  for (const std::string& p : plots) out << "wrote " << p << "\n";
 }
 
 }  // namespace modyn::cli

@@ -83,6 +83,8 @@ struct Figure {
 // cannot be written; the message names the element and the path.
 void writeSvg(const Figure& f, const std::string& path, int width = 800, int height = 600);
 // PNG needs modyn built with cairo; without it this throws modyn::Error.
+// pngAvailable() says which: outputs that write both formats skip PNG when false.
+bool pngAvailable();
 void writePng(const Figure& f, const std::string& path, int width = 800, int height = 600);
 // By the path's extension: .svg or .png (any case), else modyn::Error.
 void write(const Figure& f, const std::string& path, int width = 800, int height = 600);

@@ -92,6 +92,10 @@ class CairoCanvas final : public Canvas {
 
 }  // namespace
 
+bool pngAvailable() {
+  return true;
+}
+
 void writePng(const Figure& f, const std::string& path, int width, int height) {
   const std::string where = "plot::writePng('" + path + "')";
   checkFigure(f, width, height, where);

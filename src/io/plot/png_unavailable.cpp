@@ -5,6 +5,10 @@
 
 namespace modyn::plot {
 
+bool pngAvailable() {
+  return false;
+}
+
 void writePng(const Figure&, const std::string& path, int, int) {
   throw Error("plot::writePng('" + path +
               "'): this modyn was built without cairo, which PNG files need (SVG works)");
