@@ -146,8 +146,9 @@ TEST(ForceElements, RandomTreesWithElementsKeepTheIdentities) {
             .setGear({.ratio = 1.0 + 10.0 * u(rng), .rotor_inertia = 1e-3 * u(rng)});
     auto& sp = robot->add<Spring>(30.0, 0.1, 0.0, "tie");
     connect(static_cast<Link*>(robot->find("l0"))->frame_b, sp.frame_a1);
-    connect(static_cast<Link*>(robot->find("l" + std::to_string(2 + trial % 5)))->frame_b,
-            sp.frame_a2);
+    std::string other = "l";  // appended: see test_ik_analytic.cpp on GCC 12's warning
+    other += std::to_string(2 + trial % 5);
+    connect(static_cast<Link*>(robot->find(other))->frame_b, sp.frame_a2);
     robot->init();
     const Model& m = robot->model();
     Data d(m);

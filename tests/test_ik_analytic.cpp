@@ -52,8 +52,13 @@ std::unique_ptr<Manipulator> randomPieperArm(std::mt19937_64& rng) {
   connect(base.frame_b, l0.frame_a);
   Connector* prev = &l0.frame_b;
   for (int k = 0; k < 6; ++k) {
-    auto& j = robot->add<RevoluteJoint>(Axis::Z, "j" + std::to_string(k + 1));
-    auto& l = robot->add<Link>(links[k], mp, "l" + std::to_string(k + 1));
+    // Appended, not "j" + to_string: GCC 12 -O3 warns falsely on the latter
+    // (-Wstringop-overflow in basic_string::insert).
+    std::string jn = "j", ln = "l";
+    jn += std::to_string(k + 1);
+    ln += std::to_string(k + 1);
+    auto& j = robot->add<RevoluteJoint>(Axis::Z, jn);
+    auto& l = robot->add<Link>(links[k], mp, ln);
     connect(*prev, j.frame_a);
     connect(j.frame_b, l.frame_a);
     prev = &l.frame_b;

@@ -195,6 +195,7 @@ ExcitationResult optimizeExcitation(const Model& model, const ExcitationOptions&
   const auto condition = [&](FourierTrajectory& tr) {
     fitIntoLimits(tr, lim, res.times);
     ++res.evaluations;
+    if (options.progress) options.progress(res.evaluations, options.restarts + options.evaluations);
     const MatrixX W = stackedRegressor(reg, tr, res.times);
     const IdentifiableCombinations base = identifiableCombinations(W, reg.names());
     if (rank < 0) rank = base.rank();

@@ -42,7 +42,7 @@ if(MODYN_BUILD_TESTS)
     add_test(NAME cli_compute_${robot} COMMAND ${MODYN_CLI_TEST} compute_reference ${robot})
   endforeach()
   # Plots, --json and --help of the commands (tools/modyn/tests/output_tests.py).
-  foreach(case simulate_plot ik_plot json_everywhere help)
+  foreach(case simulate_plot ik_plot json_everywhere help progress)
     add_test(NAME cli_output_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/output_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared --source ${PROJECT_SOURCE_DIR}
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_output/${case} ${case})

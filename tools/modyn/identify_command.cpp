@@ -13,6 +13,7 @@
 #include "modyn/errors.hpp"
 #include "modyn/io/urdf.hpp"
 #include "modyn/io/yaml_model.hpp"
+#include "progress_bar.hpp"
 #include "torque_csv.hpp"
 
 namespace modyn::cli {
@@ -79,6 +80,10 @@ void simulate(const IdentifyOptions& o, const Model& model, std::ostream& out) {
     ex.lower(iv) = mid - o.range * half;
     ex.upper(iv) = mid + o.range * half;
   }
+  ProgressBar progress("excitation trajectory");
+  ex.progress = [&progress](int done, int total) {
+    progress.update(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+  };
   const ExcitationResult exc = optimizeExcitation(model, ex);
   const double duration = o.duration > 0 ? o.duration : 1.0 / o.base_frequency;
   const int rows = static_cast<int>(std::lround(duration * o.rate));

@@ -9,6 +9,7 @@
 // condition number of the column-scaled base regressor stacked over the grid
 // (random restarts, then coordinate search with a halving step).
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "modyn/calibration/dynamic_identification.hpp"
@@ -37,6 +38,9 @@ struct ExcitationOptions {
   int evaluations = 2000;              // condition-number evaluations in the refinement
   std::uint64_t seed = 1;
   IdentificationLayout layout;  // the parameters to excite (friction columns too)
+  // Called after each evaluation with (done, at most restarts + evaluations),
+  // e.g. for a progress bar; optional.
+  std::function<void(int done, int total)> progress;
 };
 
 struct ExcitationResult {

@@ -10,13 +10,18 @@ RK4 run flat on the plot while the kinetic energy spans it; the legend names
 every joint), ik_plot (`modyn ik --plot DIR`: solved-within curve, times and
 errors, listed in the JSON output; failures get their own legend entry),
 json_everywhere (every command takes --json and then prints one JSON document),
-help (`modyn --help` lists every command with one line each).
+help (`modyn --help` lists every command with one line each), progress (a run of
+more than a second draws a progress bar on a terminal's stderr and erases it;
+into a pipe it draws nothing).
 Only the Python standard library is used.
 """
 import json
 import os
+import pty
 import re
 import struct
+import subprocess
+import threading
 
 from clitest import check, run_case, run_modyn
 
@@ -194,7 +199,42 @@ def case_help():
         check("--json" in sub, f"modyn {c} --help has no --json option")
 
 
+def case_progress():
+    romeo = os.path.join(ARGS.shared, "robots", "romeo_small.urdf")
+    csv_path = work("romeo.csv")
+    args = [ARGS.modyn, "simulate", romeo, "--time", "20", "--limits", "off", "--out", csv_path]
+    master, slave = pty.openpty()
+    chunks = []
+    reader = threading.Thread(target=lambda: _drain(master, chunks))
+    reader.start()
+    p = subprocess.run(args, stdout=subprocess.PIPE, stderr=slave, timeout=600)
+    os.close(slave)
+    reader.join()
+    os.close(master)
+    err = b"".join(chunks).decode(errors="replace")
+    check(p.returncode == 0, f"simulate exited {p.returncode}: {err[-500:]}")
+    check(re.search(r"\rsimulate \[[#.]{30}\] +\d+% \d+/20000", err) is not None,
+          f"no progress bar on the terminal: {err[-300:]!r}")
+    check(err.rstrip("\n").endswith("\r\x1b[K") or "\r\x1b[K" in err, "the bar is not erased at the end")
+    # Into a pipe: nothing but the model's warnings.
+    p = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    check("simulate [" not in p.stderr, "a progress bar went into a pipe")
+    os.remove(csv_path)
+
+
+def _drain(fd, chunks):
+    while True:
+        try:
+            data = os.read(fd, 4096)
+        except OSError:
+            return
+        if not data:
+            return
+        chunks.append(data)
+
+
 if __name__ == "__main__":
     run_case({"simulate_plot": case_simulate_plot, "ik_plot": case_ik_plot,
-              "json_everywhere": case_json_everywhere, "help": case_help},
+              "json_everywhere": case_json_everywhere, "help": case_help,
+              "progress": case_progress},
              ["--modyn", "--shared", "--source", "--work"], globals())
