@@ -15,7 +15,7 @@ endif()
 
 # NO_EXTRAS: no LTO or stripping (keeps the build short; the work is in libmodyn).
 pybind11_add_module(modyn_python NO_EXTRAS modyn_python.cpp bind_building.cpp bind_simulation.cpp
-  bind_analytic_ik.cpp)
+  bind_analytic_ik.cpp bind_batch.cpp)
 set_target_properties(modyn_python PROPERTIES
   OUTPUT_NAME modyn
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

@@ -63,5 +63,6 @@ Transform transform(const Eigen::MatrixXd& T, const char* what);
 void bindBuilding(py::module_& m);    // bind_building.cpp: robots from components
 void bindSimulation(py::module_& m);  // bind_simulation.cpp: Simulator, controllers
 void bindAnalyticIk(py::module_& m);  // bind_analytic_ik.cpp: closed-form IK
+void bindBatch(py::module_& m);       // bind_batch.cpp: many states on threads
 
 }  // namespace modyn::python

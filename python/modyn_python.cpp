@@ -170,6 +170,7 @@ PYBIND11_MODULE(modyn, m) {
   bindBuilding(m);
   bindSimulation(m);
   bindAnalyticIk(m);
+  bindBatch(m);
 
   py::class_<Model>(m, "Model", "A compiled robot model (read-only here)")
       .def_property_readonly("name", [](const Model& x) { return x.name; })

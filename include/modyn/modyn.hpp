@@ -1,5 +1,6 @@
 #pragma once
 // Everything of modyn in one include.
+#include "modyn/algorithms/batch.hpp"
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 #include "modyn/algorithms/jacobian.hpp"

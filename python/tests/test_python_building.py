@@ -257,6 +257,29 @@ def closed_form_ik():
           "solo12 has a closed form?")
 
 
+def batch():
+    robot = modyn.load(os.path.join(SHARED, "robots", "panda.urdf"))
+    m = robot.model
+    d = modyn.Data(m)
+    rng = np.random.default_rng(9)
+    n = 50
+    Q = np.array([modyn.random_configuration(m, seed=k) for k in range(n)])
+    V, A = rng.uniform(-1, 1, (n, m.nv)), rng.uniform(-1, 1, (n, m.nv))
+    loop = np.array([modyn.rnea(m, d, Q[k], V[k], A[k]) for k in range(n)])
+    for threads in (1, 2):
+        b = modyn.BatchEvaluator(m, threads)
+        check(b.threads == threads, f"batch threads {b.threads}")
+        tau = b.rnea(Q, V, A)
+        check(tau.shape == (n, m.nv) and np.array_equal(tau, loop), f"batch rnea ({threads} threads)")
+        check(np.allclose(b.aba(Q, V, tau), A, atol=1e-8), "batch aba(rnea(a)) != a")
+        M = b.crba(Q)
+        check(len(M) == n and np.array_equal(M[7], modyn.crba(m, d, Q[7])), "batch crba")
+        T = b.frame_placements(Q, "panda_link8")
+        check(np.array_equal(T[3], modyn.frame_placement(m, d, Q[3], "panda_link8")), "batch frame placements")
+    expect_raises(modyn.ArgumentError, "Q must be 50 x 7 (one row per state)", modyn.BatchEvaluator(m).rnea,
+                  Q[:, :6], V, A)
+
+
 def stubs():
     if STUBS is None:
         return
@@ -284,6 +307,7 @@ def main():
     building_errors()
     simulation()
     closed_form_ik()
+    batch()
     stubs()
     if failures:
         print(f"{len(failures)} failure(s)")

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/parallel_chunks.hpp"
 #include "analysis/workspace_sampler.hpp"
+#include "math/parallel_chunks.hpp"
 #include "modyn/algorithms/kinematics.hpp"
 #include "modyn/analysis/workspace.hpp"
 #include "modyn/errors.hpp"

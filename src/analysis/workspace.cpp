@@ -8,8 +8,8 @@
 #include <limits>
 
 #include "analysis/large_pages.hpp"
-#include "analysis/parallel_chunks.hpp"
 #include "analysis/workspace_sampler.hpp"
+#include "math/parallel_chunks.hpp"
 #include "modyn/algorithms/configuration.hpp"
 #include "modyn/algorithms/kinematics.hpp"
 #include "modyn/errors.hpp"

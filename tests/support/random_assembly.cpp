@@ -11,6 +11,14 @@ namespace {
 std::string named(const char* prefix, int k) {
   return std::string(prefix).append(std::to_string(k));
 }
+// An instance of `module` named `name` (the other members default).
+modular::ModuleInstance moduleInstance(std::string name, std::string module) {
+  modular::ModuleInstance m;
+  m.name = std::move(name);
+  m.module = std::move(module);
+  return m;
+}
+
 }  // namespace
 
 RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
@@ -41,8 +49,8 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
     j.gear = Gear{1.0 + 50.0 * u(rng), 1e-4 * u(rng), 0.3 * u(rng), 0.2 * u(rng)};
     r.catalogue.joints.push_back(j);
   }
-  r.spec.base = "b";
-  r.spec.links.push_back({"b", "BASE", 0});
+  r.spec.base = std::string(1, 'b');  // not = "b": GCC 12 -O3 warns falsely (-Wstringop-overflow)
+  r.spec.links.push_back(moduleInstance("b", "BASE"));
   std::vector<std::vector<bool>> used{std::vector<bool>(base.ports.size(), false)};
   struct Edge {
     int parent_row, parent_port, child_port;
@@ -62,9 +70,9 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
     std::vector<bool> mine(lm.ports.size(), false);
     mine[static_cast<size_t>(in)] = true;
     used.push_back(mine);
-    r.spec.links.push_back({named("l", c), lm.name, 0});
+    r.spec.links.push_back(moduleInstance(named("l", c), lm.name));
     r.spec.joints.push_back(
-        {named("j", c), named("J", std::uniform_int_distribution<int>(0, 2)(rng)), 0});
+        moduleInstance(named("j", c), named("J", std::uniform_int_distribution<int>(0, 2)(rng))));
     edges.push_back({row, port + 1, in + 1});
   }
   r.spec.aim.setZero(r.spec.rows(), r.spec.cols());
@@ -73,7 +81,8 @@ RandomAssembly randomAssembly(std::mt19937_64& rng, int njoints) {
   const auto turn = [&]() {
     const double t = u(rng);
     if (t > 1.0 / 3.0) return 0.0;
-    return t < 1.0 / 6.0 ? (1.0 + std::floor(3.0 * u(rng))) * (M_PI / 2.0) : 2.0 * M_PI * (u(rng) - 0.5);
+    return t < 1.0 / 6.0 ? (1.0 + std::floor(3.0 * u(rng))) * (M_PI / 2.0)
+                         : 2.0 * M_PI * (u(rng) - 0.5);
   };
   for (int c = 0; c < r.spec.cols(); ++c) {
     const Edge& e = edges[static_cast<size_t>(c)];
