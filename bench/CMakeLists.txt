@@ -61,3 +61,12 @@ target_link_libraries(modyn_ik_bench PRIVATE modyn PkgConfig::BENCH_KDL PkgConfi
 # Not compiled as unity batches under -DCMAKE_UNITY_BUILD=ON: the benchmark
 # files each register cases with helpers of the same names.
 set_target_properties(modyn_bench modyn_ik_bench PROPERTIES UNITY_BUILD OFF)
+
+# CI runs the benchmark in a short mode (seconds): the libraries' cross-checks
+# (a disagreement fails the run) and one pass over UR5's rows and the
+# re-initialisation. Its numbers are not kept; docs/benchmarks.md has a full run's.
+if(MODYN_BUILD_TESTS)
+  add_test(NAME bench_short
+    COMMAND modyn_bench "--benchmark_filter=/ur5/|six_axis" --benchmark_min_time=0.001)
+  set_tests_properties(bench_short PROPERTIES ENVIRONMENT "MODYN_BENCH_CALLS=10000")
+endif()
