@@ -3,7 +3,7 @@
 
     base (math, errors) -> joint -> describe (model/) -> layout (Model, Data)
     -> closure -> compile -> evaluate (algorithms/) -> facade (Manipulator)
-    -> use (io, ik; then modular, analysis, calibration) -> umbrella (modyn.hpp) -> applications
+    -> use (io, ik; then modular, analysis, calibration; then design) -> umbrella (modyn.hpp) -> applications
 
 A file may include files of its own layer or of a lower one; two packages of
 the same rank (io and ik) may not include each other. Applications (tools/,
@@ -35,8 +35,9 @@ LAYERS = [
     (9, "modular", [r"include/modyn/modular/", r"src/modular/"]),
     (9, "analysis", [r"include/modyn/analysis/", r"src/analysis/"]),
     (9, "calibration", [r"include/modyn/calibration/", r"src/calibration/"]),
-    (10, "umbrella", [r"include/modyn/modyn\.hpp"]),
-    (11, "application", [r"tools/", r"python/", r"examples/", r"bench/", r"tests/", r"fuzz/"]),
+    (10, "design", [r"include/modyn/design/", r"src/design/"]),
+    (11, "umbrella", [r"include/modyn/modyn\.hpp"]),
+    (12, "application", [r"tools/", r"python/", r"examples/", r"bench/", r"tests/", r"fuzz/"]),
 ]
 SOURCE_DIRS = ["include", "src", "tools", "python", "examples", "bench", "tests", "fuzz"]
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
