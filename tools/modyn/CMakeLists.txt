@@ -77,6 +77,12 @@ if(MODYN_BUILD_TESTS)
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared --source ${PROJECT_SOURCE_DIR}
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_calibrate/${case} ${case})
   endforeach()
+  # modyn design (tools/modyn/tests/design_tests.py).
+  foreach(case design_enumerate design_genetic design_errors)
+    add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/design_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_design/${case} ${case})
+  endforeach()
   # The hand-written YAML UR5 against the same reference values.
   add_test(NAME cli_compute_ur5_yaml COMMAND ${MODYN_CLI_TEST}
     --model ${PROJECT_SOURCE_DIR}/models/ur5.yaml compute_reference ur5)

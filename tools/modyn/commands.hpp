@@ -155,4 +155,21 @@ struct IdentifyOptions {
 };
 void runIdentify(const IdentifyOptions& options, std::ostream& out);
 
+// modyn design (design_command.cpp): the best assemblies of an inventory for a
+// task file (docs/design.md).
+struct DesignCommandOptions {
+  std::string catalogue_path;
+  std::string task_path;
+  std::string out_dir;
+  std::string objective = "modules";  // or dof, mass, torque, manipulability, "mass=1,dof=0.5"
+  std::string method = "enumerate";   // or genetic
+  int max_modules = 0;                // 0: the task's limit
+  int max_dof = 0;
+  unsigned long long seed = 1;
+  int threads = 0;  // every core
+  int population = 100, generations = 100;
+  bool json = false;
+};
+void runDesign(const DesignCommandOptions& options, std::ostream& out);
+
 }  // namespace modyn::cli

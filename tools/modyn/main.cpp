@@ -6,6 +6,7 @@
 //   modyn singularity MODEL --frame NAME (--q LIST | --states FILE) [--map J1,J2 --out DIR]
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
+//   modyn design CATALOGUE TASK.yaml --out DIR [--objective O] [--method enumerate|genetic]
 //   modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--out DIR]
 //   modyn identify MODEL --data FILE.csv [--out IDENTIFIED.yaml|.urdf] [--friction] [--consistent]
 //                        [--report REPORT.json] [--json]
@@ -158,6 +159,35 @@ int main(int argc, char** argv) {
       ->add_option("--out,-o", assemble.out_path, "Model file to write: .yaml, .yml or .urdf")
       ->required();
 
+  // modyn design (design_command.cpp, docs/design.md).
+  DesignCommandOptions design;
+  CLI::App* design_cmd = app.add_subcommand(
+      "design",
+      "Find the best assemblies of a module inventory for a task (poses, payload, obstacles)");
+  design_cmd->add_option("catalogue", design.catalogue_path, "Module catalogue (.yaml)")
+      ->required();
+  design_cmd->add_option("task", design.task_path, "Task file (.yaml, docs/design.md)")->required();
+  design_cmd
+      ->add_option("--out,-o", design.out_dir,
+                   "Directory for best.yaml, best_model.yaml, ranking.json and best.svg")
+      ->required();
+  design_cmd->add_option("--objective", design.objective,
+                         "modules, dof, mass, torque, manipulability, or a weighted sum such as "
+                         "mass=1,torque=0.01 (default modules)");
+  design_cmd->add_option("--max-modules", design.max_modules,
+                         "Most modules, base and tool included (default: the task's limit)");
+  design_cmd->add_option("--max-dof", design.max_dof,
+                         "Most joint modules (default: the task's limit)");
+  design_cmd->add_option("--method", design.method, "enumerate (default) or genetic");
+  design_cmd->add_option("--seed", design.seed, "Seed of the genetic search (default 1)");
+  design_cmd->add_option("--threads", design.threads, "Threads (default: every core)")
+      ->check(CLI::NonNegativeNumber);
+  design_cmd->add_option("--population", design.population,
+                         "Genetic search: population (default 100)");
+  design_cmd->add_option("--generations", design.generations,
+                         "Genetic search: generations (default 100)");
+  design_cmd->add_flag("--json", design.json, "Print ranking.json instead of the table");
+
   WorkspaceCommandOptions workspace;
   bool workspace_pretty = false;
   CLI::App* workspace_cmd = app.add_subcommand(
@@ -288,6 +318,8 @@ int main(int argc, char** argv) {
       runIk(ik, out);
     } else if (assemble_cmd->parsed()) {
       runAssemble(assemble, out);
+    } else if (design_cmd->parsed()) {
+      runDesign(design, out);
     } else if (singular_cmd->parsed()) {
       singular.indent = singular_pretty ? 2 : -1;
       runSingularity(singular, out);
