@@ -16,6 +16,7 @@
 
 #include "modyn/calibration/measurement_selection.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
+#include "modyn/design/design.hpp"
 #include "modyn/ik/numerical_ik.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
@@ -763,4 +764,72 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("robot"), py::arg("frame"), py::arg("candidates"), py::arg("k"),
       py::arg("position_only") = false, py::arg("length_scale") = 0.1,
       "k of the candidate rows (n x nq) chosen for the largest O1 (greedy, then exchanges)");
+
+  // --- task-based design (docs/design.md): the ranking as modyn design writes it ---
+  m.def(
+      "design",
+      [](const std::string& catalogue, const std::string& task_path, const std::string& objective,
+         const std::string& method, unsigned long long seed, int threads, int max_modules,
+         int max_dof, int population, int generations) {
+        const modular::Catalogue cat = modular::loadCatalogue(catalogue);
+        const design::Task task = design::loadTask(task_path);
+        design::DesignOptions o;
+        o.objective = design::parseObjective(objective);
+        if (method == "genetic")
+          o.method = design::Method::Genetic;
+        else if (method != "enumerate")
+          throw ArgumentError("method must be 'enumerate' or 'genetic', got '" + method + "'");
+        o.seed = seed;
+        o.threads = threads;
+        o.max_modules = max_modules;
+        o.max_dof = max_dof;
+        o.genetic.population = population;
+        o.genetic.generations = generations;
+        design::DesignResult r;
+        {
+          py::gil_scoped_release release;
+          r = design::runDesign(cat, task, o);
+        }
+        py::dict out;
+        out["method"] = design::toString(r.method);
+        out["sequences"] = r.sequences;
+        out["distinct"] = r.distinct;
+        out["evaluations"] = r.evaluations;
+        out["feasible"] = r.feasible;
+        if (!r.ok()) out["failure"] = r.failureMessage(task);
+        py::list ranking;
+        for (const design::RankedCandidate& rc : r.ranking) {
+          const design::Objectives& ob = rc.evaluation.objectives;
+          py::dict d;
+          d["assembly"] = rc.description;
+          d["feasible"] = rc.evaluation.feasible;
+          d["reason"] = rc.evaluation.reason;
+          d["score"] = rc.evaluation.score;
+          d["modules"] = ob.modules;
+          d["dof"] = ob.dof;
+          d["mass"] = ob.mass;
+          d["torque"] = ob.torque;
+          d["torque_ratio"] = ob.torque_ratio;
+          d["manipulability"] = ob.manipulability;
+          py::list poses;
+          for (const design::PoseResult& p : rc.evaluation.poses) {
+            py::dict pd;
+            pd["reached"] = p.reached;
+            pd["position_error"] = p.position_error;
+            pd["orientation_error"] = p.orientation_error;
+            pd["q"] = p.q;
+            poses.append(pd);
+          }
+          d["poses"] = poses;
+          ranking.append(d);
+        }
+        out["ranking"] = ranking;
+        return out;
+      },
+      py::arg("catalogue"), py::arg("task"), py::arg("objective") = "modules",
+      py::arg("method") = "enumerate", py::arg("seed") = 1, py::arg("threads") = 0,
+      py::arg("max_modules") = 0, py::arg("max_dof") = 0, py::arg("population") = 100,
+      py::arg("generations") = 100,
+      "The best assemblies of a catalogue's inventory for a task file (as modyn design): dict of "
+      "counts and the ranking, best first");
 }

@@ -354,6 +354,48 @@ def calibration():
     print("calibration: checked" + (" (and against modyn calibrate)" if CLI else ""))
 
 
+def design():
+    """modyn.design against modyn design on the same task: the same ranking. The
+    task's poses are tool positions of a 3-dof arm (yaw, shoulder, linear axis)."""
+    cat = os.path.join(SOURCE, "models", "modules_catalog.yaml")
+    tmp = tempfile.mkdtemp()
+    arm_path = os.path.join(tmp, "arm.yaml")
+    with open(arm_path, "w") as f:
+        f.write("base: b\nlinks:\n  - {name: b, module: BASE_PLATE}\n  - {name: c, module: CUBE100}\n"
+                "  - {name: t, module: OFFSET300}\n  - {name: tool, module: GRIPPER}\n"
+                "joints:\n  - {name: j1, module: RD60}\n  - {name: j2, module: RD60}\n"
+                "  - {name: j3, module: LA300}\naim:\n  - [1, 0, 0]\n  - [1, 5, 0]\n  - [0, 1, 2]\n  - [0, 0, 1]\n")
+    arm = modyn.assemble(cat, arm_path)
+    d = modyn.Data(arm.model)
+    poses = [modyn.frame_placement(arm.model, d, np.array(q), "tool")[:3, 3]
+             for q in ([0.3, 0.5, 0.05], [-1.0, 0.9, 0.12], [2.0, -0.4, 0.2])]
+    task = os.path.join(tmp, "task.yaml")
+    with open(task, "w") as f:
+        f.write("base: {module: BASE_PLATE}\ntool: {module: GRIPPER}\n"
+                "inventory: {RD60: 2, LA300: 1, CUBE100: 1, OFFSET300: 1}\nposes:\n" +
+                "".join(f"  - {{xyz: [{p[0]!r}, {p[1]!r}, {p[2]!r}]}}\n" for p in poses) + "ik: {restarts: 4}\n")
+    r = modyn.design(cat, task, objective="mass", threads=2)
+    check(r["feasible"] > 0 and r["distinct"] == r["evaluations"], f"design counts {r['feasible']} {r['distinct']}")
+    best = r["ranking"][0]
+    check(best["feasible"] and all(p["reached"] for p in best["poses"]), "design: best reaches every pose")
+    g = modyn.design(cat, task, objective="mass", method="genetic", seed=2, population=10, generations=4)
+    check(g["method"] == "genetic" and 0 < g["evaluations"] <= 10 * 5, "design: genetic")
+    expect_raises(modyn.ArgumentError, "unknown objective 'speed'", modyn.design, cat, task, "speed")
+    if CLI:
+        out = subprocess.run([CLI, "design", cat, task, "--out", os.path.join(tmp, "out"), "--objective", "mass",
+                              "--json"], capture_output=True, text=True)
+        check(out.returncode == 0, f"modyn design: {out.stderr}")
+        if out.returncode == 0:
+            j = json.loads(out.stdout)
+            check(j["distinct"] == r["distinct"] and j["feasible"] == r["feasible"], "CLI design counts")
+            check([c["assembly"] for c in j["ranking"]] == [c["assembly"] for c in r["ranking"]], "CLI ranking")
+            check(all(c["score"] == e["score"] for c, e in zip(j["ranking"], r["ranking"])), "CLI scores")
+            check(all(np.max(np.abs(np.array(c["poses"][0]["q"]) - e["poses"][0]["q"])) == 0.0
+                      for c, e in zip(j["ranking"], r["ranking"])), "CLI IK solutions")
+    print(f"design: {r['distinct']} distinct assemblies, best {best['assembly']}" +
+          (" (and against modyn design)" if CLI else ""))
+
+
 def main():
     reference_robots()
     jacobian_by_differences()
@@ -363,6 +405,7 @@ def main():
     workspaces()
     dynamic_identification()
     calibration()
+    design()
     errors()
     if failures:
         print(f"{len(failures)} failure(s)")
