@@ -172,6 +172,24 @@ TEST(DesignTask, BadInputNamesFileAndLine) {
       {"task.yaml:1:", "not a base module"});
 }
 
+TEST(DesignObjective, WeightsAndScore) {
+  const ObjectiveWeights w = parseObjective("mass=1,torque=0.01,manipulability=2");
+  EXPECT_EQ(w.mass, 1.0);
+  EXPECT_EQ(w.torque, 0.01);
+  EXPECT_EQ(w.manipulability, 2.0);
+  EXPECT_EQ(w.modules + w.dof, 0.0);
+  Objectives o;
+  o.mass = 12.5;
+  o.torque = 30.0;
+  o.manipulability = 0.25;
+  EXPECT_DOUBLE_EQ(w.score(o), 12.5 + 0.3 - 0.5);
+  EXPECT_EQ(parseObjective("dof").dof, 1.0);
+  EXPECT_ERROR(parseObjective("speed"), ArgumentError, "unknown objective 'speed'");
+  EXPECT_ERROR(parseObjective("mass=heavy"), ArgumentError, "the weight must be a number");
+  EXPECT_ERROR(parseObjective("mass=-1"), ArgumentError, "finite and >= 0");
+  EXPECT_ERROR(parseObjective(""), ArgumentError, "empty objective");
+}
+
 TEST(DesignCollision, DistancesAgreeWithSampling) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
