@@ -454,6 +454,18 @@ TEST(DesignRun, NoFeasibleAssemblyNamesThePoseAndTheNearestMiss) {
       << msg;
   EXPECT_NE(msg.find("m by BASE_PLATE - "), std::string::npos) << msg;
   EXPECT_GT(r.nearest[1].position_error, 2.0);
+  // Limits that leave no chain at all.
+  DesignOptions tight;
+  tight.max_modules = 2;
+  for (const Method m : {Method::Enumerate, Method::Genetic}) {
+    tight.method = m;
+    const DesignResult none = runDesign(designCatalogue(), task, tight);
+    EXPECT_EQ(none.evaluations, 0u);
+    EXPECT_NE(none.failureMessage(task).find(
+                  "task.yaml: the inventory admits no assembly within the limits"),
+              std::string::npos)
+        << none.failureMessage(task);
+  }
 }
 
 // The example: the inventory of models/modular_6dof_assembly.yaml and

@@ -32,6 +32,11 @@ std::vector<Evaluation> evaluateAll(const Evaluator& evaluator, const std::vecto
 std::string DesignResult::failureMessage(const Task& task) const {
   std::ostringstream s;
   s.precision(4);
+  if (evaluations == 0) {
+    s << task.source << ": the inventory admits no assembly within the limits (a chain of n joint "
+      << "modules needs n - 1 link modules between them and 2n + 1 modules in all)";
+    return s.str();
+  }
   for (size_t k = 0; k < nearest.size(); ++k) {
     if (nearest[k].reached) continue;
     s << task.source << ':' << task.poses[k].line << ": no assembly of this inventory reaches pose "
@@ -230,7 +235,9 @@ DesignResult runDesign(const modular::Catalogue& catalogue, const Task& task,
   r.sequences = countSequences(space);
   std::vector<Candidate> cands;
   std::vector<Evaluation> evals;
-  if (options.method == Method::Enumerate) {
+  if (space.max_dof < 1) {
+    // Nothing to search (max_modules below 3, say): no evaluations.
+  } else if (options.method == Method::Enumerate) {
     Enumeration en = enumerateAssemblies(space, options.max_sequences);
     r.distinct = en.candidates.size();
     cands = std::move(en.candidates);
