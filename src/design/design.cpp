@@ -159,7 +159,7 @@ class Genetic {
         if (first < 0) first = static_cast<int>(i);
         ++count;
       }
-    return s_.link_options[static_cast<size_t>(first + uniform(0, count - 1))];
+    return s_.link_options[static_cast<size_t>(first) + static_cast<size_t>(uniform(0, count - 1))];
   }
 
   Candidate cross(const Candidate& a, const Candidate& b) {

@@ -26,9 +26,10 @@ std::vector<int> chainFrames(const Model& m, const Candidate& c) {
       names.push_back(l + ".p" + std::to_string(c.links[static_cast<size_t>(k - 1)].out_port));
     }
   }
-  names.push_back("tool_mount");
-  names.push_back("tool");
+  names.emplace_back("tool_mount");
+  names.emplace_back("tool");
   std::vector<int> out;
+  out.reserve(names.size());
   for (const std::string& n : names) out.push_back(m.frameId(n));
   return out;
 }
@@ -52,9 +53,10 @@ std::string designSvg(const SearchSpace& space, const Task& task, const Candidat
     forwardKinematics(m, d, p.q);
     updateFramePlacements(m, d);
     std::vector<Vector3> pts;
+    pts.reserve(frames.size());
     for (int f : frames)
-      pts.push_back(task.base_placement.R * d.oMf[static_cast<size_t>(f)].p +
-                    task.base_placement.p);
+      pts.emplace_back(task.base_placement.R * d.oMf[static_cast<size_t>(f)].p +
+                       task.base_placement.p);
     chains.push_back(pts);
   }
   std::vector<std::array<Vector3, 8>> boxes;

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "modyn/design/design.hpp"
 #include "modyn/design/picture.hpp"
+#include "modyn/errors.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "progress_bar.hpp"
 
