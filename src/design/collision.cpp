@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "design/indexed_name.hpp"
 #include "modyn/errors.hpp"
 
 namespace modyn::design {
@@ -92,15 +93,15 @@ std::vector<CapsuleSegment> designCapsules(const Model& model, const SearchSpace
        0);
   const int n = c.dof();
   for (int k = 1; k <= n; ++k) {
-    const std::string j = "j" + std::to_string(k);
+    const std::string j = indexedName("j", k);
     const std::string input =
         k == 1 ? "base.p1"
-               : "l" + std::to_string(k - 1) + ".p" +
+               : indexedName("l", k - 1) + ".p" +
                      std::to_string(c.links[static_cast<size_t>(k - 2)].out_port);
     out.push_back({frame(input), frame(j + "_mount"), 2 * k - 1});
     out.push_back({frame(j + "_mount"), frame(j + "_output"), 2 * k - 1});
     if (k < n) {
-      const std::string l = "l" + std::to_string(k);
+      const std::string l = indexedName("l", k);
       link(l, l,
            static_cast<int>(
                cat.links[static_cast<size_t>(c.links[static_cast<size_t>(k - 1)].module)]

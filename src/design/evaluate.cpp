@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "design/indexed_name.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 #include "modyn/algorithms/jacobian.hpp"
 #include "modyn/algorithms/kinematics.hpp"
@@ -136,7 +137,7 @@ class Run {
     Vector3 first = Vector3::Zero(), prev = Vector3::Zero();
     for (int k = 1; k <= c_.dof(); ++k) {
       const Vector3 p =
-          data.oMf[static_cast<size_t>(model.frameId("j" + std::to_string(k) + "_mount"))].p;
+          data.oMf[static_cast<size_t>(model.frameId(indexedName("j", k) + "_mount"))].p;
       if (k == 1) first = p;
       reach += (p - prev).norm() * (k > 1 ? 1.0 : 0.0);
       const modular::JointModule& jm =

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "design/indexed_name.hpp"
 #include "modyn/algorithms/kinematics.hpp"
 #include "modyn/modular/model_builder.hpp"
 
@@ -17,11 +18,11 @@ namespace {
 std::vector<int> chainFrames(const Model& m, const Candidate& c) {
   std::vector<std::string> names = {"base", "base.p1"};
   for (int k = 1; k <= c.dof(); ++k) {
-    const std::string j = "j" + std::to_string(k);
+    const std::string j = indexedName("j", k);
     names.push_back(j + "_mount");
     names.push_back(j + "_output");
     if (k < c.dof()) {
-      const std::string l = "l" + std::to_string(k);
+      const std::string l = indexedName("l", k);
       names.push_back(l);
       names.push_back(l + ".p" + std::to_string(c.links[static_cast<size_t>(k - 1)].out_port));
     }

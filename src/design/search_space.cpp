@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "design/indexed_name.hpp"
 #include "modyn/errors.hpp"
 
 namespace modyn::design {
@@ -308,12 +309,12 @@ modular::AssemblySpec toAssembly(const SearchSpace& space, const Candidate& c,
   a.links.push_back(instance("base", cat.links[static_cast<size_t>(space.base)].name));
   for (int k = 0; k + 1 < n; ++k)
     a.links.push_back(
-        instance("l" + std::to_string(k + 1),
+        instance(indexedName("l", k + 1),
                  cat.links[static_cast<size_t>(c.links[static_cast<size_t>(k)].module)].name));
   a.links.push_back(instance("tool", cat.links[static_cast<size_t>(space.tool)].name));
   for (int k = 0; k < n; ++k)
     a.joints.push_back(
-        instance("j" + std::to_string(k + 1),
+        instance(indexedName("j", k + 1),
                  cat.joints[static_cast<size_t>(c.joints[static_cast<size_t>(k)])].name));
   a.aim.setZero(n + 1, n);
   a.aim_line.setZero(n + 1, n);
