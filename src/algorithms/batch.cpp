@@ -37,7 +37,8 @@ void BatchEvaluator::forEachState(Eigen::Index n, Eval&& eval) {
     for (Eigen::Index k = 0; k < n; ++k) eval(data_[0], k);
     return;
   }
-  const auto chunks = static_cast<std::size_t>(std::min<Eigen::Index>(n, 4 * threads));
+  const auto chunks =
+      static_cast<std::size_t>(std::min<Eigen::Index>(n, 4 * static_cast<Eigen::Index>(threads)));
   detail::runChunks(
       chunks, threads,
       [&](std::size_t c, int w) {

@@ -57,7 +57,7 @@ std::vector<std::string> coordinateNames(const Model& m, bool velocity) {
     const int n = velocity ? m.nv_joint[b] : m.nq_joint[b];
     for (int k = 0; k < n; ++k) {
       if (first + k >= static_cast<int>(names.size())) continue;
-      names[static_cast<std::size_t>(first + k)] =
+      names[static_cast<std::size_t>(first) + static_cast<std::size_t>(k)] =
           n == 1 ? m.joint_names[b] : m.joint_names[b] + "[" + std::to_string(k) + "]";
     }
   }
