@@ -79,6 +79,32 @@ if(CAIRO_FOUND)
 else()
   list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/plot/cairo_canvas.cpp)
 endif()
+# The web viewer's page (modyn/io/viewer.hpp): three.js from npm and
+# viewer/src bundled by viewer/build.mjs (esbuild) into a generated C++ source
+# at build time, so the library writes self-contained HTML. Needs node and
+# viewer/node_modules (scripts/setup.sh runs npm ci there); without them the
+# library builds and writing a page throws.
+find_program(MODYN_NODE node)
+if(MODYN_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/viewer/node_modules/three/package.json
+   AND EXISTS ${PROJECT_SOURCE_DIR}/viewer/node_modules/esbuild/package.json)
+  set(MODYN_VIEWER_BUNDLE ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_bundle.cpp)
+  file(GLOB MODYN_VIEWER_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/viewer/src/*.js)
+  add_custom_command(OUTPUT ${MODYN_VIEWER_BUNDLE}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+    COMMAND ${MODYN_NODE} ${PROJECT_SOURCE_DIR}/viewer/build.mjs ${MODYN_VIEWER_BUNDLE}
+    DEPENDS ${PROJECT_SOURCE_DIR}/viewer/build.mjs ${PROJECT_SOURCE_DIR}/viewer/page.html
+      ${PROJECT_SOURCE_DIR}/viewer/package-lock.json ${MODYN_VIEWER_SCRIPTS}
+    COMMENT "Bundling the viewer page (three.js, viewer/src) into viewer_bundle.cpp"
+    VERBATIM)
+  # One large file of string literals: compiled alone, not in a unity batch.
+  set_source_files_properties(${MODYN_VIEWER_BUNDLE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+    SKIP_PRECOMPILE_HEADERS ON)
+  list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/viewer_bundle_unavailable.cpp)
+  list(APPEND MODYN_SOURCES ${MODYN_VIEWER_BUNDLE})
+else()
+  modyn_missing_dependency("The web viewer (modyn view)"
+    "node with viewer/node_modules (scripts/setup.sh runs npm ci in viewer/)")
+endif()
 add_library(modyn SHARED ${MODYN_SOURCES})
 add_library(modyn::modyn ALIAS modyn)
 target_include_directories(modyn PRIVATE ${PROJECT_SOURCE_DIR}/src)

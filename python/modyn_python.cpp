@@ -17,6 +17,7 @@
 #include "modyn/calibration/measurement_selection.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/ik/numerical_ik.hpp"
+#include "modyn/io/viewer.hpp"
 #include "modyn/modular/model_builder.hpp"
 #include "modyn/modyn.hpp"
 
@@ -763,4 +764,53 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("robot"), py::arg("frame"), py::arg("candidates"), py::arg("k"),
       py::arg("position_only") = false, py::arg("length_scale") = 0.1,
       "k of the candidate rows (n x nq) chosen for the largest O1 (greedy, then exchanges)");
+
+  // --- the web viewer (modyn/io/viewer.hpp; docs/python.md) ---
+  m.def(
+      "write_viewer",
+      [](const py::object& model_or_robot, const std::string& path, const std::optional<VectorX>& q,
+         const py::object& trajectory, const std::optional<std::string>& points,
+         const std::optional<std::string>& urdf) {
+        const Model& model = py::isinstance<Manipulator>(model_or_robot)
+                                 ? model_or_robot.cast<Manipulator&>().model()
+                                 : model_or_robot.cast<const Model&>();
+        ViewerOptions o;
+        if (q) o.q = *q;
+        if (py::isinstance<py::str>(trajectory)) {
+          o.trajectory_path = trajectory.cast<std::string>();
+        } else if (!trajectory.is_none()) {
+          const auto [t, Q] = trajectory.cast<std::pair<std::vector<double>, Eigen::MatrixXd>>();
+          if (Q.rows() != static_cast<Eigen::Index>(t.size()) || Q.cols() != model.nq)
+            throw ArgumentError("write_viewer: trajectory (t, Q) needs Q of len(t) x nq = " +
+                                std::to_string(t.size()) + " x " + std::to_string(model.nq) +
+                                ", got " + std::to_string(Q.rows()) + " x " +
+                                std::to_string(Q.cols()));
+          o.trajectory_t = t;
+          for (Eigen::Index k = 0; k < Q.rows(); ++k)
+            o.trajectory_q.push_back(Q.row(k).transpose());
+        }
+        if (points) o.points_path = *points;
+        if (urdf) o.urdf_path = *urdf;
+        const ViewerScene scene = buildViewerScene(model, o);
+        writeViewerHtml(scene, path);
+        py::dict out;
+        out["out"] = path;
+        out["bodies"] = model.nbodies - 1;
+        out["frames"] = model.frames.size();
+        out["sliders"] = scene.sliders.size();
+        out["samples"] = scene.times.size();
+        out["points"] = scene.points.size();
+        out["warnings"] = scene.warnings;
+        return out;
+      },
+      py::arg("model_or_robot"), py::arg("path"), py::arg("q") = py::none(),
+      py::arg("trajectory") = py::none(), py::arg("points") = py::none(),
+      py::arg("urdf") = py::none(),
+      "Write one self-contained HTML page that draws the model (open it in a web browser).\n"
+      "q: base configuration (default neutral). trajectory: a CSV path as modyn simulate\n"
+      "writes, or (t, Q) with Q len(t) x nq. points: a PLY point cloud. urdf: the model's\n"
+      "URDF file, for its <visual> geometry. Returns {out, bodies, frames, sliders, samples,\n"
+      "points, warnings}.");
+  m.def("viewer_available", &viewerAvailable,
+        "Whether this build carries the viewer page (built with node and npm)");
 }

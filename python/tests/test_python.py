@@ -354,6 +354,60 @@ def calibration():
     print("calibration: checked" + (" (and against modyn calibrate)" if CLI else ""))
 
 
+def viewer():
+    """write_viewer: the page's data carries modyn's poses (the browser side is
+    tools/modyn/tests/view_tests.py)."""
+    robot = modyn.load(os.path.join(SHARED, "robots/ur5.urdf"))
+    m = robot.model
+    path = os.path.join(tempfile.mkdtemp(), "ur5.html")
+    t = np.array([0.0, 0.1, 0.2])
+    Q = np.array([[0.1 * k, -0.5, 0.3, 0.2 * k, 0.1, -0.2] for k in range(3)])
+    if not modyn.viewer_available():
+        expect_raises(modyn.Error, "not in this build", modyn.write_viewer, robot, path)
+        print("viewer: not in this build (no node/npm), the error checked")
+        return
+    out = modyn.write_viewer(robot, path, q=Q[1], trajectory=(t, Q))
+    check(out["out"] == path and out["samples"] == 3 and out["sliders"] == 6, f"summary {out}")
+    html = open(path).read()
+    marker = '<script type="application/json" id="modyn-data">'
+    start = html.index(marker) + len(marker)
+    data = json.loads(html[start:html.index("</script>", start)])
+    names = [b["name"] for b in data["bodies"]]
+    frames = {f["name"]: f for f in data["frames"]}
+    d = modyn.Data(m)
+
+    def pose(numbers):  # 12 numbers, column-major 3 x 4
+        T = np.eye(4)
+        T[:3, :3] = np.array(numbers[:9]).reshape(3, 3).T
+        T[:3, 3] = numbers[9:12]
+        return T
+
+    nb = len(names)
+    worst = 0.0
+    for k in range(3):
+        for name in ("tool0", "wrist_2_link", "upper_arm_link"):
+            f = frames[name]
+            body = pose(data["trajectory"]["poses"][12 * (k * nb + f["body"]):][:12])
+            got = body @ pose(f["T"])
+            worst = max(worst, np.abs(got - modyn.frame_placement(m, d, Q[k], name)).max())
+    check(worst < 1e-12, f"viewer trajectory poses vs frame_placement: {worst:.1e}")
+    base = pose(data["base"][12 * frames["tool0"]["body"]:][:12]) @ pose(frames["tool0"]["T"])
+    check(np.abs(base - modyn.frame_placement(m, d, Q[1], "tool0")).max() < 1e-12, "base pose at q")
+    check(modyn.write_viewer(m, path)["samples"] == 0, "a Model works too")
+    expect_raises(modyn.ArgumentError, "needs Q of len(t) x nq = 3 x 6, got 3 x 5", modyn.write_viewer,
+                  robot, path, None, (t, Q[:, :5]))
+    expect_raises(modyn.ParseError, "unknown column 'q_x'", modyn.write_viewer, robot, path, None,
+                  write_temp("t,q_x\n0,1\n", "bad.csv"))
+    print(f"viewer: page data within {worst:.1e} of frame_placement")
+
+
+def write_temp(text, name):
+    path = os.path.join(tempfile.mkdtemp(), name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
 def main():
     reference_robots()
     jacobian_by_differences()
@@ -363,6 +417,7 @@ def main():
     workspaces()
     dynamic_identification()
     calibration()
+    viewer()
     errors()
     if failures:
         print(f"{len(failures)} failure(s)")

@@ -81,3 +81,21 @@ if(MODYN_BUILD_TESTS)
   add_test(NAME cli_compute_ur5_yaml COMMAND ${MODYN_CLI_TEST}
     --model ${PROJECT_SOURCE_DIR}/models/ur5.yaml compute_reference ur5)
 endif()
+
+# modyn view in headless Chromium (tools/modyn/tests/view_tests.py): only when
+# this build carries the viewer page and chromium is there; CI's set-up
+# installs both, and MODYN_REQUIRE_ALL makes a missing one an error.
+if(MODYN_BUILD_TESTS)
+  find_program(MODYN_CHROMIUM NAMES chromium chromium-browser google-chrome)
+  if(NOT MODYN_VIEWER_BUNDLE)
+    message(STATUS "modyn view browser tests: skipped, the viewer page is not built")
+  elseif(NOT MODYN_CHROMIUM)
+    modyn_missing_dependency("The modyn view browser tests" "chromium")
+  else()
+    foreach(case view_ur5 view_panda view_solo12 view_palletizer view_stewart view_modular)
+      add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/view_tests.py
+        --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
+        --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_view ${case})
+    endforeach()
+  endif()
+endif()

@@ -155,4 +155,15 @@ struct IdentifyOptions {
 };
 void runIdentify(const IdentifyOptions& options, std::ostream& out);
 
+// modyn view (view_command.cpp): one self-contained HTML page of the model.
+struct ViewCommandOptions {
+  ModelOptions model;
+  std::string q;                // comma-separated, model order (default neutral)
+  std::string trajectory_path;  // CSV as modyn simulate writes
+  std::string points_path;      // PLY as modyn workspace writes
+  std::string out_path;
+  bool json = false;
+};
+void runView(const ViewCommandOptions& options, std::ostream& out);
+
 }  // namespace modyn::cli

@@ -13,6 +13,7 @@
 //   modyn calibrate MODEL --frame NAME --measurements FILE.csv --out CALIBRATED.yaml|.urdf
 //   modyn calibrate MODEL --frame NAME --simulate DIR [--noise-position M] [--seed S]
 //   modyn calibrate MODEL --frame NAME --select K --candidates FILE.csv --out CHOSEN.csv
+//   modyn view MODEL [--q LIST] [--trajectory FILE.csv] [--points FILE.ply] --out FILE.html
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -272,6 +273,20 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--candidates", calibrate.candidates_path,
                             "--select: CSV of candidate configurations (joint columns)");
 
+  // modyn view (view_command.cpp).
+  ViewCommandOptions view;
+  CLI::App* view_cmd = app.add_subcommand(
+      "view", "Write one self-contained HTML page that draws the model (three.js, no network)");
+  addModelOptions(*view_cmd, view.model);
+  view_cmd->add_option("--q", view.q, "Base configuration, comma-separated, model order");
+  view_cmd->add_option("--trajectory", view.trajectory_path,
+                       "CSV written by modyn simulate: played back with a time slider");
+  view_cmd->add_option("--points", view.points_path,
+                       "PLY point cloud (modyn workspace's workspace_cells.ply) to draw");
+  view_cmd->add_option("--out,-o", view.out_path, "HTML file to write")->required();
+  view_cmd->add_flag("--json", view.json,
+                     "Print {out, bodies, frames, sliders, samples, points, warnings} as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -297,6 +312,8 @@ int main(int argc, char** argv) {
       runIdentify(identify, out);
     } else if (calibrate_cmd->parsed()) {
       runCalibrate(calibrate, out);
+    } else if (view_cmd->parsed()) {
+      runView(view, out);
     } else if (workspace_cmd->parsed()) {
       workspace.indent = workspace_pretty ? 2 : -1;
       runWorkspace(workspace, out);

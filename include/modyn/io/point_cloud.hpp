@@ -15,4 +15,9 @@ void writePointCloudPly(const std::string& path, const std::vector<Vector3>& poi
                         const std::vector<double>& values = {},
                         const std::string& value_name = "value");
 
+// Reads the x y z of every vertex of an ASCII PLY file (as written above; other
+// vertex properties are skipped). Throws ParseError ("file:line: ...") for a
+// file that is not such a PLY or has a malformed row.
+std::vector<Vector3> readPointCloudPly(const std::string& path);
+
 }  // namespace modyn

@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""Tests of `modyn view` in a real browser, run by ctest (tools/modyn/CMakeLists.txt).
+
+  view_tests.py --modyn EXE --shared DIR --source DIR --work DIR CASE
+
+CASE: view_ur5, view_panda, view_solo12 (../shared/robots), view_palletizer,
+view_stewart (models/*.yaml: loops), view_modular (models/modular_6dof_assembly.yaml).
+Each writes the page of the model with a trajectory of `modyn simulate`, opens
+it in headless Chromium (DevTools protocol on a pipe, headless_chromium.py)
+and checks: no console error; the robot covers a sane share of a screenshot
+(pixels that change when the robot is hidden, the panel hidden too); a joint
+slider moves pixels;
+two times of the trajectory player give different pictures; the poses read
+back from the page at trajectory samples are `modyn compute`'s for the same
+q to 1e-9. Screenshots are left in --work. Only the Python standard library
+and numpy (python3-numpy, as the README's set-up installs) are used.
+"""
+import json
+import os
+import pathlib
+
+from clitest import Failure, check, run_case, run_modyn
+from headless_chromium import Browser, decode_png
+
+WIDTH, HEIGHT = 640, 480
+
+
+def model_path(case):
+    return {
+        "view_ur5": os.path.join(ARGS.shared, "robots/ur5.urdf"),
+        "view_panda": os.path.join(ARGS.shared, "robots/panda.urdf"),
+        "view_solo12": os.path.join(ARGS.shared, "robots/solo12.urdf"),
+        "view_palletizer": os.path.join(ARGS.source, "models/palletizer.yaml"),
+        "view_stewart": os.path.join(ARGS.source, "models/stewart.yaml"),
+        "view_modular": os.path.join(ARGS.source, "models/modular_6dof_assembly.yaml"),
+    }[case]
+
+
+def read_csv(path):
+    lines = pathlib.Path(path).read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [[float(x) for x in line.split(",")] for line in lines[1:] if line]
+    return header, rows
+
+
+def changed_pixels(a, b):
+    """Pixels where any channel differs by more than 8 (antialiasing noise aside)."""
+    import numpy as np
+
+    return int((np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2) > 8).sum())
+
+
+def compute_poses(model, frame, joint_names, qs, work):
+    """world_T_frame per q from `modyn compute`, as 16 numbers column-major (the page's order)."""
+    states = os.path.join(work, "states.json")  # one per case: the cases run in parallel
+    with open(states, "w") as f:
+        json.dump({"joint_names": joint_names, "states": [{"q": q} for q in qs]}, f)
+    p = run_modyn(ARGS.modyn, ["compute", model, "--frame", frame, "--states", states])
+    poses = []
+    for s in json.loads(p.stdout)["states"]:
+        m = s["pose"]  # row-major
+        poses.append([m[4 * r + c] for c in range(4) for r in range(4)])
+    return poses
+
+
+def view_case(case):
+    model = model_path(case)
+    work = os.path.join(ARGS.work, case)
+    os.makedirs(work, exist_ok=True)
+    csv = os.path.join(work, "trajectory.csv")
+    # Starts within the limits: the Stewart platform's neutral configuration
+    # (legs of length 0) does not close, it starts at its assembly lengths; the
+    # Panda's joint 4 has limits [-3.07, -0.07].
+    start = {"view_stewart": ["--q0", ",".join(["0.8586587807083299"] * 6)],
+             "view_panda": ["--q0", "0.2,-0.3,0.1,-1.8,0.1,1.6,0.3"]}.get(case, [])
+    run_modyn(ARGS.modyn, ["simulate", model, "--time", "0.3", "--dt", "0.002", "--out", csv] + start)
+    html = os.path.join(work, "view.html")
+    p = run_modyn(ARGS.modyn, ["view", model, "--trajectory", csv, "--out", html, "--json"])
+    summary = json.loads(p.stdout)
+    header, rows = read_csv(csv)
+    check(summary["out"] == html and summary["samples"] == len(rows) and summary["bodies"] > 0,
+          f"--json summary {summary}")
+    check(os.path.getsize(html) > 100_000, "the page carries three.js")
+    text = pathlib.Path(html).read_text()
+    check("<script src" not in text and "<link" not in text, "the page loads nothing from elsewhere")
+
+    with Browser(WIDTH, HEIGHT) as b:
+        b.open(pathlib.Path(html).as_uri())
+        check(not b.errors, f"console errors: {b.errors}")
+
+        def shot(name):
+            png = b.screenshot()
+            pathlib.Path(work, name + ".png").write_bytes(png)
+            return decode_png(png)
+
+        shot("page")  # with the panel, for a person to look at
+        b.evaluate("modynViewer.setPanelVisible(false)")  # the pictures compared: the model alone
+        base = shot("base")
+        b.evaluate("modynViewer.setRobotVisible(false)")
+        empty = shot("hidden")
+        b.evaluate("modynViewer.setRobotVisible(true)")
+        robot = changed_pixels(base, empty)
+        share = robot / (WIDTH * HEIGHT)
+        check(0.003 < share < 0.7, f"the robot covers {share:.2%} of the picture")
+
+        # A joint slider: the closed sample halfway from the base value to the
+        # farthest one (not a whole turn away, which would look the same).
+        sliders = b.evaluate("modynViewer.sliders")
+        check(len(sliders) > 0, "the page has joint sliders")
+        s = sliders[0]
+        values = b.evaluate("modynViewer.closedSamples(0)")
+        check(len(values) > 1, f"slider {s['joint']} closes at {values}")
+        far = max(values, key=lambda v: abs(v - s["base"]))
+        target = min(values, key=lambda v: abs(v - 0.5 * (s["base"] + far)))
+        b.evaluate(f"modynViewer.setJoint(0, {target!r})")
+        moved = shot("slider")
+        check(changed_pixels(base, moved) > 0.02 * robot,
+              f"slider {s['joint']} to {target}: {changed_pixels(base, moved)} pixels changed "
+              f"of {robot} robot pixels")
+
+        # The trajectory player: the first and the last sample look different.
+        times = b.evaluate("modynViewer.times")
+        check(len(times) == len(rows), f"{len(times)} player samples for {len(rows)} rows")
+        b.evaluate(f"modynViewer.setTime({times[0]!r})")
+        first = shot("trajectory_first")
+        b.evaluate(f"modynViewer.setTime({times[-1]!r})")
+        last = shot("trajectory_last")
+        check(changed_pixels(first, last) > 0.02 * robot,
+              f"trajectory start and end differ by {changed_pixels(first, last)} pixels only")
+
+        # Frame by frame, the page's poses are modyn compute's at the CSV's q.
+        q_columns = [k for k, h in enumerate(header) if h.startswith("q_")]
+        joint_names = [header[k][2:] for k in q_columns]
+        picks = sorted({0, len(rows) // 3, (2 * len(rows)) // 3, len(rows) - 1})
+        qs = [[rows[i][k] for k in q_columns] for i in picks]
+        frames = b.evaluate("modynViewer.frameNames")
+        chosen = sorted({frames[0], frames[len(frames) // 2], frames[-1]})
+        worst = 0.0
+        for frame in chosen:
+            expected = compute_poses(model, frame, joint_names, qs, work)
+            for i, e in zip(picks, expected):
+                check(b.evaluate(f"modynViewer.setTime({times[i]!r})") == i, f"sample {i}")
+                got = b.evaluate(f"modynViewer.framePose({json.dumps(frame)})")
+                worst = max(worst, max(abs(x - y) for x, y in zip(got, e)))
+        check(worst < 1e-9, f"page poses differ from modyn compute by {worst:.2e}")
+        check(not b.errors, f"console errors: {b.errors}")
+    print(f"{case}: robot {share:.1%} of the picture, slider {s['joint']} -> {target:.3f}, "
+          f"{len(rows)} trajectory samples, {len(chosen)} frames x {len(picks)} samples "
+          f"within {worst:.1e} of modyn compute")
+
+
+CASES = {name: (lambda n=name: view_case(n)) for name in
+         ("view_ur5", "view_panda", "view_solo12", "view_palletizer", "view_stewart",
+          "view_modular")}
+
+if __name__ == "__main__":
+    run_case(CASES, ["--modyn", "--shared", "--source", "--work"], globals())
