@@ -92,7 +92,8 @@ if(MODYN_BUILD_TESTS)
   elseif(NOT MODYN_CHROMIUM)
     modyn_missing_dependency("The modyn view browser tests" "chromium")
   else()
-    foreach(case view_ur5 view_panda view_solo12 view_palletizer view_stewart view_modular)
+    foreach(case view_ur5 view_panda view_solo12 view_palletizer view_stewart view_modular view_points
+        view_errors)
       add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/view_tests.py
         --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared
         --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_view ${case})

@@ -64,10 +64,16 @@ for (const f of data.frames) {
   lo.min(p);
   hi.max(p);
 }
+for (let k = 0; k + 2 < data.points.length; k += 3) {  // a point cloud is in view too
+  const p = new THREE.Vector3(data.points[k], data.points[k + 1], data.points[k + 2]);
+  lo.min(p);
+  hi.max(p);
+}
 const middle = lo.clone().add(hi).multiplyScalar(0.5);
-const camera = new THREE.PerspectiveCamera(40, window.innerWidth / window.innerHeight, scale / 100, scale * 100);
+const extent = Math.max(scale, lo.distanceTo(hi));
+const camera = new THREE.PerspectiveCamera(40, window.innerWidth / window.innerHeight, scale / 100, scale * 1000);
 camera.up.set(0, 0, 1);
-camera.position.copy(middle).add(new THREE.Vector3(1.0, -1.5, 0.7).multiplyScalar(1.2 * scale));
+camera.position.copy(middle).add(new THREE.Vector3(1.0, -1.5, 0.7).multiplyScalar(1.2 * extent));
 // The panel covers the left: the picture's centre moves right by half its width.
 const panelWidth = 290;
 function frameView() {
@@ -193,10 +199,12 @@ for (const l of data.closures) {
   closures.push({ loop: l, mesh, rod });
 }
 
+let cloud = null;
 if (data.points.length > 0) {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(data.points), 3));
-  const cloud = new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x1f77b4, size: 0.01 * scale }));
+  // A few pixels each, whatever the distance: a workspace's cells are many and small.
+  cloud = new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x1f77b4, size: 3, sizeAttenuation: false }));
   scene.add(cloud);
 }
 
@@ -443,6 +451,11 @@ window.modynViewer = {
     const values = [];
     for (let k = 0; k < s.samples; ++k) if (!data.loops || s.closed[k]) values.push(sampleValue(s, k));
     return values;
+  },
+  pointCount: data.points.length / 3,
+  setPointsVisible(on) {
+    if (cloud) cloud.visible = on;
+    render();
   },
   // Hides the panel (screenshots of the model alone).
   setPanelVisible(on) {

@@ -4,7 +4,8 @@
   view_tests.py --modyn EXE --shared DIR --source DIR --work DIR CASE
 
 CASE: view_ur5, view_panda, view_solo12 (../shared/robots), view_palletizer,
-view_stewart (models/*.yaml: loops), view_modular (models/modular_6dof_assembly.yaml).
+view_stewart (models/*.yaml: loops), view_modular (models/modular_6dof_assembly.yaml),
+view_points (a workspace's cells as a point cloud), view_errors (bad input).
 Each writes the page of the model with a trajectory of `modyn simulate`, opens
 it in headless Chromium (DevTools protocol on a pipe, headless_chromium.py)
 and checks: no console error; the robot covers a sane share of a screenshot
@@ -149,9 +150,75 @@ def view_case(case):
           f"within {worst:.1e} of modyn compute")
 
 
+def view_points():
+    """A workspace's cells (modyn workspace --out) drawn as a point cloud."""
+    work = os.path.join(ARGS.work, "view_points")
+    arm = os.path.join(ARGS.source, "tests/data/yaml/workspace_2r.yaml")
+    run_modyn(ARGS.modyn, ["workspace", arm, "--frame", "tip", "--samples", "20000", "--threads", "1",
+                           "--resolution", "16", "--out", work])
+    ply = os.path.join(work, "workspace_cells.ply")
+    vertices = next(int(line.split()[2]) for line in pathlib.Path(ply).read_text().splitlines()
+                    if line.startswith("element vertex"))
+    html = os.path.join(work, "view.html")
+    summary = json.loads(run_modyn(ARGS.modyn, ["view", arm, "--points", ply, "--out", html,
+                                                "--json"]).stdout)
+    check(summary["points"] == vertices and vertices > 50, f"{summary['points']} points of {vertices}")
+    with Browser(WIDTH, HEIGHT) as b:
+        b.open(pathlib.Path(html).as_uri())
+        b.evaluate("modynViewer.setPanelVisible(false)")
+        check(b.evaluate("modynViewer.pointCount") == vertices, "the page holds every point")
+        with_points = decode_png(b.screenshot())
+        b.evaluate("modynViewer.setPointsVisible(false)")
+        without = decode_png(b.screenshot())
+        pathlib.Path(work, "points.png").write_bytes(b.screenshot())
+        changed = changed_pixels(with_points, without)
+        check(changed > 0.002 * WIDTH * HEIGHT, f"the points cover {changed} pixels")
+        check(not b.errors, f"console errors: {b.errors}")
+    print(f"view_points: {vertices} points drawn over {changed} pixels")
+
+
+def view_errors():
+    """Bad input: exit status 1 and a message naming the file, line or option; a
+    missing mesh is a warning and the page is still written."""
+    work = os.path.join(ARGS.work, "view_errors")
+    os.makedirs(work, exist_ok=True)
+    ur5 = os.path.join(ARGS.shared, "robots/ur5.urdf")
+    out = os.path.join(work, "x.html")
+
+    def fails(args, needle):
+        p = run_modyn(ARGS.modyn, ["view"] + args, expect_ok=False)
+        check(p.returncode == 1 and needle in p.stderr and p.stdout == "",
+              f"modyn view {' '.join(args)}: exit {p.returncode}, stderr {p.stderr!r}")
+
+    fails([ur5, "--q", "1,2", "--out", out], "--q needs 6 comma-separated numbers")
+    csv = os.path.join(work, "bad.csv")
+    pathlib.Path(csv).write_text("t,q_shoulder_pan_joint,q_typo\n0,0,0\n")
+    fails([ur5, "--trajectory", csv, "--out", out], f"{csv}:1: unknown column 'q_typo' (column 3)")
+    ply = os.path.join(work, "bad.ply")
+    pathlib.Path(ply).write_text("ply\nformat binary_little_endian 1.0\nend_header\n")
+    fails([ur5, "--points", ply, "--out", out], f"{ply}:2: format 'binary_little_endian': only ascii")
+    fails([ur5, "--out", os.path.join(work, "no/such/dir/x.html")], "viewer: cannot write")
+    # A URDF whose mesh is missing: a warning, the link drawn from its inertia.
+    urdf = os.path.join(work, "mesh.urdf")
+    pathlib.Path(urdf).write_text(
+        '<robot name="m"><link name="base"/><link name="a"><inertial><mass value="1"/>'
+        '<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>'
+        '<visual><geometry><mesh filename="meshes/gone.stl"/></geometry></visual></link>'
+        '<joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>')
+    p = run_modyn(ARGS.modyn, ["view", urdf, "--out", out, "--json"])
+    check("warning:" in p.stderr and "mesh 'meshes/gone.stl' not found" in p.stderr,
+          f"missing-mesh warning: {p.stderr!r}")
+    check(len(json.loads(p.stdout)["warnings"]) == 1 and os.path.getsize(out) > 100_000,
+          "the page is written with its warning")
+    print("view_errors: checked")
+
+
 CASES = {name: (lambda n=name: view_case(n)) for name in
          ("view_ur5", "view_panda", "view_solo12", "view_palletizer", "view_stewart",
           "view_modular")}
+CASES["view_points"] = view_points
+CASES["view_errors"] = view_errors
 
 if __name__ == "__main__":
     run_case(CASES, ["--modyn", "--shared", "--source", "--work"], globals())
