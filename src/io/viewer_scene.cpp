@@ -124,29 +124,34 @@ void addSliders(const Model& model, const VectorX& base, const ViewerOptions& op
 
 void addDerivedShapes(const Model& model, ViewerScene& scene) {
   const double thinnest = 0.02 * scene.scale;
+  // Each body's own size: its farthest child joint or link frame.
+  std::vector<double> extent(static_cast<std::size_t>(model.nbodies), 0.0);
+  for (int c = 1; c < model.nbodies; ++c) {
+    double& e = extent[static_cast<std::size_t>(model.parent[static_cast<std::size_t>(c)])];
+    e = std::max(e, model.placement[static_cast<std::size_t>(c)].p.norm());
+  }
+  for (const Frame& f : model.frames) {
+    double& e = extent[static_cast<std::size_t>(f.body)];
+    if (f.kind == FrameKind::Link) e = std::max(e, f.placement.p.norm());
+  }
   for (int i = 0; i < model.nbodies; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     if (scene.has_visuals[ui]) continue;
-    // The body's own size: its farthest child joint or link frame.
-    double extent = 0.0;
-    for (int c = i + 1; c < model.nbodies; ++c)
-      if (model.parent[static_cast<std::size_t>(c)] == i)
-        extent = std::max(extent, model.placement[static_cast<std::size_t>(c)].p.norm());
-    for (const Frame& f : model.frames)
-      if (f.body == i && f.kind == FrameKind::Link) extent = std::max(extent, f.placement.p.norm());
-    const double longest = std::min(0.3 * scene.scale, std::max(0.08 * scene.scale, 1.5 * extent));
+    const double longest =
+        std::min(0.3 * scene.scale, std::max(0.08 * scene.scale, 1.5 * extent[ui]));
     const Inertia& inertia = model.inertia[ui];
     if (inertia.mass > 0.0) scene.shapes[ui].push_back(inertiaBox(inertia, thinnest, longest));
-    // Capsules to the link frames fixed to the body (a tool flange, a link
-    // after a fixed joint); the joint origins are joined by the page's bones.
-    for (const Frame& f : model.frames) {
-      if (f.body != i || f.kind != FrameKind::Link || f.placement.p.norm() < 1e-9) continue;
-      ViewerShape c;
-      c.kind = ViewerShape::Kind::Capsule;
-      c.end = f.placement.p;
-      c.size = Vector3(scene.scale * 0.015, 0, 0);
-      scene.shapes[ui].push_back(c);
-    }
+  }
+  // Capsules to the link frames fixed to a body (a tool flange, a link after a
+  // fixed joint); the joint origins are joined by the page's bones.
+  for (const Frame& f : model.frames) {
+    const auto ui = static_cast<std::size_t>(f.body);
+    if (scene.has_visuals[ui] || f.kind != FrameKind::Link || f.placement.p.norm() < 1e-9) continue;
+    ViewerShape c;
+    c.kind = ViewerShape::Kind::Capsule;
+    c.end = f.placement.p;
+    c.size = Vector3(scene.scale * 0.015, 0, 0);
+    scene.shapes[ui].push_back(c);
   }
 }
 

@@ -444,6 +444,8 @@ window.modynViewer = {
     return to16(mul12(world[f.body], f.T));
   },
   frameCount: () => frameCount,
+  timeIndex: () => timeIndex,
+  playing: () => playing,
   // The joint values of slider i's samples where the model can be drawn (all
   // of them for open trees; where the loops closed otherwise).
   closedSamples(i) {

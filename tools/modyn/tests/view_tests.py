@@ -129,6 +129,21 @@ def view_case(case):
         check(changed_pixels(first, last) > 0.02 * robot,
               f"trajectory start and end differ by {changed_pixels(first, last)} pixels only")
 
+        # Play: the player moves on in real time (from the last sample, it starts over).
+        b.evaluate("modynViewer.setTime(modynViewer.times[0])")
+        frames_before = b.evaluate("modynViewer.frameCount()")
+        # Clicked, then watched within the page every 20 ms (up to 3 s: software
+        # rendering on a loaded machine is slow) until it leaves sample 0.
+        playing, index = b.evaluate(
+            "document.querySelector('#panel button').click(), new Promise((done) => {"
+            " const start = performance.now();"
+            " const look = () => (modynViewer.timeIndex() > 0 || performance.now() - start > 3000)"
+            "   ? done([modynViewer.playing(), modynViewer.timeIndex()]) : setTimeout(look, 20);"
+            " look(); })")
+        b.evaluate("document.querySelector('#panel button').click()")  # pause
+        check(playing and index > 0 and b.evaluate("modynViewer.frameCount()") > frames_before + 1,
+              f"playing {playing}, still at sample {index} after 3 s")
+
         # Frame by frame, the page's poses are modyn compute's at the CSV's q.
         q_columns = [k for k, h in enumerate(header) if h.startswith("q_")]
         joint_names = [header[k][2:] for k in q_columns]
