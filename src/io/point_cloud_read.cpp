@@ -69,11 +69,11 @@ std::vector<Vector3> readPointCloudPly(const std::string& path) {
           path, row,
           "ends after " + std::to_string(i) + " of " + std::to_string(count) + " vertices");
     std::istringstream words(line);
-    for (std::size_t k = 0; k < v.size(); ++k) {
+    for (double& x : v) {
       std::string s;
       words >> s;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), v[k]);
-      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v[k]))
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+      if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(x))
         throw ParseError(path, row,
                          "vertex " + std::to_string(i) + ": '" + s + "' is not a finite number");
     }

@@ -65,7 +65,7 @@ TrajectorySamples readTrajectoryCsv(const Model& model, const std::string& path)
     } else if (auto it = q_column.find(h); it != q_column.end()) {
       target[c] = it->second;
       seen[static_cast<std::size_t>(it->second)] = 1;
-    } else if (!known.count(h)) {
+    } else if (!known.contains(h)) {
       throw ParseError(path, 1,
                        "unknown column '" + h + "' (column " + std::to_string(c + 1) +
                            "): not t nor a q_, v_, a_ or tau_ column of model '" + model.name +

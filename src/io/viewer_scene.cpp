@@ -26,7 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 // box for a 10 cm wrist).
 ViewerShape inertiaBox(const Inertia& inertia, double thinnest, double longest) {
   Eigen::SelfAdjointEigenSolver<Matrix3> eig(inertia.I_com);
-  const Vector3 I = eig.eigenvalues();
+  const Vector3& I = eig.eigenvalues();
   Matrix3 R = eig.eigenvectors();
   if (R.determinant() < 0) R.col(2) = -R.col(2);
   ViewerShape box;

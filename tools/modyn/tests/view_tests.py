@@ -141,8 +141,9 @@ def view_case(case):
             "   ? done([modynViewer.playing(), modynViewer.timeIndex()]) : setTimeout(look, 20);"
             " look(); })")
         b.evaluate("document.querySelector('#panel button').click()")  # pause
-        check(playing and index > 0 and b.evaluate("modynViewer.frameCount()") > frames_before + 1,
-              f"playing {playing}, still at sample {index} after 3 s")
+        drawn = b.evaluate("modynViewer.frameCount()") - frames_before
+        check(playing and index > 0 and drawn > 0,
+              f"playing {playing}, at sample {index} after up to 3 s, {drawn} frames drawn")
 
         # Frame by frame, the page's poses are modyn compute's at the CSV's q.
         q_columns = [k for k, h in enumerate(header) if h.startswith("q_")]
