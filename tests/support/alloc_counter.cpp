@@ -43,6 +43,16 @@ void* operator new(std::size_t n) {
 void* operator new[](std::size_t n) {
   return operator new(n);
 }
+// The nothrow forms too (std::stable_sort's temporary buffer uses them): left
+// to the runtime, their memory would come from its allocator and go back
+// through the delete below, to free() (a mismatch under AddressSanitizer).
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  if (!MODYN_COUNT_MALLOC) ++g_allocations;  // else counted by malloc
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
+  return operator new(n, t);
+}
 void* operator new(std::size_t n, std::align_val_t al) {
   ++g_allocations;
   const std::size_t a = static_cast<std::size_t>(al);
@@ -53,6 +63,12 @@ void* operator new[](std::size_t n, std::align_val_t al) {
   return operator new(n, al);
 }
 void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
   std::free(p);
 }
 void operator delete[](void* p) noexcept {
