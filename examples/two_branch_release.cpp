@@ -70,9 +70,8 @@ int main(int argc, char** argv) {
       f.x = {"time", "s", plot::kAuto, plot::kAuto};
       f.y = {label, unit, plot::kAuto, plot::kAuto};
       f.lines = lines;
-      plot::writeSvg(f, (out_dir / (std::string(file) + ".svg")).string());
-      if (plot::pngAvailable())
-        plot::writePng(f, (out_dir / (std::string(file) + ".png")).string());
+      std::vector<std::string> written;
+      plot::writeSvgAndPng(f, (out_dir / file).string(), written);
     };
     figure("q", "Two-branch tree released from rest: joint displacement", "q", "rad or m", Q);
     figure("v", "Joint velocity", "v", "rad/s or m/s", V);

@@ -12,16 +12,6 @@ namespace modyn::cli {
 
 namespace {
 
-void writeSvgAndPng(const plot::Figure& f, const std::filesystem::path& stem,
-                    std::vector<std::string>& written) {
-  written.push_back(stem.string() + ".svg");
-  plot::writeSvg(f, written.back());
-  if (plot::pngAvailable()) {
-    written.push_back(stem.string() + ".png");
-    plot::writePng(f, written.back());
-  }
-}
-
 // log10 of an error, an exact 0 drawn at 1e-16 (the plot layer has no log axis).
 double log10Error(double e) {
   return std::log10(std::max(e, 1e-16));
@@ -65,7 +55,7 @@ std::vector<std::string> writeIkPlots(const std::string& dir, const std::string&
     curve.y.push_back(0.0);
   }
   cdf.lines.push_back(curve);
-  writeSvgAndPng(cdf, base / "ik_solved_within", written);
+  plot::writeSvgAndPng(cdf, (base / "ik_solved_within").string(), written);
 
   plot::Figure per;
   per.title = title + ": solve time per target";
@@ -79,7 +69,7 @@ std::vector<std::string> writeIkPlots(const std::string& dir, const std::string&
   }
   for (plot::Scatter* s : {&ok, &failed})
     if (!s->x.empty()) per.scatters.push_back(*s);
-  writeSvgAndPng(per, base / "ik_time", written);
+  plot::writeSvgAndPng(per, (base / "ik_time").string(), written);
 
   plot::Figure err;
   err.title = title + ": error of the returned configuration";
@@ -96,7 +86,7 @@ std::vector<std::string> writeIkPlots(const std::string& dir, const std::string&
   }
   err.scatters.push_back(pos);
   if (!ori.x.empty()) err.scatters.push_back(ori);
-  writeSvgAndPng(err, base / "ik_errors", written);
+  plot::writeSvgAndPng(err, (base / "ik_errors").string(), written);
   return written;
 }
 

@@ -91,18 +91,6 @@ std::string unitOf(const Model& m, bool velocity) {
   return velocity ? "rad/s, m/s" : "rad, m, quaternion";
 }
 
-void writeBoth(const plot::Figure& f, const std::filesystem::path& stem,
-               std::vector<std::string>& written) {
-  const std::string svg = stem.string() + ".svg";
-  plot::writeSvg(f, svg);
-  written.push_back(svg);
-  if (plot::pngAvailable()) {
-    const std::string png = stem.string() + ".png";
-    plot::writePng(f, png);
-    written.push_back(png);
-  }
-}
-
 }  // namespace
 
 std::vector<std::string> SimulationRecord::write(const std::string& dir,
@@ -123,7 +111,7 @@ std::vector<std::string> SimulationRecord::write(const std::string& dir,
     const std::vector<std::string> names = coordinateNames(model_, velocity);
     for (std::size_t i = 0; i < values.size(); ++i) f.lines.push_back({names[i], t_, values[i]});
     if (f.lines.empty()) return;
-    writeBoth(f, base / file, written);
+    plot::writeSvgAndPng(f, (base / file).string(), written);
   };
   series("joint positions", q_, false, "joint_positions");
   series("joint velocities", v_, true, "joint_velocities");
@@ -137,7 +125,7 @@ std::vector<std::string> SimulationRecord::write(const std::string& dir,
   e.lines.push_back({"kinetic", t_, kinetic_});
   e.lines.push_back({"potential", t_, potential_});
   e.lines.push_back({"total", t_, total});
-  writeBoth(e, base / "energy", written);
+  plot::writeSvgAndPng(e, (base / "energy").string(), written);
   return written;
 }
 

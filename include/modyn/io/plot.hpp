@@ -88,5 +88,9 @@ bool pngAvailable();
 void writePng(const Figure& f, const std::string& path, int width = 800, int height = 600);
 // By the path's extension: .svg or .png (any case), else modyn::Error.
 void write(const Figure& f, const std::string& path, int width = 800, int height = 600);
+// stem + ".svg" and, when pngAvailable(), stem + ".png" (for outputs that
+// offer both and work without cairo); appends the paths written to `written`.
+void writeSvgAndPng(const Figure& f, const std::string& stem, std::vector<std::string>& written,
+                    int width = 800, int height = 600);
 
 }  // namespace modyn::plot

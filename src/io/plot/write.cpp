@@ -36,4 +36,14 @@ void write(const Figure& f, const std::string& path, int width, int height) {
   throw Error("plot::write('" + path + "'): unknown file type (the name must end in .svg or .png)");
 }
 
+void writeSvgAndPng(const Figure& f, const std::string& stem, std::vector<std::string>& written,
+                    int width, int height) {
+  writeSvg(f, stem + ".svg", width, height);
+  written.push_back(stem + ".svg");
+  if (pngAvailable()) {
+    writePng(f, stem + ".png", width, height);
+    written.push_back(stem + ".png");
+  }
+}
+
 }  // namespace modyn::plot
