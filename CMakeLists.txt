@@ -67,6 +67,13 @@ if(NOT CAIRO_FOUND)
   modyn_missing_dependency("PNG plots (modyn::plot::writePng)" "cairo (pkg-config)")
 endif()
 
+# Meshes other than STL in the viewer (COLLADA, OBJ, ...) are read by Assimp;
+# without it STL is still read and the others are a warning.
+find_package(assimp QUIET)
+if(NOT assimp_FOUND)
+  modyn_missing_dependency("COLLADA and other non-STL meshes in the viewer" "Assimp (libassimp-dev)")
+endif()
+
 # -Werror=switch: a switch over an enum that misses a value (a new joint kind
 # not handled yet) is an error, not a warning (docs/architecture.md).
 set(MODYN_WARNINGS -Wall -Wextra -Wpedantic -Werror=switch)
@@ -78,6 +85,11 @@ if(CAIRO_FOUND)
   list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/plot/png_unavailable.cpp)
 else()
   list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/plot/cairo_canvas.cpp)
+endif()
+if(assimp_FOUND)
+  list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/viewer_mesh_unavailable.cpp)
+else()
+  list(REMOVE_ITEM MODYN_SOURCES ${PROJECT_SOURCE_DIR}/src/io/viewer_mesh_assimp.cpp)
 endif()
 # The web viewer's page (modyn/io/viewer.hpp): three.js from npm and
 # viewer/src bundled by viewer/build.mjs (esbuild) into a generated C++ source
@@ -114,6 +126,9 @@ target_include_directories(modyn PUBLIC
 target_link_libraries(modyn PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TINYXML2 yaml-cpp)
 if(CAIRO_FOUND)
   target_link_libraries(modyn PRIVATE PkgConfig::CAIRO)
+endif()
+if(assimp_FOUND)
+  target_link_libraries(modyn PRIVATE assimp::assimp)
 endif()
 target_compile_options(modyn PRIVATE ${MODYN_WARNINGS} -fno-semantic-interposition)
 set_target_properties(modyn PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -12,7 +12,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libtinyxml2-dev liburdfdom-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev
-  libcairo2-dev fonts-dejavu-core
+  libcairo2-dev fonts-dejavu-core libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libmujoco-dev
   clang libclang-rt-14-dev clang-format clang-tidy

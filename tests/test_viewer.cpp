@@ -1,9 +1,11 @@
 // The web viewer's data (modyn/io/viewer.hpp): the poses the page composes or
-// looks up against forwardKinematics, the STL reader, the URDF visuals and the
+// looks up against forwardKinematics, the STL and COLLADA readers, the URDF visuals and the
 // files it reads back (trajectory CSV, PLY). The page itself is tested in a
 // browser by tools/modyn/tests/view_tests.py.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -257,6 +259,112 @@ TEST(Viewer, MalformedStlNamesTheByteOffset) {
                                     ": triangle 1 has a coordinate that is not finite");
 }
 
+// The tetrahedron again as COLLADA, in millimetres (<unit meter="0.001">),
+// Z up, under a node turned 90 degrees about z and moved by (10, 20, 30) mm,
+// and a unit square in a second node as a 4-sided <polylist> (triangulated).
+std::string tetraCollada() {
+  std::ostringstream s;
+  s << R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="millimeter" meter="0.001"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tetra" name="tetra"><mesh>
+      <source id="tetra-pos"><float_array id="tetra-pos-array" count="12">)";
+  for (const auto& v : kTetra) s << 1000 * v[0] << " " << 1000 * v[1] << " " << 1000 * v[2] << " ";
+  s << R"(</float_array>
+        <technique_common><accessor source="#tetra-pos-array" count="4" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common></source>
+      <vertices id="tetra-vtx"><input semantic="POSITION" source="#tetra-pos"/></vertices>
+      <triangles count="4"><input semantic="VERTEX" source="#tetra-vtx" offset="0"/><p>)";
+  for (const auto& f : kTetraFaces) s << f[0] << " " << f[1] << " " << f[2] << " ";
+  s << R"(</p></triangles>
+    </mesh></geometry>
+    <geometry id="square" name="square"><mesh>
+      <source id="square-pos"><float_array id="square-pos-array" count="12">0 0 0 1000 0 0 1000 1000 0 0 1000 0</float_array>
+        <technique_common><accessor source="#square-pos-array" count="4" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common></source>
+      <vertices id="square-vtx"><input semantic="POSITION" source="#square-pos"/></vertices>
+      <polylist count="1"><input semantic="VERTEX" source="#square-vtx" offset="0"/><vcount>4</vcount><p>0 1 2 3</p></polylist>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="scene">
+      <node id="turned"><translate>10 20 30</translate><rotate>0 0 1 90</rotate>
+        <instance_geometry url="#tetra"/></node>
+      <node id="flat"><instance_geometry url="#square"/></node>
+    </visual_scene>
+  </library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>
+)";
+  return s.str();
+}
+
+TEST(Viewer, ColladaMeshIsInMetresWithItsNodeTransformsAndNoUpAxisTurn) {
+  if (!meshFormatsAvailable()) GTEST_SKIP() << "built without Assimp";
+  const std::string path = viewerTestPath("tetra.dae");
+  writeViewerTestFile(path, tetraCollada());
+  const TriangleMesh mesh = readMesh(path);
+  // The tetrahedron's 4 triangles, then the square's 2 (the node order).
+  ASSERT_EQ(mesh.triangles(), 6u);
+  const TriangleMesh stl = readStlString(tetraAscii(), "tetra.stl");
+  for (std::size_t k = 0; k < stl.vertices.size(); k += 3) {
+    // Rz(90) (x, y, z) + t, in metres: (-y, x, z) + (0.01, 0.02, 0.03).
+    EXPECT_NEAR(mesh.vertices[k], -stl.vertices[k + 1] + 0.01F, 1e-6) << k;
+    EXPECT_NEAR(mesh.vertices[k + 1], stl.vertices[k] + 0.02F, 1e-6) << k;
+    EXPECT_NEAR(mesh.vertices[k + 2], stl.vertices[k + 2] + 0.03F, 1e-6) << k;
+  }
+  // The square: two triangles of corners of the 1 m square, areas summing to 1 m^2.
+  double area = 0;
+  for (std::size_t t = 4; t < 6; ++t) {
+    Vector3 c[3];
+    for (int v = 0; v < 3; ++v) {
+      for (int i = 0; i < 3; ++i)
+        c[v][i] =
+            mesh.vertices[9 * t + 3 * static_cast<std::size_t>(v) + static_cast<std::size_t>(i)];
+      EXPECT_NEAR(c[v].z(), 0.0, 1e-9);
+      EXPECT_NEAR(std::min(std::abs(c[v].x()), std::abs(c[v].x() - 1)), 0.0, 1e-6);
+      EXPECT_NEAR(std::min(std::abs(c[v].y()), std::abs(c[v].y() - 1)), 0.0, 1e-6);
+    }
+    area += 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
+  }
+  EXPECT_NEAR(area, 1.0, 1e-6);
+  // A .stl name goes to the STL reader (by its extension): a missing one is an Error.
+  EXPECT_THROW(readMesh(viewerTestPath("no_such.stl")), Error);
+  std::filesystem::remove(path);
+}
+
+TEST(Viewer, MalformedColladaIsAParseErrorNamingTheFile) {
+  if (!meshFormatsAvailable()) GTEST_SKIP() << "built without Assimp";
+  const std::string path = viewerTestPath("broken.dae");
+  std::string text = tetraCollada();
+  text.resize(text.size() / 2);  // cut in the middle of the XML
+  writeViewerTestFile(path, text);
+  try {
+    readMesh(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  // A valid COLLADA file without geometry: no triangles.
+  writeViewerTestFile(path, R"(<?xml version="1.0"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_visual_scenes><visual_scene id="s"><node id="n"/></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)");
+  try {
+    readMesh(path);
+    ADD_FAILURE() << "no error";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 const char* const kVisualUrdf = R"(<robot name="vis">
   <link name="base"><visual><geometry><box size="0.4 0.4 0.1"/></geometry></visual></link>
   <link name="a">
@@ -284,6 +392,7 @@ TEST(Viewer, UrdfVisualsMeshesAndMissingMeshes) {
   const std::filesystem::path dir = viewerTestPath("visuals");
   std::filesystem::create_directories(dir / "meshes");
   writeViewerTestFile((dir / "meshes" / "tetra.stl").string(), tetraBinary());
+  writeViewerTestFile((dir / "c.dae").string(), tetraCollada());
   const std::string urdf = (dir / "vis.urdf").string();
   writeViewerTestFile(urdf, kVisualUrdf);
   const auto robot = loadUrdf(urdf);
@@ -305,15 +414,24 @@ TEST(Viewer, UrdfVisualsMeshesAndMissingMeshes) {
             1e-15);
   EXPECT_EQ(scene.shapes[1][1].kind, ViewerShape::Kind::Cylinder);
   EXPECT_EQ(scene.shapes[1][1].size, Vector3(0.05, 0, 0.2));
-  // b's mesh is missing and c's is COLLADA: warnings, and the derived inertia box.
-  ASSERT_EQ(scene.warnings.size(), 2u);
+  // b's mesh is missing: a warning, and the derived inertia box. c's is
+  // COLLADA: drawn (without Assimp, a warning and the box too).
+  ASSERT_EQ(scene.warnings.size(), meshFormatsAvailable() ? 1u : 2u);
   EXPECT_NE(scene.warnings[0].find("vis.urdf:10: link 'b': mesh 'missing.stl' not found"),
             std::string::npos)
       << scene.warnings[0];
-  EXPECT_NE(scene.warnings[1].find("link 'c': mesh 'c.dae' is not drawn: only STL meshes"),
-            std::string::npos)
-      << scene.warnings[1];
-  for (const int body : {2, 3}) {
+  std::vector<int> derived = {2};
+  if (meshFormatsAvailable()) {
+    ASSERT_EQ(scene.shapes[3].size(), 1u);
+    EXPECT_TRUE(scene.has_visuals[3]);
+    EXPECT_EQ(scene.shapes[3][0].kind, ViewerShape::Kind::Mesh);
+    EXPECT_EQ(scene.shapes[3][0].mesh.triangles(), 6u);
+  } else {
+    EXPECT_NE(scene.warnings[1].find("link 'c': mesh 'c.dae'"), std::string::npos)
+        << scene.warnings[1];
+    derived.push_back(3);
+  }
+  for (const int body : derived) {
     EXPECT_FALSE(scene.has_visuals[static_cast<std::size_t>(body)]);
     ASSERT_EQ(scene.shapes[static_cast<std::size_t>(body)].size(), 1u);
     EXPECT_EQ(scene.shapes[static_cast<std::size_t>(body)][0].kind, ViewerShape::Kind::Box);

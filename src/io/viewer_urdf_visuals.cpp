@@ -5,7 +5,6 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -130,16 +129,6 @@ class VisualReader {
       shape.scale = Vector3(s[0], s[1], s[2]);
       const std::string where = path_ + ":" + std::to_string(e->GetLineNum()) + ": link '" + link +
                                 "': mesh '" + file + "'";
-      std::string ext = std::filesystem::path(file).extension().string();
-      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (ext != ".stl") {
-        // COLLADA (.dae) is a scene format (XML with materials, node trees and
-        // units); reading it well is a library of its own. Convert to STL.
-        warnings_.push_back(where + " is not drawn: only STL meshes are read (" +
-                            (ext.empty() ? "no extension" : ext) +
-                            "); the link is drawn from its joints and inertia");
-        return false;
-      }
       const std::string resolved = resolve(file);
       if (resolved.empty()) {
         warnings_.push_back(where +
@@ -147,7 +136,7 @@ class VisualReader {
         return false;
       }
       try {
-        shape.mesh = readStl(resolved);
+        shape.mesh = readMesh(resolved);
       } catch (const Error& err) {
         warnings_.push_back(where + ": " + err.what() +
                             "; the link is drawn from its joints and inertia instead");

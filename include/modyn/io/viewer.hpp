@@ -15,7 +15,7 @@
 
 namespace modyn {
 
-// A triangle mesh read from an STL file (ASCII or binary), in the file's units.
+// A triangle mesh read from a mesh file (STL, COLLADA, ...), in the file's units.
 struct TriangleMesh {
   std::vector<float> vertices;  // 9 per triangle: x y z of its three corners
   std::size_t triangles() const { return vertices.size() / 9; }
@@ -24,6 +24,16 @@ struct TriangleMesh {
 // of the problem) for a malformed file, Error when it cannot be read.
 TriangleMesh readStl(const std::string& path);
 TriangleMesh readStlString(const std::string& bytes, const std::string& source_name = "<string>");
+// Reads any other mesh format with Assimp (COLLADA .dae, OBJ, PLY, glTF, ...),
+// the file's node transforms applied and its nodes merged into one triangle
+// list. A COLLADA <unit> is applied (lengths in metres); its <up_axis> is
+// ignored, as ROS tools do: the mesh is in its link's axes. Throws ParseError
+// for a file Assimp cannot read or one without triangles, and Error when
+// modyn was built without Assimp (meshFormatsAvailable() is then false).
+TriangleMesh readMeshFile(const std::string& path);
+bool meshFormatsAvailable();
+// readStl for a .stl file (any case), readMeshFile for the rest.
+TriangleMesh readMesh(const std::string& path);
 
 // A shape drawn fixed to a body, in body axes.
 struct ViewerShape {
