@@ -26,6 +26,33 @@ endif()
 
 set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp modyn_loops.cpp
   modyn_workspace.cpp modyn_batch.cpp modyn_design.cpp)
+
+# Generated C for the dynamics robots (modyn codegen, at build time), timed
+# next to the generic algorithms by modyn_codegen.cpp. Needs the tool.
+set(BENCH_GENERATED_SOURCES)
+if(TARGET modyn_cli)
+  enable_language(C)
+  set(BENCH_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  foreach(robot ur5 panda solo12)
+    set(urdf ${PROJECT_SOURCE_DIR}/../shared/robots/${robot}.urdf)
+    add_custom_command(
+      OUTPUT ${BENCH_GENERATED_DIR}/bench_${robot}.c ${BENCH_GENERATED_DIR}/bench_${robot}.h
+      COMMAND modyn_cli codegen ${urdf} --out ${BENCH_GENERATED_DIR} --prefix bench_${robot}
+        --functions rnea,crba,aba
+      DEPENDS modyn_cli ${urdf}
+      COMMENT "modyn codegen ${robot} (for the benchmarks)"
+      VERBATIM)
+    list(APPEND BENCH_GENERATED_SOURCES ${BENCH_GENERATED_DIR}/bench_${robot}.c)
+  endforeach()
+  list(APPEND BENCH_MODYN_SOURCES modyn_codegen.cpp)
+  # C, compiled as a user would (-O3 of the Release build, no other flag).
+  add_library(modyn_bench_generated STATIC ${BENCH_GENERATED_SOURCES})
+  set_target_properties(modyn_bench_generated PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF
+    UNITY_BUILD OFF)
+  target_compile_options(modyn_bench_generated PRIVATE -Wall -Wextra -pedantic)
+else()
+  message(STATUS "modyn_bench: the generated-code rows are skipped (MODYN_BUILD_TOOLS is off)")
+endif()
 set(BENCH_KDL_SOURCES kdl_kinematics.cpp kdl_dynamics.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
 set(BENCH_MUJOCO_SOURCES mujoco_kinematics.cpp mujoco_dynamics.cpp mujoco_model.cpp)
 
@@ -34,7 +61,7 @@ set(BENCH_MUJOCO_SOURCES mujoco_kinematics.cpp mujoco_dynamics.cpp mujoco_model.
 add_executable(modyn_bench main.cpp bench_common.cpp bench_dynamics.cpp
   ${BENCH_MODYN_SOURCES} ${BENCH_KDL_SOURCES} ${BENCH_MUJOCO_SOURCES})
 target_include_directories(modyn_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
-  ${MUJOCO_INCLUDE_DIR})
+  ${MUJOCO_INCLUDE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(modyn_bench PRIVATE MODYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
                                                    MODYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(modyn_bench PRIVATE ${MODYN_WARNINGS})
@@ -50,6 +77,9 @@ if(MODYN_NATIVE)
   message(WARNING "MODYN_NATIVE: not applied to modyn_bench (see bench/CMakeLists.txt)")
 endif()
 target_link_libraries(modyn_bench PRIVATE modyn)
+if(TARGET modyn_bench_generated)
+  target_link_libraries(modyn_bench PRIVATE modyn_bench_generated m)
+endif()
 
 # modyn_ik_bench: IK success-rate study, modyn next to KDL (plain executable;
 # KDL's code in ik_kdl.cpp). docs/ik.md has the protocol and the numbers.

@@ -3,7 +3,7 @@
 
     base (math, errors) -> joint -> describe (model/) -> layout (Model, Data)
     -> closure -> compile -> evaluate (algorithms/) -> facade (Manipulator)
-    -> use (io, ik; then modular, analysis, calibration; then design) -> umbrella (modyn.hpp) -> applications
+    -> use (io, ik, codegen; then modular, analysis, calibration; then design) -> umbrella (modyn.hpp) -> applications
 
 A file may include files of its own layer or of a lower one; two packages of
 the same rank (io and ik) may not include each other. Applications (tools/,
@@ -32,6 +32,7 @@ LAYERS = [
     (7, "facade", [r"include/modyn/manipulator\.hpp", r"src/manipulator\.cpp"]),
     (8, "io", [r"include/modyn/io/", r"src/io/"]),
     (8, "ik", [r"include/modyn/ik/", r"src/ik/"]),
+    (8, "codegen", [r"include/modyn/codegen/", r"src/codegen/"]),
     (9, "modular", [r"include/modyn/modular/", r"src/modular/"]),
     (9, "analysis", [r"include/modyn/analysis/", r"src/analysis/"]),
     (9, "calibration", [r"include/modyn/calibration/", r"src/calibration/"]),

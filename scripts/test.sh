@@ -94,10 +94,16 @@ if [[ "${MODYN_SANITIZE_PASS:-1}" != "0" ]]; then
   phase "build (sanitizers)"
   cmake --build "$ASAN_BUILD" -j "$JOBS"
   phase "test (sanitizers)"
+  # Not repeated here: the browser tests of modyn view pages and the C
+  # compiles of modyn codegen's output on every robot. Their time is
+  # Chromium's and the C compiler's, neither instrumented; the instrumented
+  # code they drive (the viewer scene, the generator) is run here by
+  # test_viewer and test_codegen, and view_errors still runs.
   ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1" \
   LSAN_OPTIONS="suppressions=$ROOT/scripts/lsan-suppressions.txt:print_suppressions=0" \
   UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
-    ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS"
+    ctest --test-dir "$ASAN_BUILD" --output-on-failure -j "$JOBS" \
+      -E '^cli_view_(ur5|panda|solo12|palletizer|stewart|modular|points)$|^cli_codegen_robot_'
 
   # A repeatable smoke run of every fuzz target: a fixed seed and a fixed number
   # of executions from the seed corpus (MODYN_FUZZ_RUNS=0 skips it). Campaigns are

@@ -54,5 +54,10 @@ target_precompile_headers(modyn_tests REUSE_FROM modyn_test_support)
 set_target_properties(modyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
 # The plot tests read the SVG files back with tinyxml2.
 target_link_libraries(modyn_tests PRIVATE PkgConfig::TINYXML2)
+# The code generator's tests compile the generated C with the system's C
+# compiler and load it (dlopen).
+find_program(MODYN_TEST_C_COMPILER NAMES cc gcc clang REQUIRED)
+target_compile_definitions(modyn_tests PRIVATE MODYN_TEST_C_COMPILER="${MODYN_TEST_C_COMPILER}")
+target_link_libraries(modyn_tests PRIVATE ${CMAKE_DL_LIBS})
 gtest_discover_tests(modyn_tests DISCOVERY_TIMEOUT 120)
 modyn_link_test_extras()

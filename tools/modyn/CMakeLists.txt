@@ -47,6 +47,13 @@ if(MODYN_BUILD_TESTS)
       --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared --source ${PROJECT_SOURCE_DIR}
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_output/${case} ${case})
   endforeach()
+  # modyn codegen: the generated C compiled and run against the shared
+  # reference values (tools/modyn/tests/codegen_tests.py).
+  foreach(case errors robot_ur5 robot_panda robot_iiwa14 robot_solo12 robot_romeo_small)
+    add_test(NAME cli_codegen_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/codegen_tests.py
+      --modyn $<TARGET_FILE:modyn_cli> --shared ${PROJECT_SOURCE_DIR}/../shared --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_codegen/${case} ${case})
+  endforeach()
   # modyn ik (tools/modyn/tests/ik_tests.py).
   foreach(case ik_delta ik_stewart ik_three_rrr ik_palletizer ik_ur5 ik_panda ik_errors)
     add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/ik_tests.py

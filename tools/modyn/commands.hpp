@@ -186,4 +186,14 @@ struct ViewCommandOptions {
 };
 void runView(const ViewCommandOptions& options, std::ostream& out);
 
+struct CodegenCommandOptions {
+  ModelOptions model;
+  std::string out_dir;
+  std::string functions = "all";  // comma-separated: fk, jacobian, rnea, gravity, crba, aba, all
+  std::string prefix;             // default: from the model's name
+  std::string frame;              // of the jacobian
+  bool json = false;
+};
+void runCodegen(const CodegenCommandOptions& options, std::ostream& out);  // codegen_command.cpp
+
 }  // namespace modyn::cli

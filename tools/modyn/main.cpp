@@ -15,6 +15,7 @@
 //   modyn calibrate MODEL --frame NAME --simulate DIR [--noise-position M] [--seed S]
 //   modyn calibrate MODEL --frame NAME --select K --candidates FILE.csv --out CHOSEN.csv
 //   modyn view MODEL [--q LIST] [--trajectory FILE.csv] [--points FILE.ply] --out FILE.html
+//   modyn codegen MODEL --out DIR [--functions fk,jacobian,rnea,gravity,crba,aba] [--frame F]
 // Exit status: 0 success, 1 bad model or input (message on stderr), 2 usage error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -336,6 +337,25 @@ int main(int argc, char** argv) {
   view_cmd->add_flag("--json", view.json,
                      "Print {out, bodies, frames, sliders, samples, points, warnings} as JSON");
 
+  // modyn codegen (codegen_command.cpp).
+  CodegenCommandOptions codegen;
+  CLI::App* codegen_cmd = app.add_subcommand(
+      "codegen", "Write dependency-free C99 of the model's kinematics and dynamics");
+  addModelOptions(*codegen_cmd, codegen.model);
+  codegen_cmd->add_option("--out,-o", codegen.out_dir, "Directory for PREFIX.h and PREFIX.c")
+      ->required();
+  codegen_cmd
+      ->add_option("--functions", codegen.functions,
+                   "Comma-separated: fk, jacobian, rnea, gravity, crba, aba, or all "
+                   "(jacobian when --frame is given)")
+      ->capture_default_str();
+  codegen_cmd->add_option("--frame,-f", codegen.frame, "The frame of the jacobian function");
+  codegen_cmd->add_option(
+      "--prefix", codegen.prefix,
+      "C name prefix of the functions and the files (default: the model's name)");
+  codegen_cmd->add_flag("--json", codegen.json,
+                        "Print {header, source, functions: [{name, operations, ...}]} as JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -365,6 +385,8 @@ int main(int argc, char** argv) {
       runCalibrate(calibrate, out);
     } else if (view_cmd->parsed()) {
       runView(view, out);
+    } else if (codegen_cmd->parsed()) {
+      runCodegen(codegen, out);
     } else if (workspace_cmd->parsed()) {
       workspace.indent = workspace_pretty ? 2 : -1;
       runWorkspace(workspace, out);

@@ -156,6 +156,7 @@ def case_json_everywhere():
         "workspace": ["workspace", ur5(), "--frame", "tool0", "--samples", "2000", "--resolution", "8"],
         "identify": ["identify", ur5(), "--simulate", os.path.join(w, "id.csv"), "--evaluations", "5"],
         "calibrate": ["calibrate", ur5(), "--frame", "tool0", "--simulate", calib, "--count", "25"],
+        "codegen": ["codegen", ur5(), "--out", os.path.join(w, "gen"), "--functions", "rnea"],
     }
     # Every command of `modyn --help` is covered here (so a new command must say what --json does).
     listed = set(help_commands())

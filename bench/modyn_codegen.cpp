@@ -1,0 +1,123 @@
+// Generated C (modyn codegen, built into this executable at build time for
+// UR5, Panda and solo12) next to the library's generic rnea, crba and aba on
+// the same states: the rows RNEA/<robot>/modyn_codegen_rnea, ... Before timing,
+// each generated function is checked against the library (1e-12 relative;
+// the row is skipped with an error otherwise).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "bench_dynamics.hpp"
+#include "generated/bench_panda.h"
+#include "generated/bench_solo12.h"
+#include "generated/bench_ur5.h"
+#include "modyn/modyn.hpp"
+
+namespace modyn::bench {
+
+namespace {
+
+using GenFn1 = void (*)(const double*, double*);
+using GenFn3 = void (*)(const double*, const double*, const double*, double*);
+
+struct GeneratedFunctions {
+  GenFn3 rnea;
+  GenFn1 crba;
+  GenFn3 aba;
+};
+
+const std::map<std::string, GeneratedFunctions>& generatedFunctions() {
+  static const std::map<std::string, GeneratedFunctions> f = {
+      {"ur5", {bench_ur5_rnea, bench_ur5_crba, bench_ur5_aba}},
+      {"panda", {bench_panda_rnea, bench_panda_crba, bench_panda_aba}},
+      {"solo12", {bench_solo12_rnea, bench_solo12_crba, bench_solo12_aba}}};
+  return f;
+}
+
+struct CodegenCase {
+  std::unique_ptr<Manipulator> robot;
+  std::vector<VectorX> q, v, a, tau;  // modyn's order, the generated code's too
+  GeneratedFunctions fn{};
+  std::string error;  // set when the generated code disagrees with the library
+};
+
+double codegenRelDiff(const double* x, const MatrixX& ref) {
+  double d = 0;
+  for (Eigen::Index k = 0; k < ref.size(); ++k) d = std::max(d, std::abs(x[k] - ref.data()[k]));
+  return d / (1.0 + ref.cwiseAbs().maxCoeff());
+}
+
+CodegenCase& codegenCase(const std::string& name) {
+  static std::map<std::string, CodegenCase> cases;
+  auto it = cases.find(name);
+  if (it != cases.end()) return it->second;
+  const BenchRobot& r = dynamicsRobot(name);
+  CodegenCase c;
+  c.robot = loadUrdf(r.urdf);
+  c.fn = generatedFunctions().at(name);
+  const Model& m = c.robot->model();
+  Data data(m);
+  std::vector<int> v;
+  for (const std::string& j : r.joints) v.push_back(m.idx_v[m.jointId(j)]);
+  auto toModyn = [&](const std::vector<double>& x) {
+    VectorX y(m.nv);
+    for (size_t k = 0; k < x.size(); ++k) y(v[k]) = x[k];
+    return y;
+  };
+  std::vector<double> out(static_cast<std::size_t>(m.nv * m.nv));
+  for (int k = 0; k < kConfigurations; ++k) {
+    const DynamicsState& s = dynamicsState(r, k);
+    c.q.push_back(toModyn(r.q[static_cast<std::size_t>(k)]));
+    c.v.push_back(toModyn(s.v));
+    c.a.push_back(toModyn(s.a));
+    c.tau.push_back(toModyn(s.tau));
+    // The library's M is symmetric: column-major and row-major are the same.
+    c.fn.rnea(c.q[k].data(), c.v[k].data(), c.a[k].data(), out.data());
+    const double dt = codegenRelDiff(out.data(), rnea(m, data, c.q[k], c.v[k], c.a[k]));
+    c.fn.crba(c.q[k].data(), out.data());
+    const double dm = codegenRelDiff(out.data(), crba(m, data, c.q[k]));
+    c.fn.aba(c.q[k].data(), c.v[k].data(), c.tau[k].data(), out.data());
+    const double da = codegenRelDiff(out.data(), aba(m, data, c.q[k], c.v[k], c.tau[k]));
+    if (dt > 1e-12 || dm > 1e-12 || da > 1e-9)
+      c.error = name + ": generated code differs from the library (rnea " + std::to_string(dt) +
+                ", crba " + std::to_string(dm) + ", aba " + std::to_string(da) + ")";
+  }
+  return cases.emplace(name, std::move(c)).first->second;
+}
+
+template <int kWhat>
+void benchGenerated(benchmark::State& state, const char* robot) {
+  CodegenCase& c = codegenCase(robot);
+  if (!c.error.empty()) {
+    state.SkipWithError(c.error.c_str());
+    return;
+  }
+  std::vector<double> out(static_cast<std::size_t>(c.robot->model().nv * c.robot->model().nv));
+  int k = 0;
+  for (auto _ : state) {
+    if constexpr (kWhat == 0) c.fn.rnea(c.q[k].data(), c.v[k].data(), c.a[k].data(), out.data());
+    if constexpr (kWhat == 1) c.fn.crba(c.q[k].data(), out.data());
+    if constexpr (kWhat == 2) c.fn.aba(c.q[k].data(), c.v[k].data(), c.tau[k].data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+    k = (k + 1) % kConfigurations;
+  }
+}
+
+const bool codegen_registered = [] {
+  for (const char* r : kDynamicsRobotNames) {
+    const std::string n = r;
+    benchmark::RegisterBenchmark(("RNEA/" + n + "/modyn_codegen_rnea").c_str(), benchGenerated<0>,
+                                 r);
+    benchmark::RegisterBenchmark(("CRBA/" + n + "/modyn_codegen_crba").c_str(), benchGenerated<1>,
+                                 r);
+    benchmark::RegisterBenchmark(("ABA/" + n + "/modyn_codegen_aba").c_str(), benchGenerated<2>, r);
+  }
+  return true;
+}();
+
+}  // namespace
+
+}  // namespace modyn::bench

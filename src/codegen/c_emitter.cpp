@@ -1,0 +1,107 @@
+// C99 text from the expression graph (c_emitter.hpp).
+#include "codegen/c_emitter.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "modyn/errors.hpp"
+
+namespace modyn::codegen {
+
+std::string cLiteral(double x) {
+  if (!std::isfinite(x))
+    throw ArgumentError("codegen: a constant of the model folds to " + std::to_string(x) +
+                        " (a division by zero?)");
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return x < 0 ? "(" + s + ")" : s;
+}
+
+namespace {
+
+std::string operandText(const ExpressionGraph& g, const std::vector<std::string>& inputs, int id) {
+  const ExprNode& n = g.node(id);
+  if (n.op == Op::Const) return cLiteral(n.value);
+  if (n.op == Op::Input)
+    return inputs.at(static_cast<std::size_t>(n.input)) + "[" + std::to_string(n.index) + "]";
+  return "t" + std::to_string(id);
+}
+
+}  // namespace
+
+EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& inputs,
+                      const std::string& output, const std::vector<EmittedOutput>& outputs) {
+  // What the outputs need: children have smaller ids than their parents.
+  std::vector<char> needed(g.size(), 0);
+  for (const EmittedOutput& o : outputs) needed[static_cast<std::size_t>(o.value.id())] = 1;
+  for (std::size_t id = g.size(); id-- > 0;) {
+    if (needed[id] == 0) continue;
+    const ExprNode& n = g.node(static_cast<int>(id));
+    if (n.a >= 0) needed[static_cast<std::size_t>(n.a)] = 1;
+    if (n.b >= 0) needed[static_cast<std::size_t>(n.b)] = 1;
+  }
+  EmittedBody body;
+  std::string& s = body.text;
+  for (std::size_t id = 0; id < g.size(); ++id) {
+    const ExprNode& n = g.node(static_cast<int>(id));
+    if (needed[id] == 0 || n.op == Op::Const || n.op == Op::Input) continue;
+    const std::string a = operandText(g, inputs, n.a);
+    const std::string b = n.b >= 0 ? operandText(g, inputs, n.b) : std::string();
+    std::string e;
+    switch (n.op) {
+      case Op::Add:
+        e = a + " + " + b;
+        break;
+      case Op::Sub:
+        e = a + " - " + b;
+        break;
+      case Op::Mul:
+        e = a + " * " + b;
+        break;
+      case Op::Div:
+        e = a + " / " + b;
+        break;
+      case Op::Neg:
+        e = "-" + a;
+        break;
+      case Op::Sin:
+        e = "sin(" + a + ")";
+        ++body.transcendentals;
+        break;
+      case Op::Cos:
+        e = "cos(" + a + ")";
+        ++body.transcendentals;
+        break;
+      case Op::Sqrt:
+        e = "sqrt(" + a + ")";
+        ++body.transcendentals;
+        break;
+      case Op::Sign:
+        e = "(double)((" + a + " > 0.0) - (" + a + " < 0.0))";
+        break;
+      case Op::Const:
+      case Op::Input:
+        break;
+    }
+    ++body.operations;
+    s += "  const double t";
+    s += std::to_string(id);
+    s += " = ";
+    s += e;
+    s += ";\n";
+  }
+  for (const EmittedOutput& o : outputs) {
+    s += "  ";
+    s += output;
+    s += "[";
+    s += std::to_string(o.index);
+    s += "] = ";
+    s += operandText(g, inputs, o.value.id());
+    s += ";\n";
+  }
+  return body;
+}
+
+}  // namespace modyn::codegen

@@ -1,0 +1,265 @@
+// The C code generator (modyn/codegen/codegen.hpp): each function's
+// algorithm runs once on symbols (symbolic_dynamics.cpp), and what is left of
+// it after folding this model's constants is written out as C99.
+#include "modyn/codegen/codegen.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+
+#include "codegen/c_emitter.hpp"
+#include "codegen/symbolic_dynamics.hpp"
+#include "modyn/errors.hpp"
+
+namespace modyn {
+
+namespace {
+
+using codegen::EmittedOutput;
+using codegen::ExpressionGraph;
+using codegen::GraphScope;
+using codegen::STransform;
+using codegen::Sym;
+
+const std::vector<std::string>& codegenFunctionNames() {
+  static const std::vector<std::string> names = {"fk",      "jacobian", "rnea",
+                                                 "gravity", "crba",     "aba"};
+  return names;
+}
+
+std::string prefixFromName(const std::string& name) {
+  std::string p;
+  for (const char c : name)
+    p += std::isalnum(static_cast<unsigned char>(c)) != 0
+             ? static_cast<char>(std::tolower(static_cast<unsigned char>(c)))
+             : '_';
+  if (p.empty() || std::isdigit(static_cast<unsigned char>(p[0])) != 0) p.insert(0, "model_");
+  return p;
+}
+
+bool isCIdentifier(const std::string& s) {
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) != 0) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+  });
+}
+
+std::vector<Sym> inputArray(ExpressionGraph& g, int input, int n) {
+  std::vector<Sym> x;
+  x.reserve(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) x.push_back(g.input(input, k));
+  return x;
+}
+
+std::vector<EmittedOutput> outputsOf(const std::vector<Sym>& values) {
+  std::vector<EmittedOutput> out;
+  out.reserve(values.size());
+  for (std::size_t k = 0; k < values.size(); ++k) out.push_back({static_cast<int>(k), values[k]});
+  return out;
+}
+
+struct FunctionPlan {
+  std::string what;                 // "rnea", ...
+  std::vector<std::string> inputs;  // argument names, in order
+  std::string output;               // the output argument's name
+  std::string comment;              // for the header
+};
+
+FunctionPlan planOf(const std::string& what, const Model& m, const std::string& frame) {
+  const std::string nv = std::to_string(m.nv);
+  if (what == "fk")
+    return {what,
+            {"q"},
+            "T",
+            "World pose of every frame (P_NFRAMES, P_frame_names order): T[12 k .. 12 k + 8] its "
+            "rotation, row-major, T[12 k + 9 .. 12 k + 11] its position (m)."};
+  if (what == "jacobian")
+    return {what,
+            {"q"},
+            "J",
+            "World-aligned Jacobian of frame '" + frame + "' (6 x " + nv +
+                ", row-major; rows vx vy vz wx wy wz of its origin in world axes): modyn's "
+                "frameJacobian."};
+  if (what == "rnea")
+    return {what,
+            {"q", "v", "a"},
+            "tau",
+            "Inverse dynamics tau(q, v, a) (" + nv +
+                "), with gravity, drives and joint springs: modyn's rnea."};
+  if (what == "gravity")
+    return {what, {"q"}, "g", "Generalized gravity g(q) = rnea(q, 0, 0) (" + nv + ")."};
+  if (what == "crba")
+    return {what,
+            {"q"},
+            "M",
+            "Joint-space inertia matrix M(q), full and row-major (" + nv + " x " + nv +
+                "), the drives' reflected inertias included: modyn's crba."};
+  return {what,
+          {"q", "v", "tau"},
+          "qdd",
+          "Forward dynamics qdd = M(q)^-1 (tau - h(q, v)) (" + nv +
+              "), by a Cholesky factorisation unrolled."};
+}
+
+std::vector<Sym> buildFunction(const Model& m, const std::string& what, int frame,
+                               ExpressionGraph& g) {
+  const std::vector<Sym> q = codegen::treeCoordinates(m, inputArray(g, 0, m.nq));
+  const std::vector<STransform> X = codegen::jointPlacements(m, q);
+  const std::vector<Sym> zeros(static_cast<std::size_t>(m.nv_tree));
+  if (what == "fk") {
+    std::vector<Sym> T;
+    for (const STransform& t : codegen::framePoses(m, X)) {
+      T.insert(T.end(), t.R.m.begin(), t.R.m.end());
+      T.insert(T.end(), t.p.x.begin(), t.p.x.end());
+    }
+    return T;
+  }
+  if (what == "jacobian") return codegen::frameJacobian(m, X, frame);
+  if (what == "rnea")
+    return codegen::rneaTau(m, X, q, codegen::treeRates(m, inputArray(g, 1, m.nv)),
+                            codegen::treeRates(m, inputArray(g, 2, m.nv)));
+  if (what == "gravity") return codegen::rneaTau(m, X, q, zeros, zeros);
+  if (what == "crba") return codegen::crbaMatrix(m, X);
+  // aba
+  const std::vector<Sym> h =
+      codegen::rneaTau(m, X, q, codegen::treeRates(m, inputArray(g, 1, m.nv)), zeros);
+  const std::vector<Sym> tau = inputArray(g, 2, m.nv);
+  std::vector<Sym> rhs(static_cast<std::size_t>(m.nv));
+  for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = tau[k] - h[k];
+  return codegen::choleskySolve(codegen::crbaMatrix(m, X), rhs, m.nv);
+}
+
+std::string signatureOf(const std::string& name, const FunctionPlan& plan) {
+  std::string s = "void " + name + "(";
+  for (const std::string& in : plan.inputs) s += "const double* " + in + ", ";
+  return s + "double* " + plan.output + ")";
+}
+
+std::string cString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += (static_cast<unsigned char>(c) < 32) ? '?' : c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string codegenUnsupported(const Model& model) {
+  if (!model.loops.empty())
+    return "model '" + model.name + "' has closed loops (" + std::to_string(model.loops.size()) +
+           "): the generator writes trees and mimic couplings only";
+  if (model.hasBodyForceElements())
+    return "model '" + model.name +
+           "' has linear springs or loads between bodies: the generator writes joint drives and "
+           "joint springs only";
+  return {};
+}
+
+GeneratedCode generateC(const Model& model, const CodegenOptions& options) {
+  if (const std::string why = codegenUnsupported(model); !why.empty())
+    throw ArgumentError("codegen: " + why);
+  std::vector<std::string> wanted;
+  for (const std::string& f : options.functions) {
+    if (f == "all") {
+      for (const std::string& k : codegenFunctionNames())
+        if ((k != "jacobian" || !options.frame.empty()) &&
+            std::find(wanted.begin(), wanted.end(), k) == wanted.end())
+          wanted.push_back(k);
+      continue;
+    }
+    const auto& known = codegenFunctionNames();
+    if (std::find(known.begin(), known.end(), f) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw ArgumentError("codegen: unknown function '" + f + "' (known: " + list + ", all)");
+    }
+    if (std::find(wanted.begin(), wanted.end(), f) == wanted.end()) wanted.push_back(f);
+  }
+  if (wanted.empty()) throw ArgumentError("codegen: no function asked for");
+  int frame = -1;
+  if (std::find(wanted.begin(), wanted.end(), "jacobian") != wanted.end()) {
+    if (options.frame.empty())
+      throw ArgumentError("codegen: the jacobian needs a frame (CodegenOptions::frame, --frame)");
+    frame = model.frameId(options.frame);  // throws, listing the frames
+  }
+  GeneratedCode code;
+  code.prefix = options.prefix.empty() ? prefixFromName(model.name) : options.prefix;
+  if (!isCIdentifier(code.prefix))
+    throw ArgumentError("codegen: prefix '" + code.prefix + "' is not a C identifier");
+  std::string upper = code.prefix;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+
+  std::string& h = code.header;
+  h = "/* " + code.prefix + ".h: generated by modyn from model '" + model.name +
+      "'. Do not edit: run modyn codegen again.\n"
+      " * Arguments in modyn's joint order (modyn info): q has " +
+      upper + "_NQ entries, v, a and tau " + upper + "_NV. */\n";
+  h += "#ifndef " + upper + "_H\n#define " + upper +
+       "_H\n\n#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n";
+  h += "#define " + upper + "_NQ " + std::to_string(model.nq) + "\n";
+  h += "#define " + upper + "_NV " + std::to_string(model.nv) + "\n";
+  h += "#define " + upper + "_NFRAMES " + std::to_string(model.frames.size()) + "\n\n";
+  h += "/* The independent joints, in q order. */\nextern const char* const " + code.prefix +
+       "_joint_names[" +
+       std::to_string(std::max<std::size_t>(1, model.jointNamesInOrder().size())) + "];\n";
+  h += "/* The frames of " + code.prefix + "_fk, in its order. */\nextern const char* const " +
+       code.prefix + "_frame_names[" +
+       std::to_string(std::max<std::size_t>(1, model.frames.size())) + "];\n\n";
+
+  std::string& c = code.source;
+  c = "/* " + code.prefix + ".c: generated by modyn from model '" + model.name +
+      "'. Do not edit. C99, no allocation, no dependency but <math.h>. */\n#include \"" +
+      code.prefix + ".h\"\n\n#include <math.h>\n\n";
+  {
+    std::string names;
+    for (const std::string& n : model.jointNamesInOrder()) names += "  " + cString(n) + ",\n";
+    if (names.empty()) names = "  \"\",\n";
+    c += "const char* const " + code.prefix + "_joint_names[] = {\n" + names + "};\n";
+    names.clear();
+    for (const Frame& f : model.frames) names += "  " + cString(f.name) + ",\n";
+    if (names.empty()) names = "  \"\",\n";
+    c += "const char* const " + code.prefix + "_frame_names[] = {\n" + names + "};\n\n";
+  }
+  for (const std::string& what : wanted) {
+    const FunctionPlan plan = planOf(what, model, options.frame);
+    ExpressionGraph graph;
+    const GraphScope scope(graph);
+    const std::vector<Sym> out = buildFunction(model, what, frame, graph);
+    const codegen::EmittedBody body =
+        codegen::emitCBody(graph, plan.inputs, plan.output, outputsOf(out));
+    GeneratedFunction f;
+    f.name = code.prefix + "_" + what;
+    f.signature = signatureOf(f.name, plan);
+    f.operations = body.operations;
+    f.transcendentals = body.transcendentals;
+    h += "/* " + plan.comment + " */\n" + f.signature + ";\n";
+    c += f.signature + " {\n";
+    for (const std::string& in : plan.inputs) c += "  (void)" + in + ";\n";
+    c += body.text + "}\n\n";
+    code.functions.push_back(f);
+  }
+  h += "\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n";
+  return code;
+}
+
+std::vector<std::string> writeGeneratedC(const GeneratedCode& code, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error("codegen: cannot create directory '" + dir + "': " + ec.message());
+  std::vector<std::string> paths;
+  for (const auto& [ext, text] :
+       {std::pair<std::string, const std::string*>{".h", &code.header}, {".c", &code.source}}) {
+    const std::string path = (fs::path(dir) / (code.prefix + ext)).string();
+    std::ofstream out(path, std::ios::binary);
+    out << *text;
+    if (!out) throw Error("codegen: cannot write '" + path + "'");
+    paths.push_back(path);
+  }
+  return paths;
+}
+
+}  // namespace modyn
