@@ -197,6 +197,89 @@ TEST(Codegen, MimicCouplingsDrivesAndJointSpringsMatchTheLibrary) {
   expectGeneratedMatchesLibrary(m, "coupled", 10, 1e-10);
 }
 
+using CodegenFn3x2 = void (*)(const double*, const double*, const double*, double*, double*);
+using CodegenFn3x3 = void (*)(const double*, const double*, const double*, double*, double*,
+                              double*);
+
+// Generated derivatives of rnea and aba against central differences of the
+// library's rnea and aba (step 1e-6), to 1e-6 relative.
+void expectGeneratedDerivativesMatchDifferences(const Model& model, const std::string& tag,
+                                                int states) {
+  const GeneratedCode code = generateC(model, codegenOptions({"derivatives"}, "d"));
+  ASSERT_EQ(code.functions.size(), 2u);
+  const CompiledCode lib(code, tag);
+  ASSERT_TRUE(lib.ok()) << tag << ": the generated C does not compile:\n" << lib.log();
+  const auto drnea = lib.get<CodegenFn3x2>("rnea_derivatives");
+  const auto daba = lib.get<CodegenFn3x3>("aba_derivatives");
+  ASSERT_TRUE(drnea && daba) << tag;
+  Data data(model);
+  std::mt19937_64 rng(5);
+  const int n = model.nv;
+  const double h = 1e-6;
+  MatrixX A(n, n), B(n, n), C(n, n), fd(n, n);
+  // Row-major n x n from the C function into a column-major matrix.
+  const auto rowMajor = [n](const MatrixX& m) {
+    MatrixX t = m.transpose();
+    return MatrixX(Eigen::Map<const MatrixX>(t.data(), n, n));
+  };
+  for (int s = 0; s < states; ++s) {
+    const VectorX q = randomConfiguration(model, rng);
+    const VectorX v = test::randomVector(rng, n), a = test::randomVector(rng, n);
+    const VectorX tau = 10.0 * test::randomVector(rng, n);
+    drnea(q.data(), v.data(), a.data(), A.data(), B.data());
+    for (int which = 0; which < 2; ++which) {
+      for (int k = 0; k < n; ++k) {
+        VectorX qp = q, qm = q, vp = v, vm = v;
+        (which == 0 ? qp : vp)(k) += h;
+        (which == 0 ? qm : vm)(k) -= h;
+        const VectorX plus = rnea(model, data, qp, vp, a);  // a copy: rnea returns data.tau
+        fd.col(k) = (plus - rnea(model, data, qm, vm, a)) / (2 * h);
+      }
+      const MatrixX got = rowMajor(which == 0 ? A : B);
+      EXPECT_LT((got - fd).cwiseAbs().maxCoeff(), 1e-6 * codegenScale(fd))
+          << tag << (which == 0 ? " dtau/dq" : " dtau/dv");
+    }
+    daba(q.data(), v.data(), tau.data(), A.data(), B.data(), C.data());
+    for (int which = 0; which < 3; ++which) {
+      for (int k = 0; k < n; ++k) {
+        VectorX qp = q, qm = q, vp = v, vm = v, tp = tau, tm = tau;
+        (which == 0 ? qp : which == 1 ? vp : tp)(k) += h;
+        (which == 0 ? qm : which == 1 ? vm : tm)(k) -= h;
+        const VectorX plus = aba(model, data, qp, vp, tp);
+        fd.col(k) = (plus - aba(model, data, qm, vm, tm)) / (2 * h);
+      }
+      const MatrixX got = rowMajor(which == 0 ? A : which == 1 ? B : C);
+      EXPECT_LT((got - fd).cwiseAbs().maxCoeff(), 1e-6 * codegenScale(fd))
+          << tag << " dqdd/d"
+          << (which == 0   ? "q"
+              : which == 1 ? "v"
+                           : "tau");
+    }
+  }
+}
+
+TEST(Codegen, DerivativesMatchCentralDifferences) {
+  for (const char* robot : {"ur5", "panda"}) {
+    const auto r = loadUrdf(test::sharedPath(std::string("robots/") + robot + ".urdf"));
+    expectGeneratedDerivativesMatchDifferences(r->model(), std::string("d") + robot, 3);
+  }
+  std::mt19937_64 rng(8);
+  const auto tree = test::randomTree(rng, {.joints = 6,
+                                           .free_flyer = false,
+                                           .general_axes = true,
+                                           .fixed_offsets = true,
+                                           .spherical = false});
+  expectGeneratedDerivativesMatchDifferences(tree->model(), "dtree", 3);
+}
+
+TEST(Codegen, DerivativesOfQuaternionModelsAreRefused) {
+  UrdfOptions floating;
+  floating.floating_base = true;
+  const auto solo = loadUrdf(test::sharedPath("robots/solo12.urdf"), floating);
+  EXPECT_ERROR(generateC(solo->model(), codegenOptions({"rnea_derivatives"})), ArgumentError,
+               "quaternion");
+}
+
 TEST(Codegen, FoldingLeavesOneSineAndCosineAJointInUr5Kinematics) {
   const auto r = loadUrdf(test::sharedPath("robots/ur5.urdf"));
   const GeneratedCode code = generateC(r->model(), codegenOptions({"fk", "rnea"}, "ur5"));

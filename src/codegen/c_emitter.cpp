@@ -16,7 +16,11 @@ std::string cLiteral(double x) {
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
   std::string s(buf, r.ptr);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return x < 0 ? "(" + s + ")" : s;
+  if (x >= 0) return s;
+  std::string wrapped = "(";  // appended, not "(" + s: GCC 12's false -Wstringop-overflow
+  wrapped += s;
+  wrapped += ')';
+  return wrapped;
 }
 
 namespace {
@@ -24,15 +28,23 @@ namespace {
 std::string operandText(const ExpressionGraph& g, const std::vector<std::string>& inputs, int id) {
   const ExprNode& n = g.node(id);
   if (n.op == Op::Const) return cLiteral(n.value);
-  if (n.op == Op::Input)
-    return inputs.at(static_cast<std::size_t>(n.input)) + "[" + std::to_string(n.index) + "]";
-  return "t" + std::to_string(id);
+  std::string s;
+  if (n.op == Op::Input) {
+    s = inputs.at(static_cast<std::size_t>(n.input));
+    s += '[';
+    s += std::to_string(n.index);
+    s += ']';
+  } else {
+    s = "t";
+    s += std::to_string(id);
+  }
+  return s;
 }
 
 }  // namespace
 
 EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& inputs,
-                      const std::string& output, const std::vector<EmittedOutput>& outputs) {
+                      const std::vector<EmittedOutput>& outputs) {
   // What the outputs need: children have smaller ids than their parents.
   std::vector<char> needed(g.size(), 0);
   for (const EmittedOutput& o : outputs) needed[static_cast<std::size_t>(o.value.id())] = 1;
@@ -49,7 +61,15 @@ EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& 
     if (needed[id] == 0 || n.op == Op::Const || n.op == Op::Input) continue;
     const std::string a = operandText(g, inputs, n.a);
     const std::string b = n.b >= 0 ? operandText(g, inputs, n.b) : std::string();
+    // Built by appending (GCC 12 warns falsely on "literal" + std::string).
     std::string e;
+    const auto call = [&](const char* f) {
+      e = f;
+      e += '(';
+      e += a;
+      e += ')';
+      ++body.transcendentals;
+    };
     switch (n.op) {
       case Op::Add:
         e = a + " + " + b;
@@ -64,22 +84,24 @@ EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& 
         e = a + " / " + b;
         break;
       case Op::Neg:
-        e = "-" + a;
+        e = "-";
+        e += a;
         break;
       case Op::Sin:
-        e = "sin(" + a + ")";
-        ++body.transcendentals;
+        call("sin");
         break;
       case Op::Cos:
-        e = "cos(" + a + ")";
-        ++body.transcendentals;
+        call("cos");
         break;
       case Op::Sqrt:
-        e = "sqrt(" + a + ")";
-        ++body.transcendentals;
+        call("sqrt");
         break;
       case Op::Sign:
-        e = "(double)((" + a + " > 0.0) - (" + a + " < 0.0))";
+        e = "(double)((";
+        e += a;
+        e += " > 0.0) - (";
+        e += a;
+        e += " < 0.0))";
         break;
       case Op::Const:
       case Op::Input:
@@ -94,7 +116,7 @@ EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& 
   }
   for (const EmittedOutput& o : outputs) {
     s += "  ";
-    s += output;
+    s += o.array;
     s += "[";
     s += std::to_string(o.index);
     s += "] = ";

@@ -10,7 +10,8 @@
 namespace modyn::codegen {
 
 struct EmittedOutput {
-  int index = 0;  // entry of the output array
+  std::string array;  // the output argument
+  int index = 0;      // its entry
   Sym value;
 };
 
@@ -20,10 +21,9 @@ struct EmittedBody {
   std::size_t transcendentals = 0;
 };
 
-// `inputs[k]` names the array of Input nodes with input k; the outputs go to
-// `output`[index].
+// `inputs[k]` names the array of Input nodes with input k.
 EmittedBody emitCBody(const ExpressionGraph& graph, const std::vector<std::string>& inputs,
-                      const std::string& output, const std::vector<EmittedOutput>& outputs);
+                      const std::vector<EmittedOutput>& outputs);
 
 // A double literal that C reads back as exactly `x` (shortest round trip).
 std::string cLiteral(double x);

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "codegen/c_emitter.hpp"
+#include "codegen/differentiate.hpp"
 #include "codegen/symbolic_dynamics.hpp"
 #include "modyn/errors.hpp"
 
@@ -23,8 +24,8 @@ using codegen::STransform;
 using codegen::Sym;
 
 const std::vector<std::string>& codegenFunctionNames() {
-  static const std::vector<std::string> names = {"fk",      "jacobian", "rnea",
-                                                 "gravity", "crba",     "aba"};
+  static const std::vector<std::string> names = {
+      "fk", "jacobian", "rnea", "gravity", "crba", "aba", "rnea_derivatives", "aba_derivatives"};
   return names;
 }
 
@@ -52,18 +53,17 @@ std::vector<Sym> inputArray(ExpressionGraph& g, int input, int n) {
   return x;
 }
 
-std::vector<EmittedOutput> outputsOf(const std::vector<Sym>& values) {
-  std::vector<EmittedOutput> out;
-  out.reserve(values.size());
-  for (std::size_t k = 0; k < values.size(); ++k) out.push_back({static_cast<int>(k), values[k]});
-  return out;
+void appendOutputs(std::vector<EmittedOutput>& out, const std::string& array,
+                   const std::vector<Sym>& values) {
+  for (std::size_t k = 0; k < values.size(); ++k)
+    out.push_back({array, static_cast<int>(k), values[k]});
 }
 
 struct FunctionPlan {
-  std::string what;                 // "rnea", ...
-  std::vector<std::string> inputs;  // argument names, in order
-  std::string output;               // the output argument's name
-  std::string comment;              // for the header
+  std::string what;                  // "rnea", ...
+  std::vector<std::string> inputs;   // argument names, in order
+  std::vector<std::string> outputs;  // output argument names, in order
+  std::string comment;               // for the header
 };
 
 FunctionPlan planOf(const std::string& what, const Model& m, const std::string& frame) {
@@ -71,69 +71,137 @@ FunctionPlan planOf(const std::string& what, const Model& m, const std::string& 
   if (what == "fk")
     return {what,
             {"q"},
-            "T",
+            {"T"},
             "World pose of every frame (P_NFRAMES, P_frame_names order): T[12 k .. 12 k + 8] its "
             "rotation, row-major, T[12 k + 9 .. 12 k + 11] its position (m)."};
   if (what == "jacobian")
     return {what,
             {"q"},
-            "J",
+            {"J"},
             "World-aligned Jacobian of frame '" + frame + "' (6 x " + nv +
                 ", row-major; rows vx vy vz wx wy wz of its origin in world axes): modyn's "
                 "frameJacobian."};
   if (what == "rnea")
     return {what,
             {"q", "v", "a"},
-            "tau",
+            {"tau"},
             "Inverse dynamics tau(q, v, a) (" + nv +
                 "), with gravity, drives and joint springs: modyn's rnea."};
   if (what == "gravity")
-    return {what, {"q"}, "g", "Generalized gravity g(q) = rnea(q, 0, 0) (" + nv + ")."};
+    return {what, {"q"}, {"g"}, "Generalized gravity g(q) = rnea(q, 0, 0) (" + nv + ")."};
   if (what == "crba")
     return {what,
             {"q"},
-            "M",
+            {"M"},
             "Joint-space inertia matrix M(q), full and row-major (" + nv + " x " + nv +
                 "), the drives' reflected inertias included: modyn's crba."};
+  if (what == "aba")
+    return {what,
+            {"q", "v", "tau"},
+            {"qdd"},
+            "Forward dynamics qdd = M(q)^-1 (tau - h(q, v)) (" + nv +
+                "), by a Cholesky factorisation unrolled."};
+  if (what == "rnea_derivatives")
+    return {what,
+            {"q", "v", "a"},
+            {"dtau_dq", "dtau_dv"},
+            "Partial derivatives of rnea: dtau_dq[i * " + nv +
+                " + k] = d tau_i / d q_k, dtau_dv "
+                "the same for v (" +
+                nv + " x " + nv + ", row-major; d tau / d a is M)."};
   return {what,
           {"q", "v", "tau"},
-          "qdd",
-          "Forward dynamics qdd = M(q)^-1 (tau - h(q, v)) (" + nv +
-              "), by a Cholesky factorisation unrolled."};
+          {"dqdd_dq", "dqdd_dv", "dqdd_dtau"},
+          "Partial derivatives of aba (" + nv + " x " + nv +
+              ", row-major): dqdd_dq = -M^-1 d tau / d q and dqdd_dv = -M^-1 d tau / d v at "
+              "(q, v, qdd), dqdd_dtau = M^-1."};
 }
 
-std::vector<Sym> buildFunction(const Model& m, const std::string& what, int frame,
-                               ExpressionGraph& g) {
-  const std::vector<Sym> q = codegen::treeCoordinates(m, inputArray(g, 0, m.nq));
+// The derivatives of `f` with respect to each of the inputs `x`, as a
+// row-major matrix (rows: f's entries).
+std::vector<Sym> jacobianOf(ExpressionGraph& g, const std::vector<Sym>& f,
+                            const std::vector<Sym>& x, const std::vector<Sym>& held = {}) {
+  const std::size_t rows = f.size(), cols = x.size();
+  std::vector<Sym> J(rows * cols);
+  for (std::size_t k = 0; k < cols; ++k) {
+    const std::vector<Sym> d = codegen::derivative(g, f, x[k], held);
+    for (std::size_t i = 0; i < rows; ++i) J[i * cols + k] = d[i];
+  }
+  return J;
+}
+
+// -M^-1 D, column by column (the Cholesky factor is shared by hash-consing).
+std::vector<Sym> solveColumns(const std::vector<Sym>& M, const std::vector<Sym>& D, int n,
+                              double sign) {
+  const auto un = static_cast<std::size_t>(n);
+  std::vector<Sym> out(un * un);
+  for (std::size_t c = 0; c < un; ++c) {
+    std::vector<Sym> col(un);
+    for (std::size_t r = 0; r < un; ++r) col[r] = Sym(sign) * D[r * un + c];
+    const std::vector<Sym> x = codegen::choleskySolve(M, col, n);
+    for (std::size_t r = 0; r < un; ++r) out[r * un + c] = x[r];
+  }
+  return out;
+}
+
+std::vector<EmittedOutput> buildFunction(const Model& m, const std::string& what, int frame,
+                                         ExpressionGraph& g) {
+  const std::vector<Sym> qin = inputArray(g, 0, m.nq);
+  const std::vector<Sym> q = codegen::treeCoordinates(m, qin);
   const std::vector<STransform> X = codegen::jointPlacements(m, q);
   const std::vector<Sym> zeros(static_cast<std::size_t>(m.nv_tree));
+  std::vector<EmittedOutput> out;
   if (what == "fk") {
     std::vector<Sym> T;
     for (const STransform& t : codegen::framePoses(m, X)) {
       T.insert(T.end(), t.R.m.begin(), t.R.m.end());
       T.insert(T.end(), t.p.x.begin(), t.p.x.end());
     }
-    return T;
+    appendOutputs(out, "T", T);
+  } else if (what == "jacobian") {
+    appendOutputs(out, "J", codegen::frameJacobian(m, X, frame));
+  } else if (what == "gravity") {
+    appendOutputs(out, "g", codegen::rneaTau(m, X, q, zeros, zeros));
+  } else if (what == "crba") {
+    appendOutputs(out, "M", codegen::crbaMatrix(m, X));
+  } else {
+    // The functions of (q, v, third): rnea's a, aba's tau.
+    const std::vector<Sym> vin = inputArray(g, 1, m.nv), third = inputArray(g, 2, m.nv);
+    const std::vector<Sym> v = codegen::treeRates(m, vin);
+    if (what == "rnea") {
+      appendOutputs(out, "tau", codegen::rneaTau(m, X, q, v, codegen::treeRates(m, third)));
+    } else if (what == "rnea_derivatives") {
+      const std::vector<Sym> tau = codegen::rneaTau(m, X, q, v, codegen::treeRates(m, third));
+      appendOutputs(out, "dtau_dq", jacobianOf(g, tau, qin));
+      appendOutputs(out, "dtau_dv", jacobianOf(g, tau, vin));
+    } else {
+      const std::vector<Sym> h = codegen::rneaTau(m, X, q, v, zeros);
+      std::vector<Sym> rhs(static_cast<std::size_t>(m.nv));
+      for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = third[k] - h[k];
+      const std::vector<Sym> M = codegen::crbaMatrix(m, X);
+      const std::vector<Sym> qdd = codegen::choleskySolve(M, rhs, m.nv);
+      if (what == "aba") {
+        appendOutputs(out, "qdd", qdd);
+      } else {
+        // d qdd = -M^-1 d tau at fixed qdd (held: the qdd nodes do not move).
+        const std::vector<Sym> tau = codegen::rneaTau(m, X, q, v, codegen::treeRates(m, qdd));
+        appendOutputs(out, "dqdd_dq", solveColumns(M, jacobianOf(g, tau, qin, qdd), m.nv, -1.0));
+        appendOutputs(out, "dqdd_dv", solveColumns(M, jacobianOf(g, tau, vin, qdd), m.nv, -1.0));
+        std::vector<Sym> I(static_cast<std::size_t>(m.nv * m.nv));
+        for (int k = 0; k < m.nv; ++k) I[codegen::flatIndex(k, m.nv, k)] = Sym(1.0);
+        appendOutputs(out, "dqdd_dtau", solveColumns(M, I, m.nv, 1.0));
+      }
+    }
   }
-  if (what == "jacobian") return codegen::frameJacobian(m, X, frame);
-  if (what == "rnea")
-    return codegen::rneaTau(m, X, q, codegen::treeRates(m, inputArray(g, 1, m.nv)),
-                            codegen::treeRates(m, inputArray(g, 2, m.nv)));
-  if (what == "gravity") return codegen::rneaTau(m, X, q, zeros, zeros);
-  if (what == "crba") return codegen::crbaMatrix(m, X);
-  // aba
-  const std::vector<Sym> h =
-      codegen::rneaTau(m, X, q, codegen::treeRates(m, inputArray(g, 1, m.nv)), zeros);
-  const std::vector<Sym> tau = inputArray(g, 2, m.nv);
-  std::vector<Sym> rhs(static_cast<std::size_t>(m.nv));
-  for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = tau[k] - h[k];
-  return codegen::choleskySolve(codegen::crbaMatrix(m, X), rhs, m.nv);
+  return out;
 }
 
 std::string signatureOf(const std::string& name, const FunctionPlan& plan) {
   std::string s = "void " + name + "(";
   for (const std::string& in : plan.inputs) s += "const double* " + in + ", ";
-  return s + "double* " + plan.output + ")";
+  for (std::size_t k = 0; k < plan.outputs.size(); ++k)
+    s += (k > 0 ? ", double* " : "double* ") + plan.outputs[k];
+  return s + ")";
 }
 
 std::string cString(const std::string& s) {
@@ -163,22 +231,30 @@ GeneratedCode generateC(const Model& model, const CodegenOptions& options) {
     throw ArgumentError("codegen: " + why);
   std::vector<std::string> wanted;
   for (const std::string& f : options.functions) {
-    if (f == "all") {
-      for (const std::string& k : codegenFunctionNames())
-        if ((k != "jacobian" || !options.frame.empty()) &&
+    if (f == "all" || f == "derivatives") {
+      for (const std::string& k : codegenFunctionNames()) {
+        const bool derivative = k.find("_derivatives") != std::string::npos;
+        if ((f == "derivatives") == derivative && (k != "jacobian" || !options.frame.empty()) &&
             std::find(wanted.begin(), wanted.end(), k) == wanted.end())
           wanted.push_back(k);
+      }
       continue;
     }
     const auto& known = codegenFunctionNames();
     if (std::find(known.begin(), known.end(), f) == known.end()) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw ArgumentError("codegen: unknown function '" + f + "' (known: " + list + ", all)");
+      throw ArgumentError("codegen: unknown function '" + f + "' (known: " + list +
+                          ", all, derivatives)");
     }
     if (std::find(wanted.begin(), wanted.end(), f) == wanted.end()) wanted.push_back(f);
   }
   if (wanted.empty()) throw ArgumentError("codegen: no function asked for");
+  for (const std::string& w : wanted)
+    if (w.find("_derivatives") != std::string::npos && model.nq != model.nv)
+      throw ArgumentError("codegen: " + w + " of model '" + model.name +
+                          "': derivatives with respect to quaternion coordinates (free-flyer "
+                          "and spherical joints) are not generated yet");
   int frame = -1;
   if (std::find(wanted.begin(), wanted.end(), "jacobian") != wanted.end()) {
     if (options.frame.empty())
@@ -227,9 +303,8 @@ GeneratedCode generateC(const Model& model, const CodegenOptions& options) {
     const FunctionPlan plan = planOf(what, model, options.frame);
     ExpressionGraph graph;
     const GraphScope scope(graph);
-    const std::vector<Sym> out = buildFunction(model, what, frame, graph);
-    const codegen::EmittedBody body =
-        codegen::emitCBody(graph, plan.inputs, plan.output, outputsOf(out));
+    const std::vector<EmittedOutput> out = buildFunction(model, what, frame, graph);
+    const codegen::EmittedBody body = codegen::emitCBody(graph, plan.inputs, out);
     GeneratedFunction f;
     f.name = code.prefix + "_" + what;
     f.signature = signatureOf(f.name, plan);

@@ -346,8 +346,9 @@ int main(int argc, char** argv) {
       ->required();
   codegen_cmd
       ->add_option("--functions", codegen.functions,
-                   "Comma-separated: fk, jacobian, rnea, gravity, crba, aba, or all "
-                   "(jacobian when --frame is given)")
+                   "Comma-separated: fk, jacobian, rnea, gravity, crba, aba, rnea_derivatives, "
+                   "aba_derivatives; all (the first six, jacobian when --frame is given) or "
+                   "derivatives (the last two)")
       ->capture_default_str();
   codegen_cmd->add_option("--frame,-f", codegen.frame, "The frame of the jacobian function");
   codegen_cmd->add_option(

@@ -20,8 +20,10 @@ namespace modyn {
 
 struct CodegenOptions {
   std::string prefix;  // C identifier prefix; empty: from the model's name
-  // Any of "fk", "jacobian", "rnea", "gravity", "crba", "aba"; "all": every
-  // one ("jacobian" only when `frame` is set).
+  // Any of "fk", "jacobian", "rnea", "gravity", "crba", "aba",
+  // "rnea_derivatives", "aba_derivatives"; "all": the first six ("jacobian"
+  // only when `frame` is set); "derivatives": the last two (models without
+  // quaternion coordinates).
   std::vector<std::string> functions = {"all"};
   std::string frame;  // the frame of the jacobian
 };
