@@ -44,6 +44,16 @@ if(TARGET modyn_cli)
       VERBATIM)
     list(APPEND BENCH_GENERATED_SOURCES ${BENCH_GENERATED_DIR}/bench_${robot}.c)
   endforeach()
+  # The palletizer's loops, unrolled (rnea and the flange pose and Jacobian).
+  set(pal ${PROJECT_SOURCE_DIR}/models/palletizer.yaml)
+  add_custom_command(
+    OUTPUT ${BENCH_GENERATED_DIR}/bench_palletizer.c ${BENCH_GENERATED_DIR}/bench_palletizer.h
+    COMMAND modyn_cli codegen ${pal} --out ${BENCH_GENERATED_DIR} --prefix bench_palletizer
+      --functions rnea,jacobian,crba --frame flange
+    DEPENDS modyn_cli ${pal}
+    COMMENT "modyn codegen palletizer (for the benchmarks)"
+    VERBATIM)
+  list(APPEND BENCH_GENERATED_SOURCES ${BENCH_GENERATED_DIR}/bench_palletizer.c)
   list(APPEND BENCH_MODYN_SOURCES modyn_codegen.cpp)
   # C, compiled as a user would (-O3 of the Release build, no other flag).
   add_library(modyn_bench_generated STATIC ${BENCH_GENERATED_SOURCES})

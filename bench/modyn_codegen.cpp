@@ -8,8 +8,10 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <random>
 
 #include "bench_dynamics.hpp"
+#include "generated/bench_palletizer.h"
 #include "generated/bench_panda.h"
 #include "generated/bench_solo12.h"
 #include "generated/bench_ur5.h"
@@ -106,7 +108,60 @@ void benchGenerated(benchmark::State& state, const char* robot) {
   }
 }
 
+// The palletizer (models/palletizer.yaml): generated rnea and flange Jacobian
+// next to Loops_Rnea_Palletizer and Loops_FlangeJacobian_Palletizer
+// (modyn_loops.cpp), on states drawn the same way (q, v, a in [-0.5, 0.5]).
+struct PalletizerCodegenCase {
+  std::unique_ptr<Manipulator> robot;
+  std::vector<VectorX> q, v, a;
+  std::string error;
+};
+
+PalletizerCodegenCase& palletizerCodegen() {
+  static PalletizerCodegenCase c = [] {
+    PalletizerCodegenCase p;
+    p.robot = loadModel(std::string(MODYN_SOURCE_DIR) + "/models/palletizer.yaml");
+    const Model& m = p.robot->model();
+    Data d(m);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> mid(-0.5, 0.5);
+    std::vector<double> out(static_cast<std::size_t>(6 * m.nv));
+    for (int k = 0; k < kConfigurations; ++k) {
+      VectorX q(m.nq), v(m.nv), a(m.nv);
+      for (int j = 0; j < m.nq; ++j) q(j) = mid(rng), v(j) = mid(rng), a(j) = mid(rng);
+      p.q.push_back(q);
+      p.v.push_back(v);
+      p.a.push_back(a);
+      bench_palletizer_rnea(q.data(), v.data(), a.data(), out.data());
+      const double dt = codegenRelDiff(out.data(), rnea(m, d, q, v, a));
+      if (dt > 1e-12) p.error = "palletizer: generated rnea differs by " + std::to_string(dt);
+    }
+    return p;
+  }();
+  return c;
+}
+
+void benchPalletizerGenerated(benchmark::State& state, int what) {
+  PalletizerCodegenCase& c = palletizerCodegen();
+  if (!c.error.empty()) {
+    state.SkipWithError(c.error.c_str());
+    return;
+  }
+  double out[6 * 4];
+  int k = 0;
+  for (auto _ : state) {
+    if (what == 0) bench_palletizer_rnea(c.q[k].data(), c.v[k].data(), c.a[k].data(), out);
+    if (what == 1) bench_palletizer_jacobian(c.q[k].data(), out);
+    benchmark::DoNotOptimize(out);
+    benchmark::ClobberMemory();
+    k = (k + 1) % kConfigurations;
+  }
+}
+
 const bool codegen_registered = [] {
+  benchmark::RegisterBenchmark("Loops_Rnea_Palletizer_codegen", benchPalletizerGenerated, 0);
+  benchmark::RegisterBenchmark("Loops_FlangeJacobian_Palletizer_codegen", benchPalletizerGenerated,
+                               1);
   for (const char* r : kDynamicsRobotNames) {
     const std::string n = r;
     benchmark::RegisterBenchmark(("RNEA/" + n + "/modyn_codegen_rnea").c_str(), benchGenerated<0>,

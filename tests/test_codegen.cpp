@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 
@@ -80,8 +81,11 @@ double codegenScale(const MatrixX& x) {
 }
 
 // Every generated function against the library at `states` random states.
+using CodegenSampler = std::function<VectorX(std::mt19937_64&)>;
+
 void expectGeneratedMatchesLibrary(const Model& model, const std::string& tag, int states,
-                                   double aba_tolerance = 1e-12) {
+                                   double aba_tolerance = 1e-12, CodegenSampler sample = {}) {
+  if (!sample) sample = [&model](std::mt19937_64& rng) { return randomConfiguration(model, rng); };
   // The Jacobian of the last frame (a tool, for the robots).
   const int tool = static_cast<int>(model.frames.size()) - 1;
   const GeneratedCode code =
@@ -101,7 +105,7 @@ void expectGeneratedMatchesLibrary(const Model& model, const std::string& tag, i
   VectorX out(std::max<int>(6 * n, 12 * static_cast<int>(model.frames.size())));
   MatrixX M(n, n);
   for (int s = 0; s < states; ++s) {
-    const VectorX q = randomConfiguration(model, rng);
+    const VectorX q = sample(rng);
     const VectorX v = test::randomVector(rng, n), a = test::randomVector(rng, n);
     const VectorX tau = test::randomVector(rng, n) * 10.0;
     // Poses of every frame.
@@ -204,7 +208,8 @@ using CodegenFn3x3 = void (*)(const double*, const double*, const double*, doubl
 // Generated derivatives of rnea and aba against central differences of the
 // library's rnea and aba (step 1e-6), to 1e-6 relative.
 void expectGeneratedDerivativesMatchDifferences(const Model& model, const std::string& tag,
-                                                int states) {
+                                                int states, CodegenSampler sample = {}) {
+  if (!sample) sample = [&model](std::mt19937_64& rng) { return randomConfiguration(model, rng); };
   const GeneratedCode code = generateC(model, codegenOptions({"derivatives"}, "d"));
   ASSERT_EQ(code.functions.size(), 2u);
   const CompiledCode lib(code, tag);
@@ -223,7 +228,7 @@ void expectGeneratedDerivativesMatchDifferences(const Model& model, const std::s
     return MatrixX(Eigen::Map<const MatrixX>(t.data(), n, n));
   };
   for (int s = 0; s < states; ++s) {
-    const VectorX q = randomConfiguration(model, rng);
+    const VectorX q = sample(rng);
     const VectorX v = test::randomVector(rng, n), a = test::randomVector(rng, n);
     const VectorX tau = 10.0 * test::randomVector(rng, n);
     drnea(q.data(), v.data(), a.data(), A.data(), B.data());
@@ -272,6 +277,27 @@ TEST(Codegen, DerivativesMatchCentralDifferences) {
   expectGeneratedDerivativesMatchDifferences(tree->model(), "dtree", 3);
 }
 
+// The palletizer's four loops, closed in closed form by connecting rods with
+// mass: the generated functions against the library at assembled
+// configurations, and the derivatives (through the closure) against
+// differences.
+TEST(Codegen, PalletizerClosedLoopsMatchTheLibrary) {
+  const auto pal = loadModel(test::sourcePath("models/palletizer.yaml"));
+  const Model& m = pal->model();
+  ASSERT_FALSE(m.loops.empty());
+  ASSERT_TRUE(m.hasMassiveRods());
+  Data d(m);
+  const int flange = m.frameId("flange");
+  const CodegenSampler sample = [&](std::mt19937_64& rng) {
+    VectorX q;
+    Transform target;
+    test::randomPalletizerFlangeTarget(m, d, flange, rng, q, target);
+    return q;
+  };
+  expectGeneratedMatchesLibrary(m, "palletizer", 10, 1e-10, sample);
+  expectGeneratedDerivativesMatchDifferences(m, "dpalletizer", 3, sample);
+}
+
 TEST(Codegen, DerivativesOfQuaternionModelsAreRefused) {
   UrdfOptions floating;
   floating.floating_base = true;
@@ -302,8 +328,8 @@ TEST(Codegen, FoldingLeavesOneSineAndCosineAJointInUr5Kinematics) {
 }
 
 TEST(Codegen, RefusesLoopsUnknownFunctionsAndBadPrefixes) {
-  const auto pal = loadModel(test::sourcePath("models/palletizer.yaml"));
-  EXPECT_ERROR(generateC(pal->model()), ArgumentError, "closed loops");
+  EXPECT_ERROR(generateC(loadModel(test::sourcePath("models/delta.yaml"))->model()), ArgumentError,
+               "closed numerically");
   const auto r = loadUrdf(test::sharedPath("robots/ur5.urdf"));
   EXPECT_ERROR(generateC(r->model(), codegenOptions({"jacobian2"}, "")), ArgumentError,
                "unknown function 'jacobian2'");

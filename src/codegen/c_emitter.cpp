@@ -96,6 +96,17 @@ EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& 
       case Op::Sqrt:
         call("sqrt");
         break;
+      case Op::Acos:
+        call("acos");
+        break;
+      case Op::Atan2:
+        e = "atan2(";
+        e += a;
+        e += ", ";
+        e += b;
+        e += ')';
+        ++body.transcendentals;
+        break;
       case Op::Sign:
         e = "(double)((";
         e += a;

@@ -146,51 +146,79 @@ std::vector<Sym> solveColumns(const std::vector<Sym>& M, const std::vector<Sym>&
 
 std::vector<EmittedOutput> buildFunction(const Model& m, const std::string& what, int frame,
                                          ExpressionGraph& g) {
+  namespace cg = codegen;
+  const int n = m.nv;
+  const bool loops = !m.loops.empty();
   const std::vector<Sym> qin = inputArray(g, 0, m.nq);
-  const std::vector<Sym> q = codegen::treeCoordinates(m, qin);
-  const std::vector<STransform> X = codegen::jointPlacements(m, q);
+  // The tree coordinates, and G = d q_tree / d q folding the tree's results.
+  const std::vector<Sym> q =
+      loops ? cg::closedTreeCoordinates(m, qin) : cg::treeCoordinates(m, qin);
+  const std::vector<Sym> G = loops ? jacobianOf(g, q, qin) : cg::couplingMap(m);
+  const std::vector<STransform> X = cg::jointPlacements(m, q);
   const std::vector<Sym> zeros(static_cast<std::size_t>(m.nv_tree));
   std::vector<EmittedOutput> out;
   if (what == "fk") {
     std::vector<Sym> T;
-    for (const STransform& t : codegen::framePoses(m, X)) {
+    for (const STransform& t : cg::framePoses(m, X)) {
       T.insert(T.end(), t.R.m.begin(), t.R.m.end());
       T.insert(T.end(), t.p.x.begin(), t.p.x.end());
     }
     appendOutputs(out, "T", T);
-  } else if (what == "jacobian") {
-    appendOutputs(out, "J", codegen::frameJacobian(m, X, frame));
-  } else if (what == "gravity") {
-    appendOutputs(out, "g", codegen::rneaTau(m, X, q, zeros, zeros));
-  } else if (what == "crba") {
-    appendOutputs(out, "M", codegen::crbaMatrix(m, X));
+    return out;
+  }
+  if (what == "jacobian") {
+    appendOutputs(out, "J", cg::foldColumns(G, cg::frameJacobian(m, X, frame), 6, n));
+    return out;
+  }
+  if (what == "gravity") {
+    appendOutputs(out, "g", cg::foldVector(G, cg::rneaTau(m, X, q, zeros, zeros), n));
+    return out;
+  }
+  const std::vector<Sym> M = cg::foldMatrix(G, cg::crbaMatrix(m, X), n);
+  if (what == "crba") {
+    appendOutputs(out, "M", M);
+    return out;
+  }
+  // The functions of (q, v, third): rnea's a, aba's tau.
+  const std::vector<Sym> vin = inputArray(g, 1, n), third = inputArray(g, 2, n);
+  // Tree rates: G v; tree accelerations: G a + (d/dt G) v, the time
+  // derivatives of q_tree along (v, a).
+  std::vector<cg::Seed> along_v;
+  for (int k = 0; k < n; ++k)
+    along_v.push_back({qin[static_cast<std::size_t>(k)], vin[static_cast<std::size_t>(k)]});
+  const std::vector<Sym> v =
+      loops ? cg::directionalDerivative(g, q, along_v) : cg::treeRates(m, vin);
+  const auto treeAcc = [&](const std::vector<Sym>& a) {
+    if (!loops) return cg::treeRates(m, a);
+    std::vector<cg::Seed> seeds = along_v;
+    for (int k = 0; k < n; ++k)
+      seeds.push_back({vin[static_cast<std::size_t>(k)], a[static_cast<std::size_t>(k)]});
+    return cg::directionalDerivative(g, v, seeds);
+  };
+  const auto tau = [&](const std::vector<Sym>& a) {
+    return cg::foldVector(G, cg::rneaTau(m, X, q, v, treeAcc(a)), n);
+  };
+  if (what == "rnea") {
+    appendOutputs(out, "tau", tau(third));
+  } else if (what == "rnea_derivatives") {
+    const std::vector<Sym> t = tau(third);
+    appendOutputs(out, "dtau_dq", jacobianOf(g, t, qin));
+    appendOutputs(out, "dtau_dv", jacobianOf(g, t, vin));
   } else {
-    // The functions of (q, v, third): rnea's a, aba's tau.
-    const std::vector<Sym> vin = inputArray(g, 1, m.nv), third = inputArray(g, 2, m.nv);
-    const std::vector<Sym> v = codegen::treeRates(m, vin);
-    if (what == "rnea") {
-      appendOutputs(out, "tau", codegen::rneaTau(m, X, q, v, codegen::treeRates(m, third)));
-    } else if (what == "rnea_derivatives") {
-      const std::vector<Sym> tau = codegen::rneaTau(m, X, q, v, codegen::treeRates(m, third));
-      appendOutputs(out, "dtau_dq", jacobianOf(g, tau, qin));
-      appendOutputs(out, "dtau_dv", jacobianOf(g, tau, vin));
+    const std::vector<Sym> h = tau(std::vector<Sym>(static_cast<std::size_t>(n)));
+    std::vector<Sym> rhs(static_cast<std::size_t>(n));
+    for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = third[k] - h[k];
+    const std::vector<Sym> qdd = cg::choleskySolve(M, rhs, n);
+    if (what == "aba") {
+      appendOutputs(out, "qdd", qdd);
     } else {
-      const std::vector<Sym> h = codegen::rneaTau(m, X, q, v, zeros);
-      std::vector<Sym> rhs(static_cast<std::size_t>(m.nv));
-      for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = third[k] - h[k];
-      const std::vector<Sym> M = codegen::crbaMatrix(m, X);
-      const std::vector<Sym> qdd = codegen::choleskySolve(M, rhs, m.nv);
-      if (what == "aba") {
-        appendOutputs(out, "qdd", qdd);
-      } else {
-        // d qdd = -M^-1 d tau at fixed qdd (held: the qdd nodes do not move).
-        const std::vector<Sym> tau = codegen::rneaTau(m, X, q, v, codegen::treeRates(m, qdd));
-        appendOutputs(out, "dqdd_dq", solveColumns(M, jacobianOf(g, tau, qin, qdd), m.nv, -1.0));
-        appendOutputs(out, "dqdd_dv", solveColumns(M, jacobianOf(g, tau, vin, qdd), m.nv, -1.0));
-        std::vector<Sym> I(static_cast<std::size_t>(m.nv * m.nv));
-        for (int k = 0; k < m.nv; ++k) I[codegen::flatIndex(k, m.nv, k)] = Sym(1.0);
-        appendOutputs(out, "dqdd_dtau", solveColumns(M, I, m.nv, 1.0));
-      }
+      // d qdd = -M^-1 d tau at fixed qdd (held: the qdd nodes do not move).
+      const std::vector<Sym> t = tau(qdd);
+      appendOutputs(out, "dqdd_dq", solveColumns(M, jacobianOf(g, t, qin, qdd), n, -1.0));
+      appendOutputs(out, "dqdd_dv", solveColumns(M, jacobianOf(g, t, vin, qdd), n, -1.0));
+      std::vector<Sym> I(static_cast<std::size_t>(n * n));
+      for (int k = 0; k < n; ++k) I[cg::flatIndex(k, n, k)] = Sym(1.0);
+      appendOutputs(out, "dqdd_dtau", solveColumns(M, I, n, 1.0));
     }
   }
   return out;
@@ -216,9 +244,15 @@ std::string cString(const std::string& s) {
 }  // namespace
 
 std::string codegenUnsupported(const Model& model) {
-  if (!model.loops.empty())
-    return "model '" + model.name + "' has closed loops (" + std::to_string(model.loops.size()) +
-           "): the generator writes trees and mimic couplings only";
+  for (const ClosureGroup& g : model.closure_groups)
+    if (!g.analytic)
+      return "model '" + model.name + "' has a loop closed numerically (by '" +
+             model.loops[static_cast<std::size_t>(g.first_loop)].rod +
+             "'): the generator writes loops closed in closed form only (a connecting rod "
+             "and one revolute or prismatic joint)";
+  if (!model.loops.empty() && model.nq != model.nv)
+    return "model '" + model.name +
+           "' has closed loops and quaternion coordinates: not generated yet";
   if (model.hasBodyForceElements())
     return "model '" + model.name +
            "' has linear springs or loads between bodies: the generator writes joint drives and "

@@ -2,11 +2,20 @@
 #include "codegen/differentiate.hpp"
 
 #include <algorithm>
+#include <unordered_map>
 
 namespace modyn::codegen {
 
 std::vector<Sym> derivative(ExpressionGraph& g, const std::vector<Sym>& outputs, const Sym& x,
                             const std::vector<Sym>& held) {
+  return directionalDerivative(g, outputs, {{x, Sym(1.0)}}, held);
+}
+
+std::vector<Sym> directionalDerivative(ExpressionGraph& g, const std::vector<Sym>& outputs,
+                                       const std::vector<Seed>& seeds,
+                                       const std::vector<Sym>& held) {
+  std::unordered_map<int, Sym> seed;
+  for (const Seed& s : seeds) seed[s.input.id()] = s.value;
   int last = 0;
   for (const Sym& o : outputs) last = std::max(last, o.id());
   const auto n = static_cast<std::size_t>(last) + 1;
@@ -35,7 +44,7 @@ std::vector<Sym> derivative(ExpressionGraph& g, const std::vector<Sym>& outputs,
       case Op::Sign:  // piecewise constant
         break;
       case Op::Input:
-        if (static_cast<int>(id) == x.id()) d[id] = Sym(1.0);
+        if (const auto it = seed.find(static_cast<int>(id)); it != seed.end()) d[id] = it->second;
         break;
       case Op::Add:
         d[id] = da + db;
@@ -60,6 +69,12 @@ std::vector<Sym> derivative(ExpressionGraph& g, const std::vector<Sym>& outputs,
         break;
       case Op::Sqrt:  // (sqrt a)' = a' / (2 y)
         d[id] = da / (Sym(2.0) * y);
+        break;
+      case Op::Acos:  // -a' / sqrt(1 - a^2)
+        d[id] = -(da / sqrt(Sym(1.0) - a * a));
+        break;
+      case Op::Atan2:  // atan2(a, b)' = (b a' - a b') / (a^2 + b^2)
+        d[id] = (b * da - a * db) / (a * a + b * b);
         break;
     }
   }

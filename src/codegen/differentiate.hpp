@@ -16,4 +16,14 @@ namespace modyn::codegen {
 std::vector<Sym> derivative(ExpressionGraph& graph, const std::vector<Sym>& outputs, const Sym& x,
                             const std::vector<Sym>& held = {});
 
+// The derivative of the outputs along a direction: sum_k value_k d / d input_k
+// (e.g. the time derivative, inputs q with values v).
+struct Seed {
+  Sym input;  // an Input node
+  Sym value;
+};
+std::vector<Sym> directionalDerivative(ExpressionGraph& graph, const std::vector<Sym>& outputs,
+                                       const std::vector<Seed>& seeds,
+                                       const std::vector<Sym>& held = {});
+
 }  // namespace modyn::codegen

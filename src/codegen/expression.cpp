@@ -88,12 +88,15 @@ Sym ExpressionGraph::unary(Op op, const Sym& x) {
         return constant(std::sqrt(c));
       case Op::Sign:
         return constant(c > 0 ? 1.0 : (c < 0 ? -1.0 : 0.0));
+      case Op::Acos:
+        return constant(std::acos(c));
       case Op::Const:
       case Op::Input:
       case Op::Add:
       case Op::Sub:
       case Op::Mul:
       case Op::Div:
+      case Op::Atan2:
         break;
     }
   }
@@ -116,12 +119,15 @@ Sym ExpressionGraph::binary(Op op, const Sym& x, const Sym& y) {
         return constant(a * b);
       case Op::Div:
         return constant(a / b);
+      case Op::Atan2:
+        return constant(std::atan2(a, b));
       case Op::Const:
       case Op::Input:
       case Op::Neg:
       case Op::Sin:
       case Op::Cos:
       case Op::Sqrt:
+      case Op::Acos:
       case Op::Sign:
         break;
     }
@@ -156,12 +162,14 @@ Sym ExpressionGraph::binary(Op op, const Sym& x, const Sym& y) {
       if (x.isConst(0.0)) return constant(0.0);
       if (y.isConst(1.0)) return x;
       break;
+    case Op::Atan2:
     case Op::Const:
     case Op::Input:
     case Op::Neg:
     case Op::Sin:
     case Op::Cos:
     case Op::Sqrt:
+    case Op::Acos:
     case Op::Sign:
       break;
   }
@@ -222,6 +230,12 @@ Sym sqrt(const Sym& x) {
 }
 Sym sign(const Sym& x) {
   return currentGraph().unary(Op::Sign, x);
+}
+Sym acos(const Sym& x) {
+  return currentGraph().unary(Op::Acos, x);
+}
+Sym atan2(const Sym& y, const Sym& x) {
+  return currentGraph().binary(Op::Atan2, y, x);
 }
 
 }  // namespace modyn::codegen

@@ -12,7 +12,21 @@
 
 namespace modyn::codegen {
 
-enum class Op : std::uint8_t { Const, Input, Add, Sub, Mul, Div, Neg, Sin, Cos, Sqrt, Sign };
+enum class Op : std::uint8_t {
+  Const,
+  Input,
+  Add,
+  Sub,
+  Mul,
+  Div,
+  Atan2,  // atan2(a, b)
+  Neg,
+  Sin,
+  Cos,
+  Sqrt,
+  Acos,
+  Sign
+};
 
 struct ExprNode {
   Op op = Op::Const;
@@ -56,6 +70,8 @@ Sym sin(const Sym& x);
 Sym cos(const Sym& x);
 Sym sqrt(const Sym& x);
 Sym sign(const Sym& x);  // -1, 0 or 1
+Sym acos(const Sym& x);
+Sym atan2(const Sym& y, const Sym& x);
 
 class ExpressionGraph {
  public:

@@ -125,12 +125,12 @@ SInertia bodyInertia(const Model& m, int i) {
   return SInertia::from(I.mass, I.com, I.I_origin());
 }
 
-// The transposed coupling map G^T: tau[v_master] gets ratio * tau_tree[v_coupled].
-std::vector<Sym> foldTree(const Model& m, const std::vector<Sym>& tree) {
-  std::vector<Sym> out(tree.begin(), tree.begin() + m.nv);
-  for (const JointCoupling& c : m.couplings)
-    out[static_cast<std::size_t>(c.v_master)] += Sym(c.ratio) * tree[static_cast<std::size_t>(c.v)];
-  return out;
+std::vector<STransform> worldPoses(const Model& m, const std::vector<STransform>& X) {
+  std::vector<STransform> world(X.size());
+  for (int i = 1; i < m.nbodies; ++i)
+    world[static_cast<std::size_t>(i)] =
+        world[static_cast<std::size_t>(m.parent[i])] * X[static_cast<std::size_t>(i)];
+  return world;
 }
 
 }  // namespace
@@ -252,15 +252,7 @@ std::vector<Sym> frameJacobian(const Model& model, const std::vector<STransform>
       }
     }
   }
-  // J = J_tree G.
-  const int n = model.nv;
-  std::vector<Sym> J(static_cast<std::size_t>(6 * n));
-  for (int r = 0; r < 6; ++r) {
-    for (int c = 0; c < n; ++c) J[flatIndex(r, n, c)] = Jt[flatIndex(r, nt, c)];
-    for (const JointCoupling& cp : model.couplings)
-      J[flatIndex(r, n, cp.v_master)] += Sym(cp.ratio) * Jt[flatIndex(r, nt, cp.v)];
-  }
-  return J;
+  return Jt;
 }
 
 std::vector<Sym> rneaTau(const Model& model, const std::vector<STransform>& X,
@@ -278,6 +270,29 @@ std::vector<Sym> rneaTau(const Model& model, const std::vector<STransform>& X,
     a[u] = actInv(X[u], a[p]) + jointMotion(model, i, a_tree.data() + iv) + cross(v[u], vj);
     const SInertia I = bodyInertia(model, i);
     f[u] = I * a[u] + crossForce(v[u], I * v[u]);
+  }
+  // A rod's middle mass (2/3 of it; a sixth is in each end body's inertia)
+  // moves with the mean of its ends: half its inertial force on each end body
+  // (src/closure/loop_closure.cpp, addRodMiddleForces).
+  if (model.hasMassiveRods()) {
+    const std::vector<STransform> world = worldPoses(model, X);
+    for (const LoopClosure& l : model.loops) {
+      if (l.mass <= 0.0) continue;
+      const auto acc = [&](int body, const Vector3& point) {
+        const auto b = static_cast<std::size_t>(body);
+        const SVec3 r = SVec3::from(point);
+        const SVec3 c = a[b].v + cross(a[b].w, r) + cross(v[b].w, v[b].v + cross(v[b].w, r));
+        return world[b].R * c;
+      };
+      const SVec3 half =
+          Sym(2.0 * l.mass / 3.0 * 0.25) * (acc(l.body_a, l.point_a) + acc(l.body_b, l.point_b));
+      for (int side = 0; side < 2; ++side) {
+        const auto b = static_cast<std::size_t>(side == 0 ? l.body_a : l.body_b);
+        const SVec3 r = SVec3::from(side == 0 ? l.point_a : l.point_b);
+        const SVec3 fb = transposeTimes(world[b].R, half);
+        f[b] = f[b] + SForce{fb, cross(r, fb)};
+      }
+    }
   }
   std::vector<Sym> tau(static_cast<std::size_t>(model.nv_tree));
   for (int i = model.nbodies - 1; i > 0; --i) {
@@ -300,7 +315,7 @@ std::vector<Sym> rneaTau(const Model& model, const std::vector<STransform>& X,
       f[p] = f[p] + act(X[u], f[u]);
     }
   }
-  return foldTree(model, tau);
+  return tau;
 }
 
 std::vector<Sym> crbaMatrix(const Model& model, const std::vector<STransform>& X) {
@@ -334,23 +349,125 @@ std::vector<Sym> crbaMatrix(const Model& model, const std::vector<STransform>& X
       Ic[p] = Ic[p] + transformed(X[static_cast<std::size_t>(i)], Ic[static_cast<std::size_t>(i)]);
     }
   }
+  // Rod middles: (2/3 m) Jrod^T Jrod, Jrod the mean of the ends' point Jacobians.
+  if (model.hasMassiveRods()) {
+    const std::vector<STransform> world = worldPoses(model, X);
+    for (const LoopClosure& l : model.loops) {
+      if (l.mass <= 0.0) continue;
+      std::vector<SVec3> J(static_cast<std::size_t>(nt));
+      for (int side = 0; side < 2; ++side) {
+        const int body = side == 0 ? l.body_a : l.body_b;
+        const STransform& W = world[static_cast<std::size_t>(body)];
+        const SVec3 p = W.R * SVec3::from(side == 0 ? l.point_a : l.point_b) + W.p;
+        for (int j = body; j > 0; j = model.parent[j]) {
+          const STransform& Tj = world[static_cast<std::size_t>(j)];
+          for (int k = 0; k < model.nv_joint[j]; ++k) {
+            const SMotion S = subspaceColumn(model, j, k);
+            const SVec3 col = Tj.R * S.v + cross(Tj.R * S.w, p - Tj.p);
+            SVec3& Jc = J[static_cast<std::size_t>(model.idx_v[j] + k)];
+            Jc = Jc + Sym(0.5) * col;
+          }
+        }
+      }
+      const Sym w(2.0 * l.mass / 3.0);
+      for (int r = 0; r < nt; ++r)
+        for (int c = r; c < nt; ++c) {
+          const Sym e = w * dot(J[static_cast<std::size_t>(r)], J[static_cast<std::size_t>(c)]);
+          at(r, c) += e;
+          if (c != r) at(c, r) += e;
+        }
+    }
+  }
   for (int i = 1; i < model.nbodies; ++i)
     if (isScalar(model.joint_type[i])) at(model.idx_v[i], model.idx_v[i]) += Sym(model.armature[i]);
-  // M = G^T M_tree G with the coupling map G (identity on the first nv).
-  const int n = model.nv;
-  std::vector<std::vector<std::pair<int, double>>> g(static_cast<std::size_t>(nt));
-  for (int k = 0; k < n; ++k) g[static_cast<std::size_t>(k)].emplace_back(k, 1.0);
-  for (const JointCoupling& c : model.couplings)
-    g[static_cast<std::size_t>(c.v)].emplace_back(c.v_master, c.ratio);
+  return Mt;
+}
+
+std::vector<Sym> couplingMap(const Model& model) {
+  const int nt = model.nv_tree, n = model.nv;
+  std::vector<Sym> G(static_cast<std::size_t>(nt * n));
+  for (int k = 0; k < n; ++k) G[flatIndex(k, n, k)] = Sym(1.0);
+  for (const JointCoupling& c : model.couplings) G[flatIndex(c.v, n, c.v_master)] = Sym(c.ratio);
+  return G;
+}
+
+std::vector<Sym> foldVector(const std::vector<Sym>& G, const std::vector<Sym>& tree, int n) {
+  const int nt = static_cast<int>(tree.size());
+  std::vector<Sym> out(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < nt; ++i)
+      out[static_cast<std::size_t>(k)] += G[flatIndex(i, n, k)] * tree[static_cast<std::size_t>(i)];
+  return out;
+}
+
+std::vector<Sym> foldColumns(const std::vector<Sym>& G, const std::vector<Sym>& tree, int rows,
+                             int n) {
+  const int nt = static_cast<int>(tree.size()) / rows;
+  std::vector<Sym> out(static_cast<std::size_t>(rows * n));
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < nt; ++i)
+        out[flatIndex(r, n, k)] += tree[flatIndex(r, nt, i)] * G[flatIndex(i, n, k)];
+  return out;
+}
+
+std::vector<Sym> foldMatrix(const std::vector<Sym>& G, const std::vector<Sym>& tree, int n) {
+  const int nt = static_cast<int>(G.size()) / n;
+  const std::vector<Sym> TG = foldColumns(G, tree, nt, n);  // M_tree G (nt x n)
   std::vector<Sym> M(static_cast<std::size_t>(n * n));
-  for (int r = 0; r < nt; ++r)
-    for (int c = 0; c < nt; ++c)
-      for (const auto& [gr, wr] : g[static_cast<std::size_t>(r)])
-        for (const auto& [gc, wc] : g[static_cast<std::size_t>(c)])
-          if (gr <= gc) M[flatIndex(gr, n, gc)] += Sym(wr * wc) * at(r, c);
   for (int r = 0; r < n; ++r)
-    for (int c = 0; c < r; ++c) M[flatIndex(r, n, c)] = M[flatIndex(c, n, r)];
+    for (int c = r; c < n; ++c) {
+      Sym e;
+      for (int i = 0; i < nt; ++i) e += G[flatIndex(i, n, r)] * TG[flatIndex(i, n, c)];
+      M[flatIndex(r, n, c)] = e;
+      M[flatIndex(c, n, r)] = e;
+    }
   return M;
+}
+
+std::vector<Sym> closedTreeCoordinates(const Model& model, const std::vector<Sym>& q) {
+  std::vector<Sym> qt = treeCoordinates(model, q);
+  for (const ClosureGroup& group : model.closure_groups) {
+    const LoopClosure& l = model.loops[static_cast<std::size_t>(group.first_loop)];
+    // The poses from what is solved so far (the rest is not read: its nodes
+    // are dead and not written out).
+    const std::vector<STransform> X = jointPlacements(model, qt);
+    const std::vector<STransform> world = worldPoses(model, X);
+    const int j = l.joint;
+    const bool joint_on_a = l.joint_side > 0;
+    const int near_body = joint_on_a ? l.body_a : l.body_b;
+    const int far_body = joint_on_a ? l.body_b : l.body_a;
+    // As src/closure/loop_closure.cpp: x the near end in the joint's body, u
+    // the far end in the joint's frame.
+    SVec3 x = SVec3::from(joint_on_a ? l.point_a : l.point_b);
+    for (int b = near_body; b != j; b = model.parent[b]) {
+      const STransform& T = X[static_cast<std::size_t>(b)];
+      x = T.R * x + T.p;
+    }
+    const STransform F =
+        world[static_cast<std::size_t>(model.parent[j])] * STransform::from(model.placement[j]);
+    const STransform& W = world[static_cast<std::size_t>(far_body)];
+    const SVec3 far = W.R * SVec3::from(joint_on_a ? l.point_b : l.point_a) + W.p;
+    const SVec3 u = transposeTimes(F.R, far - F.p);
+    const SVec3 a = SVec3::from(model.axis[j]);
+    const Sym L2(l.length * l.length);
+    Sym root;
+    if (isPrismatic(model.joint_type[j])) {
+      const SVec3 w = x - u;
+      const Sym b = dot(a, w);
+      const Sym r = sqrt(b * b - dot(w, w) + L2);
+      root = l.branch > 0 ? -b + r : -b - r;
+    } else {
+      const Sym ax = dot(a, x), au = dot(a, u);
+      const Sym P = Sym(-2.0) * (dot(u, x) - ax * au);
+      const Sym Q = Sym(-2.0) * dot(u, cross(a, x));
+      const Sym K = dot(x, x) + dot(u, u) - Sym(2.0) * ax * au - L2;
+      const Sym theta = atan2(Q, P), s = acos(-K / sqrt(P * P + Q * Q));
+      root = l.branch > 0 ? theta + s : theta - s;
+    }
+    qt[static_cast<std::size_t>(model.idx_q[j])] = root;
+  }
+  return qt;
 }
 
 std::vector<Sym> choleskySolve(const std::vector<Sym>& M, const std::vector<Sym>& b, int n) {

@@ -8,8 +8,9 @@
 //   const GeneratedCode code = generateC(robot.model());   // rnea, crba, aba, fk
 //   writeGeneratedC(code, "out");                          // out/ur5.h, out/ur5.c
 //
-// Trees, any joint kind, mimic couplings, drives (armature, friction) and
-// joint springs. Closed loops and body force elements (linear springs,
+// Trees, any joint kind, mimic couplings, drives (armature, friction), joint
+// springs, and loops closed in closed form (connecting rods, with mass or
+// not). Loops closed numerically and body force elements (linear springs,
 // loads) are refused with an ArgumentError saying so.
 #include <string>
 #include <vector>
@@ -42,8 +43,8 @@ struct GeneratedCode {
   std::vector<GeneratedFunction> functions;
 };
 
-// Throws ArgumentError for a model it cannot generate (loops, body force
-// elements), an unknown function name or a prefix that is not a C identifier.
+// Throws ArgumentError for a model it cannot generate (numerically closed
+// loops, body force elements), an unknown function name or a prefix that is not a C identifier.
 GeneratedCode generateC(const Model& model, const CodegenOptions& options = {});
 // Writes DIR/<prefix>.h and DIR/<prefix>.c (creating DIR); returns their paths.
 std::vector<std::string> writeGeneratedC(const GeneratedCode& code, const std::string& dir);

@@ -111,9 +111,9 @@ int main(void) {{
 
 
 def case_errors():
-    pal = os.path.join(ARGS.source, "models", "palletizer.yaml")
+    delta = os.path.join(ARGS.source, "models", "delta.yaml")
     ur5 = os.path.join(ARGS.shared, "robots", "ur5.urdf")
-    for args, needle in (([pal], "closed loops"),
+    for args, needle in (([delta], "closed numerically"),
                          ([ur5, "--functions", "rnea,jacobian2"], "unknown function 'jacobian2'"),
                          ([ur5, "--prefix", "my-robot"], "not a C identifier")):
         p = run(["codegen"] + args + ["--out", os.path.join(ARGS.work, "bad")], expect_ok=False)
