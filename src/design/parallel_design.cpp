@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -30,6 +31,17 @@ constexpr double kPsMaxGrid = 2e6;
 std::string psNumber(double v, int digits = 4) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+// The shortest of 15 to 17 significant digits that reads back to v.
+std::string psExact(double v) {
+  char b[64];
+  for (int digits = 15; digits < 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    if (std::strtod(b, nullptr) == v) return b;
+  }
+  std::snprintf(b, sizeof b, "%.17g", v);
   return b;
 }
 
@@ -402,9 +414,9 @@ void psMass(std::ostringstream& s, const char* key, double mass, double com_z, d
   if (!(mass > 0.0)) return;
   const double ixx = mass * (3.0 * radius * radius + length * length) / 12.0;
   const double izz = mass * radius * radius / 2.0;
-  s << "    " << key << ": {mass: " << psNumber(mass, 17) << ", com: [0, 0, " << psNumber(com_z, 17)
-    << "], inertia: {ixx: " << psNumber(ixx, 17) << ", iyy: " << psNumber(ixx, 17)
-    << ", izz: " << psNumber(izz, 17) << "}}\n";
+  s << "    " << key << ": {mass: " << psExact(mass) << ", com: [0, 0, " << psExact(com_z)
+    << "], inertia: {ixx: " << psExact(ixx) << ", iyy: " << psExact(ixx)
+    << ", izz: " << psExact(izz) << "}}\n";
 }
 
 }  // namespace
@@ -437,32 +449,32 @@ std::string stewartModelYaml(const ParallelProblem& p, const StewartDesign& d,
     R.col(1) = u2;
     R.col(2) = dz;
     const std::string leg = psLeg(static_cast<int>(k));
-    s << "  - {name: " << leg << "_mount, type: fixed, placement: {xyz: ["
-      << psNumber(g.a[k].x(), 17) << ", " << psNumber(g.a[k].y(), 17) << ", 0], rotation: [";
+    s << "  - {name: " << leg << "_mount, type: fixed, placement: {xyz: [" << psExact(g.a[k].x())
+      << ", " << psExact(g.a[k].y()) << ", 0], rotation: [";
     for (int r = 0; r < 3; ++r) {
       s << (r > 0 ? ", [" : "[");
-      for (int c = 0; c < 3; ++c) s << (c > 0 ? ", " : "") << psNumber(R(r, c), 17);
+      for (int c = 0; c < 3; ++c) s << (c > 0 ? ", " : "") << psExact(R(r, c));
       s << "]";
     }
-    s << "]}}\n  - name: " << leg << "\n    type: actuated_rod\n    assembly: " << psNumber(len, 17)
-      << "\n    limits: {lower: " << psNumber(act.min_length, 17)
-      << ", upper: " << psNumber(act.max_length, 17) << "}\n";
+    s << "]}}\n  - name: " << leg << "\n    type: actuated_rod\n    assembly: " << psExact(len)
+      << "\n    limits: {lower: " << psExact(act.min_length)
+      << ", upper: " << psExact(act.max_length) << "}\n";
     psMass(s, "cylinder", act.cylinder_mass, h / 2.0, 0.02, h);
     psMass(s, "piston", act.piston_mass, -h / 2.0, 0.015, h);
   }
   const double pm = p.platform_mass > 0.0 ? p.platform_mass : 1.0;
   const double t = 0.02;
   const double pr = d.platform_radius;
-  s << "  - {name: platform_mount, type: fixed, placement: {xyz: [" << psNumber(p.center.x(), 17)
-    << ", " << psNumber(p.center.y(), 17) << ", " << psNumber(p.center.z(), 17) << "]}}\n"
+  s << "  - {name: platform_mount, type: fixed, placement: {xyz: [" << psExact(p.center.x()) << ", "
+    << psExact(p.center.y()) << ", " << psExact(p.center.z()) << "]}}\n"
     << "  - {name: platform_joint, type: free_flyer, mode: dependent}\n"
-    << "  - name: platform\n    type: link\n    mass: " << psNumber(pm, 17)
-    << "\n    inertia: {ixx: " << psNumber(pm * (3 * pr * pr + t * t) / 12.0, 17)
-    << ", iyy: " << psNumber(pm * (3 * pr * pr + t * t) / 12.0, 17)
-    << ", izz: " << psNumber(pm * pr * pr / 2.0, 17) << "}\n    ports:\n";
+    << "  - name: platform\n    type: link\n    mass: " << psExact(pm)
+    << "\n    inertia: {ixx: " << psExact(pm * (3 * pr * pr + t * t) / 12.0)
+    << ", iyy: " << psExact(pm * (3 * pr * pr + t * t) / 12.0)
+    << ", izz: " << psExact(pm * pr * pr / 2.0) << "}\n    ports:\n";
   for (size_t k = 0; k < 6; ++k)
-    s << "      joint" << k + 1 << ": {xyz: [" << psNumber(g.b[k].x(), 17) << ", "
-      << psNumber(g.b[k].y(), 17) << ", 0]}\n";
+    s << "      joint" << k + 1 << ": {xyz: [" << psExact(g.b[k].x()) << ", " << psExact(g.b[k].y())
+      << ", 0]}\n";
   s << "connect:\n";
   for (size_t k = 0; k < 6; ++k) {
     const std::string leg = psLeg(static_cast<int>(k));
