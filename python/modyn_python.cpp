@@ -18,6 +18,7 @@
 #include "modyn/calibration/measurement_selection.hpp"
 #include "modyn/calibration/simulated_experiment.hpp"
 #include "modyn/design/design.hpp"
+#include "modyn/design/parallel_design.hpp"
 #include "modyn/ik/numerical_ik.hpp"
 #include "modyn/io/viewer.hpp"
 #include "modyn/modular/model_builder.hpp"
@@ -824,6 +825,58 @@ PYBIND11_MODULE(modyn, m) {
       py::arg("generations") = 100,
       "The best assemblies of a catalogue's inventory for a task file (as modyn design): dict of "
       "counts and the ranking, best first");
+  // --- parallel design (docs/design.md#parallel-robots): as modyn design-parallel ---
+  m.def(
+      "design_parallel",
+      [](const std::string& problem_path, int threads) {
+        const design::ParallelProblem p = design::loadParallelProblem(problem_path);
+        design::ParallelDesignOptions o;
+        o.threads = threads;
+        design::ParallelDesignResult r;
+        {
+          py::gil_scoped_release release;
+          r = design::runParallelDesign(p, o);
+        }
+        const double deg = 180.0 / 3.14159265358979323846;
+        const design::StewartDesign& b = r.best;
+        py::dict out;
+        out["family"] = p.family;
+        out["feasible"] = r.ok();
+        if (!r.ok()) out["failure"] = r.failureMessage(p);
+        py::dict d;
+        d["base_radius"] = b.base_radius;
+        d["platform_radius"] = b.platform_radius;
+        d["base_separation_deg"] = b.base_separation * deg;
+        d["platform_separation_deg"] = b.platform_separation * deg;
+        d["actuator"] = p.actuators[static_cast<size_t>(b.actuator)].name;
+        out["design"] = d;
+        out["worst_condition"] = r.evaluation.worst_condition;
+        out["mean_condition"] = r.evaluation.mean_condition;
+        out["worst_sample"] = r.evaluation.worst_sample + 1;
+        out["samples"] = r.samples;
+        out["samples_good"] = r.evaluation.good;
+        out["evaluations"] = r.evaluations;
+        out["grid_feasible"] = r.grid_feasible;
+        if (r.ok()) {
+          const std::string yaml = design::stewartModelYaml(p, b);
+          const design::ParallelVerification v = design::verifyParallelDesign(p, b, yaml);
+          out["model_yaml"] = yaml;
+          py::dict vd;
+          vd["samples"] = v.samples;
+          vd["loops_closed"] = v.closed;
+          vd["position_error"] = v.position_error;
+          vd["orientation_error"] = v.orientation_error;
+          vd["condition_relative_error"] = v.condition_error;
+          vd["worst_condition"] = v.worst_condition;
+          vd["parallel_sign_constant"] = v.parallel_sign_constant;
+          vd["type2_samples"] = v.type2;
+          out["verification"] = vd;
+        }
+        return out;
+      },
+      py::arg("problem"), py::arg("threads") = 0,
+      "A Gough-Stewart design for a problem file (as modyn design-parallel): dict of the "
+      "design, its worst and mean condition numbers, the model file text and its re-check");
   // --- the web viewer (modyn/io/viewer.hpp; docs/python.md) ---
   m.def(
       "write_viewer",

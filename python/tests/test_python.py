@@ -394,6 +394,41 @@ def design():
                       for c, e in zip(j["ranking"], r["ranking"])), "CLI IK solutions")
     print(f"design: {r['distinct']} distinct assemblies, best {best['assembly']}" +
           (" (and against modyn design)" if CLI else ""))
+def design_parallel():
+    """modyn.design_parallel: the same design for 1 and 2 threads and as modyn
+    design-parallel; its model loads and its platform is where the samples put it."""
+    tmp = tempfile.mkdtemp()
+    problem = os.path.join(tmp, "problem.yaml")
+    with open(os.path.join(SOURCE, "models", "design", "stewart_problem.yaml")) as f:
+        text = f.read()
+    text = text.replace("samples: [3, 3, 3]", "samples: [2, 2, 2]").replace("grid: 5", "grid: 3")
+    with open(problem, "w") as f:
+        f.write(text)
+    r1 = modyn.design_parallel(problem, threads=1)
+    r2 = modyn.design_parallel(problem, threads=2)
+    check(r1["feasible"] and r1["design"] == r2["design"] and r1["worst_condition"] == r2["worst_condition"],
+          "design_parallel: same design for 1 and 2 threads")
+    v = r1["verification"]
+    check(v["loops_closed"] == v["samples"] == r1["samples"] == 64 and v["position_error"] < 1e-9
+          and v["type2_samples"] == 0, f"design_parallel: re-check {v}")
+    robot = modyn.load(write_temp(r1["model_yaml"], "stewart_design.yaml"))
+    check(robot.model.nq == 6, "design_parallel: the model has six legs")
+    bad = os.path.join(tmp, "bad.yaml")
+    with open(bad, "w") as f:
+        f.write(text.replace("family: stewart", "family: hexapod"))
+    expect_raises(modyn.ParseError, "bad.yaml:6: problem 'family' must be 'stewart'", modyn.design_parallel, bad)
+    if CLI:
+        out = subprocess.run([CLI, "design-parallel", problem, "--out", os.path.join(tmp, "out"), "--json"],
+                             capture_output=True, text=True)
+        check(out.returncode == 0, f"modyn design-parallel: {out.stderr}")
+        if out.returncode == 0:
+            j = json.loads(out.stdout)
+            check(j["design"] == r1["design"] and j["worst_condition"] == r1["worst_condition"],
+                  "design_parallel: CLI design")
+    print(f"design_parallel: worst condition {r1['worst_condition']:.4g}, legs {r1['design']['actuator']}" +
+          (" (and against modyn design-parallel)" if CLI else ""))
+
+
 def viewer():
     """write_viewer: the page's data carries modyn's poses (the browser side is
     tools/modyn/tests/view_tests.py)."""
@@ -458,6 +493,7 @@ def main():
     dynamic_identification()
     calibration()
     design()
+    design_parallel()
     viewer()
     errors()
     if failures:

@@ -175,6 +175,15 @@ struct DesignCommandOptions {
   bool json = false;
 };
 void runDesign(const DesignCommandOptions& options, std::ostream& out);
+// modyn design-parallel (design_parallel_command.cpp): a Gough-Stewart
+// platform for a required workspace (docs/design.md#parallel-robots).
+struct DesignParallelOptions {
+  std::string problem_path;
+  std::string out_dir;
+  int threads = 0;  // every core
+  bool json = false;
+};
+void runDesignParallel(const DesignParallelOptions& options, std::ostream& out);
 // modyn view (view_command.cpp): one self-contained HTML page of the model.
 struct ViewCommandOptions {
   ModelOptions model;

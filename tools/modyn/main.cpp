@@ -7,6 +7,7 @@
 //   modyn assemble CATALOGUE ASSEMBLY --out MODEL.yaml|.urdf
 //   modyn info ASSEMBLY.yaml [--catalog CATALOGUE] [--json]
 //   modyn design CATALOGUE TASK.yaml --out DIR [--objective O] [--method enumerate|genetic]
+//   modyn design-parallel PROBLEM.yaml --out DIR [--threads N] [--json]
 //   modyn workspace MODEL --frame NAME [--samples N] [--resolution M] [--out DIR]
 //   modyn identify MODEL --data FILE.csv [--out IDENTIFIED.yaml|.urdf] [--friction] [--consistent]
 //                        [--report REPORT.json] [--json]
@@ -207,6 +208,26 @@ int main(int argc, char** argv) {
                          "Genetic search: generations (default 100)");
   design_cmd->add_flag("--json", design.json, "Print ranking.json instead of the table");
 
+  // modyn design-parallel (design_parallel_command.cpp, docs/design.md#parallel-robots).
+  DesignParallelOptions design_parallel;
+  CLI::App* design_parallel_cmd = app.add_subcommand(
+      "design-parallel",
+      "Design a Gough-Stewart platform (attachment radii and angles, leg module) for a required "
+      "workspace: reachable, free of type II singularities, best worst condition number");
+  design_parallel_cmd
+      ->add_option("problem", design_parallel.problem_path,
+                   "Problem file (.yaml, docs/design.md#parallel-robots)")
+      ->required();
+  design_parallel_cmd
+      ->add_option("--out,-o", design_parallel.out_dir,
+                   "Directory for best_model.yaml and report.json")
+      ->required();
+  design_parallel_cmd
+      ->add_option("--threads", design_parallel.threads, "Threads (default: every core)")
+      ->check(CLI::NonNegativeNumber);
+  design_parallel_cmd->add_flag("--json", design_parallel.json,
+                                "Print report.json instead of the summary");
+
   WorkspaceCommandOptions workspace;
   bool workspace_pretty = false;
   CLI::App* workspace_cmd = app.add_subcommand(
@@ -354,6 +375,8 @@ int main(int argc, char** argv) {
       runAssemble(assemble, out);
     } else if (design_cmd->parsed()) {
       runDesign(design, out);
+    } else if (design_parallel_cmd->parsed()) {
+      runDesignParallel(design_parallel, out);
     } else if (singular_cmd->parsed()) {
       singular.indent = singular_pretty ? 2 : -1;
       runSingularity(singular, out);
