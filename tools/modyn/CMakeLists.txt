@@ -84,7 +84,7 @@ if(MODYN_BUILD_TESTS)
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_calibrate/${case} ${case})
   endforeach()
   # modyn design (tools/modyn/tests/design_tests.py).
-  foreach(case design_enumerate design_genetic design_errors)
+  foreach(case design_enumerate design_genetic design_errors design_parallel design_parallel_errors)
     add_test(NAME cli_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/design_tests.py
       --modyn $<TARGET_FILE:modyn_cli> --source ${PROJECT_SOURCE_DIR}
       --work ${CMAKE_CURRENT_BINARY_DIR}/test_work_design/${case} ${case})

@@ -3,13 +3,15 @@
 
   design_tests.py --modyn EXE --source DIR --work DIR CASE
 
-CASE is one of: design_enumerate, design_genetic, design_errors. The task's
+CASE is one of: design_enumerate, design_genetic, design_errors, design_parallel,
+design_parallel_errors. The task's
 poses are tool positions of a 3-dof arm (yaw, shoulder, linear axis), computed by `modyn assemble` and
 `modyn compute`; the design's best assembly is read back by `modyn assemble`
 and its tool positions at the reported q checked by `modyn compute`. Only the
 Python standard library is used.
 """
 import json
+import math
 import os
 import xml.etree.ElementTree as ET
 
@@ -140,6 +142,88 @@ def case_design_errors():
     fails("method.yaml", task_text(pose, "{RD60: 2, OFFSET300: 1}"), ["--method must be"], ["--method", "random"])
 
 
+def parallel_problem(extra_replacements=()):
+    with open(os.path.join(ARGS.source, "models", "design", "stewart_problem.yaml")) as f:
+        text = f.read()
+    text = text.replace("samples: [3, 3, 3]", "samples: [2, 2, 2]").replace("grid: 5", "grid: 3")
+    for a, b in extra_replacements:
+        text = text.replace(a, b)
+    return text
+
+
+def case_design_parallel():
+    """The design's model file, driven by `modyn compute` at leg lengths computed
+    here from the report's variables (docs/design.md's geometry), puts the
+    platform at the workspace's corners."""
+    problem = write("problem.yaml", parallel_problem())
+    out = os.path.join(ARGS.work, "out")
+    j = json.loads(run(["design-parallel", problem, "--out", out, "--threads", "2", "--json"]).stdout)
+    check(j["feasible"] and j["samples"] == 64 and j["samples_good"] == 64, f"report: {j}")
+    check(1.0 <= j["worst_condition"] <= 50.0 and j["mean_condition"] <= j["worst_condition"], "conditions")
+    v = j["verification"]
+    check(v["loops_closed"] == 64 and v["position_error"] < 1e-9 and v["parallel_sign_constant"], f"verification {v}")
+    with open(os.path.join(out, "report.json")) as f:
+        check(json.load(f)["design"] == j["design"], "report.json is what --json printed")
+    model = os.path.join(out, "best_model.yaml")
+    info = json.loads(run(["info", model, "--json"]).stdout)
+    check(info["nq"] == 6, f"the model has {info['nq']} coordinates")
+    d = j["design"]
+    deg = math.pi / 180
+
+    def joints(radius, separation):
+        pts = []
+        for k in range(6):
+            t = (k // 2) * 2 * math.pi / 3 + (-1 if k % 2 == 0 else 1) * separation * deg / 2
+            pts.append([radius * math.cos(t), radius * math.sin(t), 0.0])
+        return pts
+
+    a = joints(d["base_radius"], d["base_separation_deg"])
+    b = joints(d["platform_radius"], d["platform_separation_deg"])
+    targets, states = [], []
+    for corner in [(-1, -1, -1), (1, 1, 1), (1, -1, 1)]:
+        p = [0.05 * corner[0], 0.05 * corner[1], 0.8 + 0.04 * corner[2]]
+        r, pi, y = 5 * deg * corner[0], 5 * deg * corner[1], 10 * deg * corner[2]
+        cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(pi), math.sin(pi), math.cos(y), math.sin(y)
+        R = [[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+             [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+             [-sp, cp * sr, cp * cr]]
+        lengths = []
+        for k in range(6):
+            w = [p[i] + sum(R[i][c] * b[k][c] for c in range(3)) - a[k][i] for i in range(3)]
+            lengths.append(math.sqrt(sum(x * x for x in w)))
+        targets.append((p, R))
+        states.append({"q": lengths})
+    path = write("legs.json", {"joint_names": [f"leg{k + 1}" for k in range(6)], "states": states})
+    got = json.loads(run(["compute", model, "--frame", "platform", "--states", path]).stdout)["states"]
+    for (p, R), s in zip(targets, got):
+        T = s["pose"]
+        err = max(abs(T[3] - p[0]), abs(T[7] - p[1]), abs(T[11] - p[2]))
+        err_r = max(abs(T[4 * i + c] - R[i][c]) for i in range(3) for c in range(3))
+        check(err < 1e-9 and err_r < 1e-9, f"platform at {T}, expected {p} {R}")
+
+
+def case_design_parallel_errors():
+    out = os.path.join(ARGS.work, "out")
+
+    def fails(name, text, parts):
+        path = write(name, text)
+        p = run(["design-parallel", path, "--out", out], expect_ok=False)
+        check(p.returncode == 1, f"{name}: exit {p.returncode}")
+        for part in parts:
+            check(part in p.stderr, f"{name}: '{part}' not in:\n{p.stderr}")
+
+    fails("family.yaml", parallel_problem([("family: stewart", "family: delta")]),
+          ["family.yaml:6:", "must be 'stewart'"])
+    fails("nan.yaml", parallel_problem([("center: [0, 0, 0.8]", "center: [0, .nan, 0.8]")]),
+          ["nan.yaml:17:", "center"])
+    fails("range.yaml", parallel_problem([("[0.35, 0.6]", "[0.6, 0.35]")]), ["range.yaml:8:", "lower <= upper"])
+    fails("large.yaml", parallel_problem([("half_extents: [0.05, 0.05, 0.04]", "half_extents: [0.05, 0.05, 0.5]")]),
+          ["large.yaml:16: no design within the ranges and modules has the required workspace", "pose ",
+           "of module 'LA"])
+    check(os.path.exists(os.path.join(out, "report.json")), "report.json is written when nothing is feasible")
+
+
 if __name__ == "__main__":
     run_case({"design_enumerate": case_design_enumerate, "design_genetic": case_design_genetic,
-              "design_errors": case_design_errors}, ["--modyn", "--source", "--work"], globals())
+              "design_errors": case_design_errors, "design_parallel": case_design_parallel,
+              "design_parallel_errors": case_design_parallel_errors}, ["--modyn", "--source", "--work"], globals())
