@@ -174,14 +174,17 @@ TEST(ParallelDesign, SearchFindsTheBruteForceOptimum) {
   const std::vector<WorkspaceSample> s = workspaceSamples(p);
   double brute = std::numeric_limits<double>::infinity(), cell = 0.0;
   const int n = 101;
-  std::vector<double> grid(static_cast<size_t>(n * n));
+  std::vector<double> grid(static_cast<size_t>(n) * static_cast<size_t>(n));
+  const auto at = [&](int i, int j) -> double& {
+    return grid[static_cast<size_t>(i) * static_cast<size_t>(n) + static_cast<size_t>(j)];
+  };
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const StewartDesign d{0.5, 0.15 + 0.30 * i / (n - 1), 24 * kPdtDeg,
                             (20 + 90.0 * j / (n - 1)) * kPdtDeg, 0};
       const ParallelEvaluation e = evaluateStewart(p, s, d);
       const double w = e.feasible ? e.worst_condition : std::numeric_limits<double>::infinity();
-      grid[static_cast<size_t>(i * n + j)] = w;
+      at(i, j) = w;
       brute = std::min(brute, w);
     }
   // The largest change of the objective between neighbouring grid points
@@ -189,10 +192,9 @@ TEST(ParallelDesign, SearchFindsTheBruteForceOptimum) {
   // the true one.
   for (int i = 1; i < n; ++i)
     for (int j = 1; j < n; ++j) {
-      const double w = grid[static_cast<size_t>(i * n + j)];
+      const double w = at(i, j);
       if (!(w < brute * 1.05)) continue;
-      for (const double o :
-           {grid[static_cast<size_t>((i - 1) * n + j)], grid[static_cast<size_t>(i * n + j - 1)]})
+      for (const double o : {at(i - 1, j), at(i, j - 1)})
         if (std::isfinite(o)) cell = std::max(cell, std::abs(w - o));
     }
   ASSERT_TRUE(std::isfinite(brute));
