@@ -81,7 +81,8 @@ double psGridValue(double h, int n, int j) {
 StewartGeometry stewartGeometry(const StewartDesign& d) {
   StewartGeometry g;
   for (int k = 0; k < 6; ++k) {
-    const double c = static_cast<double>(k / 2) * 2.0 * std::numbers::pi / 3.0;
+    const int pair = k / 2;
+    const double c = pair * 2.0 * std::numbers::pi / 3.0;
     const double sign = k % 2 == 0 ? -1.0 : 1.0;
     const double ta = c + sign * d.base_separation / 2.0;
     const double tb = c + sign * d.platform_separation / 2.0;
