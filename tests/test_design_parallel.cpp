@@ -339,3 +339,29 @@ TEST(ParallelDesign, SameAnswerForOneAndTwoThreads) {
   EXPECT_EQ(a.best.platform_separation, b.best.platform_separation);
   EXPECT_EQ(a.evaluation.worst_condition, b.evaluation.worst_condition);
 }
+
+TEST(ParallelDesign, VerticalLegsAreSingular) {
+  // Equal radii and separations: at home every leg is vertical, the six leg
+  // lines meet the line at infinity of the horizontal plane and the platform
+  // can turn about z and move in x-y at fixed leg lengths (rank 3): the
+  // closed form's condition number is unbounded and the design infeasible,
+  // and the library refuses the written model: its loops are singular at the
+  // assembly configuration (home).
+  const ParallelProblem p = loadParallelProblemString(
+      pdtProblem("  base_radius: 0.4\n  platform_radius: 0.4\n  base_separation: 30\n"
+                 "  platform_separation: 30\n",
+                 "  center: [0, 0, 0.8]\n", "limits: {length_scale: 0.3}\n"),
+      "p.yaml");
+  const StewartDesign d{0.4, 0.4, 30 * kPdtDeg, 30 * kPdtDeg, 0};
+  const ParallelEvaluation e = evaluateStewart(p, workspaceSamples(p), d);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_GT(e.worst_condition, 1e12);
+  EXPECT_NE(e.reason.find("pose 1"), std::string::npos) << e.reason;
+  try {
+    (void)loadYamlString(stewartModelYaml(p, d), {}, "vertical.yaml");
+    ADD_FAILURE() << "the vertical-leg model loaded";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("is singular at this configuration"), std::string::npos)
+        << err.what();
+  }
+}
