@@ -99,6 +99,17 @@ TEST(ParallelDesign, BadInputNamesFileAndLine) {
       pdtProblem(kPdtFixed, ws + "  half_extents: [0.1, 0, 0]\n  samples: [1, 1, 1]\n"),
       "p.yaml:10:", "at least 2");
   pdtExpectParseError(pdtProblem(kPdtFixed, ws + "  colour: red\n"), "p.yaml:11:", "colour");
+  pdtExpectParseError(
+      pdtProblem(kPdtFixed, ws + "  half_extents: [0.1, 0, 0]\n  samples: [3, 2, 1]\n"),
+      "p.yaml:12:", "must be 1 where the half extent is 0");
+  {
+    // Without 'samples', an axis without a range has one point: no pose repeats.
+    const ParallelProblem p = loadParallelProblemString(
+        pdtProblem(kPdtFixed, ws + "  half_extents: [0.1, 0, 0]\n"
+                                   "  orientation: {half_angles: [0, 0, 5]}\n"),
+        "p.yaml");
+    EXPECT_EQ(p.sampleCount(), 9);
+  }
   pdtExpectParseError(pdtProblem(kPdtFixed, ws, "limits: {max_condition: 0.5}\n"),
                       "p.yaml:11:", "at least 1");
   std::string bad_actuator = pdtProblem(kPdtFixed, ws);

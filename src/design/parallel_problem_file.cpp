@@ -185,8 +185,14 @@ class ParallelProblemReader {
         r_.fail(h->value,
                 what + " 'half_extents' must be three lengths >= 0, got " + describeNode(h->value));
     }
-    if (const Field* s = f.find("samples"))
+    // Without 'samples': 3 points along an axis with a range, 1 without.
+    for (int k = 0; k < 3; ++k)
+      p.position_samples[static_cast<size_t>(k)] = p.half_extents(k) > 0.0 ? 3 : 1;
+    if (const Field* s = f.find("samples")) {
       p.position_samples = counts(s->value, what + " 'samples'");
+      repeatsNothing(s->value, p.position_samples, p.half_extents, what + " 'samples'",
+                     "half extent");
+    }
     if (const Field* o = f.find("orientation")) {
       const std::string ow = what + " 'orientation'";
       const Fields of = r_.fields(o->value, ow, {"center", "half_angles", "samples"});
@@ -200,9 +206,13 @@ class ParallelProblemReader {
                        " 'half_angles' must be three angles (roll, pitch, yaw) within 0 to 90 "
                        "deg, got " +
                        describeNode(h));
-      p.orientation_samples = {{3, 3, 3}};
-      if (const Field* s = of.find("samples"))
+      for (int k = 0; k < 3; ++k)
+        p.orientation_samples[static_cast<size_t>(k)] = p.orientation_half(k) > 0.0 ? 3 : 1;
+      if (const Field* s = of.find("samples")) {
         p.orientation_samples = counts(s->value, ow + " 'samples'");
+        repeatsNothing(s->value, p.orientation_samples, p.orientation_half, ow + " 'samples'",
+                       "half angle");
+      }
     }
     for (int k = 0; k < 3; ++k) {
       // An axis with a range needs two samples (its ends) at least.
@@ -222,6 +232,23 @@ class ParallelProblemReader {
       r_.fail(n, what + " has " + std::to_string(static_cast<long long>(total)) +
                      " samples (positions times orientations); at most " +
                      std::to_string(kPdMaxSamples));
+  }
+
+  // More than one point along an axis without a range would repeat a pose.
+  void repeatsNothing(const YAML::Node& n, const std::array<int, 3>& c, const Vector3& half,
+                      const std::string& what, const char* range) const {
+    for (int k = 0; k < 3; ++k)
+      if (half(k) == 0.0 && c[static_cast<size_t>(k)] > 1) {
+        std::string m = what;
+        m += " must be 1 where the ";
+        m += range;
+        m += " is 0 (more points repeat the same pose), got ";
+        m += std::to_string(c[static_cast<size_t>(k)]);
+        m += " for the ";
+        m += k == 0 ? "first" : (k == 1 ? "second" : "third");
+        m += " of the three";
+        r_.fail(n, m);
+      }
   }
 
   std::array<int, 3> counts(const YAML::Node& n, const std::string& what) const {

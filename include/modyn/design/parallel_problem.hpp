@@ -45,13 +45,14 @@ struct ParallelProblem {
   int actuators_line = 0;
   double platform_mass = 1.0;  // kg, a disc of platform_radius in the model written
   // The required workspace, in the base frame: positions center +- half_extents
-  // on a grid of position_samples points per axis (1: the centre only), each
+  // on a grid of position_samples points per axis (1: the centre only; by
+  // default 3 along an axis with a range, 1 without), each
   // with the orientations R = FromXyzRpy(0, rpy) for roll, pitch, yaw in
   // orientation_center +- orientation_half (rad) on orientation_samples
   // points per angle.
   Vector3 center = Vector3::Zero();
   Vector3 half_extents = Vector3::Zero();
-  std::array<int, 3> position_samples{{3, 3, 3}};
+  std::array<int, 3> position_samples{{1, 1, 1}};
   Vector3 orientation_center = Vector3::Zero();
   Vector3 orientation_half = Vector3::Zero();
   std::array<int, 3> orientation_samples{{1, 1, 1}};
