@@ -2,6 +2,7 @@
 // Everything of modyn in one include.
 #include "modyn/algorithms/batch.hpp"
 #include "modyn/algorithms/configuration.hpp"
+#include "modyn/algorithms/derivatives.hpp"
 #include "modyn/algorithms/dynamics.hpp"
 #include "modyn/algorithms/jacobian.hpp"
 #include "modyn/algorithms/kinematics.hpp"

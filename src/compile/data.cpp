@@ -1,6 +1,7 @@
 #include "modyn/compile/data.hpp"
 
 #include <algorithm>
+#include <initializer_list>
 
 namespace modyn {
 
@@ -103,6 +104,21 @@ void Data::reserveRegressor(const Model& model) {
   if (Y.rows() == model.nv && Y.cols() == cols) return;
   Y = MatrixX::Zero(model.nv, cols);
   if (model.hasCouplings()) Y_tree = MatrixX::Zero(model.nv_tree, cols);
+}
+
+void Data::reserveDerivatives(const Model& model) {
+  reserveMassMatrix(model);
+  const int n = model.nv;
+  if (dtau_dq.rows() == n && dtau_dq.cols() == n) return;
+  for (MatrixX* m : {&dtau_dq, &dtau_dv, &ddq_dq, &ddq_dv, &ddq_dtau}) *m = MatrixX::Zero(n, n);
+  DerivativeWork& w = deriv;
+  const int nb = model.nbodies, nt = model.nv_tree;
+  for (Matrix6X* m : {&w.ov, &w.oa, &w.of, &w.oe}) *m = Matrix6X::Zero(6, nb);
+  w.oIc.assign(static_cast<size_t>(nb), Matrix6::Zero());
+  w.oBc.assign(static_cast<size_t>(nb), Matrix6::Zero());
+  for (Matrix6X* m : {&w.S, &w.dS, &w.ddS, &w.vS, &w.IS, &w.BS}) *m = Matrix6X::Zero(6, nt);
+  if (!model.hasCouplings()) return;
+  for (MatrixX* m : {&w.dtau_dq_tree, &w.dtau_dv_tree}) *m = MatrixX::Zero(nt, nt);
 }
 
 }  // namespace modyn

@@ -27,6 +27,9 @@ struct Data {
   // (crba and the solvers that use it) and Y, Y_tree (the regressor).
   void reserveMassMatrix(const Model& model);
   void reserveRegressor(const Model& model);
+  // The derivatives of the dynamics and their workspace (computeRneaDerivatives,
+  // computeAbaDerivatives); also reserves the mass matrix.
+  void reserveDerivatives(const Model& model);
 
   // Scratch of the partial evaluations: a support path, root first (nbodies).
   std::vector<int> path;
@@ -59,6 +62,33 @@ struct Data {
   std::vector<Matrix6> Dinv;  // (S^T IA S)^-1, top-left nv_joint block used (nbodies)
   VectorX u;                  // tau - S^T pA (nv)
   VectorX ddq;                // joint accelerations (nv)
+
+  // Derivatives of the dynamics (modyn/algorithms/derivatives.hpp; sized by
+  // reserveDerivatives at their first call). Configuration derivatives are
+  // along the tangent of q (q (+) dq, integrate), so all are nv x nv.
+  MatrixX dtau_dq;   // d tau / d q of inverse dynamics (nv x nv)
+  MatrixX dtau_dv;   // d tau / d v (nv x nv); d tau / d a is the mass matrix M
+  MatrixX ddq_dq;    // d qdd / d q of forward dynamics (nv x nv)
+  MatrixX ddq_dv;    // d qdd / d v (nv x nv)
+  MatrixX ddq_dtau;  // d qdd / d tau = M^-1 (nv x nv)
+  // Their workspace, world axes about the world origin: per body (nbodies
+  // columns or entries) and per tree rate (nv_tree columns).
+  struct DerivativeWork {
+    Matrix6X ov;               // body twist (6 x nbodies)
+    Matrix6X oa;               // body spatial acceleration, gravity included (6 x nbodies)
+    Matrix6X of;               // joint wrench: the subtree's net force (6 x nbodies)
+    Matrix6X oe;               // wrenches of springs and loads, summed over the subtree
+    std::vector<Matrix6> oIc;  // composite inertia of the subtree (nbodies)
+    std::vector<Matrix6> oBc;  // its velocity-product matrix, summed likewise (nbodies)
+    Matrix6X S;                // motion subspace columns (6 x nv_tree)
+    Matrix6X dS;               // v_parent x S: d S/dt of the joint's frame (6 x nv_tree)
+    Matrix6X ddS;              // a_parent x S + v_parent x dS (6 x nv_tree)
+    Matrix6X vS;               // (v_parent + v_body) x S: d a / d v of the subtree (6 x nv_tree)
+    Matrix6X IS;               // oIc S (6 x nv_tree)
+    Matrix6X BS;               // oBc^T S (6 x nv_tree)
+    MatrixX dtau_dq_tree;      // over the tree coordinates (nv_tree^2; couplings only)
+    MatrixX dtau_dv_tree;      // (nv_tree^2; couplings only)
+  } deriv;
 
   // Regressors
   MatrixX Y;            // joint-torque regressor (nv x 10*(nbodies-1); reserveRegressor)
