@@ -28,7 +28,7 @@ namespace modyn {
 
 namespace {
 
-using Col = Eigen::Ref<const Vector6>;
+using DerivColumn = Eigen::Ref<const Vector6>;
 
 Motion derivMotion(const Vector6& x) {
   return Motion::FromVector(x);
@@ -37,19 +37,47 @@ Force derivForce(const Vector6& x) {
   return Force::FromVector(x);
 }
 
+// The spatial algebra on plain 6-vectors [linear; angular], inlined: the
+// passes below are made of little else.
+[[gnu::always_inline]] inline Vector6 derivCross(const Vector6& a, const Vector6& b) {
+  Vector6 out;  // motion a x motion b
+  out.head<3>() = a.tail<3>().cross(b.head<3>()) + a.head<3>().cross(b.tail<3>());
+  out.tail<3>() = a.tail<3>().cross(b.tail<3>());
+  return out;
+}
+[[gnu::always_inline]] inline Vector6 derivCrossForce(const Vector6& m, const Vector6& f) {
+  Vector6 out;  // motion m x* force f
+  out.head<3>() = m.tail<3>().cross(f.head<3>());
+  out.tail<3>() = m.tail<3>().cross(f.tail<3>()) + m.head<3>().cross(f.head<3>());
+  return out;
+}
+// A body-axes motion in world axes (at the world origin).
+[[gnu::always_inline]] inline Vector6 derivToWorld(const Transform& T, const Motion& s) {
+  Vector6 out;
+  out.tail<3>().noalias() = T.R * s.w;
+  out.head<3>() = T.R * s.v + T.p.cross(out.tail<3>());
+  return out;
+}
+
 // A body's spatial inertia in world axes about the world origin: mass m, centre
 // of mass c and rotational inertia about the origin Io = R I_com R^T - m [c]x [c]x,
 // so I = [m, -m [c]x; m [c]x, Io] (6x6, [linear; angular]).
 struct DerivInertia {
   double m = 0.0;
+  Vector3 mc;  // m c
   Matrix3 C;   // [c]x
   Matrix3 Io;  // about the world origin
-  Matrix6 matrix() const {
-    Matrix6 out;
+  void matrixInto(Matrix6& out) const {
     out.topLeftCorner<3, 3>() = m * Matrix3::Identity();
     out.topRightCorner<3, 3>() = -m * C;
     out.bottomLeftCorner<3, 3>() = m * C;
     out.bottomRightCorner<3, 3>() = Io;
+  }
+  // I x.
+  [[gnu::always_inline]] Vector6 operator*(const Vector6& x) const {
+    Vector6 out;
+    out.head<3>() = m * x.head<3>() - mc.cross(x.tail<3>());
+    out.tail<3>() = mc.cross(x.head<3>()) + Io * x.tail<3>();
     return out;
   }
 };
@@ -57,7 +85,9 @@ struct DerivInertia {
 DerivInertia derivWorldInertia(const Inertia& I, const Transform& oMi) {
   DerivInertia out;
   out.m = I.mass;
-  out.C = skew(oMi.act(I.com));
+  const Vector3 c = oMi.act(I.com);
+  out.mc = I.mass * c;
+  out.C = skew(c);
   out.Io = oMi.R * I.I_com * oMi.R.transpose() - I.mass * out.C * out.C;
   return out;
 }
@@ -66,20 +96,17 @@ DerivInertia derivWorldInertia(const Inertia& I, const Transform& oMi) {
 // I a + v x* I v along a change of the velocity, with I carried along. As
 // v x* = -(v x)^T and I is symmetric, v x* I - I (v x) = -(P + P^T), P = I (v x),
 // which the blocks give in three 3x3 products.
-Matrix6 derivVelocityProduct(const DerivInertia& I, const Vector6& v, const Vector6& h) {
+void derivVelocityProduct(const DerivInertia& I, const Vector6& v, const Vector6& h, Matrix6& B) {
   const Matrix3 W = skew(v.tail<3>()), V = skew(v.head<3>());
   const Matrix3 CW = I.C * W;
-  Matrix6 P;
-  P.topLeftCorner<3, 3>() = I.m * W;
-  P.topRightCorner<3, 3>() = I.m * (V - CW);
-  P.bottomLeftCorner<3, 3>() = I.m * CW;
-  P.bottomRightCorner<3, 3>().noalias() = I.m * (I.C * V) + I.Io * W;
-  Matrix6 B = -(P + P.transpose());
+  const Matrix3 P11 = I.m * W, P12 = I.m * (V - CW), P21 = I.m * CW;
+  Matrix3 P22;
+  P22.noalias() = I.m * (I.C * V) + I.Io * W;
   const Matrix3 hf = skew(h.head<3>()), hn = skew(h.tail<3>());
-  B.topRightCorner<3, 3>() -= hf;
-  B.bottomLeftCorner<3, 3>() -= hf;
-  B.bottomRightCorner<3, 3>() -= hn;
-  return B;
+  B.topLeftCorner<3, 3>() = -(P11 + P11.transpose());
+  B.topRightCorner<3, 3>() = -(P12 + P21.transpose()) - hf;
+  B.bottomLeftCorner<3, 3>() = -(P21 + P12.transpose()) - hf;
+  B.bottomRightCorner<3, 3>() = -(P22 + P22.transpose()) - hn;
 }
 
 // Whether body `anc` supports body `b` (is b or one of its ancestors); 0 supports every body.
@@ -240,28 +267,33 @@ void rneaDerivativesImpl(const Model& model, Data& data, ConstVectorRef q, Const
     detail::jointPlacement(model, i, qt.data() + model.idx_q[i], data.liMi[i]);
     data.oMi[i] = data.oMi[p] * data.liMi[i];
     const Transform& oMi = data.oMi[i];
-    const Motion vp = derivMotion(w.ov.col(p)), ap = derivMotion(w.oa.col(p));
-    const Motion vj = act(oMi, detail::jointMotion(model, i, vt.data() + iv));
-    const Motion vi = vp + vj;
-    const Motion ai = ap + act(oMi, detail::jointMotion(model, i, at.data() + iv)) + vi.cross(vj);
-    w.ov.col(i) = vi.vector();
-    w.oa.col(i) = ai.vector();
-    for (int c = 0; c < model.nv_joint[i]; ++c) {
-      const Motion S = act(oMi, detail::jointAxisMotion(model, i, c));
-      const Motion dS = vp.cross(S);
-      w.S.col(iv + c) = S.vector();
-      w.dS.col(iv + c) = dS.vector();
-      w.ddS.col(iv + c) = (ap.cross(S) + vp.cross(dS)).vector();
-      w.vS.col(iv + c) = (vp + vi).cross(S).vector();
+    const Vector6 vp = w.ov.col(p), ap = w.oa.col(p);
+    const int nj = model.nv_joint[i];
+    Vector6 vj = Vector6::Zero(), aj = Vector6::Zero();
+    for (int c = 0; c < nj; ++c) {
+      const Vector6 S = derivToWorld(oMi, detail::jointAxisMotion(model, i, c));
+      w.S.col(iv + c) = S;
+      vj += S * vt(iv + c);
+      aj += S * at(iv + c);
+    }
+    const Vector6 vi = vp + vj;
+    const Vector6 ai = ap + aj + derivCross(vi, vj);
+    w.ov.col(i) = vi;
+    w.oa.col(i) = ai;
+    const Vector6 vpi = vp + vi;
+    for (int c = 0; c < nj; ++c) {
+      const Vector6 S = w.S.col(iv + c);
+      const Vector6 dS = derivCross(vp, S);
+      w.dS.col(iv + c) = dS;
+      w.ddS.col(iv + c) = derivCross(ap, S) + derivCross(vp, dS);
+      w.vS.col(iv + c) = derivCross(vpi, S);
     }
     const DerivInertia Ib = derivWorldInertia(model.inertia[i], oMi);
-    const Matrix6 I = Ib.matrix();
-    const Vector6 h = I * vi.vector();
-    Force f = Force::FromVector(I * ai.vector()) + crossForce(vi, derivForce(h));
-    if (fext != nullptr) f -= act(oMi, (*fext)[i]);
-    w.of.col(i) = f.vector();
-    w.oIc[i] = I;
-    w.oBc[i] = derivVelocityProduct(Ib, vi.vector(), h);
+    const Vector6 h = Ib * vi;
+    w.of.col(i) = Ib * ai + derivCrossForce(vi, h);
+    if (fext != nullptr) w.of.col(i) -= act(oMi, (*fext)[i]).vector();
+    Ib.matrixInto(w.oIc[i]);
+    derivVelocityProduct(Ib, vi, h, w.oBc[i]);
   }
   if (elements) {
     // w.of stays the bodies' own wrenches: the elements' change comes below.
@@ -277,7 +309,7 @@ void rneaDerivativesImpl(const Model& model, Data& data, ConstVectorRef q, Const
     for (int c = 0; c < nj; ++c) {
       w.IS.col(jv + c).noalias() = Ic * w.S.col(jv + c);
       w.BS.col(jv + c).noalias() = Bc.transpose() * w.S.col(jv + c);
-      const Col IS = w.IS.col(jv + c), BS = w.BS.col(jv + c);
+      const DerivColumn IS = w.IS.col(jv + c), BS = w.BS.col(jv + c);
       // Rows j, columns of every joint k supporting j (j itself included).
       for (int k = j; k > 0; k = model.parent[k])
         for (int r = 0; r < model.nv_joint[k]; ++r) {
@@ -294,10 +326,10 @@ void rneaDerivativesImpl(const Model& model, Data& data, ConstVectorRef q, Const
     if (model.parent[j] > 0)
       for (int r = 0; r < nj; ++r) {
         const Vector6 S = w.S.col(jv + r);
-        const Vector6 uq = crossForce(derivMotion(S), derivForce(w.of.col(j))).vector() +
-                           Ic * w.ddS.col(jv + r) + Bc * w.dS.col(jv + r);
+        const Vector6 uq =
+            derivCrossForce(S, w.of.col(j)) + Ic * w.ddS.col(jv + r) + Bc * w.dS.col(jv + r);
         const Vector6 uv = Ic * w.vS.col(jv + r) + Bc * S;
-        const Col IS = w.IS.col(jv + r);
+        const DerivColumn IS = w.IS.col(jv + r);
         for (int k = model.parent[j]; k > 0; k = model.parent[k])
           for (int c = 0; c < model.nv_joint[k]; ++c) {
             const int kc = model.idx_v[k] + c;
