@@ -25,7 +25,7 @@ if(missing)
 endif()
 
 set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp modyn_loops.cpp
-  modyn_workspace.cpp modyn_batch.cpp modyn_design.cpp)
+  modyn_workspace.cpp modyn_batch.cpp modyn_design.cpp modyn_derivatives.cpp)
 set(BENCH_KDL_SOURCES kdl_kinematics.cpp kdl_dynamics.cpp ${PROJECT_SOURCE_DIR}/tests/support/kdl_from_urdf.cpp)
 set(BENCH_MUJOCO_SOURCES mujoco_kinematics.cpp mujoco_dynamics.cpp mujoco_model.cpp)
 
