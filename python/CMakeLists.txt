@@ -44,6 +44,9 @@ if(MODYN_BUILD_TESTS)
   add_test(NAME python_building
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_python_building.py
             ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared ${CMAKE_CURRENT_BINARY_DIR}/modyn.pyi)
-  set_tests_properties(python_bindings python_example_quickstart python_building PROPERTIES
+  add_test(NAME python_derivatives
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_python_derivatives.py
+            ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/../shared)
+  set_tests_properties(python_bindings python_example_quickstart python_building python_derivatives PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}")
 endif()

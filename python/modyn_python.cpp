@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <tuple>
 
 #include <Eigen/Geometry>
 #include "modyn/calibration/excitation_trajectory.hpp"
@@ -310,6 +311,25 @@ PYBIND11_MODULE(modyn, m) {
       },
       py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"),
       "forward dynamics qdd");
+  m.def(
+      "rnea_derivatives",
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef a) {
+        Data& data = dataFor(model, d);
+        computeRneaDerivatives(model, data, q, v, a);
+        return std::make_tuple(MatrixX(data.dtau_dq), MatrixX(data.dtau_dv));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("a"),
+      "(dtau_dq, dtau_dv) of inverse dynamics, nv x nv each (q along its tangent, as "
+      "integrate); dtau_da is crba(q)");
+  m.def(
+      "aba_derivatives",
+      [](const Model& model, PyData& d, ConstVectorRef q, ConstVectorRef v, ConstVectorRef tau) {
+        Data& data = dataFor(model, d);
+        computeAbaDerivatives(model, data, q, v, tau);
+        return std::make_tuple(MatrixX(data.ddq_dq), MatrixX(data.ddq_dv), MatrixX(data.ddq_dtau));
+      },
+      py::arg("model"), py::arg("data"), py::arg("q"), py::arg("v"), py::arg("tau"),
+      "(ddq_dq, ddq_dv, ddq_dtau) of forward dynamics, nv x nv each; ddq_dtau = M^-1");
   m.def(
       "gravity_torques",
       [](const Model& model, PyData& d, ConstVectorRef q) {
