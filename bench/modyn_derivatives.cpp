@@ -43,8 +43,8 @@ DerivCase& derivCase(const std::string& name) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < kDerivStates; ++k) {
     c.q.push_back(randomConfiguration(m, rng));
-    c.v.push_back(VectorX::NullaryExpr(m.nv, [&] { return u(rng); }));
-    c.a.push_back(VectorX::NullaryExpr(m.nv, [&] { return u(rng); }));
+    c.v.emplace_back(VectorX::NullaryExpr(m.nv, [&] { return u(rng); }));
+    c.a.emplace_back(VectorX::NullaryExpr(m.nv, [&] { return u(rng); }));
     c.tau.push_back(rnea(m, *c.data, c.q.back(), c.v.back(), c.a.back()));
   }
   c.e = VectorX::Zero(m.nv);

@@ -9,9 +9,6 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include <cstdio>
-#include <cstdlib>
-
 #include "modyn/modyn.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_models.hpp"
