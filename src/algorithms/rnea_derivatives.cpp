@@ -94,19 +94,17 @@ DerivInertia derivWorldInertia(const Inertia& I, const Transform& oMi) {
 
 // B = v x* I - I (v x) + H(h), H(h) m = m x* h, h = I v: the derivative of
 // I a + v x* I v along a change of the velocity, with I carried along. As
-// v x* = -(v x)^T and I is symmetric, v x* I - I (v x) = -(P + P^T), P = I (v x),
-// which the blocks give in three 3x3 products.
+// v x* = -(v x)^T and I is symmetric, v x* I - I (v x) = -(P + P^T), P = I (v x).
+// With W = [w]x, V = [v]x, C = [c]x, P = [m W, m (V - C W); m C W, m C V + Io W],
+// and since W C - C W = [w x c]x and m (v + w x c) is the linear momentum h_f,
+// B = [0, -2 [h_f]x; 0, -(P22 + P22^T) - [h_n]x]: its first three columns are
+// zero, and only the last three are written and read.
 void derivVelocityProduct(const DerivInertia& I, const Vector6& v, const Vector6& h, Matrix6& B) {
   const Matrix3 W = skew(v.tail<3>()), V = skew(v.head<3>());
-  const Matrix3 CW = I.C * W;
-  const Matrix3 P11 = I.m * W, P12 = I.m * (V - CW), P21 = I.m * CW;
   Matrix3 P22;
   P22.noalias() = I.m * (I.C * V) + I.Io * W;
-  const Matrix3 hf = skew(h.head<3>()), hn = skew(h.tail<3>());
-  B.topLeftCorner<3, 3>() = -(P11 + P11.transpose());
-  B.topRightCorner<3, 3>() = -(P12 + P21.transpose()) - hf;
-  B.bottomLeftCorner<3, 3>() = -(P21 + P12.transpose()) - hf;
-  B.bottomRightCorner<3, 3>() = -(P22 + P22.transpose()) - hn;
+  B.topRightCorner<3, 3>() = -2.0 * skew(h.head<3>());
+  B.bottomRightCorner<3, 3>() = -(P22 + P22.transpose()) - skew(h.tail<3>());
 }
 
 // Whether body `anc` supports body `b` (is b or one of its ancestors); 0 supports every body.
@@ -308,7 +306,8 @@ void rneaDerivativesImpl(const Model& model, Data& data, ConstVectorRef q, Const
     const Matrix6& Bc = w.oBc[j];
     for (int c = 0; c < nj; ++c) {
       w.IS.col(jv + c).noalias() = Ic * w.S.col(jv + c);
-      w.BS.col(jv + c).noalias() = Bc.transpose() * w.S.col(jv + c);
+      w.BS.col(jv + c).head<3>().setZero();
+      w.BS.col(jv + c).tail<3>().noalias() = Bc.rightCols<3>().transpose() * w.S.col(jv + c);
       const DerivColumn IS = w.IS.col(jv + c), BS = w.BS.col(jv + c);
       // Rows j, columns of every joint k supporting j (j itself included).
       for (int k = j; k > 0; k = model.parent[k])
@@ -326,9 +325,9 @@ void rneaDerivativesImpl(const Model& model, Data& data, ConstVectorRef q, Const
     if (model.parent[j] > 0)
       for (int r = 0; r < nj; ++r) {
         const Vector6 S = w.S.col(jv + r);
-        const Vector6 uq =
-            derivCrossForce(S, w.of.col(j)) + Ic * w.ddS.col(jv + r) + Bc * w.dS.col(jv + r);
-        const Vector6 uv = Ic * w.vS.col(jv + r) + Bc * S;
+        const Vector6 uq = derivCrossForce(S, w.of.col(j)) + Ic * w.ddS.col(jv + r) +
+                           Bc.rightCols<3>() * w.dS.col(jv + r).tail<3>();
+        const Vector6 uv = Ic * w.vS.col(jv + r) + Bc.rightCols<3>() * S.tail<3>();
         const DerivColumn IS = w.IS.col(jv + r);
         for (int k = model.parent[j]; k > 0; k = model.parent[k])
           for (int c = 0; c < model.nv_joint[k]; ++c) {
@@ -341,7 +340,7 @@ void rneaDerivativesImpl(const Model& model, Data& data, ConstVectorRef q, Const
     const int p = model.parent[j];
     if (p > 0) {
       w.oIc[p] += Ic;
-      w.oBc[p] += Bc;
+      w.oBc[p].rightCols<3>() += Bc.rightCols<3>();
       w.of.col(p) += w.of.col(j);
       if (elements) w.oe.col(p) += w.oe.col(j);
     }
