@@ -25,7 +25,7 @@ if(missing)
 endif()
 
 set(BENCH_MODYN_SOURCES modyn_kinematics.cpp modyn_reinit.cpp modyn_dynamics.cpp modyn_loops.cpp
-  modyn_workspace.cpp modyn_batch.cpp modyn_design.cpp)
+  modyn_workspace.cpp modyn_batch.cpp modyn_design.cpp modyn_derivatives.cpp)
 
 # Generated C for the dynamics robots (modyn codegen, at build time), timed
 # next to the generic algorithms by modyn_codegen.cpp. Needs the tool.
