@@ -38,7 +38,7 @@ if(TARGET modyn_cli)
     add_custom_command(
       OUTPUT ${BENCH_GENERATED_DIR}/bench_${robot}.c ${BENCH_GENERATED_DIR}/bench_${robot}.h
       COMMAND modyn_cli codegen ${urdf} --out ${BENCH_GENERATED_DIR} --prefix bench_${robot}
-        --functions rnea,crba,aba
+        --functions rnea,crba,aba,derivatives
       DEPENDS modyn_cli ${urdf}
       COMMENT "modyn codegen ${robot} (for the benchmarks)"
       VERBATIM)

@@ -1,6 +1,8 @@
 // Generated C (modyn codegen, built into this executable at build time for
 // UR5, Panda and solo12) next to the library's generic rnea, crba and aba on
-// the same states: the rows RNEA/<robot>/modyn_codegen_rnea, ... Before timing,
+// the same states: the rows RNEA/<robot>/modyn_codegen_rnea, ...; its
+// derivatives next to modyn_derivatives.cpp's: deriv/<robot>/rnea_codegen and
+// aba_codegen. Before timing,
 // each generated function is checked against the library (1e-12 relative;
 // the row is skipped with an error otherwise).
 #include <benchmark/benchmark.h>
@@ -23,18 +25,28 @@ namespace {
 
 using GenFn1 = void (*)(const double*, double*);
 using GenFn3 = void (*)(const double*, const double*, const double*, double*);
+using GenFn3x2 = void (*)(const double*, const double*, const double*, double*, double*);
+using GenFn3x3 = void (*)(const double*, const double*, const double*, double*, double*, double*);
 
 struct GeneratedFunctions {
   GenFn3 rnea;
   GenFn1 crba;
   GenFn3 aba;
+  GenFn3x2 rnea_derivatives;
+  GenFn3x3 aba_derivatives;
 };
 
 const std::map<std::string, GeneratedFunctions>& generatedFunctions() {
   static const std::map<std::string, GeneratedFunctions> f = {
-      {"ur5", {bench_ur5_rnea, bench_ur5_crba, bench_ur5_aba}},
-      {"panda", {bench_panda_rnea, bench_panda_crba, bench_panda_aba}},
-      {"solo12", {bench_solo12_rnea, bench_solo12_crba, bench_solo12_aba}}};
+      {"ur5",
+       {bench_ur5_rnea, bench_ur5_crba, bench_ur5_aba, bench_ur5_rnea_derivatives,
+        bench_ur5_aba_derivatives}},
+      {"panda",
+       {bench_panda_rnea, bench_panda_crba, bench_panda_aba, bench_panda_rnea_derivatives,
+        bench_panda_aba_derivatives}},
+      {"solo12",
+       {bench_solo12_rnea, bench_solo12_crba, bench_solo12_aba, bench_solo12_rnea_derivatives,
+        bench_solo12_aba_derivatives}}};
   return f;
 }
 
@@ -82,6 +94,20 @@ CodegenCase& codegenCase(const std::string& name) {
     const double dm = codegenRelDiff(out.data(), crba(m, data, c.q[k]));
     c.fn.aba(c.q[k].data(), c.v[k].data(), c.tau[k].data(), out.data());
     const double da = codegenRelDiff(out.data(), aba(m, data, c.q[k], c.v[k], c.tau[k]));
+    // The derivatives against the library's analytic ones (both row-major
+    // after a transpose of the library's column-major matrices).
+    std::vector<double> d2(out.size()), d3(out.size());
+    c.fn.rnea_derivatives(c.q[k].data(), c.v[k].data(), c.a[k].data(), out.data(), d2.data());
+    computeRneaDerivatives(m, data, c.q[k], c.v[k], c.a[k]);
+    const double ddq = codegenRelDiff(out.data(), data.dtau_dq.transpose());
+    const double ddv = codegenRelDiff(d2.data(), data.dtau_dv.transpose());
+    c.fn.aba_derivatives(c.q[k].data(), c.v[k].data(), c.tau[k].data(), out.data(), d2.data(),
+                         d3.data());
+    computeAbaDerivatives(m, data, c.q[k], c.v[k], c.tau[k]);
+    const double dad = codegenRelDiff(out.data(), data.ddq_dq.transpose());
+    if (ddq > 1e-9 || ddv > 1e-9 || dad > 1e-8)
+      c.error = name + ": generated derivatives differ from the library's (" + std::to_string(ddq) +
+                ", " + std::to_string(ddv) + ", " + std::to_string(dad) + ")";
     if (dt > 1e-12 || dm > 1e-12 || da > 1e-9)
       c.error = name + ": generated code differs from the library (rnea " + std::to_string(dt) +
                 ", crba " + std::to_string(dm) + ", aba " + std::to_string(da) + ")";
@@ -97,11 +123,17 @@ void benchGenerated(benchmark::State& state, const char* robot) {
     return;
   }
   std::vector<double> out(static_cast<std::size_t>(c.robot->model().nv * c.robot->model().nv));
+  std::vector<double> out2(out.size()), out3(out.size());
   int k = 0;
   for (auto _ : state) {
     if constexpr (kWhat == 0) c.fn.rnea(c.q[k].data(), c.v[k].data(), c.a[k].data(), out.data());
     if constexpr (kWhat == 1) c.fn.crba(c.q[k].data(), out.data());
     if constexpr (kWhat == 2) c.fn.aba(c.q[k].data(), c.v[k].data(), c.tau[k].data(), out.data());
+    if constexpr (kWhat == 3)
+      c.fn.rnea_derivatives(c.q[k].data(), c.v[k].data(), c.a[k].data(), out.data(), out2.data());
+    if constexpr (kWhat == 4)
+      c.fn.aba_derivatives(c.q[k].data(), c.v[k].data(), c.tau[k].data(), out.data(), out2.data(),
+                           out3.data());
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
     k = (k + 1) % kConfigurations;
@@ -169,6 +201,8 @@ const bool codegen_registered = [] {
     benchmark::RegisterBenchmark(("CRBA/" + n + "/modyn_codegen_crba").c_str(), benchGenerated<1>,
                                  r);
     benchmark::RegisterBenchmark(("ABA/" + n + "/modyn_codegen_aba").c_str(), benchGenerated<2>, r);
+    benchmark::RegisterBenchmark(("deriv/" + n + "/rnea_codegen").c_str(), benchGenerated<3>, r);
+    benchmark::RegisterBenchmark(("deriv/" + n + "/aba_codegen").c_str(), benchGenerated<4>, r);
   }
   return true;
 }();

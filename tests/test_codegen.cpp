@@ -244,7 +244,26 @@ void expectGeneratedDerivativesMatchDifferences(const Model& model, const std::s
       EXPECT_LT((got - fd).cwiseAbs().maxCoeff(), 1e-6 * codegenScale(fd))
           << tag << (which == 0 ? " dtau/dq" : " dtau/dv");
     }
+    // And against the library's analytic derivatives (an independent
+    // implementation: Carpentier-Mansard recursions), trees only.
+    if (model.loops.empty()) {
+      computeRneaDerivatives(model, data, q, v, a);
+      EXPECT_LT((rowMajor(A) - data.dtau_dq).cwiseAbs().maxCoeff(),
+                1e-10 * codegenScale(data.dtau_dq))
+          << tag;
+      EXPECT_LT((rowMajor(B) - data.dtau_dv).cwiseAbs().maxCoeff(),
+                1e-10 * codegenScale(data.dtau_dv))
+          << tag;
+    }
     daba(q.data(), v.data(), tau.data(), A.data(), B.data(), C.data());
+    if (model.loops.empty()) {
+      computeAbaDerivatives(model, data, q, v, tau);
+      EXPECT_LT((rowMajor(A) - data.ddq_dq).cwiseAbs().maxCoeff(), 1e-9 * codegenScale(data.ddq_dq))
+          << tag;
+      EXPECT_LT((rowMajor(C) - data.ddq_dtau).cwiseAbs().maxCoeff(),
+                1e-9 * codegenScale(data.ddq_dtau))
+          << tag;
+    }
     for (int which = 0; which < 3; ++which) {
       for (int k = 0; k < n; ++k) {
         VectorX qp = q, qm = q, vp = v, vm = v, tp = tau, tm = tau;

@@ -53,7 +53,8 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
     Connector* parent =
         outs[static_cast<size_t>(u(rng) * static_cast<double>(outs.size())) % outs.size()];
     if (o.fixed_offsets && u(rng) < 0.3) {
-      auto& fj = robot->add<FixedJoint>(randomTransform(rng), "f" + std::to_string(k));
+      auto& fj =
+          robot->add<FixedJoint>(randomTransform(rng), std::string("f").append(std::to_string(k)));
       connect(*parent, fj.frame_a);
       parent = &fj.frame_b;
     }
@@ -61,7 +62,7 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
     if (u(rng) < 0.3) axis = -axis;
     if (o.general_axes && u(rng) < 0.4) axis = Vector3(n(rng), n(rng), n(rng)).normalized();
     const double kind = u(rng);
-    const std::string jn = "j" + std::to_string(k);
+    const std::string jn = std::string("j").append(std::to_string(k));
     Connector* joint_b = nullptr;
     if (o.spherical && (k == 0 || u(rng) < 0.3)) {
       auto& s = robot->add<SphericalJoint>(jn);
@@ -78,8 +79,8 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
       connect(*parent, j->frame_a);
       joint_b = &j->frame_b;
     }
-    auto& link =
-        robot->add<Link>(randomTransform(rng), randomMassProperties(rng), "l" + std::to_string(k));
+    auto& link = robot->add<Link>(randomTransform(rng), randomMassProperties(rng),
+                                  std::string("l").append(std::to_string(k)));
     connect(*joint_b, link.frame_a);
     outs.push_back(&link.frame_b);
     if (o.fixed_offsets && u(rng) < 0.3) {
@@ -87,7 +88,8 @@ std::unique_ptr<Manipulator> randomTree(std::mt19937_64& rng, const RandomTreeOp
       outs.push_back(&port);
     }
     if (u(rng) < 0.2) {
-      auto& p = robot->add<Body>(randomMassProperties(rng), "p" + std::to_string(k));
+      auto& p =
+          robot->add<Body>(randomMassProperties(rng), std::string("p").append(std::to_string(k)));
       connect(link.frame_b, p.frame_a);
     }
   }
