@@ -184,6 +184,7 @@ std::vector<EmittedOutput> buildFunction(const Model& m, const std::string& what
   // Tree rates: G v; tree accelerations: G a + (d/dt G) v, the time
   // derivatives of q_tree along (v, a).
   std::vector<cg::Seed> along_v;
+  along_v.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
     along_v.push_back({qin[static_cast<std::size_t>(k)], vin[static_cast<std::size_t>(k)]});
   const std::vector<Sym> v =

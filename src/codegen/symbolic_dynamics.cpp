@@ -364,7 +364,7 @@ std::vector<Sym> crbaMatrix(const Model& model, const std::vector<STransform>& X
           for (int k = 0; k < model.nv_joint[j]; ++k) {
             const SMotion S = subspaceColumn(model, j, k);
             const SVec3 col = Tj.R * S.v + cross(Tj.R * S.w, p - Tj.p);
-            SVec3& Jc = J[static_cast<std::size_t>(model.idx_v[j] + k)];
+            SVec3& Jc = J[static_cast<std::size_t>(model.idx_v[j]) + static_cast<std::size_t>(k)];
             Jc = Jc + Sym(0.5) * col;
           }
         }
