@@ -45,18 +45,13 @@ std::string operandText(const ExpressionGraph& g, const std::vector<std::string>
 
 EmittedBody emitCBody(const ExpressionGraph& g, const std::vector<std::string>& inputs,
                       const std::vector<EmittedOutput>& outputs) {
-  // What the outputs need: children have smaller ids than their parents.
-  std::vector<char> needed(g.size(), 0);
-  for (const EmittedOutput& o : outputs) needed[static_cast<std::size_t>(o.value.id())] = 1;
-  for (std::size_t id = g.size(); id-- > 0;) {
-    if (needed[id] == 0) continue;
-    const ExprNode& n = g.node(static_cast<int>(id));
-    if (n.a >= 0) needed[static_cast<std::size_t>(n.a)] = 1;
-    if (n.b >= 0) needed[static_cast<std::size_t>(n.b)] = 1;
-  }
+  std::vector<Sym> values;
+  values.reserve(outputs.size());
+  for (const EmittedOutput& o : outputs) values.push_back(o.value);
+  const std::vector<char> needed = g.neededBy(values);
   EmittedBody body;
   std::string& s = body.text;
-  for (std::size_t id = 0; id < g.size(); ++id) {
+  for (std::size_t id = 0; id < needed.size(); ++id) {
     const ExprNode& n = g.node(static_cast<int>(id));
     if (needed[id] == 0 || n.op == Op::Const || n.op == Op::Input) continue;
     const std::string a = operandText(g, inputs, n.a);

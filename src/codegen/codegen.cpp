@@ -144,8 +144,9 @@ std::vector<Sym> solveColumns(const std::vector<Sym>& M, const std::vector<Sym>&
   return out;
 }
 
-std::vector<EmittedOutput> buildFunction(const Model& m, const std::string& what, int frame,
-                                         ExpressionGraph& g) {
+// The outputs of function `what`, one array each, in planOf's order.
+std::vector<std::vector<Sym>> buildFunction(const Model& m, const std::string& what, int frame,
+                                            ExpressionGraph& g) {
   namespace cg = codegen;
   const int n = m.nv;
   const bool loops = !m.loops.empty();
@@ -156,27 +157,27 @@ std::vector<EmittedOutput> buildFunction(const Model& m, const std::string& what
   const std::vector<Sym> G = loops ? jacobianOf(g, q, qin) : cg::couplingMap(m);
   const std::vector<STransform> X = cg::jointPlacements(m, q);
   const std::vector<Sym> zeros(static_cast<std::size_t>(m.nv_tree));
-  std::vector<EmittedOutput> out;
+  std::vector<std::vector<Sym>> out;
   if (what == "fk") {
     std::vector<Sym> T;
     for (const STransform& t : cg::framePoses(m, X)) {
       T.insert(T.end(), t.R.m.begin(), t.R.m.end());
       T.insert(T.end(), t.p.x.begin(), t.p.x.end());
     }
-    appendOutputs(out, "T", T);
+    out.push_back(T);
     return out;
   }
   if (what == "jacobian") {
-    appendOutputs(out, "J", cg::foldColumns(G, cg::frameJacobian(m, X, frame), 6, n));
+    out.push_back(cg::foldColumns(G, cg::frameJacobian(m, X, frame), 6, n));
     return out;
   }
   if (what == "gravity") {
-    appendOutputs(out, "g", cg::foldVector(G, cg::rneaTau(m, X, q, zeros, zeros), n));
+    out.push_back(cg::foldVector(G, cg::rneaTau(m, X, q, zeros, zeros), n));
     return out;
   }
   const std::vector<Sym> M = cg::foldMatrix(G, cg::crbaMatrix(m, X), n);
   if (what == "crba") {
-    appendOutputs(out, "M", M);
+    out.push_back(M);
     return out;
   }
   // The functions of (q, v, third): rnea's a, aba's tau.
@@ -200,26 +201,26 @@ std::vector<EmittedOutput> buildFunction(const Model& m, const std::string& what
     return cg::foldVector(G, cg::rneaTau(m, X, q, v, treeAcc(a)), n);
   };
   if (what == "rnea") {
-    appendOutputs(out, "tau", tau(third));
+    out.push_back(tau(third));
   } else if (what == "rnea_derivatives") {
     const std::vector<Sym> t = tau(third);
-    appendOutputs(out, "dtau_dq", jacobianOf(g, t, qin));
-    appendOutputs(out, "dtau_dv", jacobianOf(g, t, vin));
+    out.push_back(jacobianOf(g, t, qin));
+    out.push_back(jacobianOf(g, t, vin));
   } else {
     const std::vector<Sym> h = tau(std::vector<Sym>(static_cast<std::size_t>(n)));
     std::vector<Sym> rhs(static_cast<std::size_t>(n));
     for (std::size_t k = 0; k < rhs.size(); ++k) rhs[k] = third[k] - h[k];
     const std::vector<Sym> qdd = cg::choleskySolve(M, rhs, n);
     if (what == "aba") {
-      appendOutputs(out, "qdd", qdd);
+      out.push_back(qdd);
     } else {
       // d qdd = -M^-1 d tau at fixed qdd (held: the qdd nodes do not move).
       const std::vector<Sym> t = tau(qdd);
-      appendOutputs(out, "dqdd_dq", solveColumns(M, jacobianOf(g, t, qin, qdd), n, -1.0));
-      appendOutputs(out, "dqdd_dv", solveColumns(M, jacobianOf(g, t, vin, qdd), n, -1.0));
+      out.push_back(solveColumns(M, jacobianOf(g, t, qin, qdd), n, -1.0));
+      out.push_back(solveColumns(M, jacobianOf(g, t, vin, qdd), n, -1.0));
       std::vector<Sym> I(static_cast<std::size_t>(n * n));
       for (int k = 0; k < n; ++k) I[cg::flatIndex(k, n, k)] = Sym(1.0);
-      appendOutputs(out, "dqdd_dtau", solveColumns(M, I, n, 1.0));
+      out.push_back(solveColumns(M, I, n, 1.0));
     }
   }
   return out;
@@ -338,7 +339,9 @@ GeneratedCode generateC(const Model& model, const CodegenOptions& options) {
     const FunctionPlan plan = planOf(what, model, options.frame);
     ExpressionGraph graph;
     const GraphScope scope(graph);
-    const std::vector<EmittedOutput> out = buildFunction(model, what, frame, graph);
+    const std::vector<std::vector<Sym>> arrays = buildFunction(model, what, frame, graph);
+    std::vector<EmittedOutput> out;
+    for (std::size_t k = 0; k < arrays.size(); ++k) appendOutputs(out, plan.outputs[k], arrays[k]);
     const codegen::EmittedBody body = codegen::emitCBody(graph, plan.inputs, out);
     GeneratedFunction f;
     f.name = code.prefix + "_" + what;

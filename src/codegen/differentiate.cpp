@@ -1,7 +1,6 @@
 // Forward-mode differentiation on the expression graph (differentiate.hpp).
 #include "codegen/differentiate.hpp"
 
-#include <algorithm>
 #include <unordered_map>
 
 namespace modyn::codegen {
@@ -16,18 +15,9 @@ std::vector<Sym> directionalDerivative(ExpressionGraph& g, const std::vector<Sym
                                        const std::vector<Sym>& held) {
   std::unordered_map<int, Sym> seed;
   for (const Seed& s : seeds) seed[s.input.id()] = s.value;
-  int last = 0;
-  for (const Sym& o : outputs) last = std::max(last, o.id());
-  const auto n = static_cast<std::size_t>(last) + 1;
-  // Only what the outputs depend on (children have smaller ids).
-  std::vector<char> needed(n, 0);
-  for (const Sym& o : outputs) needed[static_cast<std::size_t>(o.id())] = 1;
-  for (std::size_t id = n; id-- > 0;) {
-    if (needed[id] == 0) continue;
-    const ExprNode& e = g.node(static_cast<int>(id));
-    if (e.a >= 0) needed[static_cast<std::size_t>(e.a)] = 1;
-    if (e.b >= 0) needed[static_cast<std::size_t>(e.b)] = 1;
-  }
+  // Only what the outputs depend on.
+  const std::vector<char> needed = g.neededBy(outputs);
+  const std::size_t n = needed.size();
   std::vector<char> constant(n, 0);
   for (const Sym& h : held)
     if (static_cast<std::size_t>(h.id()) < n) constant[static_cast<std::size_t>(h.id())] = 1;

@@ -1,6 +1,7 @@
 // The symbolic scalar of the code generator (expression.hpp).
 #include "codegen/expression.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -60,6 +61,21 @@ int ExpressionGraph::add(const ExprNode& n) {
   return id;
 }
 
+std::vector<char> ExpressionGraph::neededBy(const std::vector<Sym>& outputs) const {
+  int last = 0;
+  for (const Sym& o : outputs) last = std::max(last, o.id());
+  std::vector<char> needed(static_cast<std::size_t>(last) + 1, 0);
+  for (const Sym& o : outputs) needed[static_cast<std::size_t>(o.id())] = 1;
+  // Operands have smaller ids than the nodes that use them.
+  for (std::size_t id = needed.size(); id-- > 0;) {
+    if (needed[id] == 0) continue;
+    const ExprNode& e = nodes_[id];
+    if (e.a >= 0) needed[static_cast<std::size_t>(e.a)] = 1;
+    if (e.b >= 0) needed[static_cast<std::size_t>(e.b)] = 1;
+  }
+  return needed;
+}
+
 Sym ExpressionGraph::input(int input, int index) {
   ExprNode n;
   n.op = Op::Input;
@@ -108,46 +124,28 @@ Sym ExpressionGraph::unary(Op op, const Sym& x) {
 }
 
 Sym ExpressionGraph::binary(Op op, const Sym& x, const Sym& y) {
-  if (x.isConst() && y.isConst()) {
-    const double a = x.constValue(), b = y.constValue();
-    switch (op) {
-      case Op::Add:
-        return constant(a + b);
-      case Op::Sub:
-        return constant(a - b);
-      case Op::Mul:
-        return constant(a * b);
-      case Op::Div:
-        return constant(a / b);
-      case Op::Atan2:
-        return constant(std::atan2(a, b));
-      case Op::Const:
-      case Op::Input:
-      case Op::Neg:
-      case Op::Sin:
-      case Op::Cos:
-      case Op::Sqrt:
-      case Op::Acos:
-      case Op::Sign:
-        break;
-    }
-  }
-  // The identities that make a model's zeros and ones free. (x * 0 = 0 holds
-  // for the finite values the generated functions are defined on.)
+  // Two constants fold; then the identities that make a model's zeros and
+  // ones free. (x * 0 = 0 holds for the finite values the generated functions
+  // are defined on.)
+  const bool fold = x.isConst() && y.isConst();
+  const double a = fold ? x.constValue() : 0.0, b = fold ? y.constValue() : 0.0;
   switch (op) {
     case Op::Add:
+      if (fold) return constant(a + b);
       if (x.isConst(0.0)) return y;
       if (y.isConst(0.0)) return x;
       if (node(y.id()).op == Op::Neg) return binary(Op::Sub, x, Sym::fromId(node(y.id()).a));
       if (node(x.id()).op == Op::Neg) return binary(Op::Sub, y, Sym::fromId(node(x.id()).a));
       break;
     case Op::Sub:
+      if (fold) return constant(a - b);
       if (y.isConst(0.0)) return x;
       if (x.isConst(0.0)) return unary(Op::Neg, y);
       if (x.id() == y.id()) return constant(0.0);
       if (node(y.id()).op == Op::Neg) return binary(Op::Add, x, Sym::fromId(node(y.id()).a));
       break;
     case Op::Mul:
+      if (fold) return constant(a * b);
       if (x.isConst(0.0) || y.isConst(0.0)) return constant(0.0);
       if (x.isConst(1.0)) return y;
       if (y.isConst(1.0)) return x;
@@ -159,10 +157,13 @@ Sym ExpressionGraph::binary(Op op, const Sym& x, const Sym& y) {
         return unary(Op::Neg, binary(Op::Mul, x, Sym::fromId(node(y.id()).a)));
       break;
     case Op::Div:
+      if (fold) return constant(a / b);
       if (x.isConst(0.0)) return constant(0.0);
       if (y.isConst(1.0)) return x;
       break;
     case Op::Atan2:
+      if (fold) return constant(std::atan2(a, b));
+      break;
     case Op::Const:
     case Op::Input:
     case Op::Neg:

@@ -84,6 +84,8 @@ class ExpressionGraph {
   Sym binary(Op op, const Sym& x, const Sym& y);
   const ExprNode& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
   std::size_t size() const { return nodes_.size(); }
+  // Per node up to the largest output's id: 1 if an output depends on it.
+  std::vector<char> neededBy(const std::vector<Sym>& outputs) const;
 
  private:
   int add(const ExprNode& n);

@@ -218,10 +218,7 @@ std::vector<STransform> jointPlacements(const Model& model, const std::vector<Sy
 }
 
 std::vector<STransform> framePoses(const Model& model, const std::vector<STransform>& X) {
-  std::vector<STransform> world(static_cast<std::size_t>(model.nbodies));
-  for (int i = 1; i < model.nbodies; ++i)
-    world[static_cast<std::size_t>(i)] =
-        world[static_cast<std::size_t>(model.parent[i])] * X[static_cast<std::size_t>(i)];
+  const std::vector<STransform> world = worldPoses(model, X);
   std::vector<STransform> out;
   out.reserve(model.frames.size());
   for (const Frame& f : model.frames)
@@ -230,10 +227,7 @@ std::vector<STransform> framePoses(const Model& model, const std::vector<STransf
 }
 
 std::vector<Sym> frameJacobian(const Model& model, const std::vector<STransform>& X, int frame) {
-  std::vector<STransform> world(static_cast<std::size_t>(model.nbodies));
-  for (int i = 1; i < model.nbodies; ++i)
-    world[static_cast<std::size_t>(i)] =
-        world[static_cast<std::size_t>(model.parent[i])] * X[static_cast<std::size_t>(i)];
+  const std::vector<STransform> world = worldPoses(model, X);
   const Frame& f = model.frames[static_cast<std::size_t>(frame)];
   const STransform T = world[static_cast<std::size_t>(f.body)] * STransform::from(f.placement);
   const int nt = model.nv_tree;
